@@ -1,0 +1,40 @@
+cmake_minimum_required(VERSION 3.25)
+# C is needed by Debian's VTK/MPI and by the C client test of the driver API.
+project(vpsim VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+option(VPSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(VPSIM_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(VPSIM_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+include(cmake/warnings.cmake)
+
+find_package(glm REQUIRED)
+find_package(OpenMesh REQUIRED)
+find_package(LibLZMA REQUIRED)
+
+add_subdirectory(core)
+add_subdirectory(chip_model)
+add_subdirectory(driver)
+add_subdirectory(api)
+add_subdirectory(workloads)
+add_subdirectory(analysis)
+add_subdirectory(tools)
+
+if(VPSIM_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(VPSIM_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,67 @@
+// The byte stream the driver sends over the bus and the chip's command
+// processor reads: the bus carries bytes, not structs.
+//
+// Format version 1, little-endian throughout.
+//
+// A stream is a sequence of packets. Every packet is an 8-byte header
+//   u16 opcode | u16 aux | u32 payload_bytes
+// followed by payload_bytes of payload; payload_bytes is always a multiple of
+// 4 (packets stay 32-bit aligned; the zero bytes that make it so are padding,
+// counted as such).
+//
+//   kStreamBegin   aux = 0   u32 magic 'VPS1' (0x31535056), u16 version, u16 0
+//   kSetTransform  aux = 0   16 x f64, column-major: clip coordinates from the
+//                            buffer's normalised coordinates (the driver folds
+//                            projection, modelview and the bounding-cube
+//                            normalisation into one full-precision matrix, §7.2)
+//   kSetViewport   aux = 0   6 x f64: x, y, width, height, depth near, far
+//   kVertexBlock   aux = bits per coordinate: 2..32 for fixed point, 0 for
+//                  IEEE float32.
+//                  u32 count, then count vertices x, y, z:
+//                   fixed: each coordinate a `bits`-bit two's complement raw
+//                          (value raw / 2^(bits-1)), packed LSB-first into a
+//                          continuous bit string x0 y0 z0 x1 ...; the last
+//                          word is zero-filled to a 32-bit boundary.
+//                   float: 3 x f32 per vertex.
+//   kIndexBlock    aux = bits per index (1..32)
+//                  u32 count, u32 base; then count indices, each (index - base)
+//                  as an unsigned `bits`-bit field packed LSB-first, zero
+//                  filled to a 32-bit boundary. Indices refer to the vertices
+//                  of the vertex blocks since the last kDraw, in order.
+//   kDraw          aux = primitive (1 = triangles)
+//                  u32 vertex_count, u32 index_count (0 for non-indexed)
+//   kEndFrame      aux = 0   no payload
+//
+// Decoders reject, with the byte offset and the reason: a truncated header or
+// payload, an unknown opcode, a bad magic or version, payload_bytes that does
+// not match what the opcode's counts require, bits outside their range, and a
+// nonzero padding bit.
+#ifndef VPSIM_CHIP_MODEL_STREAM_FORMAT_H_
+#define VPSIM_CHIP_MODEL_STREAM_FORMAT_H_
+
+#include <cstdint>
+
+namespace vpsim::stream {
+
+inline constexpr uint32_t kMagic = 0x31535056;  // "VPS1"
+inline constexpr uint16_t kVersion = 1;
+inline constexpr int kHeaderBytes = 8;
+
+enum class Opcode : uint16_t {
+  kStreamBegin = 1,
+  kSetTransform = 2,
+  kSetViewport = 3,
+  kVertexBlock = 4,
+  kIndexBlock = 5,
+  kDraw = 6,
+  kEndFrame = 7,
+};
+
+inline constexpr uint16_t kPrimitiveTriangles = 1;
+inline constexpr int kMinVertexBits = 2;
+inline constexpr int kMaxVertexBits = 32;
+inline constexpr uint16_t kFloat32Vertices = 0;  // kVertexBlock aux
+
+}  // namespace vpsim::stream
+
+#endif  // VPSIM_CHIP_MODEL_STREAM_FORMAT_H_

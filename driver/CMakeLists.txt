@@ -1,0 +1,2 @@
+# driver: precision planning, stream encoding, submission to the chip.
+vpsim_module(vpsim_driver DEPS vpsim_chip vpsim_core)

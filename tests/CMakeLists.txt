@@ -1,0 +1,41 @@
+# One GoogleTest executable per module folder under tests/: every *_test.cpp
+# in tests/<module>/ links that module's library.
+include(GoogleTest)
+
+function(vpsim_test_suite module library)
+  file(GLOB sources CONFIGURE_DEPENDS
+       ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*_test.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  set(target ${module}_tests)
+  add_executable(${target} ${sources})
+  target_link_libraries(${target} PRIVATE ${library} GTest::gtest GTest::gtest_main)
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(${target} PRIVATE
+    VPSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    VPSIM_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/data/meshes")
+  vpsim_target_defaults(${target})
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "VPSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endfunction()
+
+vpsim_test_suite(core vpsim_core)
+vpsim_test_suite(chip_model vpsim_chip)
+vpsim_test_suite(driver vpsim_driver)
+vpsim_test_suite(api vpsim_api)
+vpsim_test_suite(workloads vpsim_workloads)
+vpsim_test_suite(analysis vpsim_analysis)
+# End-to-end suites need several modules.
+file(GLOB e2e_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/e2e/*_test.cpp)
+if(e2e_sources)
+  add_executable(e2e_tests ${e2e_sources})
+  target_link_libraries(e2e_tests PRIVATE vpsim_api vpsim_workloads vpsim_analysis
+    vpsim_tool_lib GTest::gtest GTest::gtest_main)
+  target_include_directories(e2e_tests PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(e2e_tests PRIVATE
+    VPSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    VPSIM_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/data/meshes")
+  vpsim_target_defaults(e2e_tests)
+  gtest_discover_tests(e2e_tests DISCOVERY_TIMEOUT 60)
+endif()
