@@ -54,20 +54,56 @@ struct ChipConfig {
     return bus_megabytes_per_second / core_clock_mhz;
   }
   // Smallest lane that holds an n-bit operand (n itself when any_lane_width).
+  // operand_bits must be in 1..32; a valid config always has a 32-bit lane, so
+  // a failed lookup is a bug (CHECK), not the user's fault.
   int LaneWidthFor(int operand_bits) const;
 
-  // The user's fault if false: *error names the key and the reason.
+  // The user's fault if false: *error (may be null) names the key, its value
+  // and the reason, e.g. "simd_width_bits = 100: must be a multiple of every
+  // lane width (lane 8 does not divide it)". Ranges are in the key table
+  // (ChipConfigKeys); beyond them: doubles positive and finite,
+  // bus_burst_bytes a power of two, lane_widths_bits strictly ascending in
+  // 1..32 ending at 32, simd_width_bits a multiple of every lane width.
   bool Validate(std::string* error) const;
+
+  bool operator==(const ChipConfig&) const = default;
 };
+
+// One configuration key: the member of the same name. The parser, the writer
+// and the documentation all read this one table.
+struct ChipConfigKey {
+  std::string section;      // group heading in ChipConfigToText
+  std::string name;         // key in the file == ChipConfig member name
+  std::string type;         // "string", "double", "int", "bool", "int list"
+  std::string unit;         // "MHz", "cycles", ... or "-" when unitless
+  std::string range;        // allowed values, e.g. "1..65536"
+  std::string description;  // meaning, one sentence or two
+};
+// In file order (ChipConfigToText's order).
+const std::vector<ChipConfigKey>& ChipConfigKeys();
+// | key | type | unit | range | default | meaning |, values taken from `values`
+// (the built-in defaults for the README).
+std::string ChipConfigKeysMarkdown(const ChipConfig& values = ChipConfig());
 
 // key = value lines, '#' comments; every key is a ChipConfig member name.
 // Unknown keys, wrong types, duplicates and impossible values are errors that
-// name the source, line and key. Keys not given keep the default.
+// name the source, line and key. Keys not given keep their values in *config
+// (the defaults, for a fresh ChipConfig). After the last line the result must
+// Validate. On any error *config is left unchanged.
 Status ParseChipConfig(const std::string& text, const std::string& source_name,
                        ChipConfig* config);
 Status LoadChipConfig(const std::string& path, ChipConfig* config);
-// The text ParseChipConfig reads back to the same config.
+// The text ParseChipConfig reads back to the same config (for any config
+// that validates): every key, in table order, each under a comment giving its
+// meaning and unit; doubles in shortest round-trip form.
 std::string ChipConfigToText(const ChipConfig& config);
+
+// A bare name ("geforce2") loads configs_dir/NAME.cfg; anything containing a
+// '/' or ending in ".cfg" is a path. Like LoadChipConfig, keys the file does
+// not give keep their values in *config, so pass a default ChipConfig to get
+// the shipped config exactly. An unknown name's error lists the shipped names.
+Status ResolveChipConfig(const std::string& name_or_path,
+                         const std::string& configs_dir, ChipConfig* config);
 
 }  // namespace vpsim
 

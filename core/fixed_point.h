@@ -37,14 +37,17 @@ constexpr bool FitsSigned(int64_t v, int bits) {
 }
 
 // v / 2^shift rounded to nearest, ties away from zero. shift in [0, 62].
-// |v| must be below 2^62 so the rounding add cannot overflow.
+// |v| <= 2^62 (Mul's largest product, (-1)*(-1) at 32 bits, is exactly 2^62),
+// so neither the negation nor the rounding add can overflow.
 constexpr int64_t RoundShift(int64_t v, int shift) {
   if (shift == 0) return v;
   const int64_t half = int64_t{1} << (shift - 1);
   return v >= 0 ? (v + half) >> shift : -((-v + half) >> shift);
 }
 
-// num / den rounded to nearest, ties away from zero. den != 0.
+// num / den rounded to nearest, ties away from zero. den != 0, and neither
+// is INT64_MIN (the negation would overflow); Div's largest numerator,
+// -1 * 2^31 at 32 bits, is -2^62.
 constexpr int64_t RoundDiv(int64_t num, int64_t den) {
   const bool negative = (num < 0) != (den < 0);
   const uint64_t n = num < 0 ? uint64_t(-num) : uint64_t(num);
@@ -53,8 +56,8 @@ constexpr int64_t RoundDiv(int64_t num, int64_t den) {
   return negative ? -int64_t(q) : int64_t(q);
 }
 
-// round(x * 2^scale_bits) into *raw if it fits `bits`; false (and *raw
-// untouched) if x is not finite or the result would not fit.
+// round(x * 2^scale_bits) into *raw if it fits `bits` (in [1, 63]); false
+// (and *raw untouched) if x is not finite or the result would not fit.
 inline bool QuantizeRaw(double x, int scale_bits, int bits, int64_t* raw) {
   const double scaled = std::ldexp(x, scale_bits);
   // Compare in double before converting: a huge value must not reach llround.
@@ -111,14 +114,23 @@ FixedResult Add(Fixed a, Fixed b);
 FixedResult Sub(Fixed a, Fixed b);
 
 // §3.3: the 2n-bit product shifted back n-1 bits with rounding. Adds 1/2 LSB of
-// generated error to the propagated |a| e_b + |b| e_a. Only (-1) * (-1) can
+// generated error to the propagated |a e_b + b e_a + e_a e_b| (exact; the
+// paper keeps the first-order |a| e_b + |b| e_a). With representation errors
+// (<= 1/2 LSB) the total is <= 1/2 + (|a| + |b|)/2 + 2^-(n+1) LSB, which is
+// reached: up to 1.5 LSB near +-1, not the paper's 1. Only (-1) * (-1) can
 // overflow.
 FixedResult Mul(Fixed a, Fixed b);
 
-// §3.4: a / b for the homogeneous divide, rounded to nearest. |a/b| must be
-// < 1 (a vertex inside the view volume has |x| <= w); otherwise kOverflow.
-// b == 0 is kDivideByZero. Generated error 1/2 LSB; propagated
-// e_a / |b| + |a| e_b / b^2 (values, not raws).
+// §3.4: a / b for the homogeneous divide, rounded to nearest. kOverflow when
+// the rounded quotient leaves [-1, 1): |a/b| > 1, a == b, and quotients
+// within 1/2 LSB below +1; a == -b gives exactly -1. So a vertex inside the
+// view volume (|x| <= w) overflows when x == w, and may when x is within an
+// LSB of w. b == 0 is kDivideByZero. Generated error 1/2 LSB; propagated,
+// exactly, |e_a b - a e_b| / (|b| |b_q|), b_q the quantised divisor (values,
+// not raws). The paper's first-order e_a / |b| + |a| e_b / b^2 has b^2 for
+// |b| |b_q|, so it is low by up to a factor 1 + (1/2 LSB) / |b_q| when
+// quantising shrank b: it fails for divisors of a few LSBs. With |a| <= |b|
+// the paper's final form, 1 + 1/|b| LSB, holds.
 FixedResult Div(Fixed a, Fixed b);
 
 }  // namespace vpsim

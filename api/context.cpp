@@ -1,0 +1,96 @@
+#include "api/context.h"
+
+#include <cstring>
+
+namespace vpsim {
+namespace {
+
+double StatOr0(const std::vector<StatValue>& rows, const char* group,
+               const char* name) {
+  for (const StatValue& row : rows) {
+    if (row.group == group && row.name == name) return row.value;
+  }
+  return 0;
+}
+
+}  // namespace
+
+Context::Context(const ChipConfig& config) : driver_(config) {}
+
+void Context::SetError(VPenum code, std::string message) {
+  if (error_ != VP_NO_ERROR) return;
+  error_ = code;
+  error_message_ = std::move(message);
+}
+
+VPenum Context::TakeError() {
+  const VPenum e = error_;
+  error_ = VP_NO_ERROR;
+  error_message_.clear();
+  return e;
+}
+
+void Context::Draw(const DrawCall& call, uint32_t source_offset,
+                   const char* what) {
+  uint32_t first = 0, count = 0;
+  if (Status s = driver_.Draw(call, &first, &count); !s.ok()) {
+    SetError(VP_INVALID_VALUE, std::string(what) + ": " + s.message());
+    return;
+  }
+  if (count == 0) return;
+  draws_.push_back({frame_outputs_, count, source_offset + first});
+  frame_outputs_ += count;
+}
+
+void Context::EndFrame() {
+  if (Status s = driver_.EndFrame(); !s.ok()) {
+    SetError(VP_INVALID_OPERATION, "vpSwapBuffers: " + s.message());
+  }
+  last_draws_ = std::move(draws_);
+  draws_.clear();
+  frame_outputs_ = 0;
+}
+
+VPframestats Context::last_frame_stats() const {
+  const std::vector<StatValue>& rows = driver_.last_frame_stats();
+  auto get = [&](const char* group, const char* name) {
+    return StatOr0(rows, group, name);
+  };
+  auto count = [&](const char* group, const char* name) {
+    return VPuint64(get(group, name));
+  };
+  VPframestats s;
+  std::memset(&s, 0, sizeof s);
+  s.frame = driver_.chip().frames_completed();
+  s.draws = count("timing", "draws");
+  s.vertices = count("transform", "vertices");
+  s.clipped_vertices = count("clip", "clipped");
+  s.bus_bytes = count("bus", "total_bytes");
+  s.bus_header_bytes = count("bus", "header_bytes");
+  s.bus_command_bytes = count("bus", "command_bytes");
+  s.bus_position_bytes = count("bus", "position_bytes");
+  s.bus_index_bytes = count("bus", "index_bytes");
+  s.bus_padding_bytes = count("bus", "padding_bytes");
+  s.float32_bus_bytes = count("float32_baseline", "bus_bytes");
+  s.bus_bytes_ratio = get("frame", "bus_bytes_ratio");
+  s.lane_occupancy = get("transform", "lane_occupancy");
+  s.bit_utilisation = get("transform", "bit_utilisation");
+  s.bits_per_coordinate = get("transform", "bits_per_coordinate");
+  s.equivalent_32bit_ops_per_coordinate =
+      get("transform", "equivalent_32bit_ops_per_coordinate");
+  s.frame_cycles = count("timing", "frame_cycles");
+  s.float32_frame_cycles = count("float32_baseline", "frame_cycles");
+  s.speedup = get("frame", "speedup");
+  for (int stage = 0; stage < kStageCount; ++stage) {
+    const std::string name =
+        std::string(ToString(static_cast<Stage>(stage))) + "_cycles";
+    s.stage_cycles[stage] = count("timing", name.c_str());
+  }
+  s.vertex_bits_min = VPuint(get("driver", "vertex_bits_min"));
+  s.vertex_bits_max = VPuint(get("driver", "vertex_bits_max"));
+  s.paper_bits_max = VPuint(get("driver", "paper_bits_max"));
+  s.guard_bits_max = VPuint(get("driver", "guard_bits_max"));
+  return s;
+}
+
+}  // namespace vpsim

@@ -1,0 +1,225 @@
+/* vpsim driver API: an OpenGL-1.x-like interface to the simulated
+ * variable-precision T&L chip. C (C99 or later) and C++.
+ *
+ * Names follow GL with a vp/VP_ prefix and GL's enum values where GL has the
+ * enum. Errors follow GL: a call that fails records an error code, changes no
+ * state, and the first error sticks until vpGetError reads it. vpsim adds
+ * vpGetErrorMessage, which says which call and which argument failed.
+ *
+ * Where vpsim deviates from GL 1.x, on purpose, so that nothing is silently
+ * clamped or dropped:
+ *  - vpViewport with a size above VP_MAX_VIEWPORT_DIM, and vpDepthRange with a
+ *    value outside [0, 1], are VP_INVALID_VALUE (GL clamps).
+ *  - A draw with VP_VERTEX_ARRAY disabled is VP_INVALID_OPERATION (GL draws
+ *    nothing).
+ *  - vpVertexPointer takes size 3 and type VP_FLOAT only; a stride must be a
+ *    multiple of 4 bytes.
+ *  - Only VP_TRIANGLES are drawn. Every vertex of a draw is transformed; a
+ *    trailing incomplete triangle is, as in GL, not assembled.
+ *
+ * Threads: one current context per thread (vpMakeCurrent). Calls with no
+ * current context record VP_INVALID_OPERATION in a per-thread slot that
+ * vpGetError reads when no context is current.
+ */
+#ifndef VPSIM_VP_H_
+#define VPSIM_VP_H_
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef unsigned int VPenum;
+typedef unsigned char VPboolean;
+typedef int VPint;
+typedef unsigned int VPuint;
+typedef int VPsizei;
+typedef float VPfloat;
+typedef double VPdouble;
+typedef ptrdiff_t VPsizeiptr;
+typedef ptrdiff_t VPintptr;
+typedef uint64_t VPuint64;
+typedef struct VPcontext VPcontext;
+
+#define VP_FALSE 0
+#define VP_TRUE 1
+
+/* Errors (GL values). */
+#define VP_NO_ERROR 0
+#define VP_INVALID_ENUM 0x0500
+#define VP_INVALID_VALUE 0x0501
+#define VP_INVALID_OPERATION 0x0502
+#define VP_STACK_OVERFLOW 0x0503
+#define VP_STACK_UNDERFLOW 0x0504
+#define VP_OUT_OF_MEMORY 0x0505
+
+/* Primitives and types. */
+#define VP_TRIANGLES 0x0004
+#define VP_UNSIGNED_BYTE 0x1401
+#define VP_UNSIGNED_SHORT 0x1403
+#define VP_UNSIGNED_INT 0x1405
+#define VP_FLOAT 0x1406
+
+/* Matrices. */
+#define VP_MATRIX_MODE 0x0BA0
+#define VP_MODELVIEW 0x1700
+#define VP_PROJECTION 0x1701
+#define VP_MODELVIEW_STACK_DEPTH 0x0BA3
+#define VP_PROJECTION_STACK_DEPTH 0x0BA4
+#define VP_MODELVIEW_MATRIX 0x0BA6
+#define VP_PROJECTION_MATRIX 0x0BA7
+#define VP_MAX_MODELVIEW_STACK_DEPTH 0x0D36
+#define VP_MAX_PROJECTION_STACK_DEPTH 0x0D38
+#define VP_VIEWPORT 0x0BA2
+#define VP_DEPTH_RANGE 0x0B70
+#define VP_MAX_VIEWPORT_DIMS 0x0D3A
+
+/* Vertex arrays and buffer objects. */
+#define VP_VERTEX_ARRAY 0x8074
+#define VP_ARRAY_BUFFER 0x8892
+#define VP_ELEMENT_ARRAY_BUFFER 0x8893
+#define VP_ARRAY_BUFFER_BINDING 0x8894
+#define VP_ELEMENT_ARRAY_BUFFER_BINDING 0x8895
+#define VP_STREAM_DRAW 0x88E0
+#define VP_STATIC_DRAW 0x88E4
+#define VP_DYNAMIC_DRAW 0x88E8
+
+/* Precision (vpsim). */
+#define VP_PRECISION_MODE 0x10001     /* vpHint target, vpGetIntegerv */
+#define VP_FLOAT32 0x10002            /* IEEE single precision baseline */
+#define VP_UNIFORM_FIXED 0x10003      /* one bit width per draw, §3.5 */
+#define VP_VIEW_DEPENDENT 0x10004     /* per-node bits, §4 (not yet) */
+#define VP_SCREEN_TOLERANCE 0x10005   /* pixels, > 0; default 1 */
+#define VP_VERTEX_BITS 0x10006        /* 2..32 set by the client; 0 = planned */
+
+#define VP_MAX_VIEWPORT_DIM 16384
+#define VP_MAX_MODELVIEW_DEPTH 32
+#define VP_MAX_PROJECTION_DEPTH 4
+
+/* Contexts. vpCreateContext uses the built-in chip (GeForce2-class).
+ * vpCreateContextFromConfig reads a chip configuration file; on failure it
+ * returns NULL and writes the reason (file, line, key) into error. */
+VPcontext* vpCreateContext(void);
+VPcontext* vpCreateContextFromConfig(const char* config_path, char* error,
+                                     size_t error_size);
+void vpMakeCurrent(VPcontext* context);
+void vpDestroyContext(VPcontext* context);
+
+VPenum vpGetError(void);
+/* Message of the error vpGetError would return next ("" if none). Valid until
+ * the next vp call. */
+const char* vpGetErrorMessage(void);
+
+/* Matrices (GL semantics, column-major). */
+void vpMatrixMode(VPenum mode);
+void vpLoadIdentity(void);
+void vpLoadMatrixf(const VPfloat* m);
+void vpLoadMatrixd(const VPdouble* m);
+void vpMultMatrixf(const VPfloat* m);
+void vpMultMatrixd(const VPdouble* m);
+void vpPushMatrix(void);
+void vpPopMatrix(void);
+void vpTranslatef(VPfloat x, VPfloat y, VPfloat z);
+void vpTranslated(VPdouble x, VPdouble y, VPdouble z);
+void vpRotatef(VPfloat angle, VPfloat x, VPfloat y, VPfloat z);
+void vpRotated(VPdouble angle, VPdouble x, VPdouble y, VPdouble z);
+void vpScalef(VPfloat x, VPfloat y, VPfloat z);
+void vpScaled(VPdouble x, VPdouble y, VPdouble z);
+void vpFrustum(VPdouble left, VPdouble right, VPdouble bottom, VPdouble top,
+               VPdouble near_val, VPdouble far_val);
+void vpOrtho(VPdouble left, VPdouble right, VPdouble bottom, VPdouble top,
+             VPdouble near_val, VPdouble far_val);
+void vpViewport(VPint x, VPint y, VPsizei width, VPsizei height);
+void vpDepthRange(VPdouble near_val, VPdouble far_val);
+
+/* Vertex arrays and buffer objects. With a buffer bound to VP_ARRAY_BUFFER,
+ * vpVertexPointer's pointer is a byte offset into it; with one bound to
+ * VP_ELEMENT_ARRAY_BUFFER, vpDrawElements' indices pointer is one. */
+void vpEnableClientState(VPenum array);
+void vpDisableClientState(VPenum array);
+void vpVertexPointer(VPint size, VPenum type, VPsizei stride,
+                     const void* pointer);
+void vpGenBuffers(VPsizei n, VPuint* buffers);
+void vpDeleteBuffers(VPsizei n, const VPuint* buffers);
+void vpBindBuffer(VPenum target, VPuint buffer);
+void vpBufferData(VPenum target, VPsizeiptr size, const void* data,
+                  VPenum usage);
+void vpBufferSubData(VPenum target, VPintptr offset, VPsizeiptr size,
+                     const void* data);
+VPboolean vpIsBuffer(VPuint buffer);
+
+void vpDrawArrays(VPenum mode, VPint first, VPsizei count);
+void vpDrawElements(VPenum mode, VPsizei count, VPenum type,
+                    const void* indices);
+
+/* Precision. */
+void vpHint(VPenum target, VPenum mode);
+void vpPrecisionf(VPenum pname, VPfloat value);
+void vpPrecisioni(VPenum pname, VPint value);
+
+/* State queries. */
+void vpGetIntegerv(VPenum pname, VPint* params);
+void vpGetDoublev(VPenum pname, VPdouble* params);
+
+/* Frame boundary: the frame's stream goes to the chip, which executes it;
+ * its statistics and output vertices become readable. */
+void vpFinish(void);
+void vpSwapBuffers(void);
+
+/* Statistics of the last completed frame. */
+typedef struct VPframestats {
+  VPuint64 frame;             /* number of frames completed */
+  VPuint64 draws;
+  VPuint64 vertices;          /* transformed */
+  VPuint64 clipped_vertices;  /* outside the view volume */
+  VPuint64 bus_bytes;         /* all categories below */
+  VPuint64 bus_header_bytes, bus_command_bytes, bus_position_bytes,
+      bus_index_bytes, bus_padding_bytes;
+  VPuint64 float32_bus_bytes;     /* the same draws as float32 */
+  double bus_bytes_ratio;         /* bus_bytes / float32_bus_bytes */
+  double lane_occupancy;          /* transform: active / issued lanes */
+  double bit_utilisation;         /* transform: operand / datapath bits */
+  double bits_per_coordinate;     /* Table 2 */
+  double equivalent_32bit_ops_per_coordinate; /* Table 3, per MAC */
+  VPuint64 frame_cycles;          /* modelled T&L cycles */
+  VPuint64 float32_frame_cycles;  /* the same draws as float32 */
+  double speedup;                 /* float32_frame_cycles / frame_cycles */
+  /* command, bus, fetch, transform, divide, output */
+  VPuint64 stage_cycles[6];
+  VPuint vertex_bits_min, vertex_bits_max; /* 32 for float32 */
+  VPuint paper_bits_max, guard_bits_max;
+} VPframestats;
+void vpGetFrameStats(VPframestats* stats);
+
+/* Every statistic of the last frame, by index: group ("bus"), name
+ * ("position_bytes"), unit ("bytes"), description and value. */
+typedef struct VPstatinfo {
+  const char* group;
+  const char* name;
+  const char* unit;
+  const char* description;
+  double value;
+} VPstatinfo;
+VPuint vpGetStatCount(void);
+void vpGetStat(VPuint index, VPstatinfo* info);
+
+/* Output vertices of the last completed frame, in draw order. */
+typedef struct VPoutputvertex {
+  double x, y;      /* window coordinates, pixels */
+  double z;         /* window depth, in the depth range */
+  double w;         /* clip w */
+  VPuint clipped;   /* 1: outside the view volume; x, y, z are 0 */
+  VPuint bits;      /* bits per coordinate it was sent with; 0 = float32 */
+  VPuint draw;      /* index of its draw in the frame */
+  VPuint vertex;    /* index into that draw's vertex array */
+} VPoutputvertex;
+VPuint vpGetOutputVertexCount(void);
+void vpReadOutputVertices(VPuint first, VPuint count, VPoutputvertex* out);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* VPSIM_VP_H_ */

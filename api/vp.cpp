@@ -1,0 +1,799 @@
+// The C entry points of vp.h. Each validates all of its arguments against the
+// current state before it changes anything (GL: "the command causing the error
+// is ignored").
+#include "vpsim/vp.h"
+
+#include <cmath>
+#include <cstring>
+#include <new>
+#include <string>
+
+#include "api/context.h"
+#include "chip_model/chip_config.h"
+
+namespace vpsim {
+namespace {
+
+thread_local Context* current = nullptr;
+// Errors of calls made with no current context.
+thread_local VPenum orphan_error = VP_NO_ERROR;
+thread_local std::string orphan_message;
+thread_local std::string message_copy;
+
+// Buffers larger than this are refused with VP_OUT_OF_MEMORY before any
+// allocation is tried: the simulator's limit, not the host's.
+constexpr VPsizeiptr kMaxBufferBytes = VPsizeiptr{1} << 32;
+
+Context* Current(const char* call) {
+  if (current == nullptr && orphan_error == VP_NO_ERROR) {
+    orphan_error = VP_INVALID_OPERATION;
+    orphan_message = std::string(call) + ": no current context";
+  }
+  return current;
+}
+
+void Error(Context* c, VPenum code, const std::string& message) {
+  c->SetError(code, message);
+}
+
+std::string Hex(VPenum e) {
+  char text[16];
+  std::snprintf(text, sizeof text, "0x%04X", e);
+  return text;
+}
+
+template <typename T>
+Matrix4 ToMatrix(const T* m) {
+  Matrix4 out;
+  for (int i = 0; i < 16; ++i) out[i] = double(m[i]);
+  return out;
+}
+
+bool AllFinite(const Matrix4& m) {
+  for (double v : m) {
+    if (!std::isfinite(v)) return false;
+  }
+  return true;
+}
+
+// Applies `m` to the current matrix by right-multiplication (GL's rule).
+void MultCurrent(Context* c, const Matrix4& m) {
+  Matrix4& top = c->current_stack().top();
+  top = Multiply(top, m);
+}
+
+BufferObject* Bound(Context* c, VPenum target) {
+  const VPuint id = target == VP_ARRAY_BUFFER ? c->array_buffer : c->element_buffer;
+  if (id == 0) return nullptr;
+  auto it = c->buffers.find(id);
+  return it == c->buffers.end() ? nullptr : it->second.get();
+}
+
+bool ValidBufferTarget(VPenum target) {
+  return target == VP_ARRAY_BUFFER || target == VP_ELEMENT_ARRAY_BUFFER;
+}
+
+// The resolved source of vertex positions for a draw.
+struct PositionSource {
+  const float* base = nullptr;
+  size_t stride_floats = 3;
+  size_t available = SIZE_MAX;  // vertices in the buffer; unknown for client memory
+  const BoundingCube* cube = nullptr;
+};
+
+bool ResolvePositions(Context* c, const char* call, PositionSource* out) {
+  const VertexArrayState& va = c->vertex_array;
+  if (!va.enabled) {
+    Error(c, VP_INVALID_OPERATION, std::string(call) + ": VP_VERTEX_ARRAY is not enabled");
+    return false;
+  }
+  const size_t stride_bytes = va.stride == 0 ? 12 : size_t(va.stride);
+  out->stride_floats = stride_bytes / 4;
+  if (va.buffer == 0) {
+    if (va.pointer == nullptr) {
+      Error(c, VP_INVALID_OPERATION, std::string(call) + ": vertex pointer is null");
+      return false;
+    }
+    out->base = static_cast<const float*>(va.pointer);
+    return true;
+  }
+  auto it = c->buffers.find(va.buffer);
+  if (it == c->buffers.end()) {
+    Error(c, VP_INVALID_OPERATION, std::string(call) + ": vertex buffer " +
+                                       std::to_string(va.buffer) + " was deleted");
+    return false;
+  }
+  BufferObject& buffer = *it->second;
+  const size_t offset = reinterpret_cast<size_t>(va.pointer);
+  if (offset % 4 != 0 || offset > buffer.data.size()) {
+    Error(c, VP_INVALID_OPERATION, std::string(call) + ": vertex pointer offset " +
+                                       std::to_string(offset) +
+                                       " is outside the buffer or unaligned");
+    return false;
+  }
+  const size_t bytes = buffer.data.size() - offset;
+  out->available = bytes < 12 ? 0 : (bytes - 12) / stride_bytes + 1;
+  out->base = reinterpret_cast<const float*>(buffer.data.data() + offset);
+  if (buffer.usage == VP_STATIC_DRAW && out->available > 0) {
+    for (const BufferObject::CachedCube& cached : buffer.cubes) {
+      if (cached.offset == offset && cached.stride == stride_bytes) {
+        out->cube = &cached.cube;
+        return true;
+      }
+    }
+    BoundingCube cube;
+    if (ComputeBoundingCube(out->base, out->stride_floats, out->available, &cube).ok()) {
+      buffer.cubes.push_back({offset, stride_bytes, cube});
+      out->cube = &buffer.cubes.back().cube;
+    }
+  }
+  return true;
+}
+
+DrawCall BaseCall(Context* c, const PositionSource& source) {
+  DrawCall call;
+  std::memcpy(call.projection, c->projection.top().data(), sizeof call.projection);
+  std::memcpy(call.modelview, c->modelview.top().data(), sizeof call.modelview);
+  call.viewport = c->viewport;
+  call.positions = source.base;
+  call.stride_floats = source.stride_floats;
+  call.static_cube = source.cube;
+  call.policy = c->precision;
+  return call;
+}
+
+}  // namespace
+}  // namespace vpsim
+
+using namespace vpsim;
+
+extern "C" {
+
+VPcontext* vpCreateContext(void) {
+  try {
+    return reinterpret_cast<VPcontext*>(new Context(ChipConfig()));
+  } catch (const std::bad_alloc&) {
+    return nullptr;
+  }
+}
+
+VPcontext* vpCreateContextFromConfig(const char* config_path, char* error,
+                                     size_t error_size) {
+  auto fail = [&](const std::string& message) -> VPcontext* {
+    if (error != nullptr && error_size > 0) {
+      std::snprintf(error, error_size, "%s", message.c_str());
+    }
+    return nullptr;
+  };
+  if (config_path == nullptr) return fail("vpCreateContextFromConfig: config_path is null");
+  ChipConfig config;
+  if (Status s = LoadChipConfig(config_path, &config); !s.ok()) return fail(s.message());
+  try {
+    return reinterpret_cast<VPcontext*>(new Context(config));
+  } catch (const std::bad_alloc&) {
+    return fail("vpCreateContextFromConfig: out of memory");
+  }
+}
+
+void vpMakeCurrent(VPcontext* context) {
+  current = reinterpret_cast<Context*>(context);
+}
+
+void vpDestroyContext(VPcontext* context) {
+  Context* c = reinterpret_cast<Context*>(context);
+  if (current == c) current = nullptr;
+  delete c;
+}
+
+VPenum vpGetError(void) {
+  if (current == nullptr) {
+    const VPenum e = orphan_error;
+    orphan_error = VP_NO_ERROR;
+    orphan_message.clear();
+    return e;
+  }
+  return current->TakeError();
+}
+
+const char* vpGetErrorMessage(void) {
+  message_copy = current == nullptr ? orphan_message : current->error_message();
+  return message_copy.c_str();
+}
+
+// ------------------------------------------------------------- matrices --
+
+void vpMatrixMode(VPenum mode) {
+  Context* c = Current("vpMatrixMode");
+  if (!c) return;
+  if (mode != VP_MODELVIEW && mode != VP_PROJECTION) {
+    return Error(c, VP_INVALID_ENUM, "vpMatrixMode: mode " + Hex(mode));
+  }
+  c->matrix_mode = mode;
+}
+
+void vpLoadIdentity(void) {
+  Context* c = Current("vpLoadIdentity");
+  if (!c) return;
+  c->current_stack().top() = IdentityMatrix();
+}
+
+static void LoadMatrix(const char* call, const Matrix4& m, bool mult) {
+  Context* c = Current(call);
+  if (!c) return;
+  if (!AllFinite(m)) {
+    return Error(c, VP_INVALID_VALUE, std::string(call) + ": matrix has a non-finite entry");
+  }
+  if (mult) {
+    MultCurrent(c, m);
+  } else {
+    c->current_stack().top() = m;
+  }
+}
+
+void vpLoadMatrixf(const VPfloat* m) {
+  if (m == nullptr) {
+    if (Context* c = Current("vpLoadMatrixf")) Error(c, VP_INVALID_VALUE, "vpLoadMatrixf: m is null");
+    return;
+  }
+  LoadMatrix("vpLoadMatrixf", ToMatrix(m), false);
+}
+void vpLoadMatrixd(const VPdouble* m) {
+  if (m == nullptr) {
+    if (Context* c = Current("vpLoadMatrixd")) Error(c, VP_INVALID_VALUE, "vpLoadMatrixd: m is null");
+    return;
+  }
+  LoadMatrix("vpLoadMatrixd", ToMatrix(m), false);
+}
+void vpMultMatrixf(const VPfloat* m) {
+  if (m == nullptr) {
+    if (Context* c = Current("vpMultMatrixf")) Error(c, VP_INVALID_VALUE, "vpMultMatrixf: m is null");
+    return;
+  }
+  LoadMatrix("vpMultMatrixf", ToMatrix(m), true);
+}
+void vpMultMatrixd(const VPdouble* m) {
+  if (m == nullptr) {
+    if (Context* c = Current("vpMultMatrixd")) Error(c, VP_INVALID_VALUE, "vpMultMatrixd: m is null");
+    return;
+  }
+  LoadMatrix("vpMultMatrixd", ToMatrix(m), true);
+}
+
+void vpPushMatrix(void) {
+  Context* c = Current("vpPushMatrix");
+  if (!c) return;
+  if (!c->current_stack().Push()) {
+    Error(c, VP_STACK_OVERFLOW, "vpPushMatrix: stack full at depth " +
+                                    std::to_string(c->current_stack().max_depth()));
+  }
+}
+
+void vpPopMatrix(void) {
+  Context* c = Current("vpPopMatrix");
+  if (!c) return;
+  if (!c->current_stack().Pop()) {
+    Error(c, VP_STACK_UNDERFLOW, "vpPopMatrix: only one matrix on the stack");
+  }
+}
+
+static void Transformd(const char* call, const Matrix4& m) {
+  LoadMatrix(call, m, true);
+}
+
+void vpTranslatef(VPfloat x, VPfloat y, VPfloat z) {
+  Transformd("vpTranslatef", TranslationMatrix(x, y, z));
+}
+void vpTranslated(VPdouble x, VPdouble y, VPdouble z) {
+  Transformd("vpTranslated", TranslationMatrix(x, y, z));
+}
+void vpRotatef(VPfloat angle, VPfloat x, VPfloat y, VPfloat z) {
+  Transformd("vpRotatef", RotationMatrix(angle, x, y, z));
+}
+void vpRotated(VPdouble angle, VPdouble x, VPdouble y, VPdouble z) {
+  Transformd("vpRotated", RotationMatrix(angle, x, y, z));
+}
+void vpScalef(VPfloat x, VPfloat y, VPfloat z) {
+  Transformd("vpScalef", ScaleMatrix(x, y, z));
+}
+void vpScaled(VPdouble x, VPdouble y, VPdouble z) {
+  Transformd("vpScaled", ScaleMatrix(x, y, z));
+}
+
+void vpFrustum(VPdouble l, VPdouble r, VPdouble b, VPdouble t, VPdouble n,
+               VPdouble f) {
+  Context* c = Current("vpFrustum");
+  if (!c) return;
+  // GL: near or far <= 0, left == right, bottom == top or near == far.
+  if (!(n > 0) || !(f > 0) || l == r || b == t || n == f) {
+    return Error(c, VP_INVALID_VALUE,
+                 "vpFrustum: needs near > 0, far > 0, near != far, left != right, "
+                 "bottom != top");
+  }
+  LoadMatrix("vpFrustum", FrustumMatrix(l, r, b, t, n, f), true);
+}
+
+void vpOrtho(VPdouble l, VPdouble r, VPdouble b, VPdouble t, VPdouble n,
+             VPdouble f) {
+  Context* c = Current("vpOrtho");
+  if (!c) return;
+  if (l == r || b == t || n == f) {
+    return Error(c, VP_INVALID_VALUE,
+                 "vpOrtho: left == right, bottom == top or near == far");
+  }
+  LoadMatrix("vpOrtho", OrthoMatrix(l, r, b, t, n, f), true);
+}
+
+void vpViewport(VPint x, VPint y, VPsizei width, VPsizei height) {
+  Context* c = Current("vpViewport");
+  if (!c) return;
+  if (width <= 0 || height <= 0 || width > VP_MAX_VIEWPORT_DIM ||
+      height > VP_MAX_VIEWPORT_DIM) {
+    return Error(c, VP_INVALID_VALUE,
+                 "vpViewport: width " + std::to_string(width) + ", height " +
+                     std::to_string(height) + " outside [1, " +
+                     std::to_string(VP_MAX_VIEWPORT_DIM) + "]");
+  }
+  if (std::abs(x) > VP_MAX_VIEWPORT_DIM || std::abs(y) > VP_MAX_VIEWPORT_DIM) {
+    return Error(c, VP_INVALID_VALUE, "vpViewport: x or y beyond +-" +
+                                          std::to_string(VP_MAX_VIEWPORT_DIM));
+  }
+  c->viewport.x = x;
+  c->viewport.y = y;
+  c->viewport.width = width;
+  c->viewport.height = height;
+}
+
+void vpDepthRange(VPdouble n, VPdouble f) {
+  Context* c = Current("vpDepthRange");
+  if (!c) return;
+  if (!(n >= 0 && n <= 1 && f >= 0 && f <= 1)) {
+    return Error(c, VP_INVALID_VALUE, "vpDepthRange: values must lie in [0, 1]");
+  }
+  c->viewport.depth_near = n;
+  c->viewport.depth_far = f;
+}
+
+// --------------------------------------------------- arrays and buffers --
+
+void vpEnableClientState(VPenum array) {
+  Context* c = Current("vpEnableClientState");
+  if (!c) return;
+  if (array != VP_VERTEX_ARRAY) {
+    return Error(c, VP_INVALID_ENUM, "vpEnableClientState: array " + Hex(array));
+  }
+  c->vertex_array.enabled = true;
+}
+
+void vpDisableClientState(VPenum array) {
+  Context* c = Current("vpDisableClientState");
+  if (!c) return;
+  if (array != VP_VERTEX_ARRAY) {
+    return Error(c, VP_INVALID_ENUM, "vpDisableClientState: array " + Hex(array));
+  }
+  c->vertex_array.enabled = false;
+}
+
+void vpVertexPointer(VPint size, VPenum type, VPsizei stride, const void* pointer) {
+  Context* c = Current("vpVertexPointer");
+  if (!c) return;
+  if (type != VP_FLOAT) {
+    return Error(c, VP_INVALID_ENUM, "vpVertexPointer: type " + Hex(type) +
+                                         " (only VP_FLOAT)");
+  }
+  if (size != 3) {
+    return Error(c, VP_INVALID_VALUE, "vpVertexPointer: size " +
+                                          std::to_string(size) + " (only 3)");
+  }
+  if (stride < 0 || stride % 4 != 0 || (stride != 0 && stride < 12)) {
+    return Error(c, VP_INVALID_VALUE, "vpVertexPointer: stride " +
+                                          std::to_string(stride) +
+                                          " (0 or a multiple of 4 >= 12)");
+  }
+  c->vertex_array.size = size;
+  c->vertex_array.type = type;
+  c->vertex_array.stride = stride;
+  c->vertex_array.pointer = pointer;
+  c->vertex_array.buffer = c->array_buffer;
+}
+
+void vpGenBuffers(VPsizei n, VPuint* buffers) {
+  Context* c = Current("vpGenBuffers");
+  if (!c) return;
+  if (n < 0) return Error(c, VP_INVALID_VALUE, "vpGenBuffers: n < 0");
+  if (n > 0 && buffers == nullptr) {
+    return Error(c, VP_INVALID_VALUE, "vpGenBuffers: buffers is null");
+  }
+  try {
+    std::vector<VPuint> ids;
+    for (VPsizei i = 0; i < n; ++i) {
+      VPuint id = c->next_buffer;
+      while (c->buffers.count(id) != 0 || id == 0) ++id;
+      ids.push_back(id);
+      c->buffers[id] = nullptr;  // reserved, created on first bind
+      c->next_buffer = id + 1;
+    }
+    std::memcpy(buffers, ids.data(), ids.size() * sizeof(VPuint));
+  } catch (const std::bad_alloc&) {
+    Error(c, VP_OUT_OF_MEMORY, "vpGenBuffers: out of memory");
+  }
+}
+
+void vpDeleteBuffers(VPsizei n, const VPuint* buffers) {
+  Context* c = Current("vpDeleteBuffers");
+  if (!c) return;
+  if (n < 0) return Error(c, VP_INVALID_VALUE, "vpDeleteBuffers: n < 0");
+  if (n > 0 && buffers == nullptr) {
+    return Error(c, VP_INVALID_VALUE, "vpDeleteBuffers: buffers is null");
+  }
+  for (VPsizei i = 0; i < n; ++i) {
+    const VPuint id = buffers[i];
+    if (id == 0) continue;  // GL: silently ignores 0 and unused names
+    c->buffers.erase(id);
+    if (c->array_buffer == id) c->array_buffer = 0;
+    if (c->element_buffer == id) c->element_buffer = 0;
+  }
+}
+
+void vpBindBuffer(VPenum target, VPuint buffer) {
+  Context* c = Current("vpBindBuffer");
+  if (!c) return;
+  if (!ValidBufferTarget(target)) {
+    return Error(c, VP_INVALID_ENUM, "vpBindBuffer: target " + Hex(target));
+  }
+  if (buffer != 0) {
+    try {
+      std::unique_ptr<BufferObject>& slot = c->buffers[buffer];
+      if (!slot) slot = std::make_unique<BufferObject>();
+    } catch (const std::bad_alloc&) {
+      return Error(c, VP_OUT_OF_MEMORY, "vpBindBuffer: out of memory");
+    }
+  }
+  (target == VP_ARRAY_BUFFER ? c->array_buffer : c->element_buffer) = buffer;
+}
+
+void vpBufferData(VPenum target, VPsizeiptr size, const void* data, VPenum usage) {
+  Context* c = Current("vpBufferData");
+  if (!c) return;
+  if (!ValidBufferTarget(target)) {
+    return Error(c, VP_INVALID_ENUM, "vpBufferData: target " + Hex(target));
+  }
+  if (usage != VP_STATIC_DRAW && usage != VP_DYNAMIC_DRAW && usage != VP_STREAM_DRAW) {
+    return Error(c, VP_INVALID_ENUM, "vpBufferData: usage " + Hex(usage));
+  }
+  if (size < 0) return Error(c, VP_INVALID_VALUE, "vpBufferData: size < 0");
+  BufferObject* buffer = Bound(c, target);
+  if (buffer == nullptr) {
+    return Error(c, VP_INVALID_OPERATION, "vpBufferData: no buffer bound to the target");
+  }
+  if (size > kMaxBufferBytes) {
+    return Error(c, VP_OUT_OF_MEMORY, "vpBufferData: size " + std::to_string(size) +
+                                          " exceeds the " +
+                                          std::to_string(kMaxBufferBytes) +
+                                          "-byte buffer limit");
+  }
+  try {
+    std::vector<uint8_t> bytes(static_cast<size_t>(size));
+    if (data != nullptr && size > 0) std::memcpy(bytes.data(), data, size_t(size));
+    buffer->data = std::move(bytes);
+  } catch (const std::bad_alloc&) {
+    return Error(c, VP_OUT_OF_MEMORY, "vpBufferData: out of memory");
+  }
+  buffer->usage = usage;
+  buffer->cubes.clear();
+}
+
+void vpBufferSubData(VPenum target, VPintptr offset, VPsizeiptr size, const void* data) {
+  Context* c = Current("vpBufferSubData");
+  if (!c) return;
+  if (!ValidBufferTarget(target)) {
+    return Error(c, VP_INVALID_ENUM, "vpBufferSubData: target " + Hex(target));
+  }
+  if (offset < 0 || size < 0) {
+    return Error(c, VP_INVALID_VALUE, "vpBufferSubData: offset or size < 0");
+  }
+  BufferObject* buffer = Bound(c, target);
+  if (buffer == nullptr) {
+    return Error(c, VP_INVALID_OPERATION, "vpBufferSubData: no buffer bound to the target");
+  }
+  if (size_t(offset) > buffer->data.size() ||
+      size_t(size) > buffer->data.size() - size_t(offset)) {
+    return Error(c, VP_INVALID_VALUE, "vpBufferSubData: range [" + std::to_string(offset) +
+                                          ", " + std::to_string(offset + size) +
+                                          ") beyond the buffer's " +
+                                          std::to_string(buffer->data.size()) + " bytes");
+  }
+  if (size > 0 && data == nullptr) {
+    return Error(c, VP_INVALID_VALUE, "vpBufferSubData: data is null");
+  }
+  if (size > 0) std::memcpy(buffer->data.data() + offset, data, size_t(size));
+  buffer->cubes.clear();
+}
+
+VPboolean vpIsBuffer(VPuint buffer) {
+  Context* c = Current("vpIsBuffer");
+  if (!c) return VP_FALSE;
+  auto it = c->buffers.find(buffer);
+  return it != c->buffers.end() && it->second != nullptr ? VP_TRUE : VP_FALSE;
+}
+
+// --------------------------------------------------------------- draws --
+
+void vpDrawArrays(VPenum mode, VPint first, VPsizei count) {
+  Context* c = Current("vpDrawArrays");
+  if (!c) return;
+  if (mode != VP_TRIANGLES) {
+    return Error(c, VP_INVALID_ENUM, "vpDrawArrays: mode " + Hex(mode) + " (only VP_TRIANGLES)");
+  }
+  if (first < 0 || count < 0) {
+    return Error(c, VP_INVALID_VALUE, "vpDrawArrays: first or count < 0");
+  }
+  PositionSource source;
+  if (!ResolvePositions(c, "vpDrawArrays", &source)) return;
+  if (size_t(first) + size_t(count) > source.available) {
+    return Error(c, VP_INVALID_OPERATION,
+                 "vpDrawArrays: vertices [" + std::to_string(first) + ", " +
+                     std::to_string(size_t(first) + size_t(count)) +
+                     ") beyond the buffer's " + std::to_string(source.available));
+  }
+  DrawCall call = BaseCall(c, source);
+  call.positions = source.base + size_t(first) * source.stride_floats;
+  call.vertex_count = size_t(count);
+  c->Draw(call, uint32_t(first), "vpDrawArrays");
+}
+
+void vpDrawElements(VPenum mode, VPsizei count, VPenum type, const void* indices) {
+  Context* c = Current("vpDrawElements");
+  if (!c) return;
+  if (mode != VP_TRIANGLES) {
+    return Error(c, VP_INVALID_ENUM, "vpDrawElements: mode " + Hex(mode) + " (only VP_TRIANGLES)");
+  }
+  if (type != VP_UNSIGNED_BYTE && type != VP_UNSIGNED_SHORT && type != VP_UNSIGNED_INT) {
+    return Error(c, VP_INVALID_ENUM, "vpDrawElements: type " + Hex(type));
+  }
+  if (count < 0) return Error(c, VP_INVALID_VALUE, "vpDrawElements: count < 0");
+  const size_t index_size = type == VP_UNSIGNED_BYTE ? 1 : type == VP_UNSIGNED_SHORT ? 2 : 4;
+  const uint8_t* index_bytes = static_cast<const uint8_t*>(indices);
+  if (c->element_buffer != 0) {
+    BufferObject* buffer = Bound(c, VP_ELEMENT_ARRAY_BUFFER);
+    const size_t offset = reinterpret_cast<size_t>(indices);
+    if (buffer == nullptr || offset > buffer->data.size() ||
+        size_t(count) * index_size > buffer->data.size() - offset) {
+      return Error(c, VP_INVALID_OPERATION,
+                   "vpDrawElements: indices beyond the element buffer");
+    }
+    index_bytes = buffer->data.data() + offset;
+  } else if (indices == nullptr && count > 0) {
+    return Error(c, VP_INVALID_OPERATION, "vpDrawElements: indices is null");
+  }
+  PositionSource source;
+  if (!ResolvePositions(c, "vpDrawElements", &source)) return;
+  std::vector<uint32_t> widened;
+  try {
+    widened.resize(size_t(count));
+  } catch (const std::bad_alloc&) {
+    return Error(c, VP_OUT_OF_MEMORY, "vpDrawElements: out of memory");
+  }
+  uint32_t largest = 0;
+  for (size_t i = 0; i < size_t(count); ++i) {
+    uint32_t v = 0;
+    if (index_size == 1) {
+      v = index_bytes[i];
+    } else if (index_size == 2) {
+      uint16_t s;
+      std::memcpy(&s, index_bytes + 2 * i, 2);
+      v = s;
+    } else {
+      std::memcpy(&v, index_bytes + 4 * i, 4);
+    }
+    widened[i] = v;
+    largest = v > largest ? v : largest;
+  }
+  if (count > 0 && size_t(largest) >= source.available) {
+    return Error(c, VP_INVALID_OPERATION,
+                 "vpDrawElements: index " + std::to_string(largest) +
+                     " beyond the vertex buffer's " + std::to_string(source.available) +
+                     " vertices");
+  }
+  DrawCall call = BaseCall(c, source);
+  call.vertex_count = count > 0 ? size_t(largest) + 1 : 0;
+  call.indices = widened.data();
+  call.index_count = widened.size();
+  c->Draw(call, 0, "vpDrawElements");
+}
+
+// ------------------------------------------------------------ precision --
+
+void vpHint(VPenum target, VPenum mode) {
+  Context* c = Current("vpHint");
+  if (!c) return;
+  if (target != VP_PRECISION_MODE) {
+    return Error(c, VP_INVALID_ENUM, "vpHint: target " + Hex(target));
+  }
+  if (mode == VP_FLOAT32) {
+    c->precision.mode = PrecisionMode::kFloat32;
+  } else if (mode == VP_UNIFORM_FIXED) {
+    c->precision.mode = PrecisionMode::kUniformFixed;
+  } else {
+    Error(c, VP_INVALID_ENUM, "vpHint: precision mode " + Hex(mode) +
+                                  (mode == VP_VIEW_DEPENDENT ? " (not implemented yet)" : ""));
+  }
+}
+
+void vpPrecisionf(VPenum pname, VPfloat value) {
+  Context* c = Current("vpPrecisionf");
+  if (!c) return;
+  if (pname == VP_SCREEN_TOLERANCE) {
+    // Below 2^-16 px the tolerance needs more than 32 bits on any screen.
+    if (!(value >= 1.0f / 65536.0f) || !std::isfinite(value)) {
+      return Error(c, VP_INVALID_VALUE, "vpPrecisionf: VP_SCREEN_TOLERANCE " +
+                                            std::to_string(value) +
+                                            " (must be a finite >= 2^-16 px)");
+    }
+    c->precision.tolerance_px = value;
+    return;
+  }
+  if (pname == VP_VERTEX_BITS) {
+    return vpPrecisioni(pname, VPint(value));
+  }
+  Error(c, VP_INVALID_ENUM, "vpPrecisionf: pname " + Hex(pname));
+}
+
+void vpPrecisioni(VPenum pname, VPint value) {
+  Context* c = Current("vpPrecisioni");
+  if (!c) return;
+  if (pname == VP_VERTEX_BITS) {
+    if (value != 0 && (value < 2 || value > 32)) {
+      return Error(c, VP_INVALID_VALUE, "vpPrecisioni: VP_VERTEX_BITS " +
+                                            std::to_string(value) +
+                                            " (0 = planned, or 2..32)");
+    }
+    c->precision.fixed_bits = value;
+    return;
+  }
+  if (pname == VP_SCREEN_TOLERANCE) return vpPrecisionf(pname, VPfloat(value));
+  Error(c, VP_INVALID_ENUM, "vpPrecisioni: pname " + Hex(pname));
+}
+
+// -------------------------------------------------------------- queries --
+
+void vpGetDoublev(VPenum pname, VPdouble* params) {
+  Context* c = Current("vpGetDoublev");
+  if (!c) return;
+  if (params == nullptr) return Error(c, VP_INVALID_VALUE, "vpGetDoublev: params is null");
+  switch (pname) {
+    case VP_MODELVIEW_MATRIX:
+      std::memcpy(params, c->modelview.top().data(), 16 * sizeof(double));
+      return;
+    case VP_PROJECTION_MATRIX:
+      std::memcpy(params, c->projection.top().data(), 16 * sizeof(double));
+      return;
+    case VP_DEPTH_RANGE:
+      params[0] = c->viewport.depth_near;
+      params[1] = c->viewport.depth_far;
+      return;
+    case VP_SCREEN_TOLERANCE:
+      params[0] = c->precision.tolerance_px;
+      return;
+    case VP_VIEWPORT:  // integer state reads as doubles too, as in GL
+      params[0] = c->viewport.x;
+      params[1] = c->viewport.y;
+      params[2] = c->viewport.width;
+      params[3] = c->viewport.height;
+      return;
+    default:
+      return Error(c, VP_INVALID_ENUM, "vpGetDoublev: pname " + Hex(pname));
+  }
+}
+
+void vpGetIntegerv(VPenum pname, VPint* params) {
+  Context* c = Current("vpGetIntegerv");
+  if (!c) return;
+  if (params == nullptr) return Error(c, VP_INVALID_VALUE, "vpGetIntegerv: params is null");
+  switch (pname) {
+    case VP_MATRIX_MODE: params[0] = VPint(c->matrix_mode); return;
+    case VP_MODELVIEW_STACK_DEPTH: params[0] = VPint(c->modelview.depth()); return;
+    case VP_PROJECTION_STACK_DEPTH: params[0] = VPint(c->projection.depth()); return;
+    case VP_MAX_MODELVIEW_STACK_DEPTH: params[0] = VP_MAX_MODELVIEW_DEPTH; return;
+    case VP_MAX_PROJECTION_STACK_DEPTH: params[0] = VP_MAX_PROJECTION_DEPTH; return;
+    case VP_MAX_VIEWPORT_DIMS:
+      params[0] = params[1] = VP_MAX_VIEWPORT_DIM;
+      return;
+    case VP_VIEWPORT:
+      params[0] = c->viewport.x;
+      params[1] = c->viewport.y;
+      params[2] = c->viewport.width;
+      params[3] = c->viewport.height;
+      return;
+    case VP_ARRAY_BUFFER_BINDING: params[0] = VPint(c->array_buffer); return;
+    case VP_ELEMENT_ARRAY_BUFFER_BINDING: params[0] = VPint(c->element_buffer); return;
+    case VP_PRECISION_MODE:
+      params[0] = VPint(c->precision.mode == PrecisionMode::kFloat32 ? VP_FLOAT32
+                                                                     : VP_UNIFORM_FIXED);
+      return;
+    case VP_VERTEX_BITS: params[0] = c->precision.fixed_bits; return;
+    default:
+      return Error(c, VP_INVALID_ENUM, "vpGetIntegerv: pname " + Hex(pname));
+  }
+}
+
+// --------------------------------------------------------------- frames --
+
+void vpFinish(void) {
+  Context* c = Current("vpFinish");
+  if (!c) return;
+  c->EndFrame();
+}
+
+void vpSwapBuffers(void) {
+  Context* c = Current("vpSwapBuffers");
+  if (!c) return;
+  c->EndFrame();
+}
+
+void vpGetFrameStats(VPframestats* stats) {
+  Context* c = Current("vpGetFrameStats");
+  if (!c) return;
+  if (stats == nullptr) return Error(c, VP_INVALID_VALUE, "vpGetFrameStats: stats is null");
+  *stats = c->last_frame_stats();
+}
+
+VPuint vpGetStatCount(void) {
+  Context* c = Current("vpGetStatCount");
+  if (!c) return 0;
+  return VPuint(c->driver().last_frame_stats().size());
+}
+
+void vpGetStat(VPuint index, VPstatinfo* info) {
+  Context* c = Current("vpGetStat");
+  if (!c) return;
+  const std::vector<StatValue>& rows = c->driver().last_frame_stats();
+  if (info == nullptr) return Error(c, VP_INVALID_VALUE, "vpGetStat: info is null");
+  if (index >= rows.size()) {
+    return Error(c, VP_INVALID_VALUE, "vpGetStat: index " + std::to_string(index) +
+                                          " >= " + std::to_string(rows.size()));
+  }
+  const StatValue& row = rows[index];
+  info->group = row.group.c_str();
+  info->name = row.name.c_str();
+  info->unit = ToString(row.unit);
+  info->description = row.description.c_str();
+  info->value = row.value;
+}
+
+VPuint vpGetOutputVertexCount(void) {
+  Context* c = Current("vpGetOutputVertexCount");
+  if (!c) return 0;
+  return VPuint(c->driver().chip().last_frame_output().vertex_count());
+}
+
+void vpReadOutputVertices(VPuint first, VPuint count, VPoutputvertex* out) {
+  Context* c = Current("vpReadOutputVertices");
+  if (!c) return;
+  const FrameOutput& output = c->driver().chip().last_frame_output();
+  if (size_t(first) + size_t(count) > output.vertex_count()) {
+    return Error(c, VP_INVALID_VALUE,
+                 "vpReadOutputVertices: [" + std::to_string(first) + ", " +
+                     std::to_string(size_t(first) + count) + ") beyond the " +
+                     std::to_string(output.vertex_count()) + " output vertices");
+  }
+  if (count > 0 && out == nullptr) {
+    return Error(c, VP_INVALID_VALUE, "vpReadOutputVertices: out is null");
+  }
+  const std::vector<FrameDraw>& draws = c->last_frame_draws();
+  size_t draw = 0;
+  for (VPuint i = 0; i < count; ++i) {
+    const size_t v = size_t(first) + i;
+    while (draw + 1 < draws.size() && v >= draws[draw].first_output + draws[draw].output_count) ++draw;
+    out[i].x = output.x[v];
+    out[i].y = output.y[v];
+    out[i].z = output.z[v];
+    out[i].w = output.w[v];
+    out[i].clipped = output.clipped[v];
+    out[i].bits = output.bits[v];
+    out[i].draw = VPuint(draw);
+    out[i].vertex = draws.empty() ? VPuint(v)
+                                  : VPuint(draws[draw].first_vertex + (v - draws[draw].first_output));
+  }
+}
+
+}  // extern "C"

@@ -1,0 +1,104 @@
+// The simulated T&L chip: command processor -> vertex fetch/unpack ->
+// transform (SIMD) -> clip/divide/viewport -> output, fed by the byte stream of
+// stream_format.h. It computes every output vertex bit-exactly and counts, per
+// frame, bus bytes by category, SIMD lane use and cycles per stage
+// (cycle-approximate, timing_model.h), beside the float32 baseline of the same
+// draws on the same chip.
+//
+// Frames: statistics and output vertices accumulate until kEndFrame; then the
+// frame's snapshot becomes "the last frame" and the counters reset.
+#ifndef VPSIM_CHIP_MODEL_CHIP_H_
+#define VPSIM_CHIP_MODEL_CHIP_H_
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "chip_model/chip_config.h"
+#include "chip_model/chip_stats.h"
+#include "chip_model/clip_divide_unit.h"
+#include "chip_model/transform_unit.h"
+#include "core/stats.h"
+#include "core/status.h"
+
+namespace vpsim {
+
+struct Packet;
+
+struct DrawRecord {
+  uint32_t first_vertex = 0;  // into FrameOutput's vertex arrays
+  uint32_t vertex_count = 0;
+  uint32_t first_index = 0;   // into FrameOutput::indices
+  uint32_t index_count = 0;   // 0: non-indexed
+};
+
+// The chip's output for one frame, structure of arrays, in draw order.
+struct FrameOutput {
+  std::vector<double> x, y, z, w;  // window x, y (pixels), z (depth), clip w
+  std::vector<uint8_t> clipped;    // 1: outside the view volume
+  std::vector<uint8_t> bits;       // vertex bits it was sent with, 0 = float32
+  std::vector<uint32_t> indices;   // relative to the draw's first vertex
+  std::vector<DrawRecord> draws;
+  void Clear();
+  void Resize(size_t vertices);
+  size_t vertex_count() const { return x.size(); }
+};
+
+class Chip {
+ public:
+  // config must be valid (CHECKed): validation is the caller's job, where the
+  // key and the file are known.
+  explicit Chip(const ChipConfig& config);
+  Chip(const Chip&) = delete;
+  Chip& operator=(const Chip&) = delete;
+
+  // Executes a stream that starts with kStreamBegin. A malformed stream is the
+  // sender's fault: an error naming the byte offset; packets before the bad
+  // one have been executed.
+  Status Execute(const uint8_t* data, size_t size);
+
+  const ChipConfig& config() const { return config_; }
+  uint64_t frames_completed() const { return frames_completed_; }
+  // Of the last completed frame (empty before the first).
+  const std::vector<StatValue>& last_frame_stats() const { return last_stats_; }
+  const FrameOutput& last_frame_output() const { return last_output_; }
+  // Counters of the frame in progress.
+  const ChipStats& stats() const { return stats_; }
+
+ private:
+  Status ExecuteVertexBlock(const Packet& packet);
+  Status ExecuteIndexBlock(const Packet& packet);
+  Status ExecuteDraw(const Packet& packet);
+  void EndFrame();
+  const FixedTransform& TransformFor(int bits);
+  void CountPacket(const Packet& packet, uint64_t data_bytes,
+                   Counter& category);
+  void AddPacketTiming(const Packet& packet, uint64_t stream_bits);
+
+  ChipConfig config_;
+  ChipStats stats_;
+  double clip_from_normalized_[16] = {};
+  bool have_transform_ = false;
+  std::array<std::optional<FixedTransform>, 33> fixed_transforms_;
+  FloatTransform float_transform_;
+  Viewport viewport_;
+  bool have_viewport_ = false;
+
+  // Scratch for one batch (SoA), grown once to the largest batch.
+  std::vector<int32_t> qx_, qy_, qz_;
+  std::vector<float> fx_, fy_, fz_, fcx_, fcy_, fcz_, fcw_;
+  std::vector<int64_t> cx_, cy_, cz_, cw_;
+
+  FrameOutput output_;
+  FrameOutput last_output_;
+  std::vector<StatValue> last_stats_;
+  uint32_t draw_first_vertex_ = 0;
+  uint32_t draw_first_index_ = 0;
+  uint64_t frames_completed_ = 0;
+};
+
+}  // namespace vpsim
+
+#endif  // VPSIM_CHIP_MODEL_CHIP_H_

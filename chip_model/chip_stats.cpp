@@ -1,0 +1,111 @@
+#include "chip_model/chip_stats.h"
+
+#include <string>
+
+namespace vpsim {
+
+BusStats::BusStats() {
+  group.AddFormula("total_bytes", Unit::kBytes, "all bytes over the bus",
+                   [this] { return double(total_bytes()); });
+}
+
+uint64_t BusStats::total_bytes() const {
+  return header_bytes.value() + command_bytes.value() + position_bytes.value() +
+         index_bytes.value() + padding_bytes.value();
+}
+
+SimdStats::SimdStats(const char* name)
+    : group(name),
+      operations(group.AddCounter("operations", Unit::kCount,
+                                  "lane operations (multiply-adds, reciprocals)")),
+      issues(group.AddCounter("issues", Unit::kCount, "SIMD datapath issues")),
+      active_lanes(group.AddCounter("active_lanes", Unit::kCount,
+                                    "lanes that carried an operation")),
+      issued_lanes(group.AddCounter("issued_lanes", Unit::kCount,
+                                    "lanes issued, active or idle")),
+      operand_bits(group.AddCounter("operand_bits", Unit::kBits,
+                                    "operand bits the operations needed")),
+      issued_bits(group.AddCounter("issued_bits", Unit::kBits,
+                                   "datapath bits issued")),
+      lane_bits(group.AddCounter("lane_bits", Unit::kBits,
+                                 "lane bits the operations occupied")) {
+  group.AddFormula("lane_occupancy", Unit::kRatio,
+                   "active lanes / lanes issued",
+                   [this] { return Ratio(double(active_lanes.value()),
+                                         double(issued_lanes.value())); });
+  group.AddFormula("bit_utilisation", Unit::kRatio,
+                   "operand bits needed / datapath bits issued",
+                   [this] { return Ratio(double(operand_bits.value()),
+                                         double(issued_bits.value())); });
+}
+
+void SimdStats::Add(const SimdPacking& p) {
+  operations += p.active_lanes;
+  issues += p.issues;
+  active_lanes += p.active_lanes;
+  issued_lanes += p.issued_lanes;
+  operand_bits += p.operand_bits;
+  issued_bits += p.issued_bits;
+  lane_bits += p.lane_bits;
+}
+
+TransformStats::TransformStats() : SimdStats("transform") {
+  // Table 2: average bits per vertex coordinate operated upon.
+  group.AddFormula("bits_per_coordinate", Unit::kBits,
+                   "average operand width per transformed coordinate (Table 2)",
+                   [this] { return Ratio(double(coordinate_bits.value()),
+                                         3.0 * double(vertices.value())); });
+  // Table 3: one 32-bit operation = two 16-bit = four 8-bit = eight 4-bit,
+  // counted by the lane each operation occupies.
+  group.AddFormula("equivalent_32bit_ops_per_coordinate", Unit::kCount,
+                   "lane bits / 32 per transformed coordinate (Table 3)",
+                   [this] { return Ratio(double(lane_bits.value()) / 32.0,
+                                         3.0 * double(vertices.value())); });
+}
+
+TimingStats::TimingStats() {
+  for (int s = 0; s < kStageCount; ++s) {
+    const std::string stage = ToString(static_cast<Stage>(s));
+    stage_cycles[s] = &group.AddCounter(stage + "_cycles", Unit::kCycles,
+                                        "busy cycles of the " + stage + " stage");
+    bottleneck_batches[s] = &group.AddCounter(
+        stage + "_bound_batches", Unit::kCount,
+        "batches whose slowest stage was " + stage);
+  }
+}
+
+ChipStats::ChipStats() {
+  derived.AddFormula("bus_bytes_ratio", Unit::kRatio,
+                     "bus bytes / float32 baseline bus bytes", [this] {
+                       return Ratio(double(bus.total_bytes()),
+                                    double(baseline.bus_bytes.value()));
+                     });
+  derived.AddFormula("speedup", Unit::kRatio,
+                     "float32 baseline frame cycles / frame cycles", [this] {
+                       return Ratio(double(baseline.frame_cycles.value()),
+                                    double(timing.frame_cycles.value()));
+                     });
+}
+
+void ChipStats::Reset() {
+  bus.group.Reset();
+  transform.group.Reset();
+  divide.group.Reset();
+  clip.group.Reset();
+  timing.group.Reset();
+  baseline.group.Reset();
+}
+
+std::vector<StatValue> ChipStats::Snapshot() const {
+  std::vector<StatValue> rows;
+  bus.group.AppendTo(&rows);
+  transform.group.AppendTo(&rows);
+  divide.group.AppendTo(&rows);
+  clip.group.AppendTo(&rows);
+  timing.group.AppendTo(&rows);
+  baseline.group.AppendTo(&rows);
+  derived.AppendTo(&rows);
+  return rows;
+}
+
+}  // namespace vpsim

@@ -1,0 +1,122 @@
+#include "chip_model/clip_divide_unit.h"
+
+#include <cmath>
+
+#include "core/check.h"
+#include "core/fixed_point.h"
+
+namespace vpsim {
+namespace {
+
+__extension__ using int128 = __int128;
+
+// |v| * 2^shift compared exactly with w * 2^w_shift (both shifts >= 0).
+inline bool WithinW(int64_t v, int v_shift, int64_t w, int w_shift) {
+  const int128 a = int128(v < 0 ? -v : v) << v_shift;
+  const int128 b = int128(w) << w_shift;
+  return a <= b;
+}
+
+// round(n * 2^d / w), ties away from zero, for w > 0 and |n 2^d / w| < 2^52.
+// The divider is modelled as exact; a double quotient gives the estimate and
+// an exact 128-bit check corrects it, so the result never depends on double
+// rounding.
+inline int64_t RoundedQuotient(int64_t n, int d, int64_t w) {
+  if (n == 0) return 0;
+  if (d < -62) return 0;  // |n 2^d| < 2^55 2^-62 < 1/2 <= w/2
+  const double estimate = std::ldexp(double(n), d) / double(w);
+  const int128 t = d >= 0 ? int128(n) << d : int128(n);
+  const int128 den = d >= 0 ? int128(w) : int128(w) << -d;
+  const int128 a = t < 0 ? -t : t;
+  const int128 threshold = a + den / 2;  // r = floor(threshold / den)
+  int128 r = int128(std::llround(std::fabs(estimate)));
+  while (r * den > threshold) --r;
+  while ((r + 1) * den <= threshold) ++r;
+  const int64_t q = int64_t(r);
+  return t < 0 ? -q : q;
+}
+
+}  // namespace
+
+size_t ClipDivideViewportFixed(const FixedTransform& t, const Viewport& vp,
+                               size_t count, const FixedClipBatch& clip,
+                               const WindowBatch& out) {
+  VPSIM_CHECK(vp.width >= 1 && vp.width <= kMaxViewportDim);
+  VPSIM_CHECK(vp.height >= 1 && vp.height <= kMaxViewportDim);
+  constexpr int g = kWindowFractionBits;
+  // (x + w/2) 2^G and (w/2) 2^G: exact integers.
+  const int64_t x_offset = (int64_t(vp.x) << g) + (int64_t(vp.width) << (g - 1));
+  const int64_t x_scale = int64_t(vp.width) << (g - 1);
+  const int64_t y_offset =
+      (int64_t(vp.y) << g) + (int64_t(vp.height) << (g - 1));
+  const int64_t y_scale = int64_t(vp.height) << (g - 1);
+  const double depth_one = std::ldexp(1.0, kDepthFractionBits);
+  const int64_t z_scale =
+      std::llround((vp.depth_far - vp.depth_near) * 0.5 * depth_one);
+  const int64_t z_offset =
+      std::llround((vp.depth_far + vp.depth_near) * 0.5 * depth_one);
+
+  const int ew = t.exponent[3];
+  const int dx = t.exponent[0] - ew, dy = t.exponent[1] - ew,
+            dz = t.exponent[2] - ew;
+  // Exact containment: |C_i| 2^e_i <= C_w 2^e_w, shifts made non-negative.
+  auto inside = [&](int64_t c, int d, int64_t w) {
+    return d >= 0 ? WithinW(c, d, w, 0) : WithinW(c, 0, w, -d);
+  };
+  const double window_lsb = std::ldexp(1.0, -g);
+  const double depth_lsb = 1.0 / depth_one;
+  size_t clipped = 0;
+  for (size_t i = 0; i < count; ++i) {
+    const int64_t w = clip.w[i];
+    out.w[i] = std::ldexp(double(w), ew - (t.bits - 1));
+    const bool in = w > 0 && inside(clip.x[i], dx, w) &&
+                    inside(clip.y[i], dy, w) && inside(clip.z[i], dz, w);
+    if (!in) {
+      out.x[i] = out.y[i] = out.z[i] = 0.0;
+      out.clipped[i] = 1;
+      ++clipped;
+      continue;
+    }
+    out.clipped[i] = 0;
+    out.x[i] =
+        double(x_offset + RoundedQuotient(x_scale * clip.x[i], dx, w)) *
+        window_lsb;
+    out.y[i] =
+        double(y_offset + RoundedQuotient(y_scale * clip.y[i], dy, w)) *
+        window_lsb;
+    out.z[i] =
+        double(z_offset + RoundedQuotient(z_scale * clip.z[i], dz, w)) *
+        depth_lsb;
+  }
+  return clipped;
+}
+
+size_t ClipDivideViewportFloat(const Viewport& vp, size_t count, const float* cx,
+                               const float* cy, const float* cz, const float* cw,
+                               const WindowBatch& out) {
+  const float sx = float(vp.width) * 0.5f, tx = float(vp.x) + sx;
+  const float sy = float(vp.height) * 0.5f, ty = float(vp.y) + sy;
+  const float sz = float((vp.depth_far - vp.depth_near) * 0.5);
+  const float tz = float((vp.depth_far + vp.depth_near) * 0.5);
+  size_t clipped = 0;
+  for (size_t i = 0; i < count; ++i) {
+    const float w = cw[i];
+    out.w[i] = w;
+    const bool in = w > 0 && -w <= cx[i] && cx[i] <= w && -w <= cy[i] &&
+                    cy[i] <= w && -w <= cz[i] && cz[i] <= w;
+    if (!in) {
+      out.x[i] = out.y[i] = out.z[i] = 0.0;
+      out.clipped[i] = 1;
+      ++clipped;
+      continue;
+    }
+    out.clipped[i] = 0;
+    const float inv_w = 1.0f / w;
+    out.x[i] = (cx[i] * inv_w) * sx + tx;
+    out.y[i] = (cy[i] * inv_w) * sy + ty;
+    out.z[i] = (cz[i] * inv_w) * sz + tz;
+  }
+  return clipped;
+}
+
+}  // namespace vpsim

@@ -1,0 +1,415 @@
+#include "chip_model/stream_decoder.h"
+
+#include <algorithm>
+#include <bit>
+#include <cinttypes>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <string>
+
+#include "chip_model/bit_unpacker.h"
+#include "core/check.h"
+
+namespace vpsim {
+namespace {
+
+using stream::Opcode;
+
+constexpr uint64_t kMaxU32 = std::numeric_limits<uint32_t>::max();
+constexpr size_t kHeaderBytes = stream::kHeaderBytes;
+// Payload bytes before the bit string (stream_format.h).
+constexpr uint32_t kVertexPrefixBytes = 4;  // u32 count
+constexpr uint32_t kIndexPrefixBytes = 8;   // u32 count, u32 base
+constexpr uint32_t kBeginPayloadBytes = 8;
+constexpr uint32_t kTransformPayloadBytes = 16 * 8;
+constexpr uint32_t kViewportPayloadBytes = 6 * 8;
+constexpr uint32_t kDrawPayloadBytes = 8;
+
+Status Fail(uint64_t offset, const std::string& reason) {
+  return Status::Error("stream offset " + std::to_string(offset) + ": " +
+                       reason);
+}
+
+std::string Hex32(uint32_t v) {
+  char buffer[16];
+  std::snprintf(buffer, sizeof buffer, "0x%08" PRIX32, v);
+  return buffer;
+}
+
+uint64_t CeilDiv(uint64_t a, uint64_t b) { return (a + b - 1) / b; }
+
+double LoadF64(const uint8_t* p) {
+  const uint64_t lo = LoadLittleEndian32(p);
+  const uint64_t hi = LoadLittleEndian32(p + 4);
+  return std::bit_cast<double>(lo | hi << 32);
+}
+
+bool IsKnownOpcode(uint16_t value) {
+  return value >= static_cast<uint16_t>(Opcode::kStreamBegin) &&
+         value <= static_cast<uint16_t>(Opcode::kEndFrame);
+}
+
+std::string Name(const Packet& packet) {
+  return IsKnownOpcode(static_cast<uint16_t>(packet.opcode))
+             ? ToString(packet.opcode)
+             : "opcode " +
+                   std::to_string(static_cast<uint16_t>(packet.opcode));
+}
+
+Status RequireAuxZero(const Packet& packet) {
+  if (packet.aux != 0) {
+    return Fail(packet.offset, Name(packet) + " aux is " +
+                                   std::to_string(packet.aux) +
+                                   ", must be 0");
+  }
+  return Status::Ok();
+}
+
+Status RequirePayloadBytes(const Packet& packet, uint64_t needed) {
+  if (packet.payload_bytes != needed) {
+    return Fail(packet.offset, Name(packet) + " payload_bytes is " +
+                                   std::to_string(packet.payload_bytes) +
+                                   ", must be " + std::to_string(needed));
+  }
+  return Status::Ok();
+}
+
+// stream_format.h: the last word of a bit string is zero-filled. The payload
+// size has been checked, so only the last word can hold padding.
+Status RequireZeroPadding(const Packet& packet, uint64_t field_bits) {
+  const int used = int(field_bits % 32);
+  if (used == 0) return Status::Ok();
+  const uint32_t last_word_offset = packet.payload_bytes - 4;
+  const uint32_t last_word =
+      LoadLittleEndian32(packet.payload + last_word_offset);
+  if ((last_word >> used) != 0) {
+    return Fail(packet.offset + kHeaderBytes + last_word_offset,
+                Name(packet) + " padding bits are not zero (last word " +
+                    Hex32(last_word) + ", " + std::to_string(used) +
+                    " field bits)");
+  }
+  return Status::Ok();
+}
+
+Status ValidateBegin(const Packet& packet) {
+  if (Status s = RequireAuxZero(packet); !s.ok()) return s;
+  if (Status s = RequirePayloadBytes(packet, kBeginPayloadBytes); !s.ok()) {
+    return s;
+  }
+  const uint8_t* p = packet.payload;
+  const uint64_t at = packet.offset + kHeaderBytes;
+  const uint32_t magic = LoadLittleEndian32(p);
+  if (magic != stream::kMagic) {
+    return Fail(at, "bad magic " + Hex32(magic) + ", expected " +
+                        Hex32(stream::kMagic) + " ('VPS1')");
+  }
+  const uint16_t version = LoadLittleEndian16(p + 4);
+  if (version != stream::kVersion) {
+    return Fail(at + 4, "unsupported stream version " +
+                            std::to_string(version) + " (this decoder reads " +
+                            std::to_string(stream::kVersion) + ")");
+  }
+  const uint16_t reserved = LoadLittleEndian16(p + 6);
+  if (reserved != 0) {
+    return Fail(at + 6, "kStreamBegin reserved u16 is " +
+                            std::to_string(reserved) + ", must be 0");
+  }
+  return Status::Ok();
+}
+
+Status ValidateVertexBlock(const Packet& packet) {
+  const int bits = packet.aux;
+  const bool is_float = bits == stream::kFloat32Vertices;
+  if (!is_float &&
+      (bits < stream::kMinVertexBits || bits > stream::kMaxVertexBits)) {
+    return Fail(packet.offset, "kVertexBlock bits " + std::to_string(bits) +
+                                   " outside 2..32 (0 = float32)");
+  }
+  if (packet.payload_bytes < kVertexPrefixBytes) {
+    return Fail(packet.offset, "kVertexBlock payload_bytes " +
+                                   std::to_string(packet.payload_bytes) +
+                                   " has no room for its u32 count");
+  }
+  const uint64_t count = LoadLittleEndian32(packet.payload);
+  // 64-bit: 3 * (2^32 - 1) * 32 bits does not fit 32.
+  const uint64_t field_bits = is_float ? 0 : 3 * count * uint64_t(bits);
+  const uint64_t needed =
+      kVertexPrefixBytes + (is_float ? 12 * count : 4 * CeilDiv(field_bits, 32));
+  if (packet.payload_bytes != needed) {
+    return Fail(packet.offset,
+                "kVertexBlock of " + std::to_string(count) + " vertices at " +
+                    (is_float ? std::string("float32")
+                              : std::to_string(bits) + " bits") +
+                    " needs payload_bytes " + std::to_string(needed) +
+                    ", header says " + std::to_string(packet.payload_bytes));
+  }
+  return RequireZeroPadding(packet, field_bits);
+}
+
+Status ValidateIndexBlock(const Packet& packet) {
+  const int bits = packet.aux;
+  if (bits < 1 || bits > 32) {
+    return Fail(packet.offset, "kIndexBlock bits " + std::to_string(bits) +
+                                   " outside 1..32");
+  }
+  if (packet.payload_bytes < kIndexPrefixBytes) {
+    return Fail(packet.offset, "kIndexBlock payload_bytes " +
+                                   std::to_string(packet.payload_bytes) +
+                                   " has no room for its u32 count and base");
+  }
+  const uint64_t count = LoadLittleEndian32(packet.payload);
+  const uint64_t field_bits = count * uint64_t(bits);
+  const uint64_t needed = kIndexPrefixBytes + 4 * CeilDiv(field_bits, 32);
+  if (packet.payload_bytes != needed) {
+    return Fail(packet.offset,
+                "kIndexBlock of " + std::to_string(count) + " indices at " +
+                    std::to_string(bits) + " bits needs payload_bytes " +
+                    std::to_string(needed) + ", header says " +
+                    std::to_string(packet.payload_bytes));
+  }
+  return RequireZeroPadding(packet, field_bits);
+}
+
+// Everything O(1) about a packet whose header and payload are in the span.
+Status ValidatePacket(const Packet& packet) {
+  switch (packet.opcode) {
+    case Opcode::kStreamBegin:
+      return ValidateBegin(packet);
+    case Opcode::kSetTransform:
+      if (Status s = RequireAuxZero(packet); !s.ok()) return s;
+      return RequirePayloadBytes(packet, kTransformPayloadBytes);
+    case Opcode::kSetViewport:
+      if (Status s = RequireAuxZero(packet); !s.ok()) return s;
+      return RequirePayloadBytes(packet, kViewportPayloadBytes);
+    case Opcode::kVertexBlock:
+      return ValidateVertexBlock(packet);
+    case Opcode::kIndexBlock:
+      return ValidateIndexBlock(packet);
+    case Opcode::kDraw:
+      if (packet.aux != stream::kPrimitiveTriangles) {
+        return Fail(packet.offset, "kDraw primitive " +
+                                       std::to_string(packet.aux) +
+                                       " unknown (1 = triangles)");
+      }
+      return RequirePayloadBytes(packet, kDrawPayloadBytes);
+    case Opcode::kEndFrame:
+      if (Status s = RequireAuxZero(packet); !s.ok()) return s;
+      return RequirePayloadBytes(packet, 0);
+  }
+  return Fail(packet.offset,
+              "unknown opcode " +
+                  std::to_string(static_cast<uint16_t>(packet.opcode)));
+}
+
+// The payload decoders take any Packet, so they re-validate it: a packet that
+// did not come from Next() (or was altered) still cannot make them read out
+// of bounds, provided payload really holds payload_bytes bytes.
+Status RequirePacket(const Packet& packet, Opcode opcode) {
+  if (packet.opcode != opcode) {
+    return Fail(packet.offset, std::string("expected ") + ToString(opcode) +
+                                   ", got " + Name(packet));
+  }
+  return ValidatePacket(packet);
+}
+
+Status DecodeDoubles(const Packet& packet, Opcode opcode, const char* what,
+                     int n, double* out) {
+  if (Status s = RequirePacket(packet, opcode); !s.ok()) return s;
+  double values[16];
+  VPSIM_CHECK(n <= 16);
+  for (int i = 0; i < n; ++i) {
+    values[i] = LoadF64(packet.payload + 8 * i);
+    // A NaN or infinite matrix or viewport has no meaningful fixed-point
+    // image; pass it on and every vertex of the frame is silently garbage.
+    if (!std::isfinite(values[i])) {
+      return Fail(packet.offset + kHeaderBytes + 8 * uint64_t(i),
+                  std::string(ToString(opcode)) + " " + what + " " +
+                      std::to_string(i) + " is not finite");
+    }
+  }
+  std::copy(values, values + n, out);
+  return Status::Ok();
+}
+
+}  // namespace
+
+const char* ToString(stream::Opcode opcode) {
+  switch (opcode) {
+    case Opcode::kStreamBegin:
+      return "kStreamBegin";
+    case Opcode::kSetTransform:
+      return "kSetTransform";
+    case Opcode::kSetViewport:
+      return "kSetViewport";
+    case Opcode::kVertexBlock:
+      return "kVertexBlock";
+    case Opcode::kIndexBlock:
+      return "kIndexBlock";
+    case Opcode::kDraw:
+      return "kDraw";
+    case Opcode::kEndFrame:
+      return "kEndFrame";
+  }
+  return "unknown opcode";
+}
+
+StreamDecoder::StreamDecoder(const uint8_t* data, size_t size)
+    : data_(data), size_(size) {
+  VPSIM_CHECK(data != nullptr || size == 0);
+}
+
+Status StreamDecoder::Next(Packet* packet) {
+  VPSIM_CHECK(packet != nullptr);
+  if (!error_.ok()) return error_;
+  VPSIM_CHECK_MSG(offset_ < size_, "StreamDecoder::Next() at the end");
+  const size_t remaining = size_ - offset_;
+  if (remaining < kHeaderBytes) {
+    error_ = Fail(offset_, "truncated packet header: " +
+                               std::to_string(remaining) + " of " +
+                               std::to_string(kHeaderBytes) + " bytes");
+    return error_;
+  }
+  const uint8_t* header = data_ + offset_;
+  const uint16_t opcode = LoadLittleEndian16(header);
+  Packet p;
+  p.opcode = static_cast<Opcode>(opcode);
+  p.aux = LoadLittleEndian16(header + 2);
+  p.offset = offset_;
+  p.payload = header + kHeaderBytes;
+  p.payload_bytes = LoadLittleEndian32(header + 4);
+  if (!IsKnownOpcode(opcode)) {
+    error_ = Fail(offset_, "unknown opcode " + std::to_string(opcode));
+  } else if (packets_ == 0 && p.opcode != Opcode::kStreamBegin) {
+    error_ = Fail(offset_, std::string("first packet is ") +
+                               ToString(p.opcode) +
+                               ", a stream starts with kStreamBegin");
+  } else if (p.payload_bytes % 4 != 0) {
+    error_ = Fail(offset_, Name(p) + " payload_bytes " +
+                               std::to_string(p.payload_bytes) +
+                               " is not a multiple of 4");
+  } else if (p.payload_bytes > remaining - kHeaderBytes) {
+    error_ = Fail(offset_, "truncated " + Name(p) + " payload: " +
+                               std::to_string(remaining - kHeaderBytes) +
+                               " of " + std::to_string(p.payload_bytes) +
+                               " bytes");
+  } else {
+    error_ = ValidatePacket(p);
+  }
+  if (!error_.ok()) return error_;
+  offset_ += kHeaderBytes + p.payload_bytes;
+  ++packets_;
+  *packet = p;
+  return Status::Ok();
+}
+
+Status DecodeTransform(const Packet& packet, double clip_from_normalized[16]) {
+  VPSIM_CHECK(clip_from_normalized != nullptr);
+  return DecodeDoubles(packet, Opcode::kSetTransform, "entry", 16,
+                       clip_from_normalized);
+}
+
+Status DecodeViewport(const Packet& packet, double out[6]) {
+  VPSIM_CHECK(out != nullptr);
+  return DecodeDoubles(packet, Opcode::kSetViewport, "value", 6, out);
+}
+
+Status DecodeVertexBlockHeader(const Packet& packet, VertexBlockView* view) {
+  VPSIM_CHECK(view != nullptr);
+  if (Status s = RequirePacket(packet, Opcode::kVertexBlock); !s.ok()) {
+    return s;
+  }
+  view->bits = packet.aux;
+  view->count = LoadLittleEndian32(packet.payload);
+  return Status::Ok();
+}
+
+Status UnpackFixedVertices(const Packet& packet, int32_t* x, int32_t* y,
+                           int32_t* z) {
+  VertexBlockView view;
+  if (Status s = DecodeVertexBlockHeader(packet, &view); !s.ok()) return s;
+  if (view.bits == stream::kFloat32Vertices) {
+    return Fail(packet.offset,
+                "kVertexBlock is float32, not fixed point (use "
+                "UnpackFloatVertices)");
+  }
+  VPSIM_CHECK(view.count == 0 || (x != nullptr && y != nullptr && z != nullptr));
+  // The size check above guarantees 3 * count * bits bits are present.
+  BitUnpacker unpacker(packet.payload + kVertexPrefixBytes,
+                       packet.payload_bytes - kVertexPrefixBytes);
+  const int bits = view.bits;
+  for (uint32_t i = 0; i < view.count; ++i) {
+    x[i] = unpacker.GetSigned(bits);
+    y[i] = unpacker.GetSigned(bits);
+    z[i] = unpacker.GetSigned(bits);
+  }
+  VPSIM_CHECK(!unpacker.overrun());
+  return Status::Ok();
+}
+
+Status UnpackFloatVertices(const Packet& packet, float* x, float* y,
+                           float* z) {
+  VertexBlockView view;
+  if (Status s = DecodeVertexBlockHeader(packet, &view); !s.ok()) return s;
+  if (view.bits != stream::kFloat32Vertices) {
+    return Fail(packet.offset, "kVertexBlock is " + std::to_string(view.bits) +
+                                   "-bit fixed point, not float32 (use "
+                                   "UnpackFixedVertices)");
+  }
+  VPSIM_CHECK(view.count == 0 || (x != nullptr && y != nullptr && z != nullptr));
+  // IEEE bit patterns are all valid floats; NaN and infinity pass through,
+  // as they would through a float T&L unit.
+  const uint8_t* p = packet.payload + kVertexPrefixBytes;
+  for (uint32_t i = 0; i < view.count; ++i, p += 12) {
+    x[i] = std::bit_cast<float>(LoadLittleEndian32(p));
+    y[i] = std::bit_cast<float>(LoadLittleEndian32(p + 4));
+    z[i] = std::bit_cast<float>(LoadLittleEndian32(p + 8));
+  }
+  return Status::Ok();
+}
+
+Status DecodeIndexBlock(const Packet& packet, std::vector<uint32_t>* indices) {
+  VPSIM_CHECK(indices != nullptr);
+  indices->clear();
+  if (Status s = RequirePacket(packet, Opcode::kIndexBlock); !s.ok()) {
+    return s;
+  }
+  const int bits = packet.aux;
+  const uint32_t count = LoadLittleEndian32(packet.payload);
+  const uint32_t base = LoadLittleEndian32(packet.payload + 4);
+  // Safe to size from count: the payload holds count * bits bits (checked).
+  indices->resize(count);
+  uint32_t* out = indices->data();
+  BitUnpacker unpacker(packet.payload + kIndexPrefixBytes,
+                       packet.payload_bytes - kIndexPrefixBytes);
+  // base + field must not wrap (stream_format.h); track the largest field
+  // instead of branching on every index.
+  uint32_t max_field = 0;
+  for (uint32_t i = 0; i < count; ++i) {
+    const uint32_t field = unpacker.GetUnsigned(bits);
+    max_field = std::max(max_field, field);
+    out[i] = base + field;
+  }
+  VPSIM_CHECK(!unpacker.overrun());
+  if (max_field > kMaxU32 - base) {
+    uint32_t i = 0;
+    while (out[i] >= base) ++i;  // the first that wrapped
+    indices->clear();
+    return Fail(packet.offset + kHeaderBytes + kIndexPrefixBytes +
+                    uint64_t(i) * uint64_t(bits) / 8,
+                "kIndexBlock index " + std::to_string(i) + ": base " +
+                    std::to_string(base) + " + field exceeds 2^32 - 1");
+  }
+  return Status::Ok();
+}
+
+Status DecodeDraw(const Packet& packet, uint32_t* vertex_count,
+                  uint32_t* index_count) {
+  VPSIM_CHECK(vertex_count != nullptr && index_count != nullptr);
+  if (Status s = RequirePacket(packet, Opcode::kDraw); !s.ok()) return s;
+  *vertex_count = LoadLittleEndian32(packet.payload);
+  *index_count = LoadLittleEndian32(packet.payload + 4);
+  return Status::Ok();
+}
+
+}  // namespace vpsim

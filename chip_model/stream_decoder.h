@@ -1,0 +1,102 @@
+// StreamDecoder: the chip's command processor front end. Splits a byte stream
+// in the format of chip_model/stream_format.h (version 1) into packets and
+// validates each one; the payload decoders below turn a packet into values.
+//
+// Everything here comes from the bus, so every defect is a Status whose
+// message is "stream offset N: <reason>", N the byte offset (from the start
+// of the stream) of the header or of the offending field. Nothing is read
+// outside [data, data + size), and nothing is allocated from a count before
+// the count has been checked against the bytes that are actually there.
+//
+// What Next() validates (O(1) per packet): the header is complete, the opcode
+// is known, payload_bytes is a multiple of 4 and present in full, the first
+// packet is kStreamBegin, aux is 0 where the format says so (the primitive of
+// kDraw is kPrimitiveTriangles), magic, version and the reserved u16 of
+// kStreamBegin, bits ranges, payload_bytes equal to what the counts need, and
+// zero padding bits in the last word of a bit string. The payload decoders
+// repeat those checks (so they are safe on any Packet) and add the ones that
+// need to look at every value: finite f64s in kSetTransform and
+// kSetViewport, and base + field <= 2^32 - 1 in kIndexBlock.
+//
+// Not validated here: the stream's semantics (indices below the vertex count,
+// a kDraw after its blocks); that is the command processor's job.
+#ifndef VPSIM_CHIP_MODEL_STREAM_DECODER_H_
+#define VPSIM_CHIP_MODEL_STREAM_DECODER_H_
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "chip_model/stream_format.h"
+#include "core/status.h"
+
+namespace vpsim {
+
+// "kVertexBlock"; "opcode 9" for a value outside the enum.
+const char* ToString(stream::Opcode opcode);
+
+struct Packet {
+  stream::Opcode opcode;
+  uint16_t aux;
+  size_t offset;           // byte offset of the header in the stream
+  const uint8_t* payload;  // payload_bytes bytes inside the decoder's span
+  uint32_t payload_bytes;
+};
+
+class StreamDecoder {
+ public:
+  // data: `size` bytes, not owned; must outlive the decoder and its packets.
+  StreamDecoder(const uint8_t* data, size_t size);
+
+  // True when every byte has been consumed by valid packets. An empty stream
+  // is at its end at once (it holds no packet to be wrong).
+  bool AtEnd() const { return offset_ == size_ && error_.ok(); }
+
+  // The next packet, validated as the header comment says. On error the
+  // decoder stops: this and every later call return the same error, and
+  // offset() stays at the bad packet. Calling it when AtEnd() is a bug.
+  Status Next(Packet* packet);
+
+  // Byte offset of the next packet's header.
+  size_t offset() const { return offset_; }
+
+ private:
+  const uint8_t* data_;
+  size_t size_;
+  size_t offset_ = 0;
+  uint64_t packets_ = 0;
+  Status error_;
+};
+
+// kSetTransform: 16 doubles, column-major (stream_format.h). Rejects a
+// non-finite entry.
+Status DecodeTransform(const Packet& packet, double clip_from_normalized[16]);
+// kSetViewport: x, y, width, height, depth near, depth far. Rejects a
+// non-finite value.
+Status DecodeViewport(const Packet& packet, double out[6]);
+
+struct VertexBlockView {
+  int bits;  // 2..32, or 0 (stream::kFloat32Vertices) for float32
+  uint32_t count;
+};
+Status DecodeVertexBlockHeader(const Packet& packet, VertexBlockView* view);
+
+// Unpack a kVertexBlock into caller-owned SoA arrays of view.count entries
+// each (from DecodeVertexBlockHeader). Fixed raws are sign-extended: value
+// raw / 2^(bits-1). The wrong kind of block (float for fixed, or the reverse)
+// is an error. Cost: no allocation; one pass with a 64-bit accumulator.
+Status UnpackFixedVertices(const Packet& packet, int32_t* x, int32_t* y,
+                           int32_t* z);
+Status UnpackFloatVertices(const Packet& packet, float* x, float* y, float* z);
+
+// kIndexBlock: replaces *indices with the block's absolute indices (base
+// added), reusing its capacity; cleared on error.
+Status DecodeIndexBlock(const Packet& packet, std::vector<uint32_t>* indices);
+
+// kDraw: the primitive is kPrimitiveTriangles (checked).
+Status DecodeDraw(const Packet& packet, uint32_t* vertex_count,
+                  uint32_t* index_count);
+
+}  // namespace vpsim
+
+#endif  // VPSIM_CHIP_MODEL_STREAM_DECODER_H_

@@ -1,0 +1,58 @@
+// Cycle-approximate timing (the default fidelity): per batch, each stage's
+// cycles from its issue rate, the batch takes as long as its slowest stage
+// (the stages are pipelined through FIFOs), and a draw pays the pipeline's
+// fill latency once. Timing depends only on counts and bit widths, never on
+// the values computed, so it can run without the arithmetic.
+//
+// Where it stops being accurate: no stalls between batches, no FIFO
+// back-pressure, no vertex cache (the cycle-level model of issue 5 adds them).
+#ifndef VPSIM_CHIP_MODEL_TIMING_MODEL_H_
+#define VPSIM_CHIP_MODEL_TIMING_MODEL_H_
+
+#include <cstdint>
+
+#include "chip_model/chip_config.h"
+#include "chip_model/simd.h"
+
+namespace vpsim {
+
+enum class Stage { kCommand, kBus, kFetch, kTransform, kDivide, kOutput };
+inline constexpr int kStageCount = 6;
+const char* ToString(Stage stage);
+
+// Transform: per vertex, 4 rows x 3 multiply-accumulates; the translation is
+// the accumulator's initial value (§3.5 counts four multiplies and three adds
+// per coordinate; the fourth multiply is by w = 1).
+inline constexpr int kTransformMacsPerVertex = 12;
+// Clip/divide/viewport: one reciprocal and three multiply-adds per vertex
+// that survives the clip test, on 32-bit lanes in both modes (the divider's
+// width is set by the screen, not the vertex; clip_divide_unit.h).
+inline constexpr int kDivideMacsPerVertex = 3;
+inline constexpr int kDivideOperandBits = 32;
+
+struct BatchWork {
+  int bits = 0;                 // vertex bits; 0 = float32
+  uint64_t vertices = 0;        // transformed
+  uint64_t divided = 0;         // survived the clip test
+  uint64_t bus_bytes = 0;       // bytes of the batch's packets
+  uint64_t packets = 0;
+  uint64_t stream_bits = 0;     // payload bits the unpacker reads
+};
+
+struct BatchTiming {
+  uint64_t stage_cycles[kStageCount] = {};
+  SimdPacking transform;  // MAC issues of the transform
+  SimdPacking divide;     // reciprocal + MAC issues of the divide stage
+  uint64_t cycles() const;  // the slowest stage
+  Stage bottleneck() const;
+};
+
+BatchTiming TimeBatch(const ChipConfig& config, const BatchWork& work);
+
+// Latency to fill the pipeline once per draw: bus latency plus one pass
+// through the arithmetic stages.
+uint64_t DrawFillLatency(const ChipConfig& config);
+
+}  // namespace vpsim
+
+#endif  // VPSIM_CHIP_MODEL_TIMING_MODEL_H_

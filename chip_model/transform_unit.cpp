@@ -1,0 +1,101 @@
+#include "chip_model/transform_unit.h"
+
+#include <cmath>
+#include <cstdlib>
+
+#include "core/check.h"
+#include "core/fixed_point.h"
+
+namespace vpsim {
+
+FixedTransform QuantizeTransform(const double clip_from_normalized[16],
+                                 int bits) {
+  VPSIM_CHECK(bits >= 2 && bits <= kMaxFixedBits);
+  FixedTransform t;
+  t.bits = bits;
+  // s folds the vertex encoding u = q / (2^(n-1) - 1) into the matrix.
+  const double one = std::ldexp(1.0, bits - 1);
+  const double s = one / (one - 1.0);
+  for (int row = 0; row < 4; ++row) {
+    double a[4];
+    double abs_sum = 0;
+    for (int col = 0; col < 4; ++col) {
+      a[col] = clip_from_normalized[col * 4 + row] * (col < 3 ? s : 1.0);
+      VPSIM_CHECK_MSG(std::isfinite(a[col]), "non-finite transform entry");
+      abs_sum += std::fabs(a[col]);
+    }
+    // Smallest e with sum |A| <= 2^e, then one more wherever rounding an entry
+    // up would reach 2^(n-1), which n bits cannot hold.
+    int e = abs_sum > 0 ? int(std::ceil(std::log2(abs_sum))) : 0;
+    while (std::ldexp(1.0, e) < abs_sum) ++e;
+    for (;;) {
+      bool fits = true;
+      for (int col = 0; col < 4 && fits; ++col) {
+        fits = QuantizeRaw(std::ldexp(a[col], -e), bits - 1, bits,
+                           &t.m[row][col]);
+      }
+      if (fits) break;
+      ++e;
+    }
+    t.exponent[row] = e;
+    t.row_abs_sum[row] = std::ldexp(abs_sum, -e);
+  }
+  return t;
+}
+
+int64_t TransformFixed(const FixedTransform& t, size_t count, const int32_t* qx,
+                       const int32_t* qy, const int32_t* qz,
+                       const FixedClipBatch& out) {
+  const int shift = t.bits - 1;
+  // The translation enters the exact sum at the product scale 2^(2n-2).
+  int64_t m[4][4];
+  for (int row = 0; row < 4; ++row) {
+    for (int col = 0; col < 3; ++col) m[row][col] = t.m[row][col];
+    m[row][3] = t.m[row][3] * (int64_t{1} << shift);
+  }
+  int64_t* const dst[4] = {out.x, out.y, out.z, out.w};
+  int64_t largest = 0;
+  // |sum| <= 2^(n-1) * sum |m_ij| <= 2^(2n-2) + 2^n < 2^63 for n <= 32, so
+  // int64 holds every partial sum exactly.
+  for (int row = 0; row < 4; ++row) {
+    const int64_t m0 = m[row][0], m1 = m[row][1], m2 = m[row][2],
+                  m3 = m[row][3];
+    int64_t* d = dst[row];
+    int64_t row_largest = 0;
+    for (size_t i = 0; i < count; ++i) {
+      const int64_t sum = m0 * qx[i] + m1 * qy[i] + m2 * qz[i] + m3;
+      const int64_t c = RoundShift(sum, shift);
+      d[i] = c;
+      const int64_t magnitude = c < 0 ? -c : c;
+      row_largest = magnitude > row_largest ? magnitude : row_largest;
+    }
+    largest = row_largest > largest ? row_largest : largest;
+  }
+  return largest;
+}
+
+FloatTransform ToFloatTransform(const double clip_from_object[16]) {
+  FloatTransform t;
+  for (int row = 0; row < 4; ++row) {
+    for (int col = 0; col < 4; ++col) {
+      t.m[row][col] = static_cast<float>(clip_from_object[col * 4 + row]);
+    }
+  }
+  return t;
+}
+
+void TransformFloat(const FloatTransform& t, size_t count, const float* x,
+                    const float* y, const float* z, float* cx, float* cy,
+                    float* cz, float* cw) {
+  float* const dst[4] = {cx, cy, cz, cw};
+  for (int row = 0; row < 4; ++row) {
+    const float m0 = t.m[row][0], m1 = t.m[row][1], m2 = t.m[row][2],
+                m3 = t.m[row][3];
+    float* d = dst[row];
+    for (size_t i = 0; i < count; ++i) {
+      d[i] = ((m0 * x[i] + m1 * y[i]) + m2 * z[i]) + m3;
+    }
+  }
+}
+
+}  // namespace vpsim

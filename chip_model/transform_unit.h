@@ -1,0 +1,78 @@
+// The transform unit: clip = M x on the SIMD datapath, bit-exact fixed point
+// for n-bit vertex streams, IEEE single precision for the float32 baseline.
+//
+// Fixed point (§3.3, §3.5, §7.2). The driver sends M = clip_from_normalized in
+// full precision once per draw. For each vertex width n the unit quantises it
+// to n bits: row i is scaled by a power of two 2^e_i so that the sum of its
+// absolute entries is at most 1 (then no partial sum can overflow), and each
+// entry is rounded to n bits. A vertex coordinate arrives as an n-bit raw q with
+// u = q / (2^(n-1) - 1) in [-1, 1] (stream_format.h), i.e. the value
+// q / 2^(n-1) scaled by s = 2^(n-1) / (2^(n-1) - 1), which is folded into the
+// matrix before it is quantised. Each output coordinate is the exact 2n-bit sum
+// of three n x n products and the translation, shifted back n-1 bits with one
+// rounding: C_i = round(sum_j m_ij q_j / 2^(n-1) + m_i3), and
+// clip_i = 2^e_i C_i / 2^(n-1).
+//
+// Error of C_i in units of 2^-(n-1) (so 2^e_i 2^-(n-1) in clip units),
+// against the exact clip coordinate of the unquantised vertex:
+//   vertex representation  1/2 * sum_{j<3} |R_ij|        (<= 1/2)
+//   matrix representation  1/2 * (sum_{j<3} |v_j| + 1)   (<= 2, |v_j| < 1)
+//   the final rounding     1/2
+// so at most 3 LSB (kTransformErrorLsb): the bound the driver's precision
+// planner uses. The paper's §3.5 charges 3 bits (8 LSB) for the same tree of
+// four multiplies and three adds, because it rounds after every operation.
+#ifndef VPSIM_CHIP_MODEL_TRANSFORM_UNIT_H_
+#define VPSIM_CHIP_MODEL_TRANSFORM_UNIT_H_
+
+#include <cstddef>
+#include <cstdint>
+
+namespace vpsim {
+
+// Bound on |C_i - exact| in LSBs of 2^-(n-1), see above.
+inline constexpr double kTransformErrorLsb = 3.0;
+// C_i needs n + 2 bits: |C_i| <= 2^(n-1) + 3.
+inline constexpr int kTransformGuardBits = 2;
+
+struct FixedTransform {
+  int bits = 0;          // n
+  int64_t m[4][4] = {};  // m[row][col], n-bit raws of R = A / 2^e_row
+  int exponent[4] = {};  // e_row
+  // Sum over the row of |R_ij| (exact, from the unquantised R): used by the
+  // precision planner's error bound.
+  double row_abs_sum[4] = {};
+};
+
+// clip_from_normalized: column-major 4x4 (GL layout). bits in [2, 32].
+FixedTransform QuantizeTransform(const double clip_from_normalized[16],
+                                 int bits);
+
+// Clip coordinates of a batch as the unit outputs them: raws C with the row
+// exponents of the transform (clip_i = C_i * 2^(e_i - (n-1))).
+struct FixedClipBatch {
+  int64_t* x;
+  int64_t* y;
+  int64_t* z;
+  int64_t* w;
+};
+
+// Transforms `count` vertices given as SoA n-bit raws. Returns the largest
+// |C| seen, which the caller CHECKs against kTransformGuardBits (an overflow
+// there would be a bug in QuantizeTransform's row scaling, not the user's).
+int64_t TransformFixed(const FixedTransform& t, size_t count, const int32_t* qx,
+                       const int32_t* qy, const int32_t* qz,
+                       const FixedClipBatch& out);
+
+// Float32 baseline: the matrix rounded to float, products and sums in float
+// in the order ((m0 x + m1 y) + m2 z) + m3, as a float T&L unit would.
+struct FloatTransform {
+  float m[4][4] = {};  // m[row][col]
+};
+FloatTransform ToFloatTransform(const double clip_from_object[16]);
+void TransformFloat(const FloatTransform& t, size_t count, const float* x,
+                    const float* y, const float* z, float* cx, float* cy,
+                    float* cz, float* cw);
+
+}  // namespace vpsim
+
+#endif  // VPSIM_CHIP_MODEL_TRANSFORM_UNIT_H_

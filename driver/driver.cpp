@@ -1,0 +1,211 @@
+#include "driver/driver.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <string>
+
+#include "core/check.h"
+#include "core/fixed_point.h"
+
+namespace vpsim {
+namespace {
+
+// Column-major c = a * b.
+void Multiply(const double a[16], const double b[16], double c[16]) {
+  for (int col = 0; col < 4; ++col) {
+    for (int row = 0; row < 4; ++row) {
+      double sum = 0;
+      for (int k = 0; k < 4; ++k) sum += a[k * 4 + row] * b[col * 4 + k];
+      c[col * 4 + row] = sum;
+    }
+  }
+}
+
+int IndexBits(uint32_t range) {
+  int bits = 1;
+  while (bits < 32 && (uint64_t{1} << bits) <= range) ++bits;
+  return bits;
+}
+
+}  // namespace
+
+DriverStats::DriverStats() = default;
+
+Driver::Driver(const ChipConfig& config)
+    : config_(config), chip_(std::make_unique<Chip>(config)) {}
+
+Status Driver::Draw(const DrawCall& call, uint32_t* sent_first,
+                    uint32_t* sent_count) {
+  VPSIM_CHECK(call.positions != nullptr || call.vertex_count == 0);
+  if (sent_first != nullptr) *sent_first = 0;
+  if (sent_count != nullptr) *sent_count = 0;
+  // The vertices the draw references: all of them, or the index range.
+  uint32_t first = 0, last = 0;
+  if (call.indices != nullptr) {
+    if (call.index_count == 0) return Status::Ok();
+    uint32_t lo = UINT32_MAX, hi = 0;
+    for (size_t i = 0; i < call.index_count; ++i) {
+      lo = std::min(lo, call.indices[i]);
+      hi = std::max(hi, call.indices[i]);
+    }
+    VPSIM_CHECK_MSG(hi < call.vertex_count, "index beyond the vertex array");
+    first = lo;
+    last = hi;
+  } else {
+    if (call.vertex_count == 0) return Status::Ok();
+    last = uint32_t(call.vertex_count - 1);
+  }
+  const uint32_t count = last - first + 1;
+  const float* base = call.positions + size_t(first) * call.stride_floats;
+
+  BoundingCube cube;
+  if (call.static_cube != nullptr) {
+    cube = *call.static_cube;
+  } else if (Status s = ComputeBoundingCube(base, call.stride_floats, count, &cube);
+             !s.ok()) {
+    return Status::Error("vertex array: " + s.message());
+  }
+
+  double clip_from_object[16];
+  Multiply(call.projection, call.modelview, clip_from_object);
+  double transform[16];
+  int bits = 0;
+  if (call.policy.mode == PrecisionMode::kFloat32) {
+    std::memcpy(transform, clip_from_object, sizeof transform);
+  } else {
+    double object_from_normalized[16];
+    cube.ObjectFromNormalized(object_from_normalized);
+    Multiply(clip_from_object, object_from_normalized, transform);
+    last_plan_ = PlanUniform(call.projection, transform, call.viewport,
+                             call.policy.tolerance_px);
+    bits = call.policy.fixed_bits > 0 ? call.policy.fixed_bits : last_plan_.bits;
+  }
+
+  // Quantise first, so that a bad vertex leaves the stream untouched.
+  if (qx_.size() < count) {
+    for (auto* v : {&qx_, &qy_, &qz_}) v->resize(count);
+    for (auto* v : {&fx_, &fy_, &fz_}) v->resize(count);
+  }
+  if (bits == 0) {
+    for (uint32_t i = 0; i < count; ++i) {
+      const float* p = base + size_t(i) * call.stride_floats;
+      fx_[i] = p[0];
+      fy_[i] = p[1];
+      fz_[i] = p[2];
+    }
+  } else {
+    // u = (p - c) / h in [-1, 1]; raw = round(u (2^(n-1) - 1)), stream_format.h.
+    const double scale = (std::ldexp(1.0, bits - 1) - 1.0) / cube.half_extent;
+    const double cx = cube.center[0], cy = cube.center[1], cz = cube.center[2];
+    const double limit = std::ldexp(1.0, bits - 1) - 0.5;
+    bool finite_and_inside = true;
+    for (uint32_t i = 0; i < count; ++i) {
+      const float* p = base + size_t(i) * call.stride_floats;
+      const double x = (p[0] - cx) * scale, y = (p[1] - cy) * scale,
+                   z = (p[2] - cz) * scale;
+      // NaN fails every comparison, so it is caught here too.
+      finite_and_inside &= std::fabs(x) < limit && std::fabs(y) < limit &&
+                           std::fabs(z) < limit;
+      qx_[i] = int32_t(std::llround(finite_and_inside ? x : 0.0));
+      qy_[i] = int32_t(std::llround(finite_and_inside ? y : 0.0));
+      qz_[i] = int32_t(std::llround(finite_and_inside ? z : 0.0));
+    }
+    if (!finite_and_inside) {
+      for (uint32_t i = 0; i < count; ++i) {
+        const float* p = base + size_t(i) * call.stride_floats;
+        if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) {
+          return Status::Error("vertex array: vertex " + std::to_string(first + i) +
+                               " is not finite");
+        }
+      }
+      return Status::Error(
+          "vertex array changed outside the bounding cube of its buffer");
+    }
+  }
+
+  if (!frame_open_) {
+    encoder_.Begin();
+    frame_open_ = true;
+  }
+  if (!transform_sent_ ||
+      std::memcmp(transform, sent_transform_, sizeof transform) != 0) {
+    encoder_.SetTransform(transform);
+    std::memcpy(sent_transform_, transform, sizeof transform);
+    transform_sent_ = true;
+  }
+  const Viewport& vp = call.viewport;
+  if (!viewport_sent_ || vp.x != sent_viewport_.x || vp.y != sent_viewport_.y ||
+      vp.width != sent_viewport_.width || vp.height != sent_viewport_.height ||
+      vp.depth_near != sent_viewport_.depth_near ||
+      vp.depth_far != sent_viewport_.depth_far) {
+    encoder_.SetViewport(vp.x, vp.y, vp.width, vp.height, vp.depth_near,
+                         vp.depth_far);
+    sent_viewport_ = vp;
+    viewport_sent_ = true;
+  }
+  EncodeVertices(bits, count);
+
+  uint32_t index_count = 0;
+  if (call.indices != nullptr) {
+    rebased_.resize(call.index_count);
+    for (size_t i = 0; i < call.index_count; ++i) {
+      rebased_[i] = call.indices[i] - first;
+    }
+    encoder_.IndexBlock(IndexBits(count - 1), 0, rebased_.size(), rebased_.data());
+    index_count = uint32_t(call.index_count);
+  }
+  encoder_.Draw(count, index_count);
+  if (sent_first != nullptr) *sent_first = first;
+  if (sent_count != nullptr) *sent_count = count;
+
+  ++stats_.draws;
+  stats_.vertices_sent += count;
+  const uint64_t sent_bits = bits == 0 ? 32 : uint64_t(bits);
+  if (stats_.vertex_bits_min.value() == 0 || sent_bits < stats_.vertex_bits_min.value()) {
+    stats_.vertex_bits_min.Set(sent_bits);
+  }
+  stats_.vertex_bits_max.SetMax(sent_bits);
+  if (bits != 0) {
+    stats_.paper_bits_max.SetMax(uint64_t(last_plan_.paper_bits));
+    stats_.paper_bits_far_plane_max.SetMax(uint64_t(last_plan_.paper_bits_far_plane));
+    stats_.bound_bits_max.SetMax(uint64_t(last_plan_.bound_bits));
+    stats_.guard_bits_max.SetMax(uint64_t(last_plan_.guard_bits));
+    if (last_plan_.guard_bits > 0) ++stats_.guarded_draws;
+    if (!last_plan_.reachable) ++stats_.unreachable_draws;
+  }
+  return Status::Ok();
+}
+
+// §7.1: batches of batch_vertices, one vertex block each.
+void Driver::EncodeVertices(int bits, uint32_t count) {
+  const uint32_t batch = uint32_t(config_.batch_vertices);
+  for (uint32_t start = 0; start < count; start += batch) {
+    const uint32_t n = std::min(batch, count - start);
+    if (bits == 0) {
+      encoder_.VertexBlockFloat(n, fx_.data() + start, fy_.data() + start,
+                                fz_.data() + start);
+    } else {
+      encoder_.VertexBlockFixed(bits, n, qx_.data() + start, qy_.data() + start,
+                                qz_.data() + start);
+    }
+  }
+}
+
+Status Driver::EndFrame() {
+  if (!frame_open_) encoder_.Begin();
+  encoder_.EndFrame();
+  frame_open_ = false;
+  const std::vector<uint8_t>& bytes = encoder_.bytes();
+  Status s = chip_->Execute(bytes.data(), bytes.size());
+  encoder_.Clear();
+  last_stats_.clear();
+  stats_.group.AppendTo(&last_stats_);
+  const std::vector<StatValue>& chip_stats = chip_->last_frame_stats();
+  last_stats_.insert(last_stats_.end(), chip_stats.begin(), chip_stats.end());
+  stats_.group.Reset();
+  if (!s.ok()) return Status::Error("chip rejected the driver's stream: " + s.message());
+  return Status::Ok();
+}
+
+}  // namespace vpsim

@@ -1,0 +1,118 @@
+// The driver: takes validated draws from the API, chooses each stream's
+// precision, encodes the frame's packets and submits them to the chip at the
+// frame boundary.
+//
+// Per draw (§3, §3.5, §7.2): the geometry's bounding cube (computed once for
+// static buffer geometry, per draw for client arrays), the full-precision
+// matrix clip_from_normalized = P * MV * (translate(c) scale(h)), the vertex
+// bits from the precision policy, the vertices quantised to those bits and
+// bit-packed in batches of batch_vertices, the indices at the fewest bits that
+// hold the draw's range. Unchanged transform and viewport state is not re-sent.
+#ifndef VPSIM_DRIVER_DRIVER_H_
+#define VPSIM_DRIVER_DRIVER_H_
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "chip_model/chip.h"
+#include "chip_model/chip_config.h"
+#include "core/stats.h"
+#include "core/status.h"
+#include "driver/bounding_cube.h"
+#include "driver/precision.h"
+#include "driver/stream_encoder.h"
+
+namespace vpsim {
+
+enum class PrecisionMode { kFloat32, kUniformFixed };
+
+struct PrecisionPolicy {
+  PrecisionMode mode = PrecisionMode::kUniformFixed;
+  double tolerance_px = 1.0;  // requested screen accuracy
+  int fixed_bits = 0;         // > 0: the client set the bits; 0: planned
+};
+
+// A draw as the API hands it over: everything resolved and validated.
+struct DrawCall {
+  double projection[16];  // column-major
+  double modelview[16];
+  Viewport viewport;
+  const float* positions = nullptr;  // xyz, `stride_floats` apart
+  size_t stride_floats = 3;
+  size_t vertex_count = 0;           // vertices positions[0 .. count) exist
+  const uint32_t* indices = nullptr; // null: non-indexed, draw 0..count
+  size_t index_count = 0;
+  // Non-null for geometry from a static buffer object: its cube, computed once.
+  const BoundingCube* static_cube = nullptr;
+  PrecisionPolicy policy;
+};
+
+struct DriverStats {
+  DriverStats();
+  StatGroup group{"driver"};
+  Counter& draws = group.AddCounter("draws", Unit::kCount, "draws submitted");
+  Counter& vertices_sent = group.AddCounter("vertices_sent", Unit::kCount,
+      "vertices quantised and sent");
+  Counter& paper_bits_max = group.AddCounter("paper_bits_max", Unit::kBits,
+      "largest §3.5 bit count of a draw in the frame");
+  Counter& paper_bits_far_plane_max = group.AddCounter(
+      "paper_bits_far_plane_max", Unit::kBits,
+      "largest §3.5 bit count with the literal far plane as 'far'");
+  Counter& bound_bits_max = group.AddCounter("bound_bits_max", Unit::kBits,
+      "largest bit count the chip's own error bound asked for");
+  Counter& guard_bits_max = group.AddCounter("guard_bits_max", Unit::kBits,
+      "largest number of bits added to §3.5 to keep the tolerance");
+  Counter& guarded_draws = group.AddCounter("guarded_draws", Unit::kCount,
+      "draws that needed guard bits beyond §3.5");
+  Counter& unreachable_draws = group.AddCounter("unreachable_draws", Unit::kCount,
+      "draws for which even 32 bits cannot guarantee the tolerance");
+  Counter& vertex_bits_min = group.AddCounter("vertex_bits_min", Unit::kBits,
+      "fewest bits per coordinate sent in the frame (0 = float32 only)");
+  Counter& vertex_bits_max = group.AddCounter("vertex_bits_max", Unit::kBits,
+      "most bits per coordinate sent in the frame (32 for float32)");
+};
+
+class Driver {
+ public:
+  explicit Driver(const ChipConfig& config);
+
+  // Encodes one draw into the frame's stream: the vertices it references
+  // ([min, max] of the indices, or all of them) are sent, and the chip outputs
+  // them in order. *first and *count (may be null) say which they were. An
+  // error (non-finite positions) leaves the stream as it was.
+  Status Draw(const DrawCall& call, uint32_t* first = nullptr,
+              uint32_t* count = nullptr);
+  // Ends the frame: sends the stream to the chip, which executes it.
+  Status EndFrame();
+
+  const Chip& chip() const { return *chip_; }
+  // Driver and chip statistics of the last completed frame.
+  const std::vector<StatValue>& last_frame_stats() const { return last_stats_; }
+  // The planner's answer for the last draw.
+  const UniformPlan& last_plan() const { return last_plan_; }
+
+ private:
+  void EncodeVertices(int bits, uint32_t count);
+
+  ChipConfig config_;
+  std::unique_ptr<Chip> chip_;
+  StreamEncoder encoder_;
+  DriverStats stats_;
+  std::vector<StatValue> last_stats_;
+  UniformPlan last_plan_;
+  bool frame_open_ = false;
+  double sent_transform_[16] = {};
+  bool transform_sent_ = false;
+  Viewport sent_viewport_;
+  bool viewport_sent_ = false;
+  // Scratch, grown once.
+  std::vector<int32_t> qx_, qy_, qz_;
+  std::vector<float> fx_, fy_, fz_;
+  std::vector<uint32_t> rebased_;
+};
+
+}  // namespace vpsim
+
+#endif  // VPSIM_DRIVER_DRIVER_H_

@@ -1,0 +1,116 @@
+#include "driver/precision.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/check.h"
+#include "core/fixed_point.h"
+
+namespace vpsim {
+
+int ScreenBits(int width, int height, double tolerance_px) {
+  VPSIM_CHECK(width >= 1 && height >= 1 && tolerance_px > 0);
+  const int size_bits = int(std::ceil(std::log2(double(std::max(width, height)))));
+  const int subpixel_bits =
+      tolerance_px < 1 ? int(std::ceil(std::log2(1.0 / tolerance_px))) : 0;
+  return size_bits + subpixel_bits;
+}
+
+CubeDepth CubeClipDepth(const double m[16]) {
+  CubeDepth d{INFINITY, -INFINITY};
+  for (int corner = 0; corner < 8; ++corner) {
+    const double x = corner & 1 ? 1 : -1, y = corner & 2 ? 1 : -1,
+                 z = corner & 4 ? 1 : -1;
+    const double w = m[3] * x + m[7] * y + m[11] * z + m[15];
+    d.w_min = std::min(d.w_min, w);
+    d.w_max = std::max(d.w_max, w);
+  }
+  return d;
+}
+
+DepthPlanes ProjectionPlanes(const double p[16]) {
+  DepthPlanes planes;
+  const bool perspective = p[3] == 0 && p[7] == 0 && p[11] == -1 && p[15] == 0;
+  if (!perspective) return planes;
+  // Row 3 of glFrustum: z_c = A z + B, A = -(f+n)/(f-n), B = -2fn/(f-n).
+  const double a = p[10], b = p[14];
+  planes.near_distance = b / (a - 1);
+  planes.far_distance = b / (a + 1);
+  planes.perspective = true;
+  return planes;
+}
+
+int PaperBits(int screen_bits, double far_distance, double nearest_distance) {
+  VPSIM_CHECK(nearest_distance > 0);
+  return screen_bits + 3 +
+         int(std::ceil(std::log2(1.0 + far_distance / nearest_distance)));
+}
+
+double BoundErrorPx(const double clip_from_normalized[16],
+                    const Viewport& viewport, int bits, double nearest_w) {
+  const FixedTransform t = QuantizeTransform(clip_from_normalized, bits);
+  const double lsb = kTransformErrorLsb * std::ldexp(1.0, -(bits - 1));
+  const double dw = std::ldexp(lsb, t.exponent[3]);
+  const double denominator = nearest_w - dw;
+  if (denominator <= 0) return INFINITY;
+  // Per axis: |x^/w^ - x/w| <= (dx + |x^/w^| dw) / w with |x^/w^| <= 1 for a
+  // vertex the chip keeps, and w >= nearest_w - dw; times half the viewport,
+  // plus the viewport stage's one rounding.
+  const double rounding = std::ldexp(1.0, -(kWindowFractionBits + 1));
+  const double ex = 0.5 * viewport.width *
+                        (std::ldexp(lsb, t.exponent[0]) + dw) / denominator +
+                    rounding;
+  const double ey = 0.5 * viewport.height *
+                        (std::ldexp(lsb, t.exponent[1]) + dw) / denominator +
+                    rounding;
+  return std::sqrt(ex * ex + ey * ey);
+}
+
+int BoundBits(const double clip_from_normalized[16], const Viewport& viewport,
+              double tolerance_px, double nearest_w) {
+  for (int bits = 2; bits <= 32; ++bits) {
+    if (BoundErrorPx(clip_from_normalized, viewport, bits, nearest_w) <=
+        tolerance_px) {
+      return bits;
+    }
+  }
+  return 33;
+}
+
+UniformPlan PlanUniform(const double projection[16],
+                        const double clip_from_normalized[16],
+                        const Viewport& viewport, double tolerance_px) {
+  UniformPlan plan;
+  plan.screen_bits = ScreenBits(viewport.width, viewport.height, tolerance_px);
+  const DepthPlanes planes = ProjectionPlanes(projection);
+  const CubeDepth depth = CubeClipDepth(clip_from_normalized);
+  // Vertices inside the view volume have w >= near (perspective) or w = 1.
+  plan.nearest_distance = planes.perspective
+                              ? std::max(depth.w_min, planes.near_distance)
+                              : std::max(depth.w_min, 0.0);
+  if (!(plan.nearest_distance > 0)) {
+    // Orthographic or general projection with w <= 0 somewhere in the cube:
+    // only the bound knows; w > 0 for any inside vertex but has no floor.
+    plan.nearest_distance = depth.w_max > 0 ? depth.w_max * 1e-6 : 1e-6;
+  }
+  // §3.4 measures the divisor w "in normalized view-volume representation
+  // (where the distance of the farthest point is 1.0)". This chip's
+  // normalisation of w is the w row's power-of-two scale 2^e_w
+  // (transform_unit.h), which bounds the farthest point of the object, so
+  // that scale is the "far" of §3.5 here. The literal far plane is kept for
+  // comparison.
+  const FixedTransform full = QuantizeTransform(clip_from_normalized, kMaxFixedBits);
+  const double w_scale = std::ldexp(1.0, full.exponent[3]);
+  plan.paper_bits = PaperBits(plan.screen_bits, w_scale, plan.nearest_distance);
+  plan.paper_bits_far_plane = PaperBits(plan.screen_bits, planes.far_distance,
+                                        plan.nearest_distance);
+  plan.bound_bits = BoundBits(clip_from_normalized, viewport, tolerance_px,
+                              plan.nearest_distance);
+  plan.reachable = plan.bound_bits <= 32;
+  const int needed = std::max(plan.paper_bits, std::min(plan.bound_bits, 32));
+  plan.guard_bits = std::max(0, needed - plan.paper_bits);
+  plan.bits = std::min(needed, 32);
+  return plan;
+}
+
+}  // namespace vpsim

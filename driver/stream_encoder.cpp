@@ -1,0 +1,185 @@
+#include "driver/stream_encoder.h"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <string>
+
+#include "core/check.h"
+#include "core/fixed_point.h"
+#include "driver/bit_packer.h"
+
+namespace vpsim {
+namespace {
+
+constexpr uint64_t kMaxU32 = std::numeric_limits<uint32_t>::max();
+
+uint64_t CeilDiv(uint64_t a, uint64_t b) { return (a + b - 1) / b; }
+
+// Payload bytes before the bit string (stream_format.h): kVertexBlock has a
+// u32 count, kIndexBlock a u32 count and a u32 base.
+constexpr uint64_t kVertexPrefixBytes = 4;
+constexpr uint64_t kIndexPrefixBytes = 8;
+
+}  // namespace
+
+uint64_t VertexBlockBytes(int bits, size_t count) {
+  VPSIM_CHECK(bits == stream::kFloat32Vertices ||
+              (bits >= stream::kMinVertexBits &&
+               bits <= stream::kMaxVertexBits));
+  VPSIM_CHECK(count <= kMaxU32);  // the format's count is a u32
+  const uint64_t n = count;
+  const uint64_t body =
+      bits == stream::kFloat32Vertices
+          ? 12 * n
+          : 4 * CeilDiv(3 * n * uint64_t(bits), 32);
+  return stream::kHeaderBytes + kVertexPrefixBytes + body;
+}
+
+uint64_t IndexBlockBytes(int bits, size_t count) {
+  VPSIM_CHECK(bits >= 1 && bits <= 32);
+  VPSIM_CHECK(count <= kMaxU32);
+  return stream::kHeaderBytes + kIndexPrefixBytes +
+         4 * CeilDiv(uint64_t(count) * uint64_t(bits), 32);
+}
+
+void StreamEncoder::Clear() {
+  bytes_.clear();
+  counts_ = StreamByteCounts();
+}
+
+void StreamEncoder::Reserve(uint64_t more) {
+  const uint64_t needed = bytes_.size() + more;
+  if (needed > bytes_.capacity()) {
+    bytes_.reserve(std::max<uint64_t>(needed, 2 * bytes_.capacity()));
+  }
+}
+
+void StreamEncoder::PutHeader(stream::Opcode opcode, uint16_t aux,
+                              uint64_t payload_bytes) {
+  // A packet larger than the u32 field can describe cannot be sent in v1.
+  VPSIM_CHECK_MSG(payload_bytes <= kMaxU32, "packet payload exceeds 4 GiB");
+  VPSIM_CHECK(payload_bytes % 4 == 0);
+  Reserve(stream::kHeaderBytes + payload_bytes);
+  const uint32_t opcode_and_aux =
+      uint32_t(static_cast<uint16_t>(opcode)) | uint32_t(aux) << 16;
+  PutU32(opcode_and_aux);
+  PutU32(uint32_t(payload_bytes));
+  counts_.headers += stream::kHeaderBytes;
+}
+
+void StreamEncoder::PutU32(uint32_t v) {
+  const size_t n = bytes_.size();
+  bytes_.resize(n + 4);
+  StoreLittleEndian32(bytes_.data() + n, v);
+}
+
+void StreamEncoder::PutF64(double v) {
+  const uint64_t bits = std::bit_cast<uint64_t>(v);
+  PutU32(uint32_t(bits));
+  PutU32(uint32_t(bits >> 32));
+}
+
+void StreamEncoder::Begin() {
+  PutHeader(stream::Opcode::kStreamBegin, 0, 8);
+  PutU32(stream::kMagic);
+  PutU32(uint32_t{stream::kVersion});  // u16 version, u16 reserved 0
+  counts_.commands += 8;
+}
+
+void StreamEncoder::SetTransform(const double clip_from_normalized[16]) {
+  VPSIM_CHECK(clip_from_normalized != nullptr);
+  for (int i = 0; i < 16; ++i) {
+    VPSIM_CHECK_MSG(std::isfinite(clip_from_normalized[i]),
+                    "non-finite transform entry");
+  }
+  PutHeader(stream::Opcode::kSetTransform, 0, 16 * 8);
+  for (int i = 0; i < 16; ++i) PutF64(clip_from_normalized[i]);
+  counts_.commands += 16 * 8;
+}
+
+void StreamEncoder::SetViewport(double x, double y, double width,
+                                double height, double depth_near,
+                                double depth_far) {
+  const double values[6] = {x, y, width, height, depth_near, depth_far};
+  for (double v : values) {
+    VPSIM_CHECK_MSG(std::isfinite(v), "non-finite viewport value");
+  }
+  PutHeader(stream::Opcode::kSetViewport, 0, 6 * 8);
+  for (double v : values) PutF64(v);
+  counts_.commands += 6 * 8;
+}
+
+void StreamEncoder::VertexBlockFixed(int bits, size_t count, const int32_t* x,
+                                     const int32_t* y, const int32_t* z) {
+  VPSIM_CHECK(bits >= stream::kMinVertexBits &&
+              bits <= stream::kMaxVertexBits);
+  VPSIM_CHECK(count == 0 || (x != nullptr && y != nullptr && z != nullptr));
+  const uint64_t payload = VertexBlockBytes(bits, count) - stream::kHeaderBytes;
+  PutHeader(stream::Opcode::kVertexBlock, uint16_t(bits), payload);
+  PutU32(uint32_t(count));
+  {
+    // stream_format.h: x0 y0 z0 x1 ... as one LSB-first bit string. The
+    // packer CHECKs the raws ("array 0/1/2" = x/y/z).
+    BitPacker packer(&bytes_);
+    packer.PutSignedInterleaved3(bits, count, x, y, z);
+    packer.Flush();
+  }
+  const uint64_t data =
+      kVertexPrefixBytes + CeilDiv(3 * uint64_t(count) * uint64_t(bits), 8);
+  counts_.positions += data;
+  counts_.padding += payload - data;
+}
+
+void StreamEncoder::VertexBlockFloat(size_t count, const float* x,
+                                     const float* y, const float* z) {
+  VPSIM_CHECK(count == 0 || (x != nullptr && y != nullptr && z != nullptr));
+  const uint64_t payload =
+      VertexBlockBytes(stream::kFloat32Vertices, count) - stream::kHeaderBytes;
+  PutHeader(stream::Opcode::kVertexBlock, stream::kFloat32Vertices, payload);
+  PutU32(uint32_t(count));
+  // One resize, then direct stores: no per-vertex growth check.
+  const size_t start = bytes_.size();
+  bytes_.resize(start + 12 * count);
+  uint8_t* p = bytes_.data() + start;
+  for (size_t i = 0; i < count; ++i, p += 12) {
+    StoreLittleEndian32(p, std::bit_cast<uint32_t>(x[i]));
+    StoreLittleEndian32(p + 4, std::bit_cast<uint32_t>(y[i]));
+    StoreLittleEndian32(p + 8, std::bit_cast<uint32_t>(z[i]));
+  }
+  counts_.positions += payload;  // float blocks have no padding
+}
+
+void StreamEncoder::IndexBlock(int bits, uint32_t base, size_t count,
+                               const uint32_t* indices) {
+  VPSIM_CHECK(bits >= 1 && bits <= 32);
+  VPSIM_CHECK(count == 0 || indices != nullptr);
+  const uint64_t payload = IndexBlockBytes(bits, count) - stream::kHeaderBytes;
+  PutHeader(stream::Opcode::kIndexBlock, uint16_t(bits), payload);
+  PutU32(uint32_t(count));
+  PutU32(base);
+  {
+    BitPacker packer(&bytes_);  // CHECKs base <= index < base + 2^bits
+    packer.PutUnsignedDeltas(bits, count, indices, base);
+    packer.Flush();
+  }
+  const uint64_t data =
+      kIndexPrefixBytes + CeilDiv(uint64_t(count) * uint64_t(bits), 8);
+  counts_.indices += data;
+  counts_.padding += payload - data;
+}
+
+void StreamEncoder::Draw(uint32_t vertex_count, uint32_t index_count) {
+  PutHeader(stream::Opcode::kDraw, stream::kPrimitiveTriangles, 8);
+  PutU32(vertex_count);
+  PutU32(index_count);
+  counts_.commands += 8;
+}
+
+void StreamEncoder::EndFrame() {
+  PutHeader(stream::Opcode::kEndFrame, 0, 0);
+}
+
+}  // namespace vpsim

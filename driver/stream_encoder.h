@@ -1,0 +1,105 @@
+// StreamEncoder: writes the driver's packets in the byte format of
+// chip_model/stream_format.h (version 1) and counts the bytes it writes by bus
+// category (DESIGN.md, "Bus bytes").
+//
+// The encoder checks its inputs with CHECKs, not Status: every value it is
+// given was produced by the driver (quantised raws, planned bit widths), so a
+// value that does not fit is a driver bug. It does not check the stream's
+// semantics (that the first packet is kStreamBegin, that indices stay below
+// the vertex count); the chip's decoder rejects the first and the command
+// processor the second.
+//
+// Cost: one pass over each SoA input array to CHECK the ranges (vectorisable
+// min/max), one pass to pack; the output buffer grows geometrically, so
+// encoding a frame into a reused encoder (Clear() keeps the capacity)
+// allocates nothing in the steady state.
+#ifndef VPSIM_DRIVER_STREAM_ENCODER_H_
+#define VPSIM_DRIVER_STREAM_ENCODER_H_
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "chip_model/stream_format.h"
+
+namespace vpsim {
+
+// Bytes written, by bus category. Every byte falls in exactly one category, so
+// total() == bytes().size().
+//  - headers: the 8-byte packet headers.
+//  - commands: payloads of kStreamBegin, kSetTransform, kSetViewport, kDraw
+//    and kEndFrame.
+//  - positions: kVertexBlock payloads (the u32 count included) up to the last
+//    byte that holds a coordinate bit.
+//  - indices: kIndexBlock payloads (count and base included), likewise.
+//  - padding: the whole zero bytes after the last field bit of a block, up to
+//    its 32-bit boundary. Zero bits that share a byte with field bits count
+//    with the field (a byte is the unit here), so padding is at most 3 bytes
+//    per block.
+struct StreamByteCounts {
+  uint64_t headers = 0;
+  uint64_t commands = 0;
+  uint64_t positions = 0;
+  uint64_t indices = 0;
+  uint64_t padding = 0;
+  uint64_t total() const {
+    return headers + commands + positions + indices + padding;
+  }
+};
+
+class StreamEncoder {
+ public:
+  StreamEncoder() = default;
+
+  // Empties the buffer and the counts; keeps the buffer's capacity.
+  void Clear();
+
+  // kStreamBegin: magic and version.
+  void Begin();
+  // kSetTransform: 16 doubles, column-major, clip coordinates from the
+  // block's normalised coordinates (raw / 2^(bits-1)). Must be finite (the
+  // decoder rejects a non-finite entry).
+  void SetTransform(const double clip_from_normalized[16]);
+  // kSetViewport: window x, y, width, height (pixels), depth range; finite.
+  void SetViewport(double x, double y, double width, double height,
+                   double depth_near, double depth_far);
+  // kVertexBlock of `bits` (2..32) fixed-point raws, SoA: x[i], y[i], z[i]
+  // for i < count. Each raw must lie in MinRaw(bits)..MaxRaw(bits).
+  void VertexBlockFixed(int bits, size_t count, const int32_t* x,
+                        const int32_t* y, const int32_t* z);
+  // kVertexBlock of IEEE float32 coordinates (aux 0), SoA.
+  void VertexBlockFloat(size_t count, const float* x, const float* y,
+                        const float* z);
+  // kIndexBlock: each indices[i] - base must fit `bits` (1..32) unsigned, so
+  // indices[i] >= base.
+  void IndexBlock(int bits, uint32_t base, size_t count,
+                  const uint32_t* indices);
+  // kDraw of triangles.
+  void Draw(uint32_t vertex_count, uint32_t index_count);
+  // kEndFrame.
+  void EndFrame();
+
+  const std::vector<uint8_t>& bytes() const { return bytes_; }
+  const StreamByteCounts& counts() const { return counts_; }
+
+ private:
+  // Makes room for `more` bytes, growing geometrically (a plain reserve per
+  // block would reallocate on every block).
+  void Reserve(uint64_t more);
+  void PutHeader(stream::Opcode opcode, uint16_t aux, uint64_t payload_bytes);
+  void PutU32(uint32_t v);
+  void PutF64(double v);
+
+  std::vector<uint8_t> bytes_;
+  StreamByteCounts counts_;
+};
+
+// Size in bytes of a packet (header included), without encoding it; for the
+// float32 baseline statistics. bits: 2..32 fixed point or
+// stream::kFloat32Vertices (0); index bits 1..32.
+uint64_t VertexBlockBytes(int bits, size_t count);
+uint64_t IndexBlockBytes(int bits, size_t count);
+
+}  // namespace vpsim
+
+#endif  // VPSIM_DRIVER_STREAM_ENCODER_H_

@@ -1,0 +1,46 @@
+// vpsim: the command-line program. `vpsim run` is the main job.
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+#include "tools/run_command.h"
+
+namespace {
+
+const char kUsage[] = R"(usage: vpsim COMMAND [options]
+
+commands:
+  run      simulate an orbiting camera around a mesh on the chip model and
+           report bus bytes, lanes, cycles and screen error per frame
+           (vpsim run --help)
+)";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2 || std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0) {
+    std::fputs(kUsage, argc < 2 ? stderr : stdout);
+    return argc < 2 ? 2 : 0;
+  }
+  const std::string command = argv[1];
+  if (command == "run") {
+    vpsim::RunOptions options;
+    bool help = false;
+    vpsim::Status s = vpsim::ParseRunOptions(argc - 1, argv + 1, &options, &help);
+    if (help) {
+      std::fputs(vpsim::RunUsage().c_str(), stdout);
+      return 0;
+    }
+    if (s.ok()) {
+      vpsim::RunResult result;
+      s = vpsim::Run(options, &result);
+    }
+    if (!s.ok()) {
+      std::fprintf(stderr, "%s\n", s.message().c_str());
+      return 1;
+    }
+    return 0;
+  }
+  std::fprintf(stderr, "vpsim: unknown command '%s'\n%s", command.c_str(), kUsage);
+  return 2;
+}

@@ -1,0 +1,420 @@
+#include "tools/run_command.h"
+
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+#include "analysis/reference_pipeline.h"
+#include "chip_model/chip_config.h"
+#include "tools/json_writer.h"
+#include "workloads/camera_path.h"
+#include "workloads/mesh_loader.h"
+
+#ifndef VPSIM_SOURCE_DIR
+#define VPSIM_SOURCE_DIR "."
+#endif
+
+namespace vpsim {
+namespace {
+
+constexpr const char* kDefaultMesh = "meshes/stanford_bunny_bun_zipper_res3.ply.xz";
+
+Status ParseInt(const std::string& flag, const std::string& value, int lo, int hi,
+                int* out) {
+  char* end = nullptr;
+  errno = 0;
+  const long v = std::strtol(value.c_str(), &end, 10);
+  if (value.empty() || *end != '\0' || errno != 0 || v < lo || v > hi) {
+    return Status::Error("vpsim run: " + flag + " " + value + ": expected an integer in [" +
+                         std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  }
+  *out = int(v);
+  return Status::Ok();
+}
+
+Status ParseDouble(const std::string& flag, const std::string& value, double lo,
+                   double hi, double* out) {
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(value.c_str(), &end);
+  if (value.empty() || *end != '\0' || errno != 0 || !(v >= lo && v <= hi)) {
+    return Status::Error("vpsim run: " + flag + " " + value + ": expected a number in [" +
+                         std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  }
+  *out = v;
+  return Status::Ok();
+}
+
+// gluLookAt, column-major.
+void LookAt(const CameraPose& pose, double m[16]) {
+  double f[3], s[3], u[3];
+  for (int i = 0; i < 3; ++i) f[i] = pose.target[i] - pose.eye[i];
+  const double fl = std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
+  for (double& v : f) v /= fl;
+  s[0] = f[1] * pose.up[2] - f[2] * pose.up[1];
+  s[1] = f[2] * pose.up[0] - f[0] * pose.up[2];
+  s[2] = f[0] * pose.up[1] - f[1] * pose.up[0];
+  const double sl = std::sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);
+  for (double& v : s) v /= sl;
+  u[0] = s[1] * f[2] - s[2] * f[1];
+  u[1] = s[2] * f[0] - s[0] * f[2];
+  u[2] = s[0] * f[1] - s[1] * f[0];
+  const double rows[3][3] = {{s[0], s[1], s[2]}, {u[0], u[1], u[2]}, {-f[0], -f[1], -f[2]}};
+  for (int i = 0; i < 16; ++i) m[i] = 0;
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) m[c * 4 + r] = rows[r][c];
+    m[12 + r] = -(rows[r][0] * pose.eye[0] + rows[r][1] * pose.eye[1] +
+                  rows[r][2] * pose.eye[2]);
+  }
+  m[15] = 1;
+}
+
+bool MakeDir(const std::string& path) {
+  if (mkdir(path.c_str(), 0755) == 0 || errno == EEXIST) return true;
+  return false;
+}
+
+void WriteStatsJson(JsonWriter& json, const VPframestats& s) {
+  json.Field("bus_bytes", s.bus_bytes);
+  json.Field("float32_bus_bytes", s.float32_bus_bytes);
+  json.Field("bus_bytes_ratio", s.bus_bytes_ratio);
+  json.Field("lane_occupancy", s.lane_occupancy);
+  json.Field("bit_utilisation", s.bit_utilisation);
+  json.Field("bits_per_coordinate", s.bits_per_coordinate);
+  json.Field("frame_cycles", s.frame_cycles);
+  json.Field("float32_frame_cycles", s.float32_frame_cycles);
+  json.Field("speedup", s.speedup);
+}
+
+}  // namespace
+
+uint64_t RunResult::total_violations() const {
+  uint64_t n = 0;
+  for (const FrameResult& f : frames) n += f.error.over_tolerance;
+  return n;
+}
+
+double RunResult::max_error_px() const {
+  double m = 0;
+  for (const FrameResult& f : frames) m = std::max(m, f.error.max_px);
+  return m;
+}
+
+std::string DataDir() {
+  if (const char* dir = std::getenv("VPSIM_DATA_DIR")) return dir;
+  return std::string(VPSIM_SOURCE_DIR) + "/data";
+}
+
+std::string ConfigsDir() {
+  if (const char* dir = std::getenv("VPSIM_CONFIGS_DIR")) return dir;
+  return std::string(VPSIM_SOURCE_DIR) + "/configs";
+}
+
+std::string RunUsage() {
+  return R"(usage: vpsim run [options]
+
+Orbits a camera around a mesh for some frames, draws it through the driver API
+on the simulated chip and through the double-precision reference, and prints per
+frame: bus bytes (float32 baseline vs fixed point), SIMD lane occupancy, frame
+cycles (float32 vs fixed) and the speed-up, bits per coordinate, the largest
+screen error in pixels and the number of vertices over the tolerance.
+
+options:
+  --mesh PATH          PLY, OBJ, OFF or STL, optionally .xz (default: the
+                       bundled Stanford bunny, data/meshes/bun_zipper_res3)
+  --frames N           frames of one full orbit (default 36)
+  --width W, --height H  window size in pixels (default 1024 x 1024)
+  --tolerance PX       requested screen accuracy in pixels (default 1)
+  --chip NAME|FILE     chip configuration: a shipped name (geforce2,
+                       pci-bus-starved, wide-simd, bit-sliced) or a .cfg file
+                       (default geforce2)
+  --mode MODE          uniform (fixed point, one width per draw, the default)
+                       or float32 (the IEEE single-precision baseline)
+  --bits N             send N bits per coordinate (2..32) instead of planning
+  --fov DEG            vertical field of view (default 60)
+  --far-over-near R    far / near plane distance ratio (default 100)
+  --distance-scale K   camera distance in units of "the mesh fills the view"
+                       (default 1; 4 makes it a quarter of the size)
+  --out DIR            output folder for frames.csv and frames.json
+                       (default vpsim-out; "" writes nothing)
+  --dump-frame K       also write frame K's output vertices as CSV (index, chip
+                       window x y z, reference window x y z, error in pixels)
+                       and its matrices and viewport as JSON
+  --quiet              no per-frame lines
+  --help               this text
+)";
+}
+
+Status ParseRunOptions(int argc, const char* const* argv, RunOptions* options,
+                       bool* help) {
+  RunOptions o;
+  *help = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string flag = argv[i];
+    if (flag == "--help" || flag == "-h") {
+      *help = true;
+      return Status::Ok();
+    }
+    if (flag == "--quiet") {
+      o.quiet = true;
+      continue;
+    }
+    if (i + 1 >= argc) return Status::Error("vpsim run: " + flag + " needs a value");
+    const std::string value = argv[++i];
+    Status s;
+    if (flag == "--mesh") {
+      o.mesh = value;
+    } else if (flag == "--frames") {
+      s = ParseInt(flag, value, 1, 1000000, &o.frames);
+    } else if (flag == "--width") {
+      s = ParseInt(flag, value, 1, VP_MAX_VIEWPORT_DIM, &o.width);
+    } else if (flag == "--height") {
+      s = ParseInt(flag, value, 1, VP_MAX_VIEWPORT_DIM, &o.height);
+    } else if (flag == "--tolerance") {
+      s = ParseDouble(flag, value, 1.0 / 65536, 1e6, &o.tolerance_px);
+    } else if (flag == "--chip") {
+      o.chip = value;
+    } else if (flag == "--mode") {
+      if (value != "uniform" && value != "float32") {
+        s = Status::Error("vpsim run: --mode " + value + ": expected uniform or float32");
+      }
+      o.mode = value;
+    } else if (flag == "--bits") {
+      s = ParseInt(flag, value, 2, 32, &o.bits);
+    } else if (flag == "--fov") {
+      s = ParseDouble(flag, value, 1, 179, &o.fov_degrees);
+    } else if (flag == "--far-over-near") {
+      s = ParseDouble(flag, value, 1.0001, 1e7, &o.far_over_near);
+    } else if (flag == "--distance-scale") {
+      s = ParseDouble(flag, value, 0.01, 1e6, &o.distance_scale);
+    } else if (flag == "--out") {
+      o.out_dir = value;
+    } else if (flag == "--dump-frame") {
+      s = ParseInt(flag, value, 0, 1000000, &o.dump_frame);
+    } else {
+      s = Status::Error("vpsim run: unknown option " + flag + " (see vpsim run --help)");
+    }
+    if (!s.ok()) return s;
+  }
+  *options = o;
+  return Status::Ok();
+}
+
+Status Run(const RunOptions& options, RunResult* result) {
+  const std::string mesh_path =
+      options.mesh.empty() ? DataDir() + "/" + kDefaultMesh : options.mesh;
+  Mesh mesh;
+  if (Status s = LoadMesh(mesh_path, &mesh); !s.ok()) return s;
+
+  ChipConfig config;
+  if (Status s = ResolveChipConfig(options.chip, ConfigsDir(), &config); !s.ok()) {
+    return s;
+  }
+  // ResolveChipConfig has checked the name or file; the context reads the
+  // same file.
+  const bool is_path = options.chip.find('/') != std::string::npos ||
+                       options.chip.ends_with(".cfg");
+  const std::string config_path =
+      is_path ? options.chip : ConfigsDir() + "/" + options.chip + ".cfg";
+  char error[1024] = "";
+  VPcontext* context = vpCreateContextFromConfig(config_path.c_str(), error, sizeof error);
+  if (context == nullptr) return Status::Error(error);
+  vpMakeCurrent(context);
+
+  result->mesh = mesh_path;
+  result->vertices = mesh.vertex_count();
+  result->triangles = mesh.triangle_count();
+  result->frames.clear();
+
+  // Static geometry in buffer objects: the driver normalises it once.
+  VPuint buffers[2];
+  vpGenBuffers(2, buffers);
+  vpBindBuffer(VP_ARRAY_BUFFER, buffers[0]);
+  vpBufferData(VP_ARRAY_BUFFER, VPsizeiptr(mesh.positions.size() * sizeof(float)),
+               mesh.positions.data(), VP_STATIC_DRAW);
+  vpBindBuffer(VP_ELEMENT_ARRAY_BUFFER, buffers[1]);
+  vpBufferData(VP_ELEMENT_ARRAY_BUFFER, VPsizeiptr(mesh.indices.size() * sizeof(uint32_t)),
+               mesh.indices.data(), VP_STATIC_DRAW);
+  vpEnableClientState(VP_VERTEX_ARRAY);
+  vpVertexPointer(3, VP_FLOAT, 0, nullptr);
+  vpViewport(0, 0, options.width, options.height);
+  vpHint(VP_PRECISION_MODE, options.mode == "float32" ? VP_FLOAT32 : VP_UNIFORM_FIXED);
+  vpPrecisionf(VP_SCREEN_TOLERANCE, float(options.tolerance_px));
+  vpPrecisioni(VP_VERTEX_BITS, options.bits);
+  if (VPenum e = vpGetError(); e != VP_NO_ERROR) {
+    const std::string message = vpGetErrorMessage();
+    vpDestroyContext(context);
+    return Status::Error("vpsim run: setting up the context failed: " + message);
+  }
+
+  analysis::ReferencePipeline reference;
+  reference.Viewport(0, 0, options.width, options.height);
+
+  double center[3];
+  const double radius = BoundingRadius(mesh, center);
+  const double aspect = double(options.width) / options.height;
+  const double half_fov = options.fov_degrees * std::numbers::pi / 360.0;
+  const double distance = options.distance_scale * radius / std::sin(half_fov);
+  const double near_plane = std::max(distance - radius, distance * 1e-3) * 0.5;
+  const double far_plane = near_plane * options.far_over_near;
+  const double top = near_plane * std::tan(half_fov), right = top * aspect;
+
+  const bool write = !options.out_dir.empty();
+  if (write && !MakeDir(options.out_dir)) {
+    vpDestroyContext(context);
+    return Status::Error("vpsim run: cannot create output folder " + options.out_dir +
+                         ": " + std::strerror(errno));
+  }
+  std::ofstream csv;
+  if (write) {
+    csv.open(options.out_dir + "/frames.csv");
+    csv << "frame,draws,vertices,clipped,bus_bytes,float32_bus_bytes,bus_bytes_ratio,"
+           "lane_occupancy,bit_utilisation,bits_per_coordinate,frame_cycles,"
+           "float32_frame_cycles,speedup,max_error_px,rms_error_px,violations,"
+           "object_rms,object_max,max_depth_error\n";
+  }
+  if (!options.quiet) {
+    std::printf("vpsim run: %s, %zu vertices, %zu triangles, chip %s, %dx%d, tolerance %g px\n",
+                mesh_path.c_str(), mesh.vertex_count(), mesh.triangle_count(),
+                config.name.c_str(), options.width, options.height, options.tolerance_px);
+    std::printf("%5s %10s %10s %6s %6s %6s %10s %10s %7s %9s %6s\n", "frame", "bytes_f32",
+                "bytes_fix", "ratio", "lanes", "bits", "cycles_f32", "cycles_fix",
+                "speedup", "max_px", "viol");
+  }
+
+  std::vector<analysis::WindowVertex> ref_out;
+  std::vector<VPoutputvertex> chip_out;
+  std::vector<analysis::ChipVertex> chip_aligned;
+  for (int frame = 0; frame < options.frames; ++frame) {
+    const CameraPose pose = OrbitPose(center, distance, 0.35, frame, options.frames);
+    double view[16];
+    LookAt(pose, view);
+    // The same calls to the chip's API and to the reference.
+    vpMatrixMode(VP_PROJECTION);
+    vpLoadIdentity();
+    vpFrustum(-right, right, -top, top, near_plane, far_plane);
+    vpMatrixMode(VP_MODELVIEW);
+    vpLoadMatrixd(view);
+    reference.MatrixMode(analysis::MatrixStack::kProjection);
+    reference.LoadIdentity();
+    reference.Frustum(-right, right, -top, top, near_plane, far_plane);
+    reference.MatrixMode(analysis::MatrixStack::kModelview);
+    reference.LoadMatrix(view);
+
+    vpDrawElements(VP_TRIANGLES, VPsizei(mesh.indices.size()), VP_UNSIGNED_INT, nullptr);
+    vpSwapBuffers();
+    if (VPenum e = vpGetError(); e != VP_NO_ERROR) {
+      const std::string message = vpGetErrorMessage();
+      vpDestroyContext(context);
+      return Status::Error("vpsim run: frame " + std::to_string(frame) + ": " + message);
+    }
+
+    FrameResult fr;
+    fr.frame = frame;
+    vpGetFrameStats(&fr.stats);
+    reference.Transform(mesh.positions.data(), mesh.vertex_count(), &ref_out);
+    const VPuint n = vpGetOutputVertexCount();
+    chip_out.resize(n);
+    vpReadOutputVertices(0, n, chip_out.data());
+    // Align the chip's output with the reference by source vertex; vertices
+    // the draw did not send (none here) stay flagged clipped.
+    chip_aligned.assign(mesh.vertex_count(), analysis::ChipVertex{0, 0, 0, 0, true});
+    for (const VPoutputvertex& v : chip_out) {
+      chip_aligned[v.vertex] = {v.x, v.y, v.z, v.w, v.clipped != 0};
+    }
+    fr.error = analysis::CompareScreen(ref_out, chip_aligned.data(), chip_aligned.size(),
+                                       options.width, options.height, 0.0, 1.0,
+                                       options.tolerance_px);
+    const VPframestats& s = fr.stats;
+    if (!options.quiet) {
+      std::printf("%5d %10llu %10llu %6.3f %6.3f %6.2f %10llu %10llu %7.3f %9.4f %6llu\n",
+                  frame, (unsigned long long)s.float32_bus_bytes,
+                  (unsigned long long)s.bus_bytes, s.bus_bytes_ratio, s.lane_occupancy,
+                  s.bits_per_coordinate, (unsigned long long)s.float32_frame_cycles,
+                  (unsigned long long)s.frame_cycles, s.speedup, fr.error.max_px,
+                  (unsigned long long)fr.error.over_tolerance);
+    }
+    if (write) {
+      csv << frame << ',' << s.draws << ',' << s.vertices << ',' << s.clipped_vertices << ','
+          << s.bus_bytes << ',' << s.float32_bus_bytes << ',' << s.bus_bytes_ratio << ','
+          << s.lane_occupancy << ',' << s.bit_utilisation << ',' << s.bits_per_coordinate
+          << ',' << s.frame_cycles << ',' << s.float32_frame_cycles << ',' << s.speedup
+          << ',' << fr.error.max_px << ',' << fr.error.rms_px << ','
+          << fr.error.over_tolerance << ',' << fr.error.object_rms << ','
+          << fr.error.object_max << ',' << fr.error.max_depth_error << '\n';
+    }
+    if (write && frame == options.dump_frame) {
+      std::ofstream vertices(options.out_dir + "/frame_" + std::to_string(frame) +
+                             "_vertices.csv");
+      vertices << "index,chip_x,chip_y,chip_z,ref_x,ref_y,ref_z,error_px,clipped\n";
+      vertices.precision(17);
+      for (size_t i = 0; i < ref_out.size(); ++i) {
+        const analysis::ChipVertex& c = chip_aligned[i];
+        const double err = std::hypot(c.x - ref_out[i].x, c.y - ref_out[i].y);
+        vertices << i << ',' << c.x << ',' << c.y << ',' << c.z << ',' << ref_out[i].x
+                 << ',' << ref_out[i].y << ',' << ref_out[i].z << ','
+                 << (c.clipped ? 0.0 : err) << ',' << (c.clipped ? 1 : 0) << '\n';
+      }
+      std::ofstream frame_json(options.out_dir + "/frame_" + std::to_string(frame) + ".json");
+      JsonWriter json(frame_json);
+      json.BeginObject();
+      double m[16];
+      vpGetDoublev(VP_MODELVIEW_MATRIX, m);
+      json.Field("modelview_column_major", m, 16);
+      vpGetDoublev(VP_PROJECTION_MATRIX, m);
+      json.Field("projection_column_major", m, 16);
+      const double viewport[4] = {0, 0, double(options.width), double(options.height)};
+      json.Field("viewport", viewport, 4);
+      const double depth[2] = {0, 1};
+      json.Field("depth_range", depth, 2);
+      json.EndObject();
+    }
+    result->frames.push_back(fr);
+  }
+
+  if (write) {
+    std::ofstream out(options.out_dir + "/frames.json");
+    JsonWriter json(out);
+    json.BeginObject();
+    json.Field("mesh", mesh_path);
+    json.Field("vertices", uint64_t(mesh.vertex_count()));
+    json.Field("triangles", uint64_t(mesh.triangle_count()));
+    json.Field("chip", config.name);
+    json.Field("width", uint64_t(options.width));
+    json.Field("height", uint64_t(options.height));
+    json.Field("tolerance_px", options.tolerance_px);
+    json.Field("mode", options.mode);
+    json.Key("frames");
+    json.BeginArray();
+    for (const FrameResult& fr : result->frames) {
+      json.BeginObject();
+      json.Field("frame", uint64_t(fr.frame));
+      WriteStatsJson(json, fr.stats);
+      json.Field("max_error_px", fr.error.max_px);
+      json.Field("rms_error_px", fr.error.rms_px);
+      json.Field("violations", fr.error.over_tolerance);
+      json.Field("object_rms", fr.error.object_rms);
+      json.Field("object_max", fr.error.object_max);
+      json.EndObject();
+    }
+    json.EndArray();
+    json.EndObject();
+  }
+  vpDestroyContext(context);
+  if (!options.quiet) {
+    std::printf("%zu frames, %llu violations, max error %.4f px\n", result->frames.size(),
+                (unsigned long long)result->total_violations(), result->max_error_px());
+  }
+  return Status::Ok();
+}
+
+}  // namespace vpsim

@@ -1,0 +1,64 @@
+// `vpsim run`: an orbiting camera around a mesh, drawn through the driver API
+// on the simulated chip and, with the same calls, through the double-precision
+// reference; per frame it prints and writes (CSV, JSON) bus bytes, lanes,
+// cycles against the float32 baseline, and the screen error.
+#ifndef VPSIM_TOOLS_RUN_COMMAND_H_
+#define VPSIM_TOOLS_RUN_COMMAND_H_
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "analysis/error_metrics.h"
+#include "core/status.h"
+#include "vpsim/vp.h"
+
+namespace vpsim {
+
+struct RunOptions {
+  std::string mesh;          // empty: the bundled default mesh
+  int frames = 36;
+  int width = 1024;
+  int height = 1024;
+  double tolerance_px = 1.0;
+  std::string chip = "geforce2";  // shipped name or a .cfg path
+  std::string mode = "uniform";   // uniform | float32
+  int bits = 0;                   // > 0: client-set bits (uniform mode)
+  double fov_degrees = 60.0;
+  double far_over_near = 100.0;
+  double distance_scale = 1.0;    // 1: the mesh's bounding sphere fills the view
+  std::string out_dir = "vpsim-out";  // empty: write nothing
+  int dump_frame = -1;            // >= 0: write that frame's vertices as CSV
+  bool quiet = false;
+};
+
+struct FrameResult {
+  int frame = 0;
+  VPframestats stats{};
+  analysis::ScreenError error;
+};
+
+struct RunResult {
+  std::string mesh;
+  uint64_t vertices = 0;
+  uint64_t triangles = 0;
+  std::vector<FrameResult> frames;
+  uint64_t total_violations() const;
+  double max_error_px() const;
+};
+
+// Parses `vpsim run` arguments (argv[0] is "run"). --help prints the usage to
+// stdout and sets *help.
+Status ParseRunOptions(int argc, const char* const* argv, RunOptions* options,
+                       bool* help);
+std::string RunUsage();
+
+// The bundled data folder: $VPSIM_DATA_DIR, else the source tree's data/.
+std::string DataDir();
+std::string ConfigsDir();
+
+Status Run(const RunOptions& options, RunResult* result);
+
+}  // namespace vpsim
+
+#endif  // VPSIM_TOOLS_RUN_COMMAND_H_
