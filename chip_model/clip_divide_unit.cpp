@@ -18,22 +18,38 @@ inline bool WithinW(int64_t v, int v_shift, int64_t w, int w_shift) {
 }
 
 // round(n * 2^d / w), ties away from zero, for w > 0 and |n 2^d / w| < 2^52.
-// The divider is modelled as exact; a double quotient gives the estimate and
-// an exact 128-bit check corrects it, so the result never depends on double
-// rounding.
-inline int64_t RoundedQuotient(int64_t n, int d, int64_t w) {
+// The divider is modelled as exact. A double quotient gives an estimate that
+// is off by at most one; the exact integer check corrects it, so the result
+// never depends on double rounding. `pow2_d` is 2^d, precomputed per batch.
+// Fast path in int64 when the operands are small enough (|n 2^d| <= 2^55 for
+// a vertex inside the volume, w < 2^35): den < 2^61 keeps every product below
+// 2^63.
+inline int64_t RoundedQuotient(int64_t n, int d, double pow2_d, int64_t w) {
   if (n == 0) return 0;
   if (d < -62) return 0;  // |n 2^d| < 2^55 2^-62 < 1/2 <= w/2
-  const double estimate = std::ldexp(double(n), d) / double(w);
-  const int128 t = d >= 0 ? int128(n) << d : int128(n);
+  const uint64_t a_small = uint64_t(n < 0 ? -n : n);
+  const double estimate = std::fabs(double(n) * pow2_d / double(w));
+  if (d >= 0 ? (d <= 8 && a_small < (uint64_t{1} << 54)) : (d >= -26)) {
+    const int64_t a = int64_t(a_small << (d >= 0 ? d : 0));
+    const int64_t den = d >= 0 ? w : w << -d;
+    const int64_t threshold = a + den / 2;  // r = floor(threshold / den)
+    int64_t r = int64_t(estimate + 0.5);
+    const int64_t rem = threshold - r * den;
+    if (rem < 0) {
+      --r;
+    } else if (rem >= den) {
+      ++r;
+    }
+    return n < 0 ? -r : r;
+  }
+  const int128 t = d >= 0 ? int128(a_small) << d : int128(a_small);
   const int128 den = d >= 0 ? int128(w) : int128(w) << -d;
-  const int128 a = t < 0 ? -t : t;
-  const int128 threshold = a + den / 2;  // r = floor(threshold / den)
-  int128 r = int128(std::llround(std::fabs(estimate)));
+  const int128 threshold = t + den / 2;
+  int128 r = int128(estimate + 0.5);
   while (r * den > threshold) --r;
   while ((r + 1) * den <= threshold) ++r;
   const int64_t q = int64_t(r);
-  return t < 0 ? -q : q;
+  return n < 0 ? -q : q;
 }
 
 }  // namespace
@@ -64,11 +80,14 @@ size_t ClipDivideViewportFixed(const FixedTransform& t, const Viewport& vp,
     return d >= 0 ? WithinW(c, d, w, 0) : WithinW(c, 0, w, -d);
   };
   const double window_lsb = std::ldexp(1.0, -g);
+  const double pow2_dx = std::ldexp(1.0, dx), pow2_dy = std::ldexp(1.0, dy),
+               pow2_dz = std::ldexp(1.0, dz);
+  const double w_scale = std::ldexp(1.0, ew - (t.bits - 1));
   const double depth_lsb = 1.0 / depth_one;
   size_t clipped = 0;
   for (size_t i = 0; i < count; ++i) {
     const int64_t w = clip.w[i];
-    out.w[i] = std::ldexp(double(w), ew - (t.bits - 1));
+    out.w[i] = double(w) * w_scale;
     const bool in = w > 0 && inside(clip.x[i], dx, w) &&
                     inside(clip.y[i], dy, w) && inside(clip.z[i], dz, w);
     if (!in) {
@@ -79,13 +98,13 @@ size_t ClipDivideViewportFixed(const FixedTransform& t, const Viewport& vp,
     }
     out.clipped[i] = 0;
     out.x[i] =
-        double(x_offset + RoundedQuotient(x_scale * clip.x[i], dx, w)) *
+        double(x_offset + RoundedQuotient(x_scale * clip.x[i], dx, pow2_dx, w)) *
         window_lsb;
     out.y[i] =
-        double(y_offset + RoundedQuotient(y_scale * clip.y[i], dy, w)) *
+        double(y_offset + RoundedQuotient(y_scale * clip.y[i], dy, pow2_dy, w)) *
         window_lsb;
     out.z[i] =
-        double(z_offset + RoundedQuotient(z_scale * clip.z[i], dz, w)) *
+        double(z_offset + RoundedQuotient(z_scale * clip.z[i], dz, pow2_dz, w)) *
         depth_lsb;
   }
   return clipped;

@@ -17,9 +17,14 @@
 // importer records them without building any topology.
 #include "workloads/mesh_loader.h"
 
+#include <lzma.h>
 #include <stdlib.h>
 #include <sys/stat.h>
 
+#include <OpenMesh/Core/IO/IOManager.hh>
+#include <OpenMesh/Core/IO/MeshIO.hh>
+#include <OpenMesh/Core/IO/importer/BaseImporter.hh>
+#include <OpenMesh/Core/System/omstream.hh>
 #include <algorithm>
 #include <array>
 #include <cerrno>
@@ -41,12 +46,6 @@
 #include <system_error>
 #include <utility>
 #include <vector>
-
-#include <OpenMesh/Core/IO/IOManager.hh>
-#include <OpenMesh/Core/IO/MeshIO.hh>
-#include <OpenMesh/Core/IO/importer/BaseImporter.hh>
-#include <OpenMesh/Core/System/omstream.hh>
-#include <lzma.h>
 
 #include "core/check.h"
 
@@ -186,10 +185,11 @@ std::string LineTag(size_t line_number) {
 // a line describing `element` (a vertex, an OBJ normal); empty when all
 // `count` numbers from `first` are fine.
 std::string CheckNumbers(const std::vector<std::string_view>& tokens,
-                         size_t first, size_t count, const std::string& element) {
+                         size_t first, size_t count,
+                         const std::string& element) {
   if (tokens.size() < first + count) {
-    return element + " needs " +
-           std::to_string(count) + " numbers, the line has " +
+    return element + " needs " + std::to_string(count) +
+           " numbers, the line has " +
            std::to_string(tokens.size() - std::min(first, tokens.size()));
   }
   for (size_t i = first; i < first + count; ++i) {
@@ -206,9 +206,9 @@ std::string CheckNumbers(const std::vector<std::string_view>& tokens,
   return "";
 }
 
-// Checks one polygon's corner list against the vertex count; empty if fine.
 std::string Vertex(size_t index) { return "vertex " + std::to_string(index); }
 
+// Checks one polygon's corner list against the vertex count; empty if fine.
 std::string CheckCorners(const std::vector<int64_t>& corners,
                          size_t vertex_count, size_t face) {
   const std::string name = "face " + std::to_string(face);
@@ -304,7 +304,8 @@ Status CensusObj(std::string_view text, Census* census) {
         // OpenMesh skips a normal reference outside the "vn" list with only a
         // message, leaving the vertex without the file's normal.
         const size_t second_slash = tokens[i].find('/', field.size() + 1);
-        if (field.size() < tokens[i].size() && second_slash != std::string::npos &&
+        if (field.size() < tokens[i].size() &&
+            second_slash != std::string::npos &&
             second_slash + 1 < tokens[i].size()) {
           int64_t normal = 0;
           int64_t resolved = -1;
@@ -313,7 +314,8 @@ Status CensusObj(std::string_view text, Census* census) {
             resolved = normal > 0 ? normal - 1
                                   : static_cast<int64_t>(normals) + normal;
           }
-          if (resolved < 0 || static_cast<uint64_t>(resolved) >= total_normals) {
+          if (resolved < 0 ||
+              static_cast<uint64_t>(resolved) >= total_normals) {
             return Status::Error(
                 LineTag(lines.line_number()) + "face " + std::to_string(faces) +
                 ": the normal reference in " + Quote(tokens[i]) +
@@ -324,8 +326,9 @@ Status CensusObj(std::string_view text, Census* census) {
       }
       const std::string problem = CheckCorners(corners, total_vertices, faces);
       if (!problem.empty()) {
-        return Status::Error(LineTag(lines.line_number()) + problem +
-                             " (0-based numbering)");
+        return Status::Error(
+            LineTag(lines.line_number()) + problem +
+            " (vertices numbered from 0: OBJ's 1 is vertex 0)");
       }
       ++faces;
     }
@@ -338,8 +341,9 @@ Status CensusObj(std::string_view text, Census* census) {
 uint32_t ReadLittleEndian32(std::string_view bytes, size_t offset) {
   uint32_t value = 0;
   for (size_t i = 0; i < 4; ++i) {
-    value |= static_cast<uint32_t>(static_cast<unsigned char>(bytes[offset + i]))
-             << (8 * i);
+    value |=
+        static_cast<uint32_t>(static_cast<unsigned char>(bytes[offset + i]))
+        << (8 * i);
   }
   return value;
 }
@@ -385,8 +389,8 @@ Status CensusOff(std::string_view text, Census* census) {
     const uint64_t face_count = ReadLittleEndian32(data, 4);
     // The least the declared elements can take (triangles, no colours):
     // bounds OpenMesh's loops by the data actually there.
-    const uint64_t least = 12 + vertex_count * floats_per_vertex * 4 +
-                           face_count * 4 * 4;
+    const uint64_t least =
+        12 + vertex_count * floats_per_vertex * 4 + face_count * 4 * 4;
     if (least > data.size()) {
       return Status::Error(
           "binary OFF data is truncated: " + std::to_string(vertex_count) +
@@ -414,10 +418,10 @@ Status CensusOff(std::string_view text, Census* census) {
   }
   const size_t vertex_count = static_cast<size_t>(counts[0]);
   const size_t face_count = static_cast<size_t>(counts[1]);
-  const std::string declared =
-      "the header (line " + std::to_string(counts_line) + ") declares " +
-      std::to_string(vertex_count) + " vertices and " +
-      std::to_string(face_count) + " faces";
+  const std::string declared = "the header (line " +
+                               std::to_string(counts_line) + ") declares " +
+                               std::to_string(vertex_count) + " vertices and " +
+                               std::to_string(face_count) + " faces";
   for (size_t v = 0; v < vertex_count; ++v) {
     if (!lines.NextNonBlank(&line)) {
       return Status::Error(declared + ", but the file ends after " +
@@ -484,10 +488,10 @@ struct PlyElement {
 
 size_t PlyTypeSize(std::string_view type) {
   static constexpr std::pair<std::string_view, size_t> kTypes[] = {
-      {"char", 1},   {"uchar", 1},   {"int8", 1},    {"uint8", 1},
-      {"short", 2},  {"ushort", 2},  {"int16", 2},   {"uint16", 2},
-      {"int", 4},    {"uint", 4},    {"int32", 4},   {"uint32", 4},
-      {"float", 4},  {"float32", 4}, {"double", 8},  {"float64", 8}};
+      {"char", 1},  {"uchar", 1},   {"int8", 1},   {"uint8", 1},
+      {"short", 2}, {"ushort", 2},  {"int16", 2},  {"uint16", 2},
+      {"int", 4},   {"uint", 4},    {"int32", 4},  {"uint32", 4},
+      {"float", 4}, {"float32", 4}, {"double", 8}, {"float64", 8}};
   for (const auto& [name, size] : kTypes) {
     if (name == type) return size;
   }
@@ -603,18 +607,20 @@ Status CensusPly(std::string_view text, Census* census) {
       if (!lines.NextNonBlank(&line)) {
         return Status::Error("the header declares " +
                              std::to_string(element.count) + " " +
-                             element.name + " elements, but the data ends at "
-                             "line " + std::to_string(lines.line_number()) +
-                             " after " + std::to_string(i) + " of them");
+                             element.name +
+                             " elements, but the data ends at "
+                             "line " +
+                             std::to_string(lines.line_number()) + " after " +
+                             std::to_string(i) + " of them");
       }
       SplitTokens(line, &tokens);
       const std::string where = LineTag(lines.line_number());
       if (is_vertex) {
         // Every value of a vertex must be finite, not only x, y, z: a
         // non-finite normal or colour is as wrong.
-        const bool has_list = std::any_of(
-            element.properties.begin(), element.properties.end(),
-            [](const PlyProperty& p) { return p.is_list; });
+        const bool has_list =
+            std::any_of(element.properties.begin(), element.properties.end(),
+                        [](const PlyProperty& p) { return p.is_list; });
         const std::string problem = CheckNumbers(
             tokens, 0, has_list ? tokens.size() : element.properties.size(),
             Vertex(i));
@@ -688,8 +694,8 @@ Status CensusStl(std::string_view bytes, Census* census) {
                 ReadLittleEndian32(bytes, record + 12 + 12 * c + 4 * axis);
             std::memcpy(&corners[c][axis], &raw, sizeof(float));
             if (!std::isfinite(corners[c][axis])) {
-              return Status::Error("facet " + std::to_string(f) +
-                                   " (byte " + std::to_string(record) +
+              return Status::Error("facet " + std::to_string(f) + " (byte " +
+                                   std::to_string(record) +
                                    ") has a non-finite corner coordinate");
             }
           }
@@ -702,7 +708,8 @@ Status CensusStl(std::string_view bytes, Census* census) {
   }
   if (Lower(Trim(bytes.substr(0, 512))).rfind("solid", 0) != 0) {
     std::string reason =
-        "neither an ASCII STL (it does not start with 'solid') nor a binary STL";
+        "neither an ASCII STL (it does not start with 'solid') nor a binary "
+        "STL";
     if (bytes.size() >= 84) {
       const uint64_t facets = ReadLittleEndian32(bytes, 80);
       reason += " (its header declares " + std::to_string(facets) +
@@ -775,13 +782,15 @@ Status ReadFileBytes(const std::string& path, std::string* bytes) {
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(
       std::fopen(path.c_str(), "rb"), &std::fclose);
   if (file == nullptr) {
-    return Status::Error("cannot open the file: " +
-                         std::error_code(errno, std::generic_category()).message());
+    return Status::Error(
+        "cannot open the file: " +
+        std::error_code(errno, std::generic_category()).message());
   }
   struct stat info {};
   if (fstat(fileno(file.get()), &info) != 0) {
-    return Status::Error("cannot stat the file: " +
-                         std::error_code(errno, std::generic_category()).message());
+    return Status::Error(
+        "cannot stat the file: " +
+        std::error_code(errno, std::generic_category()).message());
   }
   if (!S_ISREG(info.st_mode)) return Status::Error("not a regular file");
   const uint64_t size = static_cast<uint64_t>(info.st_size);
@@ -886,12 +895,14 @@ class SoupImporter final : public OpenMesh::IO::BaseImporter {
   void set_point(VertexHandle vertex, const Vec3f& point) override {
     if (!Known(vertex, "a position")) return;
     const size_t v = static_cast<size_t>(vertex.idx());
-    for (size_t axis = 0; axis < 3; ++axis) positions_[3 * v + axis] = point[axis];
+    for (size_t axis = 0; axis < 3; ++axis)
+      positions_[3 * v + axis] = point[axis];
   }
   void set_normal(VertexHandle vertex, const Vec3f& normal) override {
     if (!Known(vertex, "a normal")) return;
     const size_t v = static_cast<size_t>(vertex.idx());
-    for (size_t axis = 0; axis < 3; ++axis) normals_[3 * v + axis] = normal[axis];
+    for (size_t axis = 0; axis < 3; ++axis)
+      normals_[3 * v + axis] = normal[axis];
     has_normal_[v] = true;
   }
   void set_normal(VertexHandle vertex, const Vec3d& normal) override {
@@ -950,9 +961,9 @@ class SoupImporter final : public OpenMesh::IO::BaseImporter {
   std::vector<float> positions_;
   std::vector<float> normals_;
   std::vector<bool> has_normal_;
-  std::vector<int> corners_;       // all faces' corners, concatenated
+  std::vector<int> corners_;  // all faces' corners, concatenated
   std::vector<size_t> face_sizes_;
-  std::string error_;              // the first problem seen while reading
+  std::string error_;  // the first problem seen while reading
 
  private:
   bool Known(VertexHandle vertex, const char* what) {
@@ -970,47 +981,30 @@ class SoupImporter final : public OpenMesh::IO::BaseImporter {
 };
 
 // Routes OpenMesh's omerr/omlog/omout into a string for the lifetime of the
-// object, and puts the terminal streams back afterwards.
+// object by swapping the streams' buffers, and swaps them back afterwards.
+// Not mostream::connect/disconnect: disconnect does not free the target that
+// connect allocated, so each load would leak (AddressSanitizer sees it).
 class OpenMeshLogCapture {
  public:
-  OpenMeshLogCapture() {
-    err_to_cerr_ = omerr().disconnect(std::cerr);
-    log_to_clog_ = omlog().disconnect(std::clog);
-    out_to_cout_ = omout().disconnect(std::cout);
-    omerr().connect(captured_);
-    omlog().connect(captured_);
-    omout().connect(captured_);
-  }
+  OpenMeshLogCapture()
+      : err_(omerr().rdbuf(&captured_)),
+        log_(omlog().rdbuf(&captured_)),
+        out_(omout().rdbuf(&captured_)) {}
   ~OpenMeshLogCapture() {
-    Flush();
-    omerr().disconnect(captured_);
-    omlog().disconnect(captured_);
-    omout().disconnect(captured_);
-    if (err_to_cerr_) omerr().connect(std::cerr);
-    if (log_to_clog_) omlog().connect(std::clog);
-    if (out_to_cout_) omout().connect(std::cout);
+    omerr().rdbuf(err_);
+    omlog().rdbuf(log_);
+    omout().rdbuf(out_);
   }
   OpenMeshLogCapture(const OpenMeshLogCapture&) = delete;
   OpenMeshLogCapture& operator=(const OpenMeshLogCapture&) = delete;
 
-  std::string Text() {
-    Flush();
-    return captured_.str();
-  }
+  std::string Text() const { return captured_.str(); }
 
  private:
-  // OpenMesh's streams hold a line back until its newline; push out a
-  // message that lacks one.
-  static void Flush() {
-    omerr().flush();
-    omlog().flush();
-    omout().flush();
-  }
-
-  std::ostringstream captured_;
-  bool err_to_cerr_ = false;
-  bool log_to_clog_ = false;
-  bool out_to_cout_ = false;
+  std::stringbuf captured_;  // before the saved buffers: constructed first
+  std::streambuf* err_;
+  std::streambuf* log_;
+  std::streambuf* out_;
 };
 
 // OpenMesh's diagnostics, one per line, repeats folded into a count, at most
@@ -1110,8 +1104,8 @@ std::string CheckSoup(const SoupImporter& soup) {
              std::to_string(p[2]) + ")";
     }
     const float* n = &soup.normals_[3 * v];
-    if (soup.has_normal_[v] &&
-        (!std::isfinite(n[0]) || !std::isfinite(n[1]) || !std::isfinite(n[2]))) {
+    if (soup.has_normal_[v] && (!std::isfinite(n[0]) || !std::isfinite(n[1]) ||
+                                !std::isfinite(n[2]))) {
       return "vertex " + std::to_string(v) + " has a non-finite normal";
     }
   }
@@ -1119,8 +1113,8 @@ std::string CheckSoup(const SoupImporter& soup) {
   size_t first = 0;
   for (size_t f = 0; f < soup.face_sizes_.size(); ++f) {
     corners.assign(soup.corners_.begin() + static_cast<std::ptrdiff_t>(first),
-                   soup.corners_.begin() +
-                       static_cast<std::ptrdiff_t>(first + soup.face_sizes_[f]));
+                   soup.corners_.begin() + static_cast<std::ptrdiff_t>(
+                                               first + soup.face_sizes_[f]));
     first += soup.face_sizes_[f];
     const std::string problem = CheckCorners(corners, vertex_count, f);
     if (!problem.empty()) return problem;
@@ -1132,15 +1126,16 @@ void BuildMesh(SoupImporter* soup, Mesh* mesh) {
   const size_t vertex_count = soup->n_vertices();
   mesh->positions = std::move(soup->positions_);
   mesh->indices.clear();
-  mesh->indices.reserve(3 * (soup->corners_.size() - 2 * soup->face_sizes_.size()));
+  mesh->indices.reserve(3 *
+                        (soup->corners_.size() - 2 * soup->face_sizes_.size()));
   size_t first = 0;
   for (const size_t size : soup->face_sizes_) {
     const int* corner = &soup->corners_[first];
     for (size_t k = 1; k + 1 < size; ++k) {
-      mesh->indices.insert(mesh->indices.end(),
-                           {static_cast<uint32_t>(corner[0]),
-                            static_cast<uint32_t>(corner[k]),
-                            static_cast<uint32_t>(corner[k + 1])});
+      mesh->indices.insert(
+          mesh->indices.end(),
+          {static_cast<uint32_t>(corner[0]), static_cast<uint32_t>(corner[k]),
+           static_cast<uint32_t>(corner[k + 1])});
     }
     first += size;
   }
@@ -1259,11 +1254,11 @@ Status LoadMeshOrError(const std::string& path, Mesh* mesh) {
   }
   if (!status.ok()) return status;
   if (census.face_count == 0) {
-    return Status::Error(
-        "the file has no faces (" +
-        (census.vertex_count_exact ? std::to_string(census.vertex_count)
-                                   : std::string("no")) +
-        " vertices); a point set is not a mesh to render");
+    return Status::Error("the file has no faces (" +
+                         (census.vertex_count_exact
+                              ? std::to_string(census.vertex_count)
+                              : std::string("no")) +
+                         " vertices); a point set is not a mesh to render");
   }
 
   ScopedTempFile temp_file;
@@ -1284,19 +1279,20 @@ Status LoadMeshOrError(const std::string& path, Mesh* mesh) {
     if (format == Format::kOff) {
       read_ok = OpenMesh::IO::IOManager().read(temp_file.path(), soup, options);
     } else {
-      read_ok = OpenMesh::IO::IOManager().read(stream, extension, soup, options);
+      read_ok =
+          OpenMesh::IO::IOManager().read(stream, extension, soup, options);
     }
     stream_failed = stream.fail();
     log = SummariseLog(capture.Text());
   }
-  const std::string openmesh_said = log.empty() ? "" : " [OpenMesh: " + log + "]";
+  const std::string openmesh_said =
+      log.empty() ? "" : " [OpenMesh: " + log + "]";
 
   if (!read_ok) {
-    return Status::Error("OpenMesh's " + extension +
-                         " reader rejected the file after reading " +
-                         std::to_string(soup.n_vertices()) + " vertices and " +
-                         std::to_string(soup.n_faces()) + " faces" +
-                         openmesh_said);
+    return Status::Error(
+        "OpenMesh's " + extension + " reader rejected the file after reading " +
+        std::to_string(soup.n_vertices()) + " vertices and " +
+        std::to_string(soup.n_faces()) + " faces" + openmesh_said);
   }
   if (!soup.error_.empty()) return Status::Error(soup.error_ + openmesh_said);
   const std::string delivered =
@@ -1312,12 +1308,12 @@ Status LoadMeshOrError(const std::string& path, Mesh* mesh) {
   }
   if ((census.vertex_count_exact && soup.n_vertices() != census.vertex_count) ||
       soup.n_faces() != census.face_count) {
-    return Status::Error(
-        "the file holds " +
-        (census.vertex_count_exact ? std::to_string(census.vertex_count)
-                                   : std::string("?")) +
-        " vertices and " + std::to_string(census.face_count) + " faces, but " +
-        delivered + openmesh_said);
+    return Status::Error("the file holds " +
+                         (census.vertex_count_exact
+                              ? std::to_string(census.vertex_count)
+                              : std::string("?")) +
+                         " vertices and " + std::to_string(census.face_count) +
+                         " faces, but " + delivered + openmesh_said);
   }
   const std::string problem = CheckSoup(soup);
   if (!problem.empty()) return Status::Error(problem + openmesh_said);

@@ -3,12 +3,14 @@
 // Formats, chosen by the file name's extension (case-insensitive):
 //   .ply  ASCII, binary little- or big-endian
 //   .obj  Wavefront OBJ: "v", "vn" and "f" (materials, texture coordinates,
-//         lines and points are ignored)
+//         lines and points are ignored; OpenMesh still opens an "mtllib",
+//         relative to the working directory, and a missing one becomes a
+//         warning)
 //   .off  ASCII or "OFF BINARY", optionally NOFF with normals
 //   .stl  ASCII or binary (binary when the size is exactly 84 + 50 n bytes
 //         for the n triangles the header declares, as OpenMesh decides)
-// and each of them with a further .xz suffix, decompressed in memory
-// (at most kMaxMeshFileBytes after decompression).
+// and each of them with a further .xz suffix, decompressed in memory. At
+// most kMaxMeshFileBytes, before and after decompression.
 //
 // What the mesh holds:
 // - Vertices in file order, none dropped or merged, except STL: it stores
@@ -41,7 +43,9 @@
 // OpenMesh's messages (omerr, omlog, omout) are captured while it reads:
 // they go into the error message, or into Mesh::warnings on success, not to
 // the terminal. OpenMesh's readers are not thread-safe (they keep per-read
-// state in global singletons), so LoadMesh serialises its calls into them.
+// state in global singletons), so LoadMesh serialises its calls into them;
+// OpenMesh used elsewhere in the process during a load is not serialised, and
+// its messages from that time land in the load's capture.
 #ifndef VPSIM_WORKLOADS_MESH_LOADER_H_
 #define VPSIM_WORKLOADS_MESH_LOADER_H_
 

@@ -1,0 +1,171 @@
+// Simulator speed: nanoseconds per simulated vertex for a whole bunny frame
+// (API draw, planning, quantisation, bit packing, the chip's unpack,
+// fixed-point transform, clip/divide/viewport and statistics), beside a plain
+// float 4x4 transform loop over the same vertices in the same run. The ratio
+// of the two medians is printed at the end.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "vpsim/vp.h"
+#include "workloads/mesh_loader.h"
+
+namespace {
+
+const vpsim::Mesh& BenchMesh() {
+  static vpsim::Mesh mesh = [] {
+    std::string path = std::string(VPSIM_SHARED_MESHES) + "/stanford_bunny_bun_zipper.ply.xz";
+    if (!std::filesystem::exists(path)) {
+      path = std::string(VPSIM_SOURCE_DIR) + "/data/meshes/stanford_bunny_bun_zipper_res3.ply.xz";
+    }
+    vpsim::Mesh m;
+    const vpsim::Status s = vpsim::LoadMesh(path, &m);
+    if (!s.ok()) {
+      std::fprintf(stderr, "%s\n", s.message().c_str());
+      std::abort();
+    }
+    return m;
+  }();
+  return mesh;
+}
+
+// A view of the bunny filling a 1024x1024 window (as vpsim run's frame 0).
+void ViewMatrices(const vpsim::Mesh& mesh, double projection[16], double modelview[16]) {
+  double lo[3] = {1e30, 1e30, 1e30}, hi[3] = {-1e30, -1e30, -1e30};
+  for (size_t i = 0; i < mesh.vertex_count(); ++i) {
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], double(mesh.positions[3 * i + a]));
+      hi[a] = std::max(hi[a], double(mesh.positions[3 * i + a]));
+    }
+  }
+  double c[3], r = 0;
+  for (int a = 0; a < 3; ++a) {
+    c[a] = 0.5 * (lo[a] + hi[a]);
+    r += 0.25 * (hi[a] - lo[a]) * (hi[a] - lo[a]);
+  }
+  r = std::sqrt(r);
+  const double d = 2 * r, n = 0.5 * (d - r), f = 100 * n, t = n * std::tan(M_PI / 6);
+  for (int i = 0; i < 16; ++i) projection[i] = modelview[i] = 0;
+  projection[0] = n / t;
+  projection[5] = n / t;
+  projection[10] = -(f + n) / (f - n);
+  projection[11] = -1;
+  projection[14] = -2 * f * n / (f - n);
+  modelview[0] = modelview[5] = modelview[10] = modelview[15] = 1;
+  modelview[12] = -c[0];
+  modelview[13] = -c[1];
+  modelview[14] = -c[2] - d;
+}
+
+void BM_PlainFloatTransform(benchmark::State& state) {
+  const vpsim::Mesh& mesh = BenchMesh();
+  double p[16], mv[16];
+  ViewMatrices(mesh, p, mv);
+  float m[16];
+  for (int col = 0; col < 4; ++col) {
+    for (int row = 0; row < 4; ++row) {
+      double s = 0;
+      for (int k = 0; k < 4; ++k) s += p[k * 4 + row] * mv[col * 4 + k];
+      m[col * 4 + row] = float(s);
+    }
+  }
+  const size_t n = mesh.vertex_count();
+  std::vector<float> out(4 * n);
+  const float* v = mesh.positions.data();
+  for (auto _ : state) {
+    for (size_t i = 0; i < n; ++i) {
+      const float x = v[3 * i], y = v[3 * i + 1], z = v[3 * i + 2];
+      for (int row = 0; row < 4; ++row) {
+        out[4 * i + row] = m[row] * x + m[4 + row] * y + m[8 + row] * z + m[12 + row];
+      }
+    }
+    benchmark::DoNotOptimize(out.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["ns_per_vertex"] = benchmark::Counter(
+      double(n) * double(state.iterations()),
+      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+void BM_SimulatedFrame(benchmark::State& state, VPenum mode) {
+  const vpsim::Mesh& mesh = BenchMesh();
+  double p[16], mv[16];
+  ViewMatrices(mesh, p, mv);
+  VPcontext* context = vpCreateContext();
+  vpMakeCurrent(context);
+  VPuint buffers[2];
+  vpGenBuffers(2, buffers);
+  vpBindBuffer(VP_ARRAY_BUFFER, buffers[0]);
+  vpBufferData(VP_ARRAY_BUFFER, VPsizeiptr(mesh.positions.size() * 4), mesh.positions.data(),
+               VP_STATIC_DRAW);
+  vpBindBuffer(VP_ELEMENT_ARRAY_BUFFER, buffers[1]);
+  vpBufferData(VP_ELEMENT_ARRAY_BUFFER, VPsizeiptr(mesh.indices.size() * 4),
+               mesh.indices.data(), VP_STATIC_DRAW);
+  vpEnableClientState(VP_VERTEX_ARRAY);
+  vpVertexPointer(3, VP_FLOAT, 0, nullptr);
+  vpViewport(0, 0, 1024, 1024);
+  vpHint(VP_PRECISION_MODE, mode);
+  vpMatrixMode(VP_PROJECTION);
+  vpLoadMatrixd(p);
+  vpMatrixMode(VP_MODELVIEW);
+  vpLoadMatrixd(mv);
+  for (auto _ : state) {
+    vpDrawElements(VP_TRIANGLES, VPsizei(mesh.indices.size()), VP_UNSIGNED_INT, nullptr);
+    vpSwapBuffers();
+  }
+  if (vpGetError() != VP_NO_ERROR) state.SkipWithError(vpGetErrorMessage());
+  VPframestats s;
+  vpGetFrameStats(&s);
+  state.counters["bits"] = s.bits_per_coordinate;
+  state.counters["ns_per_vertex"] = benchmark::Counter(
+      double(mesh.vertex_count()) * double(state.iterations()),
+      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  vpDestroyContext(context);
+}
+
+BENCHMARK(BM_PlainFloatTransform)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_SimulatedFrame, uniform_fixed, VPenum(VP_UNIFORM_FIXED))
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_SimulatedFrame, float32, VPenum(VP_FLOAT32))->Unit(benchmark::kMicrosecond);
+
+// Collects the median ns/vertex of each benchmark and prints the ratios.
+class RatioReporter : public benchmark::ConsoleReporter {
+ public:
+  void ReportRuns(const std::vector<Run>& runs) override {
+    ConsoleReporter::ReportRuns(runs);
+    for (const Run& run : runs) {
+      if (run.run_type == Run::RT_Aggregate && run.aggregate_name != "median") continue;
+      auto it = run.counters.find("ns_per_vertex");
+      if (it != run.counters.end()) {
+        medians_[run.run_name.str()] = it->second.value * 1e9;
+      }
+    }
+  }
+  void Finalize() override {
+    ConsoleReporter::Finalize();
+    const auto base = medians_.find("BM_PlainFloatTransform");
+    if (base == medians_.end()) return;
+    std::printf("\nns per vertex (median) and ratio to the plain float loop:\n");
+    for (const auto& [name, ns] : medians_) {
+      std::printf("  %-40s %9.2f ns  %7.2fx\n", name.c_str(), ns, ns / base->second);
+    }
+  }
+
+ private:
+  std::map<std::string, double> medians_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  RatioReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  benchmark::Shutdown();
+  return 0;
+}

@@ -1,0 +1,112 @@
+// End to end: `vpsim run` on a mesh, through the driver API, the chip model and
+// the reference, as the README's main job runs it.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <filesystem>
+
+#include "tools/run_command.h"
+
+namespace vpsim {
+namespace {
+
+RunResult RunOrDie(RunOptions options) {
+  options.out_dir = "";
+  options.quiet = true;
+  RunResult result;
+  const Status s = vpsim::Run(options, &result);
+  EXPECT_TRUE(s.ok()) << s.message();
+  return result;
+}
+
+void ExpectGuaranteeAndSavings(const RunResult& result) {
+  ASSERT_FALSE(result.frames.empty());
+  for (const FrameResult& f : result.frames) {
+    SCOPED_TRACE("frame " + std::to_string(f.frame));
+    EXPECT_EQ(f.error.over_tolerance, 0u);
+    EXPECT_GT(f.error.compared, 0u);
+    EXPECT_EQ(f.error.clip_mismatches, 0u);
+    EXPECT_LT(f.stats.bus_bytes, f.stats.float32_bus_bytes);
+    EXPECT_LT(f.stats.frame_cycles, f.stats.float32_frame_cycles);
+  }
+}
+
+TEST(RunE2E, BundledMeshMeetsToleranceWithFewerBytesAndCycles) {
+  RunOptions options;
+  options.frames = 12;
+  ExpectGuaranteeAndSavings(RunOrDie(options));
+}
+
+TEST(RunE2E, SubPixelToleranceAndSmallObject) {
+  RunOptions options;
+  options.frames = 6;
+  options.tolerance_px = 0.25;
+  options.distance_scale = 5;
+  const RunResult result = RunOrDie(options);
+  for (const FrameResult& f : result.frames) {
+    EXPECT_EQ(f.error.over_tolerance, 0u) << "frame " << f.frame;
+    EXPECT_LE(f.error.max_px, 0.25);
+  }
+}
+
+TEST(RunE2E, DeterministicStatistics) {
+  RunOptions options;
+  options.frames = 3;
+  const RunResult a = RunOrDie(options);
+  const RunResult b = RunOrDie(options);
+  ASSERT_EQ(a.frames.size(), b.frames.size());
+  for (size_t i = 0; i < a.frames.size(); ++i) {
+    EXPECT_EQ(std::memcmp(&a.frames[i].stats, &b.frames[i].stats, sizeof(VPframestats)), 0);
+    EXPECT_EQ(a.frames[i].error.max_px, b.frames[i].error.max_px);
+  }
+}
+
+TEST(RunE2E, Float32ModeHasNoSavings) {
+  RunOptions options;
+  options.frames = 2;
+  options.mode = "float32";
+  const RunResult result = RunOrDie(options);
+  for (const FrameResult& f : result.frames) {
+    EXPECT_EQ(f.stats.bus_bytes, f.stats.float32_bus_bytes);
+    EXPECT_EQ(f.stats.frame_cycles, f.stats.float32_frame_cycles);
+    EXPECT_EQ(f.error.over_tolerance, 0u);
+  }
+}
+
+TEST(RunE2E, BadInputsAreErrorsNamingTheInput) {
+  RunOptions options;
+  options.out_dir = "";
+  options.quiet = true;
+  RunResult result;
+  options.mesh = "/nonexistent/mesh.ply";
+  Status s = vpsim::Run(options, &result);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("/nonexistent/mesh.ply"), std::string::npos) << s.message();
+
+  options.mesh = "";
+  options.chip = "no-such-chip";
+  s = vpsim::Run(options, &result);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("no-such-chip"), std::string::npos) << s.message();
+
+  const char* argv[] = {"run", "--frames", "zero"};
+  bool help = false;
+  s = ParseRunOptions(3, argv, &options, &help);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("--frames"), std::string::npos) << s.message();
+}
+
+// The acceptance run: the full Stanford bunny at 1 px. The shared mesh
+// folder sits beside the project; without it the test says so.
+TEST(RunE2E, FullStanfordBunny) {
+  const std::string path =
+      std::string(VPSIM_SHARED_MESHES) + "/stanford_bunny_bun_zipper.ply.xz";
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " not present";
+  RunOptions options;
+  options.mesh = path;
+  options.frames = 4;
+  ExpectGuaranteeAndSavings(RunOrDie(options));
+}
+
+}  // namespace
+}  // namespace vpsim
