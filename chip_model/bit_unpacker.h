@@ -5,10 +5,16 @@
 // Bounds: it never reads outside [data, data + size). A field that would need
 // bits past the end reads as 0 and sets overrun(); from then on every field
 // reads as 0 and overrun() stays set. Callers check it once after a loop
-// instead of once per field, which keeps the per-field cost at a shift, a
-// mask and one refill branch (taken once per 32 bits).
-// The stream decoder validates a block's size before unpacking it, so there an
-// overrun is a bug and is CHECKed.
+// instead of once per field. The stream decoder validates a block's size
+// before unpacking it, so there an overrun is a bug and is CHECKed.
+//
+// Cost: GetUnsigned()/GetSigned() are a shift, a mask and a refill branch
+// (taken once per 32 bits) with the state in the object. The bulk calls
+// GetSignedInterleaved3() and GetUnsignedArray() are the per-vertex path:
+// whole groups of 32 vertices (or 32 indices) from a word boundary, which
+// the span holds in full, go through a kernel specialised per width (every
+// shift a constant, no loop-carried bit count, bit_unpacker.cpp); the rest
+// goes through GetSigned()/GetUnsigned().
 #ifndef VPSIM_CHIP_MODEL_BIT_UNPACKER_H_
 #define VPSIM_CHIP_MODEL_BIT_UNPACKER_H_
 
@@ -65,8 +71,7 @@ class BitUnpacker {
       next_ += 4;
       available_bits_ += 32;
     }
-    const uint32_t field =
-        uint32_t(accumulator_ & ((uint64_t{1} << bits) - 1));
+    const uint32_t field = uint32_t(accumulator_ & ((uint64_t{1} << bits) - 1));
     accumulator_ >>= bits;
     available_bits_ -= bits;
     return field;
@@ -79,6 +84,14 @@ class BitUnpacker {
     // arithmetic, so this is the sign extension on every compiler.
     return int32_t(GetUnsigned(bits) << unused) >> unused;
   }
+
+  // a[i], b[i], c[i] for i < count from fields a0 b0 c0 a1 ... of `bits`
+  // (1..32) bits, sign-extended: the interleaving of kVertexBlock into SoA
+  // arrays of `count` entries each.
+  void GetSignedInterleaved3(int bits, size_t count, int32_t* a, int32_t* b,
+                             int32_t* c);
+  // out[i] for i < count, unsigned fields of `bits` (1..32) bits.
+  void GetUnsignedArray(int bits, size_t count, uint32_t* out);
 
   bool overrun() const { return overrun_; }
 

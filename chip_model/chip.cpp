@@ -25,23 +25,18 @@ uint64_t Float32VertexBlockBytes(uint64_t count) {
 }  // namespace
 
 void FrameOutput::Clear() {
-  x.clear();
-  y.clear();
-  z.clear();
-  w.clear();
-  clipped.clear();
-  bits.clear();
+  count_ = 0;
   indices.clear();
   draws.clear();
 }
 
 void FrameOutput::Resize(size_t vertices) {
-  x.resize(vertices);
-  y.resize(vertices);
-  z.resize(vertices);
-  w.resize(vertices);
-  clipped.resize(vertices);
-  bits.resize(vertices);
+  if (vertices > x.size()) {
+    for (auto* v : {&x, &y, &z, &w}) v->resize(vertices);
+    clipped.resize(vertices);
+    bits.resize(vertices);
+  }
+  count_ = vertices;
 }
 
 Chip::Chip(const ChipConfig& config) : config_(config) {

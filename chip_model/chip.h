@@ -34,7 +34,10 @@ struct DrawRecord {
   uint32_t index_count = 0;   // 0: non-indexed
 };
 
-// The chip's output for one frame, structure of arrays, in draw order.
+// The chip's output for one frame, structure of arrays, in draw order. The
+// arrays keep their storage from frame to frame (they may be longer than
+// vertex_count(); only the first vertex_count() entries are the frame's), so a
+// frame does not pay for clearing and refilling them.
 struct FrameOutput {
   std::vector<double> x, y, z, w;  // window x, y (pixels), z (depth), clip w
   std::vector<uint8_t> clipped;    // 1: outside the view volume
@@ -43,7 +46,10 @@ struct FrameOutput {
   std::vector<DrawRecord> draws;
   void Clear();
   void Resize(size_t vertices);
-  size_t vertex_count() const { return x.size(); }
+  size_t vertex_count() const { return count_; }
+
+ private:
+  size_t count_ = 0;
 };
 
 class Chip {

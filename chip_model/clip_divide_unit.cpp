@@ -10,9 +10,20 @@ namespace {
 
 __extension__ using int128 = __int128;
 
-// |v| * 2^shift compared exactly with w * 2^w_shift (both shifts >= 0).
+// |v| * 2^shift compared exactly with w * 2^w_shift (both shifts >= 0), in
+// int64 when |v|, w < 2^35 and the shifts are small, else in int128.
 inline bool WithinW(int64_t v, int v_shift, int64_t w, int w_shift) {
-  const int128 a = int128(v < 0 ? -v : v) << v_shift;
+  const int64_t magnitude = v < 0 ? -v : v;
+  if (v_shift <= 27 && w_shift <= 27 && magnitude < (int64_t{1} << 35) &&
+      w < (int64_t{1} << 35)) {
+    return (magnitude << v_shift) <= (w << w_shift);
+  }
+  // Row exponents can differ by far more than 64 (a tiny object on the view
+  // axis, a very narrow view). With |v|, w < 2^63 and w > 0, a shift of 64 or
+  // more decides alone; smaller ones cannot overflow int128.
+  if (v_shift >= 64) return magnitude == 0;
+  if (w_shift >= 64) return true;
+  const int128 a = int128(magnitude) << v_shift;
   const int128 b = int128(w) << w_shift;
   return a <= b;
 }
@@ -20,15 +31,17 @@ inline bool WithinW(int64_t v, int v_shift, int64_t w, int w_shift) {
 // round(n * 2^d / w), ties away from zero, for w > 0 and |n 2^d / w| < 2^52.
 // The divider is modelled as exact. A double quotient gives an estimate that
 // is off by at most one; the exact integer check corrects it, so the result
-// never depends on double rounding. `pow2_d` is 2^d, precomputed per batch.
+// never depends on double rounding. `pow2_d` is 2^d, precomputed per batch,
+// and `inv_w` is 1/w in double, shared by a vertex's three quotients.
 // Fast path in int64 when the operands are small enough (|n 2^d| <= 2^55 for
 // a vertex inside the volume, w < 2^35): den < 2^61 keeps every product below
 // 2^63.
-inline int64_t RoundedQuotient(int64_t n, int d, double pow2_d, int64_t w) {
+inline int64_t RoundedQuotient(int64_t n, int d, double pow2_d, int64_t w,
+                               double inv_w) {
   if (n == 0) return 0;
   if (d < -62) return 0;  // |n 2^d| < 2^55 2^-62 < 1/2 <= w/2
   const uint64_t a_small = uint64_t(n < 0 ? -n : n);
-  const double estimate = std::fabs(double(n) * pow2_d / double(w));
+  const double estimate = std::fabs(double(n) * pow2_d * inv_w);
   if (d >= 0 ? (d <= 8 && a_small < (uint64_t{1} << 54)) : (d >= -26)) {
     const int64_t a = int64_t(a_small << (d >= 0 ? d : 0));
     const int64_t den = d >= 0 ? w : w << -d;
@@ -97,14 +110,15 @@ size_t ClipDivideViewportFixed(const FixedTransform& t, const Viewport& vp,
       continue;
     }
     out.clipped[i] = 0;
+    const double inv_w = 1.0 / double(w);
     out.x[i] =
-        double(x_offset + RoundedQuotient(x_scale * clip.x[i], dx, pow2_dx, w)) *
+        double(x_offset + RoundedQuotient(x_scale * clip.x[i], dx, pow2_dx, w, inv_w)) *
         window_lsb;
     out.y[i] =
-        double(y_offset + RoundedQuotient(y_scale * clip.y[i], dy, pow2_dy, w)) *
+        double(y_offset + RoundedQuotient(y_scale * clip.y[i], dy, pow2_dy, w, inv_w)) *
         window_lsb;
     out.z[i] =
-        double(z_offset + RoundedQuotient(z_scale * clip.z[i], dz, pow2_dz, w)) *
+        double(z_offset + RoundedQuotient(z_scale * clip.z[i], dz, pow2_dz, w, inv_w)) *
         depth_lsb;
   }
   return clipped;

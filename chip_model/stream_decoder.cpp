@@ -53,15 +53,13 @@ bool IsKnownOpcode(uint16_t value) {
 std::string Name(const Packet& packet) {
   return IsKnownOpcode(static_cast<uint16_t>(packet.opcode))
              ? ToString(packet.opcode)
-             : "opcode " +
-                   std::to_string(static_cast<uint16_t>(packet.opcode));
+             : "opcode " + std::to_string(static_cast<uint16_t>(packet.opcode));
 }
 
 Status RequireAuxZero(const Packet& packet) {
   if (packet.aux != 0) {
     return Fail(packet.offset, Name(packet) + " aux is " +
-                                   std::to_string(packet.aux) +
-                                   ", must be 0");
+                                   std::to_string(packet.aux) + ", must be 0");
   }
   return Status::Ok();
 }
@@ -134,8 +132,8 @@ Status ValidateVertexBlock(const Packet& packet) {
   const uint64_t count = LoadLittleEndian32(packet.payload);
   // 64-bit: 3 * (2^32 - 1) * 32 bits does not fit 32.
   const uint64_t field_bits = is_float ? 0 : 3 * count * uint64_t(bits);
-  const uint64_t needed =
-      kVertexPrefixBytes + (is_float ? 12 * count : 4 * CeilDiv(field_bits, 32));
+  const uint64_t needed = kVertexPrefixBytes +
+                          (is_float ? 12 * count : 4 * CeilDiv(field_bits, 32));
   if (packet.payload_bytes != needed) {
     return Fail(packet.offset,
                 "kVertexBlock of " + std::to_string(count) + " vertices at " +
@@ -150,8 +148,8 @@ Status ValidateVertexBlock(const Packet& packet) {
 Status ValidateIndexBlock(const Packet& packet) {
   const int bits = packet.aux;
   if (bits < 1 || bits > 32) {
-    return Fail(packet.offset, "kIndexBlock bits " + std::to_string(bits) +
-                                   " outside 1..32");
+    return Fail(packet.offset,
+                "kIndexBlock bits " + std::to_string(bits) + " outside 1..32");
   }
   if (packet.payload_bytes < kIndexPrefixBytes) {
     return Fail(packet.offset, "kIndexBlock payload_bytes " +
@@ -162,11 +160,11 @@ Status ValidateIndexBlock(const Packet& packet) {
   const uint64_t field_bits = count * uint64_t(bits);
   const uint64_t needed = kIndexPrefixBytes + 4 * CeilDiv(field_bits, 32);
   if (packet.payload_bytes != needed) {
-    return Fail(packet.offset,
-                "kIndexBlock of " + std::to_string(count) + " indices at " +
-                    std::to_string(bits) + " bits needs payload_bytes " +
-                    std::to_string(needed) + ", header says " +
-                    std::to_string(packet.payload_bytes));
+    return Fail(packet.offset, "kIndexBlock of " + std::to_string(count) +
+                                   " indices at " + std::to_string(bits) +
+                                   " bits needs payload_bytes " +
+                                   std::to_string(needed) + ", header says " +
+                                   std::to_string(packet.payload_bytes));
   }
   return RequireZeroPadding(packet, field_bits);
 }
@@ -197,9 +195,9 @@ Status ValidatePacket(const Packet& packet) {
       if (Status s = RequireAuxZero(packet); !s.ok()) return s;
       return RequirePayloadBytes(packet, 0);
   }
-  return Fail(packet.offset,
-              "unknown opcode " +
-                  std::to_string(static_cast<uint16_t>(packet.opcode)));
+  return Fail(
+      packet.offset,
+      "unknown opcode " + std::to_string(static_cast<uint16_t>(packet.opcode)));
 }
 
 // The payload decoders take any Packet, so they re-validate it: a packet that
@@ -265,9 +263,9 @@ Status StreamDecoder::Next(Packet* packet) {
   VPSIM_CHECK_MSG(offset_ < size_, "StreamDecoder::Next() at the end");
   const size_t remaining = size_ - offset_;
   if (remaining < kHeaderBytes) {
-    error_ = Fail(offset_, "truncated packet header: " +
-                               std::to_string(remaining) + " of " +
-                               std::to_string(kHeaderBytes) + " bytes");
+    error_ =
+        Fail(offset_, "truncated packet header: " + std::to_string(remaining) +
+                          " of " + std::to_string(kHeaderBytes) + " bytes");
     return error_;
   }
   const uint8_t* header = data_ + offset_;
@@ -281,18 +279,18 @@ Status StreamDecoder::Next(Packet* packet) {
   if (!IsKnownOpcode(opcode)) {
     error_ = Fail(offset_, "unknown opcode " + std::to_string(opcode));
   } else if (packets_ == 0 && p.opcode != Opcode::kStreamBegin) {
-    error_ = Fail(offset_, std::string("first packet is ") +
-                               ToString(p.opcode) +
-                               ", a stream starts with kStreamBegin");
+    error_ =
+        Fail(offset_, std::string("first packet is ") + ToString(p.opcode) +
+                          ", a stream starts with kStreamBegin");
   } else if (p.payload_bytes % 4 != 0) {
     error_ = Fail(offset_, Name(p) + " payload_bytes " +
                                std::to_string(p.payload_bytes) +
                                " is not a multiple of 4");
   } else if (p.payload_bytes > remaining - kHeaderBytes) {
-    error_ = Fail(offset_, "truncated " + Name(p) + " payload: " +
-                               std::to_string(remaining - kHeaderBytes) +
-                               " of " + std::to_string(p.payload_bytes) +
-                               " bytes");
+    error_ = Fail(offset_,
+                  "truncated " + Name(p) +
+                      " payload: " + std::to_string(remaining - kHeaderBytes) +
+                      " of " + std::to_string(p.payload_bytes) + " bytes");
   } else {
     error_ = ValidatePacket(p);
   }
@@ -333,22 +331,17 @@ Status UnpackFixedVertices(const Packet& packet, int32_t* x, int32_t* y,
                 "kVertexBlock is float32, not fixed point (use "
                 "UnpackFloatVertices)");
   }
-  VPSIM_CHECK(view.count == 0 || (x != nullptr && y != nullptr && z != nullptr));
+  VPSIM_CHECK(view.count == 0 ||
+              (x != nullptr && y != nullptr && z != nullptr));
   // The size check above guarantees 3 * count * bits bits are present.
   BitUnpacker unpacker(packet.payload + kVertexPrefixBytes,
                        packet.payload_bytes - kVertexPrefixBytes);
-  const int bits = view.bits;
-  for (uint32_t i = 0; i < view.count; ++i) {
-    x[i] = unpacker.GetSigned(bits);
-    y[i] = unpacker.GetSigned(bits);
-    z[i] = unpacker.GetSigned(bits);
-  }
+  unpacker.GetSignedInterleaved3(view.bits, view.count, x, y, z);
   VPSIM_CHECK(!unpacker.overrun());
   return Status::Ok();
 }
 
-Status UnpackFloatVertices(const Packet& packet, float* x, float* y,
-                           float* z) {
+Status UnpackFloatVertices(const Packet& packet, float* x, float* y, float* z) {
   VertexBlockView view;
   if (Status s = DecodeVertexBlockHeader(packet, &view); !s.ok()) return s;
   if (view.bits != stream::kFloat32Vertices) {
@@ -356,7 +349,8 @@ Status UnpackFloatVertices(const Packet& packet, float* x, float* y,
                                    "-bit fixed point, not float32 (use "
                                    "UnpackFixedVertices)");
   }
-  VPSIM_CHECK(view.count == 0 || (x != nullptr && y != nullptr && z != nullptr));
+  VPSIM_CHECK(view.count == 0 ||
+              (x != nullptr && y != nullptr && z != nullptr));
   // IEEE bit patterns are all valid floats; NaN and infinity pass through,
   // as they would through a float T&L unit.
   const uint8_t* p = packet.payload + kVertexPrefixBytes;
@@ -382,15 +376,15 @@ Status DecodeIndexBlock(const Packet& packet, std::vector<uint32_t>* indices) {
   uint32_t* out = indices->data();
   BitUnpacker unpacker(packet.payload + kIndexPrefixBytes,
                        packet.payload_bytes - kIndexPrefixBytes);
+  unpacker.GetUnsignedArray(bits, count, out);
+  VPSIM_CHECK(!unpacker.overrun());
   // base + field must not wrap (stream_format.h); track the largest field
-  // instead of branching on every index.
+  // instead of branching on every index (the loop vectorises).
   uint32_t max_field = 0;
   for (uint32_t i = 0; i < count; ++i) {
-    const uint32_t field = unpacker.GetUnsigned(bits);
-    max_field = std::max(max_field, field);
-    out[i] = base + field;
+    max_field = std::max(max_field, out[i]);
+    out[i] += base;
   }
-  VPSIM_CHECK(!unpacker.overrun());
   if (max_field > kMaxU32 - base) {
     uint32_t i = 0;
     while (out[i] >= base) ++i;  // the first that wrapped

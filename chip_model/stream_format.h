@@ -3,13 +3,18 @@
 //
 // Format version 1, little-endian throughout.
 //
-// A stream is a sequence of packets. Every packet is an 8-byte header
+// A stream is a sequence of packets, the first of them kStreamBegin (a later
+// kStreamBegin, as in two concatenated streams, is checked like the first).
+// Every packet is an 8-byte header
 //   u16 opcode | u16 aux | u32 payload_bytes
 // followed by payload_bytes of payload; payload_bytes is always a multiple of
 // 4 (packets stay 32-bit aligned; the zero bytes that make it so are padding,
-// counted as such).
+// counted as such) and exactly what the opcode and its counts need: no
+// trailing words. Packets are only 4-byte aligned, so an f64 may sit at 4 mod
+// 8: read fields with memcpy or byte loads, never through a cast pointer.
 //
-//   kStreamBegin   aux = 0   u32 magic 'VPS1' (0x31535056), u16 version, u16 0
+//   kStreamBegin   aux = 0   u32 magic 'VPS1' (0x31535056), u16 version,
+//                            u16 reserved = 0
 //   kSetTransform  aux = 0   16 x f64, column-major: clip coordinates from the
 //                            buffer's normalised coordinates (the driver folds
 //                            projection, modelview and the bounding-cube
@@ -26,16 +31,25 @@
 //   kIndexBlock    aux = bits per index (1..32)
 //                  u32 count, u32 base; then count indices, each (index - base)
 //                  as an unsigned `bits`-bit field packed LSB-first, zero
-//                  filled to a 32-bit boundary. Indices refer to the vertices
+//                  filled to a 32-bit boundary; base + field must not exceed
+//                  2^32 - 1 (it would wrap). Indices refer to the vertices
 //                  of the vertex blocks since the last kDraw, in order.
 //   kDraw          aux = primitive (1 = triangles)
 //                  u32 vertex_count, u32 index_count (0 for non-indexed)
 //   kEndFrame      aux = 0   no payload
 //
+// Counts are u32 and payload_bytes is a u32, so a block whose payload would
+// exceed 2^32 - 4 bytes cannot be sent in one packet (the encoder
+// CHECK-fails; the driver batches far below that, §7.1). Decoders compute
+// sizes from counts in 64 bits, so a huge count cannot wrap into a match.
+//
 // Decoders reject, with the byte offset and the reason: a truncated header or
-// payload, an unknown opcode, a bad magic or version, payload_bytes that does
-// not match what the opcode's counts require, bits outside their range, and a
-// nonzero padding bit.
+// payload, an unknown opcode, a first packet other than kStreamBegin, a bad
+// magic or version, a nonzero reserved field or aux where the format says 0,
+// a kDraw primitive other than kPrimitiveTriangles, payload_bytes that does
+// not match what the opcode's counts require, bits outside their range, a
+// nonzero padding bit, an index whose base + field wraps, and a non-finite
+// f64 in kSetTransform or kSetViewport (no fixed-point image exists for it).
 #ifndef VPSIM_CHIP_MODEL_STREAM_FORMAT_H_
 #define VPSIM_CHIP_MODEL_STREAM_FORMAT_H_
 

@@ -52,8 +52,17 @@ constexpr int64_t RoundDiv(int64_t num, int64_t den) {
   const bool negative = (num < 0) != (den < 0);
   const uint64_t n = num < 0 ? uint64_t(-num) : uint64_t(num);
   const uint64_t d = den < 0 ? uint64_t(-den) : uint64_t(den);
-  const uint64_t q = (n + d / 2) / d;  // |num| < 2^62, so n + d/2 cannot wrap
+  const uint64_t q = (n + d / 2) / d;  // n, d < 2^63: n + d/2 cannot wrap
   return negative ? -int64_t(q) : int64_t(q);
+}
+
+// round(x) to nearest, ties away from zero (as std::llround), for finite
+// |x| < 2^62, without llround's library call: the hot loops quantise every
+// vertex with it. x - trunc(x) is exact in double, so the tie test is too.
+inline int64_t RoundHalfAway(double x) {
+  const int64_t t = static_cast<int64_t>(x);  // truncates toward zero
+  const double fraction = x - static_cast<double>(t);
+  return t + (fraction >= 0.5) - (fraction <= -0.5);
 }
 
 // round(x * 2^scale_bits) into *raw if it fits `bits` (in [1, 63]); false
@@ -65,7 +74,7 @@ inline bool QuantizeRaw(double x, int scale_bits, int bits, int64_t* raw) {
       std::fabs(scaled) >= std::ldexp(1.0, bits)) {
     return false;
   }
-  const int64_t r = std::llround(scaled);  // ties away from zero
+  const int64_t r = RoundHalfAway(scaled);
   if (!FitsSigned(r, bits)) return false;
   *raw = r;
   return true;

@@ -1,8 +1,6 @@
 #include "driver/bit_packer.h"
 
-#include <algorithm>
 #include <array>
-#include <limits>
 #include <string>
 #include <utility>
 
@@ -107,9 +105,8 @@ uint8_t* PackDeltaGroups(size_t groups, const uint32_t* values, uint32_t base,
   return out;
 }
 
-using Interleaved3Kernel = uint8_t* (*)(size_t, const int32_t*,
-                                        const int32_t*, const int32_t*,
-                                        uint8_t*, uint32_t*);
+using Interleaved3Kernel = uint8_t* (*)(size_t, const int32_t*, const int32_t*,
+                                        const int32_t*, uint8_t*, uint32_t*);
 using DeltaKernel = uint8_t* (*)(size_t, const uint32_t*, uint32_t, uint8_t*,
                                  uint32_t*);
 
@@ -154,9 +151,9 @@ inline uint8_t* PutBranchFree(uint32_t field, int bits, uint8_t* p,
   for (size_t i = 0; i < count && message[0] == 'a'; ++i) {
     for (int k = 0; k < 3; ++k) {
       if (FitsSigned(arrays[k][i], bits)) continue;
-      message = "array " + std::to_string(k) + " element " +
-                std::to_string(i) + " = " + std::to_string(arrays[k][i]) +
-                " does not fit " + std::to_string(bits) + " bits";
+      message = "array " + std::to_string(k) + " element " + std::to_string(i) +
+                " = " + std::to_string(arrays[k][i]) + " does not fit " +
+                std::to_string(bits) + " bits";
       break;
     }
   }
@@ -233,8 +230,7 @@ void BitPacker::PutUnsignedDeltas(int bits, size_t count,
   int pending = pending_bits_;
   for (; i < count; ++i) {
     misfit |= DeltaMisfit(values[i], base, bits);
-    p = PutBranchFree((values[i] - base) & mask, bits, p, accumulator,
-                      pending);
+    p = PutBranchFree((values[i] - base) & mask, bits, p, accumulator, pending);
   }
   VPSIM_CHECK_MSG(misfit == 0, "unsigned field (value - base) does not fit");
   EndBulk(p, accumulator, pending, new_bits);

@@ -107,9 +107,9 @@ Status Driver::Draw(const DrawCall& call, uint32_t* sent_first,
       // NaN fails every comparison, so it is caught here too.
       finite_and_inside &= std::fabs(x) < limit && std::fabs(y) < limit &&
                            std::fabs(z) < limit;
-      qx_[i] = int32_t(std::llround(finite_and_inside ? x : 0.0));
-      qy_[i] = int32_t(std::llround(finite_and_inside ? y : 0.0));
-      qz_[i] = int32_t(std::llround(finite_and_inside ? z : 0.0));
+      qx_[i] = int32_t(RoundHalfAway(finite_and_inside ? x : 0.0));
+      qy_[i] = int32_t(RoundHalfAway(finite_and_inside ? y : 0.0));
+      qz_[i] = int32_t(RoundHalfAway(finite_and_inside ? z : 0.0));
     }
     if (!finite_and_inside) {
       for (uint32_t i = 0; i < count; ++i) {

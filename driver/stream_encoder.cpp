@@ -3,12 +3,9 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
-#include <cstring>
 #include <limits>
-#include <string>
 
 #include "core/check.h"
-#include "core/fixed_point.h"
 #include "driver/bit_packer.h"
 
 namespace vpsim {
@@ -26,15 +23,14 @@ constexpr uint64_t kIndexPrefixBytes = 8;
 }  // namespace
 
 uint64_t VertexBlockBytes(int bits, size_t count) {
-  VPSIM_CHECK(bits == stream::kFloat32Vertices ||
-              (bits >= stream::kMinVertexBits &&
-               bits <= stream::kMaxVertexBits));
+  VPSIM_CHECK(
+      bits == stream::kFloat32Vertices ||
+      (bits >= stream::kMinVertexBits && bits <= stream::kMaxVertexBits));
   VPSIM_CHECK(count <= kMaxU32);  // the format's count is a u32
   const uint64_t n = count;
-  const uint64_t body =
-      bits == stream::kFloat32Vertices
-          ? 12 * n
-          : 4 * CeilDiv(3 * n * uint64_t(bits), 32);
+  const uint64_t body = bits == stream::kFloat32Vertices
+                            ? 12 * n
+                            : 4 * CeilDiv(3 * n * uint64_t(bits), 32);
   return stream::kHeaderBytes + kVertexPrefixBytes + body;
 }
 
@@ -100,9 +96,8 @@ void StreamEncoder::SetTransform(const double clip_from_normalized[16]) {
   counts_.commands += 16 * 8;
 }
 
-void StreamEncoder::SetViewport(double x, double y, double width,
-                                double height, double depth_near,
-                                double depth_far) {
+void StreamEncoder::SetViewport(double x, double y, double width, double height,
+                                double depth_near, double depth_far) {
   const double values[6] = {x, y, width, height, depth_near, depth_far};
   for (double v : values) {
     VPSIM_CHECK_MSG(std::isfinite(v), "non-finite viewport value");
@@ -114,8 +109,7 @@ void StreamEncoder::SetViewport(double x, double y, double width,
 
 void StreamEncoder::VertexBlockFixed(int bits, size_t count, const int32_t* x,
                                      const int32_t* y, const int32_t* z) {
-  VPSIM_CHECK(bits >= stream::kMinVertexBits &&
-              bits <= stream::kMaxVertexBits);
+  VPSIM_CHECK(bits >= stream::kMinVertexBits && bits <= stream::kMaxVertexBits);
   VPSIM_CHECK(count == 0 || (x != nullptr && y != nullptr && z != nullptr));
   const uint64_t payload = VertexBlockBytes(bits, count) - stream::kHeaderBytes;
   PutHeader(stream::Opcode::kVertexBlock, uint16_t(bits), payload);
@@ -178,8 +172,6 @@ void StreamEncoder::Draw(uint32_t vertex_count, uint32_t index_count) {
   counts_.commands += 8;
 }
 
-void StreamEncoder::EndFrame() {
-  PutHeader(stream::Opcode::kEndFrame, 0, 0);
-}
+void StreamEncoder::EndFrame() { PutHeader(stream::Opcode::kEndFrame, 0, 0); }
 
 }  // namespace vpsim

@@ -9,10 +9,11 @@
 // the vertex count); the chip's decoder rejects the first and the command
 // processor the second.
 //
-// Cost: one pass over each SoA input array to CHECK the ranges (vectorisable
-// min/max), one pass to pack; the output buffer grows geometrically, so
-// encoding a frame into a reused encoder (Clear() keeps the capacity)
-// allocates nothing in the steady state.
+// Cost: one pass over the SoA inputs that packs and range-checks together
+// (driver/bit_packer.h; about 1-3 ns per vertex, 0.5 ns per index, measured
+// informally); the output buffer grows geometrically, so encoding a frame
+// into a reused encoder (Clear() keeps the capacity) allocates nothing in
+// the steady state.
 #ifndef VPSIM_DRIVER_STREAM_ENCODER_H_
 #define VPSIM_DRIVER_STREAM_ENCODER_H_
 
@@ -57,14 +58,16 @@ class StreamEncoder {
   // kStreamBegin: magic and version.
   void Begin();
   // kSetTransform: 16 doubles, column-major, clip coordinates from the
-  // block's normalised coordinates (raw / 2^(bits-1)). Must be finite (the
-  // decoder rejects a non-finite entry).
+  // block's normalised coordinates (raw / 2^(bits-1)). Must be finite
+  // (CHECKed; the decoder rejects a non-finite entry), so a NaN that a
+  // client loads must be caught as an API error before it gets here.
   void SetTransform(const double clip_from_normalized[16]);
   // kSetViewport: window x, y, width, height (pixels), depth range; finite.
   void SetViewport(double x, double y, double width, double height,
                    double depth_near, double depth_far);
   // kVertexBlock of `bits` (2..32) fixed-point raws, SoA: x[i], y[i], z[i]
-  // for i < count. Each raw must lie in MinRaw(bits)..MaxRaw(bits).
+  // for i < count. Each raw must lie in MinRaw(bits)..MaxRaw(bits); the
+  // CHECK names "array 0/1/2" (x/y/z) and the element.
   void VertexBlockFixed(int bits, size_t count, const int32_t* x,
                         const int32_t* y, const int32_t* z);
   // kVertexBlock of IEEE float32 coordinates (aux 0), SoA.
