@@ -4,6 +4,7 @@
 #include "vpsim/vp.h"
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <new>
 #include <string>
@@ -42,6 +43,40 @@ std::string Hex(VPenum e) {
   return text;
 }
 
+// A number for a message: integers without a fraction, NaN as "nan".
+std::string Number(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.9g", v);
+  return text;
+}
+
+// vpPrecisionf and vpPrecisioni: both take either pname; `call` names the one
+// the client made. The value is checked as given (a float VP_VERTEX_BITS must
+// be an integer: converting NaN or 1e20 to int is undefined, and 8.5 would
+// be silently truncated).
+void SetPrecision(Context* c, const char* call, VPenum pname, double value) {
+  if (pname == VP_SCREEN_TOLERANCE) {
+    // Below 2^-16 px the tolerance needs more than 32 bits on any screen.
+    if (!(value >= 1.0 / 65536.0) || !std::isfinite(value)) {
+      return Error(c, VP_INVALID_VALUE, std::string(call) + ": VP_SCREEN_TOLERANCE " +
+                                            Number(value) +
+                                            " (must be a finite >= 2^-16 px)");
+    }
+    c->precision.tolerance_px = value;
+    return;
+  }
+  if (pname == VP_VERTEX_BITS) {
+    if (!(value == 0 || (value >= 2 && value <= 32)) || value != std::floor(value)) {
+      return Error(c, VP_INVALID_VALUE, std::string(call) + ": VP_VERTEX_BITS " +
+                                            Number(value) +
+                                            " (0 = planned, or an integer 2..32)");
+    }
+    c->precision.fixed_bits = int(value);
+    return;
+  }
+  Error(c, VP_INVALID_ENUM, std::string(call) + ": pname " + Hex(pname));
+}
+
 template <typename T>
 Matrix4 ToMatrix(const T* m) {
   Matrix4 out;
@@ -54,12 +89,6 @@ bool AllFinite(const Matrix4& m) {
     if (!std::isfinite(v)) return false;
   }
   return true;
-}
-
-// Applies `m` to the current matrix by right-multiplication (GL's rule).
-void MultCurrent(Context* c, const Matrix4& m) {
-  Matrix4& top = c->current_stack().top();
-  top = Multiply(top, m);
 }
 
 BufferObject* Bound(Context* c, VPenum target) {
@@ -223,11 +252,18 @@ static void LoadMatrix(const char* call, const Matrix4& m, bool mult) {
   if (!AllFinite(m)) {
     return Error(c, VP_INVALID_VALUE, std::string(call) + ": matrix has a non-finite entry");
   }
-  if (mult) {
-    MultCurrent(c, m);
-  } else {
+  if (!mult) {
     c->current_stack().top() = m;
+    return;
   }
+  // Right-multiplication (GL's rule). Finite factors can still overflow; an
+  // infinite matrix would reach the chip, which CHECKs its transform.
+  const Matrix4 product = Multiply(c->current_stack().top(), m);
+  if (!AllFinite(product)) {
+    return Error(c, VP_INVALID_VALUE,
+                 std::string(call) + ": the product with the current matrix overflows");
+  }
+  c->current_stack().top() = product;
 }
 
 void vpLoadMatrixf(const VPfloat* m) {
@@ -333,7 +369,9 @@ void vpViewport(VPint x, VPint y, VPsizei width, VPsizei height) {
                      std::to_string(height) + " outside [1, " +
                      std::to_string(VP_MAX_VIEWPORT_DIM) + "]");
   }
-  if (std::abs(x) > VP_MAX_VIEWPORT_DIM || std::abs(y) > VP_MAX_VIEWPORT_DIM) {
+  // Not std::abs: abs(INT_MIN) is undefined (in practice negative, and passed).
+  if (x < -VP_MAX_VIEWPORT_DIM || x > VP_MAX_VIEWPORT_DIM || y < -VP_MAX_VIEWPORT_DIM ||
+      y > VP_MAX_VIEWPORT_DIM) {
     return Error(c, VP_INVALID_VALUE, "vpViewport: x or y beyond +-" +
                                           std::to_string(VP_MAX_VIEWPORT_DIM));
   }
@@ -346,8 +384,12 @@ void vpViewport(VPint x, VPint y, VPsizei width, VPsizei height) {
 void vpDepthRange(VPdouble n, VPdouble f) {
   Context* c = Current("vpDepthRange");
   if (!c) return;
-  if (!(n >= 0 && n <= 1 && f >= 0 && f <= 1)) {
-    return Error(c, VP_INVALID_VALUE, "vpDepthRange: values must lie in [0, 1]");
+  const bool near_ok = n >= 0 && n <= 1;
+  if (!near_ok || !(f >= 0 && f <= 1)) {
+    return Error(c, VP_INVALID_VALUE,
+                 std::string("vpDepthRange: ") +
+                     (near_ok ? "far_val " + Number(f) : "near_val " + Number(n)) +
+                     " outside [0, 1]");
   }
   c->viewport.depth_near = n;
   c->viewport.depth_far = f;
@@ -431,6 +473,14 @@ void vpDeleteBuffers(VPsizei n, const VPuint* buffers) {
     c->buffers.erase(id);
     if (c->array_buffer == id) c->array_buffer = 0;
     if (c->element_buffer == id) c->element_buffer = 0;
+    // GL 2.1 §2.9: every binding to a deleted buffer is reset, the vertex
+    // array's too, so a buffer later made under the same name is not drawn
+    // from. The pointer was an offset into the buffer; it is cleared so that a
+    // draw is VP_INVALID_OPERATION instead of a read at address `offset`.
+    if (c->vertex_array.buffer == id) {
+      c->vertex_array.buffer = 0;
+      c->vertex_array.pointer = nullptr;
+    }
   }
 }
 
@@ -497,8 +547,10 @@ void vpBufferSubData(VPenum target, VPintptr offset, VPsizeiptr size, const void
   }
   if (size_t(offset) > buffer->data.size() ||
       size_t(size) > buffer->data.size() - size_t(offset)) {
+    // The end in size_t: offset + size can overflow VPintptr (undefined).
     return Error(c, VP_INVALID_VALUE, "vpBufferSubData: range [" + std::to_string(offset) +
-                                          ", " + std::to_string(offset + size) +
+                                          ", " +
+                                          std::to_string(size_t(offset) + size_t(size)) +
                                           ") beyond the buffer's " +
                                           std::to_string(buffer->data.size()) + " bytes");
   }
@@ -622,36 +674,13 @@ void vpHint(VPenum target, VPenum mode) {
 void vpPrecisionf(VPenum pname, VPfloat value) {
   Context* c = Current("vpPrecisionf");
   if (!c) return;
-  if (pname == VP_SCREEN_TOLERANCE) {
-    // Below 2^-16 px the tolerance needs more than 32 bits on any screen.
-    if (!(value >= 1.0f / 65536.0f) || !std::isfinite(value)) {
-      return Error(c, VP_INVALID_VALUE, "vpPrecisionf: VP_SCREEN_TOLERANCE " +
-                                            std::to_string(value) +
-                                            " (must be a finite >= 2^-16 px)");
-    }
-    c->precision.tolerance_px = value;
-    return;
-  }
-  if (pname == VP_VERTEX_BITS) {
-    return vpPrecisioni(pname, VPint(value));
-  }
-  Error(c, VP_INVALID_ENUM, "vpPrecisionf: pname " + Hex(pname));
+  SetPrecision(c, "vpPrecisionf", pname, value);
 }
 
 void vpPrecisioni(VPenum pname, VPint value) {
   Context* c = Current("vpPrecisioni");
   if (!c) return;
-  if (pname == VP_VERTEX_BITS) {
-    if (value != 0 && (value < 2 || value > 32)) {
-      return Error(c, VP_INVALID_VALUE, "vpPrecisioni: VP_VERTEX_BITS " +
-                                            std::to_string(value) +
-                                            " (0 = planned, or 2..32)");
-    }
-    c->precision.fixed_bits = value;
-    return;
-  }
-  if (pname == VP_SCREEN_TOLERANCE) return vpPrecisionf(pname, VPfloat(value));
-  Error(c, VP_INVALID_ENUM, "vpPrecisioni: pname " + Hex(pname));
+  SetPrecision(c, "vpPrecisioni", pname, value);
 }
 
 // -------------------------------------------------------------- queries --

@@ -24,6 +24,18 @@ vpsim_test_suite(core vpsim_core)
 vpsim_test_suite(chip_model vpsim_chip)
 vpsim_test_suite(driver vpsim_driver)
 vpsim_test_suite(api vpsim_api)
+# The API suites compare against the analysis module's GL reference.
+if(TARGET api_tests)
+  target_link_libraries(api_tests PRIVATE vpsim_analysis)
+endif()
+# A C11 client of vp.h alone: the header must be valid C and link from C.
+add_executable(api_c_client ${CMAKE_CURRENT_SOURCE_DIR}/api/c_client.c)
+set_target_properties(api_c_client PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON
+  C_EXTENSIONS OFF)
+target_link_libraries(api_c_client PRIVATE vpsim_api)
+vpsim_target_defaults(api_c_client)
+target_compile_options(api_c_client PRIVATE -Wshadow -Wconversion)
+add_test(NAME api_c_client COMMAND api_c_client)
 vpsim_test_suite(workloads vpsim_workloads)
 vpsim_test_suite(analysis vpsim_analysis)
 # End-to-end suites need several modules.
