@@ -29,6 +29,24 @@ struct BufferObject {
     BoundingCube cube;
   };
   std::vector<CachedCube> cubes;
+  // Set from Context::data_versions at every change of data: the driver
+  // re-uploads resident indices of a static element buffer when it changes.
+  uint64_t version = 0;
+  // A static element buffer's contents as 32-bit indices, per index type,
+  // built on the first draw, with the smallest and largest index of each
+  // (first, count) range drawn so far: static draws do no per-index work.
+  struct WidenedIndices {
+    VPenum type = 0;
+    uint64_t version = 0;
+    ResidentIndexData resident;
+    std::vector<uint32_t> values;
+    struct Range {
+      size_t first, count;
+      uint32_t min, max;
+    };
+    std::vector<Range> ranges;
+  };
+  std::vector<WidenedIndices> widened;
 };
 
 struct VertexArrayState {
@@ -69,6 +87,9 @@ class Context {
   VPuint next_buffer = 1;
   VPuint array_buffer = 0;
   VPuint element_buffer = 0;
+  // Source of BufferObject::version: unique over the context's lifetime, so a
+  // deleted and re-created buffer of the same name never looks unchanged.
+  uint64_t data_versions = 0;
   PrecisionPolicy precision;
 
   // Draw a validated call; an error from the driver becomes VP_INVALID_VALUE.

@@ -3,6 +3,7 @@
 // is ignored").
 #include "vpsim/vp.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -157,6 +158,19 @@ bool ResolvePositions(Context* c, const char* call, PositionSource* out) {
     }
   }
   return true;
+}
+
+// Index i of an array of 1-, 2- or 4-byte little-endian indices.
+inline uint32_t ReadIndex(const uint8_t* bytes, size_t index_size, size_t i) {
+  if (index_size == 1) return bytes[i];
+  if (index_size == 2) {
+    uint16_t v;
+    std::memcpy(&v, bytes + 2 * i, 2);
+    return v;
+  }
+  uint32_t v;
+  std::memcpy(&v, bytes + 4 * i, 4);
+  return v;
 }
 
 DrawCall BaseCall(Context* c, const PositionSource& source) {
@@ -530,6 +544,8 @@ void vpBufferData(VPenum target, VPsizeiptr size, const void* data, VPenum usage
   }
   buffer->usage = usage;
   buffer->cubes.clear();
+  buffer->widened.clear();
+  buffer->version = ++c->data_versions;
 }
 
 void vpBufferSubData(VPenum target, VPintptr offset, VPsizeiptr size, const void* data) {
@@ -559,6 +575,8 @@ void vpBufferSubData(VPenum target, VPintptr offset, VPsizeiptr size, const void
   }
   if (size > 0) std::memcpy(buffer->data.data() + offset, data, size_t(size));
   buffer->cubes.clear();
+  buffer->widened.clear();
+  buffer->version = ++c->data_versions;
 }
 
 VPboolean vpIsBuffer(VPuint buffer) {
@@ -619,26 +637,81 @@ void vpDrawElements(VPenum mode, VPsizei count, VPenum type, const void* indices
   }
   PositionSource source;
   if (!ResolvePositions(c, "vpDrawElements", &source)) return;
+  DrawCall call = BaseCall(c, source);
   std::vector<uint32_t> widened;
-  try {
-    widened.resize(size_t(count));
-  } catch (const std::bad_alloc&) {
-    return Error(c, VP_OUT_OF_MEMORY, "vpDrawElements: out of memory");
-  }
   uint32_t largest = 0;
-  for (size_t i = 0; i < size_t(count); ++i) {
-    uint32_t v = 0;
-    if (index_size == 1) {
-      v = index_bytes[i];
-    } else if (index_size == 2) {
-      uint16_t s;
-      std::memcpy(&s, index_bytes + 2 * i, 2);
-      v = s;
-    } else {
-      std::memcpy(&v, index_bytes + 4 * i, 4);
+  BufferObject* element = c->element_buffer != 0 ? Bound(c, VP_ELEMENT_ARRAY_BUFFER) : nullptr;
+  if (element != nullptr && element->usage == VP_STATIC_DRAW && count > 0) {
+    const size_t offset = reinterpret_cast<size_t>(indices);
+    if (offset % index_size != 0) {
+      return Error(c, VP_INVALID_OPERATION, "vpDrawElements: offset " +
+                                                std::to_string(offset) +
+                                                " is not a multiple of the index size");
     }
-    widened[i] = v;
-    largest = v > largest ? v : largest;
+    if (c->element_buffer >= (VPuint{1} << 30)) {
+      return Error(c, VP_OUT_OF_MEMORY, "vpDrawElements: element buffer name " +
+                                            std::to_string(c->element_buffer) +
+                                            " beyond the chip's resident buffer ids");
+    }
+    BufferObject::WidenedIndices* w = nullptr;
+    for (auto& candidate : element->widened) {
+      if (candidate.type == type) w = &candidate;
+    }
+    if (w == nullptr) {
+      try {
+        BufferObject::WidenedIndices fresh;
+        fresh.type = type;
+        const size_t n = element->data.size() / index_size;
+        fresh.values.resize(n);
+        uint32_t max_all = 0;
+        for (size_t i = 0; i < n; ++i) {
+          fresh.values[i] = ReadIndex(element->data.data(), index_size, i);
+          max_all = std::max(max_all, fresh.values[i]);
+        }
+        const VPuint type_code = index_size == 1 ? 1 : index_size == 2 ? 2 : 3;
+        fresh.resident.buffer_id = (c->element_buffer << 2) | type_code;
+        fresh.resident.version = element->version;
+        fresh.resident.count = n;
+        fresh.resident.max_index = max_all;
+        element->widened.push_back(std::move(fresh));
+      } catch (const std::bad_alloc&) {
+        return Error(c, VP_OUT_OF_MEMORY, "vpDrawElements: out of memory");
+      }
+      w = &element->widened.back();
+      w->resident.indices = w->values.data();
+    }
+    const size_t first = offset / index_size;
+    const BufferObject::WidenedIndices::Range* range = nullptr;
+    for (const auto& r : w->ranges) {
+      if (r.first == first && r.count == size_t(count)) range = &r;
+    }
+    if (range == nullptr) {
+      uint32_t lo = UINT32_MAX, hi = 0;
+      for (size_t i = first; i < first + size_t(count); ++i) {
+        lo = std::min(lo, w->values[i]);
+        hi = std::max(hi, w->values[i]);
+      }
+      w->ranges.push_back({first, size_t(count), lo, hi});
+      range = &w->ranges.back();
+    }
+    largest = range->max;
+    call.resident = &w->resident;
+    call.first_index = uint32_t(first);
+    call.index_min = range->min;
+    call.index_max = range->max;
+    call.index_count = size_t(count);
+  } else {
+    try {
+      widened.resize(size_t(count));
+    } catch (const std::bad_alloc&) {
+      return Error(c, VP_OUT_OF_MEMORY, "vpDrawElements: out of memory");
+    }
+    for (size_t i = 0; i < size_t(count); ++i) {
+      widened[i] = ReadIndex(index_bytes, index_size, i);
+      largest = std::max(largest, widened[i]);
+    }
+    call.indices = widened.data();
+    call.index_count = widened.size();
   }
   if (count > 0 && size_t(largest) >= source.available) {
     return Error(c, VP_INVALID_OPERATION,
@@ -646,10 +719,7 @@ void vpDrawElements(VPenum mode, VPsizei count, VPenum type, const void* indices
                      " beyond the vertex buffer's " + std::to_string(source.available) +
                      " vertices");
   }
-  DrawCall call = BaseCall(c, source);
   call.vertex_count = count > 0 ? size_t(largest) + 1 : 0;
-  call.indices = widened.data();
-  call.index_count = widened.size();
   c->Draw(call, 0, "vpDrawElements");
 }
 

@@ -98,6 +98,12 @@ Status Chip::Execute(const uint8_t* data, size_t size) {
         AddPacketTiming(packet, 0);
         EndFrame();
         break;
+      case stream::Opcode::kIndexBuffer:
+        if (Status s = ExecuteIndexBuffer(packet); !s.ok()) return s;
+        break;
+      case stream::Opcode::kDrawResident:
+        if (Status s = ExecuteDrawResident(packet); !s.ok()) return s;
+        break;
     }
   }
   return Status::Ok();
@@ -230,14 +236,10 @@ Status Chip::ExecuteDraw(const Packet& packet) {
   if (Status s = DecodeDraw(packet, &vertex_count, &index_count); !s.ok()) {
     return s;
   }
-  const size_t vertices = output_.vertex_count() - draw_first_vertex_;
   const size_t indices = output_.indices.size() - draw_first_index_;
-  if (vertices != vertex_count || indices != index_count) {
-    return Status::Error(At(packet, "draw of " + std::to_string(vertex_count) +
-                                        " vertices and " +
-                                        std::to_string(index_count) +
+  if (indices != index_count) {
+    return Status::Error(At(packet, "draw of " + std::to_string(index_count) +
                                         " indices, but the stream sent " +
-                                        std::to_string(vertices) + " and " +
                                         std::to_string(indices)));
   }
   for (size_t i = draw_first_index_; i < output_.indices.size(); ++i) {
@@ -248,8 +250,90 @@ Status Chip::ExecuteDraw(const Packet& packet) {
                                           " vertices"));
     }
   }
-  output_.draws.push_back(
-      {draw_first_vertex_, vertex_count, draw_first_index_, index_count});
+  DrawRecord record;
+  record.first_index = draw_first_index_;
+  record.index_count = index_count;
+  return CloseDraw(packet, vertex_count, record);
+}
+
+Status Chip::ExecuteIndexBuffer(const Packet& packet) {
+  uint32_t id = 0;
+  std::vector<uint32_t> indices;
+  if (Status s = DecodeIndexBuffer(packet, &id, &indices); !s.ok()) return s;
+  ResidentBuffer& buffer = resident_[id];
+  stats_.local_memory.resident_index_bytes.Set(
+      stats_.local_memory.resident_index_bytes.value() - buffer.stored_bytes +
+      packet.payload_bytes);
+  buffer.indices = std::move(indices);
+  buffer.stored_bytes = packet.payload_bytes;
+  buffer.checked.clear();
+  ++stats_.local_memory.index_buffer_uploads;
+  const uint64_t data_bits = 96 + uint64_t(packet.aux) * buffer.indices.size();
+  CountPacket(packet, CeilDiv(data_bits, 8), stats_.bus.index_bytes);
+  AddPacketTiming(packet, uint64_t(packet.payload_bytes) * 8);
+  return Status::Ok();
+}
+
+Status Chip::ExecuteDrawResident(const Packet& packet) {
+  DrawResidentView view;
+  if (Status s = DecodeDrawResident(packet, &view); !s.ok()) return s;
+  auto it = resident_.find(view.buffer_id);
+  if (it == resident_.end()) {
+    return Status::Error(At(packet, "draw from index buffer " +
+                                        std::to_string(view.buffer_id) +
+                                        ", which the chip does not hold"));
+  }
+  ResidentBuffer& buffer = it->second;
+  if (uint64_t(view.first_index) + view.index_count > buffer.indices.size()) {
+    return Status::Error(At(packet, "indices [" + std::to_string(view.first_index) +
+                                        ", +" + std::to_string(view.index_count) +
+                                        ") beyond index buffer " +
+                                        std::to_string(view.buffer_id) + "'s " +
+                                        std::to_string(buffer.indices.size())));
+  }
+  const ResidentBuffer::CheckedRange range{view.first_index, view.index_count,
+                                           view.vertex_base, view.vertex_count};
+  bool checked = false;
+  for (const auto& c : buffer.checked) {
+    checked |= c.first == range.first && c.count == range.count &&
+               c.base == range.base && c.vertex_count == range.vertex_count;
+  }
+  if (!checked) {
+    for (uint32_t i = 0; i < view.index_count; ++i) {
+      const uint32_t v = buffer.indices[view.first_index + i];
+      if (v < view.vertex_base || v - view.vertex_base >= view.vertex_count) {
+        return Status::Error(At(packet, "resident index " + std::to_string(v) +
+                                            " outside the draw's vertices [" +
+                                            std::to_string(view.vertex_base) + ", " +
+                                            std::to_string(uint64_t(view.vertex_base) +
+                                                           view.vertex_count) +
+                                            ")"));
+      }
+    }
+    buffer.checked.push_back(range);
+  }
+  stats_.local_memory.resident_indices_read += view.index_count;
+  DrawRecord record;
+  record.index_buffer = view.buffer_id;
+  record.first_index = view.first_index;
+  record.index_count = view.index_count;
+  record.index_base = view.vertex_base;
+  return CloseDraw(packet, view.vertex_count, record);
+}
+
+// Checks the draw's vertex count against what the stream sent and records it.
+Status Chip::CloseDraw(const Packet& packet, uint32_t vertex_count,
+                       const DrawRecord& record) {
+  const size_t vertices = output_.vertex_count() - draw_first_vertex_;
+  if (vertices != vertex_count) {
+    return Status::Error(At(packet, "draw of " + std::to_string(vertex_count) +
+                                        " vertices, but the stream sent " +
+                                        std::to_string(vertices)));
+  }
+  DrawRecord r = record;
+  r.first_vertex = draw_first_vertex_;
+  r.vertex_count = vertex_count;
+  output_.draws.push_back(r);
   draw_first_vertex_ = uint32_t(output_.vertex_count());
   draw_first_index_ = uint32_t(output_.indices.size());
   CountPacket(packet, packet.payload_bytes, stats_.bus.command_bytes);
@@ -260,6 +344,11 @@ Status Chip::ExecuteDraw(const Packet& packet) {
   stats_.baseline.frame_cycles += fill;
   ++stats_.timing.draws;
   return Status::Ok();
+}
+
+const std::vector<uint32_t>* Chip::ResidentIndices(uint32_t buffer_id) const {
+  auto it = resident_.find(buffer_id);
+  return it == resident_.end() ? nullptr : &it->second.indices;
 }
 
 void Chip::EndFrame() {

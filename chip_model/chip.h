@@ -13,6 +13,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <vector>
 
@@ -30,8 +31,13 @@ struct Packet;
 struct DrawRecord {
   uint32_t first_vertex = 0;  // into FrameOutput's vertex arrays
   uint32_t vertex_count = 0;
-  uint32_t first_index = 0;   // into FrameOutput::indices
+  // Indices: FrameOutput::indices (index_buffer 0, relative to first_vertex)
+  // or a resident buffer (Chip::ResidentIndices; index v names output vertex
+  // first_vertex + v - index_base).
+  uint32_t index_buffer = 0;
+  uint32_t first_index = 0;
   uint32_t index_count = 0;   // 0: non-indexed
+  uint32_t index_base = 0;
 };
 
 // The chip's output for one frame, structure of arrays, in draw order. The
@@ -72,11 +78,17 @@ class Chip {
   const FrameOutput& last_frame_output() const { return last_output_; }
   // Counters of the frame in progress.
   const ChipStats& stats() const { return stats_; }
+  // Indices held in local memory under a kIndexBuffer id; null if none.
+  const std::vector<uint32_t>* ResidentIndices(uint32_t buffer_id) const;
 
  private:
   Status ExecuteVertexBlock(const Packet& packet);
   Status ExecuteIndexBlock(const Packet& packet);
   Status ExecuteDraw(const Packet& packet);
+  Status ExecuteIndexBuffer(const Packet& packet);
+  Status ExecuteDrawResident(const Packet& packet);
+  Status CloseDraw(const Packet& packet, uint32_t vertex_count,
+                   const DrawRecord& record);
   void EndFrame();
   const FixedTransform& TransformFor(int bits);
   void CountPacket(const Packet& packet, uint64_t data_bytes,
@@ -96,6 +108,18 @@ class Chip {
   std::vector<int32_t> qx_, qy_, qz_;
   std::vector<float> fx_, fy_, fz_, fcx_, fcy_, fcz_, fcw_;
   std::vector<int64_t> cx_, cy_, cz_, cw_;
+
+  // Local memory: resident index buffers, and the draws already checked
+  // against each (a static buffer is validated once, not every frame).
+  struct ResidentBuffer {
+    std::vector<uint32_t> indices;
+    uint64_t stored_bytes = 0;
+    struct CheckedRange {
+      uint32_t first, count, base, vertex_count;
+    };
+    std::vector<CheckedRange> checked;
+  };
+  std::map<uint32_t, ResidentBuffer> resident_;
 
   FrameOutput output_;
   FrameOutput last_output_;

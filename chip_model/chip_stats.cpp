@@ -94,6 +94,10 @@ void ChipStats::Reset() {
   clip.group.Reset();
   timing.group.Reset();
   baseline.group.Reset();
+  // resident_index_bytes is a level, not a per-frame count: it stays.
+  const uint64_t resident = local_memory.resident_index_bytes.value();
+  local_memory.group.Reset();
+  local_memory.resident_index_bytes.Set(resident);
 }
 
 std::vector<StatValue> ChipStats::Snapshot() const {
@@ -104,6 +108,7 @@ std::vector<StatValue> ChipStats::Snapshot() const {
   clip.group.AppendTo(&rows);
   timing.group.AppendTo(&rows);
   baseline.group.AppendTo(&rows);
+  local_memory.group.AppendTo(&rows);
   derived.AppendTo(&rows);
   return rows;
 }

@@ -85,6 +85,17 @@ struct BaselineStats {
       "frame cycles of the same draws in float32");
 };
 
+// What the chip keeps in its own memory between frames.
+struct LocalMemoryStats {
+  StatGroup group{"local_memory"};
+  Counter& resident_index_bytes = group.AddCounter("resident_index_bytes",
+      Unit::kBytes, "packed index buffers held at the end of the frame");
+  Counter& index_buffer_uploads = group.AddCounter("index_buffer_uploads",
+      Unit::kCount, "index buffers received over the bus this frame");
+  Counter& resident_indices_read = group.AddCounter("resident_indices_read",
+      Unit::kCount, "indices drawn from local memory instead of the bus");
+};
+
 struct ChipStats {
   ChipStats();
   ChipStats(const ChipStats&) = delete;
@@ -95,6 +106,7 @@ struct ChipStats {
   ClipStats clip;
   TimingStats timing;
   BaselineStats baseline;
+  LocalMemoryStats local_memory;
   StatGroup derived{"frame"};  // cross-group formulas
   void Reset();
   std::vector<StatValue> Snapshot() const;

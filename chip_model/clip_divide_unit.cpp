@@ -14,6 +14,11 @@ __extension__ using int128 = __int128;
 // int64 when |v|, w < 2^35 and the shifts are small, else in int128.
 inline bool WithinW(int64_t v, int v_shift, int64_t w, int w_shift) {
   const int64_t magnitude = v < 0 ? -v : v;
+  // Clip raws and w are below 2^35 and w >= 1, so a shift of 40 or more
+  // decides the comparison (row exponents can differ by hundreds when the
+  // matrix entries span a huge range).
+  if (v_shift >= 40) return magnitude == 0;
+  if (w_shift >= 40) return true;
   if (v_shift <= 27 && w_shift <= 27 && magnitude < (int64_t{1} << 35) &&
       w < (int64_t{1} << 35)) {
     return (magnitude << v_shift) <= (w << w_shift);

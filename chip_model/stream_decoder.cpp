@@ -25,6 +25,8 @@ constexpr uint32_t kBeginPayloadBytes = 8;
 constexpr uint32_t kTransformPayloadBytes = 16 * 8;
 constexpr uint32_t kViewportPayloadBytes = 6 * 8;
 constexpr uint32_t kDrawPayloadBytes = 8;
+constexpr uint32_t kIndexBufferIdBytes = 4;  // kIndexBuffer's u32 buffer_id
+constexpr uint32_t kDrawResidentPayloadBytes = 20;
 
 Status Fail(uint64_t offset, const std::string& reason) {
   return Status::Error("stream offset " + std::to_string(offset) + ": " +
@@ -47,7 +49,7 @@ double LoadF64(const uint8_t* p) {
 
 bool IsKnownOpcode(uint16_t value) {
   return value >= static_cast<uint16_t>(Opcode::kStreamBegin) &&
-         value <= static_cast<uint16_t>(Opcode::kEndFrame);
+         value <= static_cast<uint16_t>(Opcode::kDrawResident);
 }
 
 std::string Name(const Packet& packet) {
@@ -145,26 +147,32 @@ Status ValidateVertexBlock(const Packet& packet) {
   return RequireZeroPadding(packet, field_bits);
 }
 
-Status ValidateIndexBlock(const Packet& packet) {
+// kIndexBlock, and kIndexBuffer after its buffer_id (`skip` bytes).
+Status ValidateIndexBlock(const Packet& packet, uint32_t skip = 0) {
+  const char* name = skip == 0 ? "kIndexBlock" : "kIndexBuffer";
   const int bits = packet.aux;
   if (bits < 1 || bits > 32) {
-    return Fail(packet.offset,
-                "kIndexBlock bits " + std::to_string(bits) + " outside 1..32");
+    return Fail(packet.offset, std::string(name) + " bits " +
+                                   std::to_string(bits) + " outside 1..32");
   }
-  if (packet.payload_bytes < kIndexPrefixBytes) {
-    return Fail(packet.offset, "kIndexBlock payload_bytes " +
+  if (packet.payload_bytes < skip + kIndexPrefixBytes) {
+    return Fail(packet.offset, std::string(name) + " payload_bytes " +
                                    std::to_string(packet.payload_bytes) +
                                    " has no room for its u32 count and base");
   }
-  const uint64_t count = LoadLittleEndian32(packet.payload);
+  const uint64_t count = LoadLittleEndian32(packet.payload + skip);
   const uint64_t field_bits = count * uint64_t(bits);
-  const uint64_t needed = kIndexPrefixBytes + 4 * CeilDiv(field_bits, 32);
+  const uint64_t needed = skip + kIndexPrefixBytes + 4 * CeilDiv(field_bits, 32);
   if (packet.payload_bytes != needed) {
-    return Fail(packet.offset, "kIndexBlock of " + std::to_string(count) +
-                                   " indices at " + std::to_string(bits) +
+    return Fail(packet.offset, std::string(name) + " of " +
+                                   std::to_string(count) + " indices at " +
+                                   std::to_string(bits) +
                                    " bits needs payload_bytes " +
                                    std::to_string(needed) + ", header says " +
                                    std::to_string(packet.payload_bytes));
+  }
+  if (skip != 0 && LoadLittleEndian32(packet.payload) == 0) {
+    return Fail(packet.offset + kHeaderBytes, "kIndexBuffer buffer_id 0");
   }
   return RequireZeroPadding(packet, field_bits);
 }
@@ -194,6 +202,15 @@ Status ValidatePacket(const Packet& packet) {
     case Opcode::kEndFrame:
       if (Status s = RequireAuxZero(packet); !s.ok()) return s;
       return RequirePayloadBytes(packet, 0);
+    case Opcode::kIndexBuffer:
+      return ValidateIndexBlock(packet, kIndexBufferIdBytes);
+    case Opcode::kDrawResident:
+      if (packet.aux != stream::kPrimitiveTriangles) {
+        return Fail(packet.offset, "kDrawResident primitive " +
+                                       std::to_string(packet.aux) +
+                                       " unknown (1 = triangles)");
+      }
+      return RequirePayloadBytes(packet, kDrawResidentPayloadBytes);
   }
   return Fail(
       packet.offset,
@@ -248,6 +265,10 @@ const char* ToString(stream::Opcode opcode) {
       return "kDraw";
     case Opcode::kEndFrame:
       return "kEndFrame";
+    case Opcode::kIndexBuffer:
+      return "kIndexBuffer";
+    case Opcode::kDrawResident:
+      return "kDrawResident";
   }
   return "unknown opcode";
 }
@@ -362,20 +383,24 @@ Status UnpackFloatVertices(const Packet& packet, float* x, float* y, float* z) {
   return Status::Ok();
 }
 
-Status DecodeIndexBlock(const Packet& packet, std::vector<uint32_t>* indices) {
+namespace {
+
+// The indices of a kIndexBlock, or of a kIndexBuffer after its buffer_id.
+Status DecodeIndices(const Packet& packet, Opcode opcode, uint32_t skip,
+                     std::vector<uint32_t>* indices) {
   VPSIM_CHECK(indices != nullptr);
   indices->clear();
-  if (Status s = RequirePacket(packet, Opcode::kIndexBlock); !s.ok()) {
+  if (Status s = RequirePacket(packet, opcode); !s.ok()) {
     return s;
   }
   const int bits = packet.aux;
-  const uint32_t count = LoadLittleEndian32(packet.payload);
-  const uint32_t base = LoadLittleEndian32(packet.payload + 4);
+  const uint32_t count = LoadLittleEndian32(packet.payload + skip);
+  const uint32_t base = LoadLittleEndian32(packet.payload + skip + 4);
   // Safe to size from count: the payload holds count * bits bits (checked).
   indices->resize(count);
   uint32_t* out = indices->data();
-  BitUnpacker unpacker(packet.payload + kIndexPrefixBytes,
-                       packet.payload_bytes - kIndexPrefixBytes);
+  BitUnpacker unpacker(packet.payload + skip + kIndexPrefixBytes,
+                       packet.payload_bytes - skip - kIndexPrefixBytes);
   unpacker.GetUnsignedArray(bits, count, out);
   VPSIM_CHECK(!unpacker.overrun());
   // base + field must not wrap (stream_format.h); track the largest field
@@ -389,11 +414,40 @@ Status DecodeIndexBlock(const Packet& packet, std::vector<uint32_t>* indices) {
     uint32_t i = 0;
     while (out[i] >= base) ++i;  // the first that wrapped
     indices->clear();
-    return Fail(packet.offset + kHeaderBytes + kIndexPrefixBytes +
+    return Fail(packet.offset + kHeaderBytes + skip + kIndexPrefixBytes +
                     uint64_t(i) * uint64_t(bits) / 8,
-                "kIndexBlock index " + std::to_string(i) + ": base " +
+                std::string(ToString(opcode)) + " index " + std::to_string(i) + ": base " +
                     std::to_string(base) + " + field exceeds 2^32 - 1");
   }
+  return Status::Ok();
+}
+
+}  // namespace
+
+Status DecodeIndexBlock(const Packet& packet, std::vector<uint32_t>* indices) {
+  return DecodeIndices(packet, Opcode::kIndexBlock, 0, indices);
+}
+
+Status DecodeIndexBuffer(const Packet& packet, uint32_t* buffer_id,
+                         std::vector<uint32_t>* indices) {
+  VPSIM_CHECK(buffer_id != nullptr);
+  if (Status s = DecodeIndices(packet, Opcode::kIndexBuffer, kIndexBufferIdBytes,
+                               indices);
+      !s.ok()) {
+    return s;
+  }
+  *buffer_id = LoadLittleEndian32(packet.payload);
+  return Status::Ok();
+}
+
+Status DecodeDrawResident(const Packet& packet, DrawResidentView* view) {
+  VPSIM_CHECK(view != nullptr);
+  if (Status s = RequirePacket(packet, Opcode::kDrawResident); !s.ok()) return s;
+  view->vertex_count = LoadLittleEndian32(packet.payload);
+  view->buffer_id = LoadLittleEndian32(packet.payload + 4);
+  view->first_index = LoadLittleEndian32(packet.payload + 8);
+  view->index_count = LoadLittleEndian32(packet.payload + 12);
+  view->vertex_base = LoadLittleEndian32(packet.payload + 16);
   return Status::Ok();
 }
 

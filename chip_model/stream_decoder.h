@@ -94,6 +94,17 @@ Status UnpackFloatVertices(const Packet& packet, float* x, float* y, float* z);
 Status DecodeIndexBlock(const Packet& packet, std::vector<uint32_t>* indices);
 
 // kDraw: the primitive is kPrimitiveTriangles (checked).
+// kIndexBuffer: the buffer id and its indices (base added).
+Status DecodeIndexBuffer(const Packet& packet, uint32_t* buffer_id,
+                         std::vector<uint32_t>* indices);
+struct DrawResidentView {
+  uint32_t vertex_count = 0;
+  uint32_t buffer_id = 0;
+  uint32_t first_index = 0;
+  uint32_t index_count = 0;
+  uint32_t vertex_base = 0;
+};
+Status DecodeDrawResident(const Packet& packet, DrawResidentView* view);
 Status DecodeDraw(const Packet& packet, uint32_t* vertex_count,
                   uint32_t* index_count);
 

@@ -24,7 +24,9 @@
 //                  IEEE float32.
 //                  u32 count, then count vertices x, y, z:
 //                   fixed: each coordinate a `bits`-bit two's complement raw
-//                          (value raw / 2^(bits-1)), packed LSB-first into a
+//                          whose normalised coordinate is
+//                          u = raw / (2^(bits-1) - 1) in [-1, 1] (so that
+//                          u = 1 is representable), packed LSB-first into a
 //                          continuous bit string x0 y0 z0 x1 ...; the last
 //                          word is zero-filled to a 32-bit boundary.
 //                   float: 3 x f32 per vertex.
@@ -37,6 +39,17 @@
 //   kDraw          aux = primitive (1 = triangles)
 //                  u32 vertex_count, u32 index_count (0 for non-indexed)
 //   kEndFrame      aux = 0   no payload
+//   kIndexBuffer   aux = bits per index (1..32)
+//                  u32 buffer_id (> 0), then the layout of kIndexBlock (u32
+//                  count, u32 base, packed fields). The chip keeps the
+//                  indices in its local memory under buffer_id, replacing
+//                  any it held: static index data crosses the bus once.
+//   kDrawResident  aux = primitive (1 = triangles)
+//                  u32 vertex_count, u32 buffer_id, u32 first_index,
+//                  u32 index_count, u32 vertex_base: triangles from the
+//                  resident indices [first_index, first_index + index_count)
+//                  of buffer_id; index v names the vertex v - vertex_base of
+//                  the vertex blocks since the last draw.
 //
 // Counts are u32 and payload_bytes is a u32, so a block whose payload would
 // exceed 2^32 - 4 bytes cannot be sent in one packet (the encoder
@@ -69,6 +82,8 @@ enum class Opcode : uint16_t {
   kIndexBlock = 5,
   kDraw = 6,
   kEndFrame = 7,
+  kIndexBuffer = 8,
+  kDrawResident = 9,
 };
 
 inline constexpr uint16_t kPrimitiveTriangles = 1;

@@ -28,6 +28,21 @@ int IndexBits(uint32_t range) {
   return bits;
 }
 
+// The error for a vertex range that failed the finite (and inside-the-cube)
+// check: the first non-finite vertex by its index in the client's array.
+Status NonFiniteVertexError(const float* base, size_t stride, uint32_t first,
+                            uint32_t count) {
+  for (uint32_t i = 0; i < count; ++i) {
+    const float* p = base + size_t(i) * stride;
+    if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) {
+      return Status::Error("vertex array: vertex " + std::to_string(first + i) +
+                           " is not finite");
+    }
+  }
+  return Status::Error(
+      "vertex array changed outside the bounding cube of its buffer");
+}
+
 }  // namespace
 
 DriverStats::DriverStats() = default;
@@ -42,7 +57,13 @@ Status Driver::Draw(const DrawCall& call, uint32_t* sent_first,
   if (sent_count != nullptr) *sent_count = 0;
   // The vertices the draw references: all of them, or the index range.
   uint32_t first = 0, last = 0;
-  if (call.indices != nullptr) {
+  if (call.resident != nullptr) {
+    if (call.index_count == 0) return Status::Ok();
+    VPSIM_CHECK(call.index_max < call.vertex_count &&
+                call.first_index + call.index_count <= call.resident->count);
+    first = call.index_min;
+    last = call.index_max;
+  } else if (call.indices != nullptr) {
     if (call.index_count == 0) return Status::Ok();
     uint32_t lo = UINT32_MAX, hi = 0;
     for (size_t i = 0; i < call.index_count; ++i) {
@@ -64,7 +85,8 @@ Status Driver::Draw(const DrawCall& call, uint32_t* sent_first,
     cube = *call.static_cube;
   } else if (Status s = ComputeBoundingCube(base, call.stride_floats, count, &cube);
              !s.ok()) {
-    return Status::Error("vertex array: " + s.message());
+    // s counts from `first`; the client knows its vertices by array index.
+    return NonFiniteVertexError(base, call.stride_floats, first, count);
   }
 
   double clip_from_object[16];
@@ -112,15 +134,7 @@ Status Driver::Draw(const DrawCall& call, uint32_t* sent_first,
       qz_[i] = int32_t(RoundHalfAway(finite_and_inside ? z : 0.0));
     }
     if (!finite_and_inside) {
-      for (uint32_t i = 0; i < count; ++i) {
-        const float* p = base + size_t(i) * call.stride_floats;
-        if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) {
-          return Status::Error("vertex array: vertex " + std::to_string(first + i) +
-                               " is not finite");
-        }
-      }
-      return Status::Error(
-          "vertex array changed outside the bounding cube of its buffer");
+      return NonFiniteVertexError(base, call.stride_floats, first, count);
     }
   }
 
@@ -147,7 +161,16 @@ Status Driver::Draw(const DrawCall& call, uint32_t* sent_first,
   EncodeVertices(bits, count);
 
   uint32_t index_count = 0;
-  if (call.indices != nullptr) {
+  if (call.resident != nullptr) {
+    const ResidentIndexData& r = *call.resident;
+    auto it = uploaded_.find(r.buffer_id);
+    if (it == uploaded_.end() || it->second != r.version) {
+      encoder_.IndexBuffer(r.buffer_id, IndexBits(r.max_index), 0, r.count, r.indices);
+      uploaded_[r.buffer_id] = r.version;
+    }
+    encoder_.DrawResident(count, r.buffer_id, call.first_index,
+                          uint32_t(call.index_count), first);
+  } else if (call.indices != nullptr) {
     rebased_.resize(call.index_count);
     for (size_t i = 0; i < call.index_count; ++i) {
       rebased_[i] = call.indices[i] - first;
@@ -155,7 +178,7 @@ Status Driver::Draw(const DrawCall& call, uint32_t* sent_first,
     encoder_.IndexBlock(IndexBits(count - 1), 0, rebased_.size(), rebased_.data());
     index_count = uint32_t(call.index_count);
   }
-  encoder_.Draw(count, index_count);
+  if (call.resident == nullptr) encoder_.Draw(count, index_count);
   if (sent_first != nullptr) *sent_first = first;
   if (sent_count != nullptr) *sent_count = count;
 

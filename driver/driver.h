@@ -13,6 +13,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <vector>
 
@@ -34,6 +35,17 @@ struct PrecisionPolicy {
   int fixed_bits = 0;         // > 0: the client set the bits; 0: planned
 };
 
+// Indices of a static element buffer, widened to 32 bits by the API. The chip
+// keeps them in its local memory (kIndexBuffer); the driver uploads them once
+// per `version` and later draws only reference them (kDrawResident).
+struct ResidentIndexData {
+  uint32_t buffer_id = 0;   // > 0, unique per buffer and index type
+  uint64_t version = 0;     // changes whenever the data does
+  const uint32_t* indices = nullptr;  // the whole buffer
+  size_t count = 0;
+  uint32_t max_index = 0;   // over the whole buffer
+};
+
 // A draw as the API hands it over: everything resolved and validated.
 struct DrawCall {
   double projection[16];  // column-major
@@ -44,6 +56,12 @@ struct DrawCall {
   size_t vertex_count = 0;           // vertices positions[0 .. count) exist
   const uint32_t* indices = nullptr; // null: non-indexed, draw 0..count
   size_t index_count = 0;
+  // Resident indices instead of `indices`: the draw uses
+  // resident->indices[first_index, first_index + index_count), whose smallest
+  // and largest values are index_min and index_max.
+  const ResidentIndexData* resident = nullptr;
+  uint32_t first_index = 0;
+  uint32_t index_min = 0, index_max = 0;
   // Non-null for geometry from a static buffer object: its cube, computed once.
   const BoundingCube* static_cube = nullptr;
   PrecisionPolicy policy;
@@ -111,6 +129,7 @@ class Driver {
   std::vector<int32_t> qx_, qy_, qz_;
   std::vector<float> fx_, fy_, fz_;
   std::vector<uint32_t> rebased_;
+  std::map<uint32_t, uint64_t> uploaded_;  // resident buffer id -> version
 };
 
 }  // namespace vpsim

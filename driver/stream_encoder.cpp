@@ -148,10 +148,26 @@ void StreamEncoder::VertexBlockFloat(size_t count, const float* x,
 
 void StreamEncoder::IndexBlock(int bits, uint32_t base, size_t count,
                                const uint32_t* indices) {
+  PutIndices(stream::Opcode::kIndexBlock, 0, bits, base, count, indices);
+}
+
+void StreamEncoder::IndexBuffer(uint32_t buffer_id, int bits, uint32_t base,
+                                size_t count, const uint32_t* indices) {
+  VPSIM_CHECK(buffer_id != 0);
+  PutIndices(stream::Opcode::kIndexBuffer, buffer_id, bits, base, count, indices);
+}
+
+// kIndexBlock, or kIndexBuffer when buffer_id != 0 (its id goes first).
+void StreamEncoder::PutIndices(stream::Opcode opcode, uint32_t buffer_id,
+                               int bits, uint32_t base, size_t count,
+                               const uint32_t* indices) {
   VPSIM_CHECK(bits >= 1 && bits <= 32);
   VPSIM_CHECK(count == 0 || indices != nullptr);
-  const uint64_t payload = IndexBlockBytes(bits, count) - stream::kHeaderBytes;
-  PutHeader(stream::Opcode::kIndexBlock, uint16_t(bits), payload);
+  const uint64_t id_bytes = buffer_id != 0 ? 4 : 0;
+  const uint64_t payload =
+      IndexBlockBytes(bits, count) - stream::kHeaderBytes + id_bytes;
+  PutHeader(opcode, uint16_t(bits), payload);
+  if (buffer_id != 0) PutU32(buffer_id);
   PutU32(uint32_t(count));
   PutU32(base);
   {
@@ -160,9 +176,21 @@ void StreamEncoder::IndexBlock(int bits, uint32_t base, size_t count,
     packer.Flush();
   }
   const uint64_t data =
-      kIndexPrefixBytes + CeilDiv(uint64_t(count) * uint64_t(bits), 8);
+      id_bytes + kIndexPrefixBytes + CeilDiv(uint64_t(count) * uint64_t(bits), 8);
   counts_.indices += data;
   counts_.padding += payload - data;
+}
+
+void StreamEncoder::DrawResident(uint32_t vertex_count, uint32_t buffer_id,
+                                 uint32_t first_index, uint32_t index_count,
+                                 uint32_t vertex_base) {
+  PutHeader(stream::Opcode::kDrawResident, stream::kPrimitiveTriangles, 20);
+  PutU32(vertex_count);
+  PutU32(buffer_id);
+  PutU32(first_index);
+  PutU32(index_count);
+  PutU32(vertex_base);
+  counts_.commands += 20;
 }
 
 void StreamEncoder::Draw(uint32_t vertex_count, uint32_t index_count) {

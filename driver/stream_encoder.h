@@ -77,8 +77,15 @@ class StreamEncoder {
   // indices[i] >= base.
   void IndexBlock(int bits, uint32_t base, size_t count,
                   const uint32_t* indices);
+  // kIndexBuffer: indices the chip keeps in local memory under buffer_id.
+  void IndexBuffer(uint32_t buffer_id, int bits, uint32_t base, size_t count,
+                   const uint32_t* indices);
   // kDraw of triangles.
   void Draw(uint32_t vertex_count, uint32_t index_count);
+  // kDrawResident: triangles from resident indices (stream_format.h).
+  void DrawResident(uint32_t vertex_count, uint32_t buffer_id,
+                    uint32_t first_index, uint32_t index_count,
+                    uint32_t vertex_base);
   // kEndFrame.
   void EndFrame();
 
@@ -90,6 +97,8 @@ class StreamEncoder {
   // block would reallocate on every block).
   void Reserve(uint64_t more);
   void PutHeader(stream::Opcode opcode, uint16_t aux, uint64_t payload_bytes);
+  void PutIndices(stream::Opcode opcode, uint32_t buffer_id, int bits,
+                  uint32_t base, size_t count, const uint32_t* indices);
   void PutU32(uint32_t v);
   void PutF64(double v);
 

@@ -460,10 +460,27 @@ TEST_P(BufferDrawTest, SameAsClientArraysAndReference) {
   ASSERT_EQ(vpGetError(), VP_NO_ERROR) << vpGetErrorMessage();
   const VPframestats buffer_stats = FrameStats();
   const std::vector<VPoutputvertex> buffer_out = ReadAllOutput();
-  ExpectSameStats(client_stats, buffer_stats);
   ExpectSameOutput(client_out, buffer_out);
   CheckOutput(buffer_out, {{&mesh.xyz, 0, uint32_t(mesh.vertex_count())}}, ref_,
               {Tolerance::kEuclideanPx, 1.0});
+  if (!(c.elements && c.usage == VP_STATIC_DRAW)) {
+    ExpectSameStats(client_stats, buffer_stats);
+    return;
+  }
+  // A static element buffer is resident on the chip: its first frame uploads
+  // the same packed indices plus a 4-byte buffer id (kIndexBuffer) and draws
+  // with a 20-byte kDrawResident instead of an 8-byte kDraw; later frames
+  // send no index bytes at all.
+  EXPECT_EQ(buffer_stats.bus_index_bytes, client_stats.bus_index_bytes + 4);
+  EXPECT_EQ(buffer_stats.bus_command_bytes, client_stats.bus_command_bytes + 12);
+  EXPECT_EQ(buffer_stats.bus_position_bytes, client_stats.bus_position_bytes);
+  vpDrawElements(VP_TRIANGLES, VPsizei(mesh.indices.size()), VP_UNSIGNED_INT, nullptr);
+  vpSwapBuffers();
+  ASSERT_EQ(vpGetError(), VP_NO_ERROR) << vpGetErrorMessage();
+  const VPframestats second = FrameStats();
+  EXPECT_EQ(second.bus_index_bytes, 0u);
+  EXPECT_EQ(second.bus_position_bytes, client_stats.bus_position_bytes);
+  ExpectSameOutput(client_out, ReadAllOutput());
 }
 
 const BufferCase kBufferCases[] = {
