@@ -489,7 +489,7 @@ TEST(StreamDecoderTruncation, EveryLengthIsAnErrorOrAPacketBoundary) {
 // ------------------------------------------------------------- malformed --
 
 TEST(StreamDecoderMalformed, UnknownOpcode) {
-  for (uint16_t opcode : {uint16_t{0}, uint16_t{8}, uint16_t{0xFFFF}}) {
+  for (uint16_t opcode : {uint16_t{0}, uint16_t{10}, uint16_t{0xFFFF}}) {
     std::vector<uint8_t> b = Golden();
     Put16(&b, kViewportOffset, opcode);
     ExpectError(DecodeAll(b), kViewportOffset,
@@ -794,6 +794,76 @@ TEST(StreamDecoderMalformed, PayloadDecoderGivenTheWrongPacket) {
   bogus.opcode = static_cast<Opcode>(42);
   ExpectError(DecodeDraw(bogus, &a, &c), kDrawOffset,
               "expected kDraw, got opcode 42");
+}
+
+// kIndexBuffer and kDrawResident: static index data the chip keeps.
+TEST(StreamDecoderResident, IndexBufferAndDrawResidentRoundTrip) {
+  Bytes s;
+  s.Begin();
+  s.Header(Opcode::kIndexBuffer, 3, 16);  // id, count, base, one word
+  s.U32(7);
+  s.U32(3);
+  s.U32(10);
+  s.Bits({0, 5, 7}, {3, 3, 3});
+  s.Header(Opcode::kDrawResident, stream::kPrimitiveTriangles, 20);
+  for (uint32_t v : {4u, 7u, 1u, 2u, 10u}) s.U32(v);
+  const ExactBuffer buffer(s.b);
+  StreamDecoder decoder(buffer.data(), buffer.size());
+  Packet packet{};
+  ASSERT_TRUE(decoder.Next(&packet).ok());
+  ASSERT_TRUE(decoder.Next(&packet).ok());
+  uint32_t id = 0;
+  std::vector<uint32_t> indices;
+  ASSERT_TRUE(DecodeIndexBuffer(packet, &id, &indices).ok());
+  EXPECT_EQ(id, 7u);
+  EXPECT_EQ(indices, (std::vector<uint32_t>{10, 15, 17}));
+  ASSERT_TRUE(decoder.Next(&packet).ok());
+  DrawResidentView view;
+  ASSERT_TRUE(DecodeDrawResident(packet, &view).ok());
+  EXPECT_EQ(view.vertex_count, 4u);
+  EXPECT_EQ(view.buffer_id, 7u);
+  EXPECT_EQ(view.first_index, 1u);
+  EXPECT_EQ(view.index_count, 2u);
+  EXPECT_EQ(view.vertex_base, 10u);
+  EXPECT_TRUE(decoder.AtEnd());
+}
+
+TEST(StreamDecoderResident, MalformedPacketsNameTheOffset) {
+  Bytes zero_id;
+  zero_id.Begin();
+  zero_id.Header(Opcode::kIndexBuffer, 3, 12);
+  zero_id.U32(0);
+  zero_id.U32(0);
+  zero_id.U32(0);
+  ExpectError(DecodeAll(zero_id.b), 16 + 8, "kIndexBuffer buffer_id 0");
+
+  Bytes wrong_size;
+  wrong_size.Begin();
+  wrong_size.Header(Opcode::kIndexBuffer, 3, 12);  // 3 indices need a word
+  wrong_size.U32(1);
+  wrong_size.U32(3);
+  wrong_size.U32(0);
+  ExpectError(DecodeAll(wrong_size.b), 16,
+              "kIndexBuffer of 3 indices at 3 bits needs payload_bytes 16");
+
+  Bytes no_room;
+  no_room.Begin();
+  no_room.Header(Opcode::kIndexBuffer, 3, 4);
+  no_room.U32(1);
+  ExpectError(DecodeAll(no_room.b), 16, "no room for its u32 count and base");
+
+  Bytes short_draw;
+  short_draw.Begin();
+  short_draw.Header(Opcode::kDrawResident, stream::kPrimitiveTriangles, 8);
+  short_draw.U32(0);
+  short_draw.U32(0);
+  ExpectError(DecodeAll(short_draw.b), 16, "payload_bytes");
+
+  Bytes bad_primitive;
+  bad_primitive.Begin();
+  bad_primitive.Header(Opcode::kDrawResident, 2, 20);
+  for (int i = 0; i < 5; ++i) bad_primitive.U32(0);
+  ExpectError(DecodeAll(bad_primitive.b), 16, "kDrawResident primitive 2");
 }
 
 TEST(StreamDecoder, ErrorIsSticky) {
