@@ -321,6 +321,12 @@ Status Run(const RunOptions& options, RunResult* result) {
     FrameResult fr;
     fr.frame = frame;
     vpGetFrameStats(&fr.stats);
+    const VPuint stat_count = vpGetStatCount();
+    for (VPuint i = 0; i < stat_count; ++i) {
+      VPstatinfo info;
+      vpGetStat(i, &info);
+      fr.all_stats.emplace_back(std::string(info.group) + "." + info.name, info.value);
+    }
     reference.Transform(mesh.positions.data(), mesh.vertex_count(), &ref_out);
     const VPuint n = vpGetOutputVertexCount();
     chip_out.resize(n);
@@ -404,6 +410,10 @@ Status Run(const RunOptions& options, RunResult* result) {
       json.Field("violations", fr.error.over_tolerance);
       json.Field("object_rms", fr.error.object_rms);
       json.Field("object_max", fr.error.object_max);
+      json.Key("stats");
+      json.BeginObject();
+      for (const auto& [name, value] : fr.all_stats) json.Field(name, value);
+      json.EndObject();
       json.EndObject();
     }
     json.EndArray();

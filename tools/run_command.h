@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "analysis/error_metrics.h"
@@ -35,6 +36,8 @@ struct RunOptions {
 struct FrameResult {
   int frame = 0;
   VPframestats stats{};
+  // Every statistic of the frame (vpGetStat): "group.name" and value.
+  std::vector<std::pair<std::string, double>> all_stats;
   analysis::ScreenError error;
 };
 
