@@ -32,13 +32,38 @@ VPenum Context::TakeError() {
 
 void Context::Draw(const DrawCall& call, uint32_t source_offset,
                    const char* what) {
+  DrawCall planned = call;
+  std::shared_ptr<const Octree> octree;
+  if (call.policy.mode == PrecisionMode::kViewDependent && call.static_cube != nullptr) {
+    // The octree of a static buffer's vertices, built once (§4.1): find the
+    // cached cube this draw uses and build its octree on first use.
+    for (auto& [id, buffer] : buffers) {
+      if (!buffer) continue;
+      for (BufferObject::CachedCube& cached : buffer->cubes) {
+        if (&cached.cube != call.static_cube) continue;
+        if (!cached.octree) {
+          const size_t available =
+              buffer->data.size() < cached.offset + 12
+                  ? 0
+                  : (buffer->data.size() - cached.offset - 12) / cached.stride + 1;
+          cached.octree = std::make_shared<const Octree>(BuildOctree(
+              reinterpret_cast<const float*>(buffer->data.data() + cached.offset),
+              cached.stride / 4, available, cached.cube));
+        }
+        octree = cached.octree;
+      }
+    }
+    planned.octree = octree.get();
+  }
   uint32_t first = 0, count = 0;
-  if (Status s = driver_.Draw(call, &first, &count); !s.ok()) {
+  const uint32_t* order = nullptr;
+  if (Status s = driver_.Draw(planned, &first, &count, &order); !s.ok()) {
     SetError(VP_INVALID_VALUE, std::string(what) + ": " + s.message());
     return;
   }
   if (count == 0) return;
-  draws_.push_back({frame_outputs_, count, source_offset + first});
+  draws_.push_back({frame_outputs_, count, source_offset + first,
+                    order != nullptr ? octree : nullptr});
   frame_outputs_ += count;
 }
 

@@ -13,6 +13,7 @@
 #include "api/matrix_stack.h"
 #include "driver/bounding_cube.h"
 #include "driver/driver.h"
+#include "driver/octree.h"
 #include "vpsim/vp.h"
 
 namespace vpsim {
@@ -27,6 +28,8 @@ struct BufferObject {
     size_t offset;
     size_t stride;
     BoundingCube cube;
+    // Built on the first view-dependent draw of these vertices (§4.1).
+    std::shared_ptr<const Octree> octree;
   };
   std::vector<CachedCube> cubes;
   // Set from Context::data_versions at every change of data: the driver
@@ -62,6 +65,9 @@ struct FrameDraw {
   uint32_t first_output = 0;
   uint32_t output_count = 0;
   uint32_t first_vertex = 0;  // source index of the draw's first output vertex
+  // View-dependent draws send vertices in octree order: output i of the draw
+  // is source vertex first_vertex + octree->order[i]. Null: in order.
+  std::shared_ptr<const Octree> octree;
 };
 
 class Context {

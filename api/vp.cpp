@@ -11,6 +11,7 @@
 #include <string>
 
 #include "api/context.h"
+#include "api/trace_recorder.h"
 #include "chip_model/chip_config.h"
 
 namespace vpsim {
@@ -21,6 +22,44 @@ thread_local Context* current = nullptr;
 thread_local VPenum orphan_error = VP_NO_ERROR;
 thread_local std::string orphan_message;
 thread_local std::string message_copy;
+// The recorder of the current context, if it records: looked up once per
+// vpMakeCurrent, not per call.
+thread_local TraceRecorder* current_recorder = nullptr;
+
+using trace::CallId;
+using trace::PointerKind;
+
+// One call's trace block: opened at the entry point, written when the entry
+// point returns, whichever return it takes. Inert without a recorder.
+class TraceCall {
+ public:
+  explicit TraceCall(CallId id) : r_(current_recorder) {
+    if (r_ != nullptr) r_->Begin(id);
+  }
+  ~TraceCall() {
+    if (r_ != nullptr) r_->End();
+  }
+  TraceCall(const TraceCall&) = delete;
+  TraceCall& operator=(const TraceCall&) = delete;
+  explicit operator bool() const { return r_ != nullptr; }
+  TraceRecorder* operator->() const { return r_; }
+  void ClientPointer(const void* p) {
+    if (r_ != nullptr) r_->Pointer(p == nullptr ? PointerKind::kNull : PointerKind::kClient, 0);
+  }
+  // A pointer that is an offset into the buffer bound to its target when
+  // `bound` is nonzero, client memory otherwise.
+  void BufferPointer(const void* p, VPuint bound) {
+    if (r_ == nullptr) return;
+    if (bound != 0) {
+      r_->Pointer(PointerKind::kOffset, reinterpret_cast<uintptr_t>(p));
+    } else {
+      ClientPointer(p);
+    }
+  }
+
+ private:
+  TraceRecorder* r_;
+};
 
 // Buffers larger than this are refused with VP_OUT_OF_MEMORY before any
 // allocation is tried: the simulator's limit, not the host's.
@@ -153,7 +192,7 @@ bool ResolvePositions(Context* c, const char* call, PositionSource* out) {
     }
     BoundingCube cube;
     if (ComputeBoundingCube(out->base, out->stride_floats, out->available, &cube).ok()) {
-      buffer.cubes.push_back({offset, stride_bytes, cube});
+      buffer.cubes.push_back({offset, stride_bytes, cube, nullptr});
       out->cube = &buffer.cubes.back().cube;
     }
   }
@@ -194,7 +233,9 @@ extern "C" {
 
 VPcontext* vpCreateContext(void) {
   try {
-    return reinterpret_cast<VPcontext*>(new Context(ChipConfig()));
+    Context* c = new Context(ChipConfig());
+    StartRequestedTrace(c, c->driver().chip().config().name);
+    return reinterpret_cast<VPcontext*>(c);
   } catch (const std::bad_alloc&) {
     return nullptr;
   }
@@ -212,7 +253,9 @@ VPcontext* vpCreateContextFromConfig(const char* config_path, char* error,
   ChipConfig config;
   if (Status s = LoadChipConfig(config_path, &config); !s.ok()) return fail(s.message());
   try {
-    return reinterpret_cast<VPcontext*>(new Context(config));
+    Context* c = new Context(config);
+    StartRequestedTrace(c, config.name);
+    return reinterpret_cast<VPcontext*>(c);
   } catch (const std::bad_alloc&) {
     return fail("vpCreateContextFromConfig: out of memory");
   }
@@ -220,15 +263,58 @@ VPcontext* vpCreateContextFromConfig(const char* config_path, char* error,
 
 void vpMakeCurrent(VPcontext* context) {
   current = reinterpret_cast<Context*>(context);
+  current_recorder = context == nullptr ? nullptr : RecorderOf(context);
 }
 
 void vpDestroyContext(VPcontext* context) {
   Context* c = reinterpret_cast<Context*>(context);
-  if (current == c) current = nullptr;
+  if (current == c) {
+    current = nullptr;
+    current_recorder = nullptr;
+  }
+  // Closing writes the trace's end block; a write error has no caller to go
+  // to here but `vpsim record`, which asks TakeRecordNextContextStatus.
+  if (c != nullptr) DetachRecorder(c);
   delete c;
 }
 
+void vpStartTrace(const char* path) {
+  Context* c = Current("vpStartTrace");
+  if (!c) return;
+  if (path == nullptr) return Error(c, VP_INVALID_VALUE, "vpStartTrace: path is null");
+  if (RecorderOf(c) != nullptr) {
+    return Error(c, VP_INVALID_OPERATION, "vpStartTrace: the context already records a trace");
+  }
+  Status status;
+  std::unique_ptr<TraceRecorder> recorder =
+      TraceRecorder::Open(path, c->driver().chip().config().name, &status);
+  if (recorder == nullptr) {
+    return Error(c, VP_INVALID_OPERATION, "vpStartTrace: " + status.message());
+  }
+  current_recorder = recorder.get();
+  AttachRecorder(c, std::move(recorder));
+}
+
+void vpStopTrace(void) {
+  Context* c = Current("vpStopTrace");
+  if (!c) return;
+  std::unique_ptr<TraceRecorder> recorder = DetachRecorder(c);
+  current_recorder = nullptr;
+  if (recorder == nullptr) {
+    return Error(c, VP_INVALID_OPERATION, "vpStopTrace: the context records no trace");
+  }
+  if (Status s = recorder->Close(); !s.ok()) {
+    Error(c, VP_INVALID_OPERATION, "vpStopTrace: " + s.message());
+  }
+}
+
 VPenum vpGetError(void) {
+  TraceCall t(CallId::kGetError);
+  if (t) {
+    const VPenum e = current->TakeError();
+    t->U32(e);
+    return e;
+  }
   if (current == nullptr) {
     const VPenum e = orphan_error;
     orphan_error = VP_NO_ERROR;
@@ -239,6 +325,7 @@ VPenum vpGetError(void) {
 }
 
 const char* vpGetErrorMessage(void) {
+  TraceCall t(CallId::kGetErrorMessage);
   message_copy = current == nullptr ? orphan_message : current->error_message();
   return message_copy.c_str();
 }
@@ -248,6 +335,8 @@ const char* vpGetErrorMessage(void) {
 void vpMatrixMode(VPenum mode) {
   Context* c = Current("vpMatrixMode");
   if (!c) return;
+  TraceCall t(CallId::kMatrixMode);
+  if (t) t->U32(mode);
   if (mode != VP_MODELVIEW && mode != VP_PROJECTION) {
     return Error(c, VP_INVALID_ENUM, "vpMatrixMode: mode " + Hex(mode));
   }
@@ -257,6 +346,7 @@ void vpMatrixMode(VPenum mode) {
 void vpLoadIdentity(void) {
   Context* c = Current("vpLoadIdentity");
   if (!c) return;
+  TraceCall t(CallId::kLoadIdentity);
   c->current_stack().top() = IdentityMatrix();
 }
 
@@ -281,6 +371,11 @@ static void LoadMatrix(const char* call, const Matrix4& m, bool mult) {
 }
 
 void vpLoadMatrixf(const VPfloat* m) {
+  TraceCall t(CallId::kLoadMatrixf);
+  if (t) {
+    t.ClientPointer(m);
+    if (m != nullptr) t->Section(trace::Section::kData, m, 64);
+  }
   if (m == nullptr) {
     if (Context* c = Current("vpLoadMatrixf")) Error(c, VP_INVALID_VALUE, "vpLoadMatrixf: m is null");
     return;
@@ -288,6 +383,11 @@ void vpLoadMatrixf(const VPfloat* m) {
   LoadMatrix("vpLoadMatrixf", ToMatrix(m), false);
 }
 void vpLoadMatrixd(const VPdouble* m) {
+  TraceCall t(CallId::kLoadMatrixd);
+  if (t) {
+    t.ClientPointer(m);
+    if (m != nullptr) t->Section(trace::Section::kData, m, 128);
+  }
   if (m == nullptr) {
     if (Context* c = Current("vpLoadMatrixd")) Error(c, VP_INVALID_VALUE, "vpLoadMatrixd: m is null");
     return;
@@ -295,6 +395,11 @@ void vpLoadMatrixd(const VPdouble* m) {
   LoadMatrix("vpLoadMatrixd", ToMatrix(m), false);
 }
 void vpMultMatrixf(const VPfloat* m) {
+  TraceCall t(CallId::kMultMatrixf);
+  if (t) {
+    t.ClientPointer(m);
+    if (m != nullptr) t->Section(trace::Section::kData, m, 64);
+  }
   if (m == nullptr) {
     if (Context* c = Current("vpMultMatrixf")) Error(c, VP_INVALID_VALUE, "vpMultMatrixf: m is null");
     return;
@@ -302,6 +407,11 @@ void vpMultMatrixf(const VPfloat* m) {
   LoadMatrix("vpMultMatrixf", ToMatrix(m), true);
 }
 void vpMultMatrixd(const VPdouble* m) {
+  TraceCall t(CallId::kMultMatrixd);
+  if (t) {
+    t.ClientPointer(m);
+    if (m != nullptr) t->Section(trace::Section::kData, m, 128);
+  }
   if (m == nullptr) {
     if (Context* c = Current("vpMultMatrixd")) Error(c, VP_INVALID_VALUE, "vpMultMatrixd: m is null");
     return;
@@ -312,6 +422,7 @@ void vpMultMatrixd(const VPdouble* m) {
 void vpPushMatrix(void) {
   Context* c = Current("vpPushMatrix");
   if (!c) return;
+  TraceCall t(CallId::kPushMatrix);
   if (!c->current_stack().Push()) {
     Error(c, VP_STACK_OVERFLOW, "vpPushMatrix: stack full at depth " +
                                     std::to_string(c->current_stack().max_depth()));
@@ -321,6 +432,7 @@ void vpPushMatrix(void) {
 void vpPopMatrix(void) {
   Context* c = Current("vpPopMatrix");
   if (!c) return;
+  TraceCall t(CallId::kPopMatrix);
   if (!c->current_stack().Pop()) {
     Error(c, VP_STACK_UNDERFLOW, "vpPopMatrix: only one matrix on the stack");
   }
@@ -331,21 +443,59 @@ static void Transformd(const char* call, const Matrix4& m) {
 }
 
 void vpTranslatef(VPfloat x, VPfloat y, VPfloat z) {
+  TraceCall t(CallId::kTranslatef);
+  if (t) {
+    t->F32(x);
+    t->F32(y);
+    t->F32(z);
+  }
   Transformd("vpTranslatef", TranslationMatrix(x, y, z));
 }
 void vpTranslated(VPdouble x, VPdouble y, VPdouble z) {
+  TraceCall t(CallId::kTranslated);
+  if (t) {
+    t->F64(x);
+    t->F64(y);
+    t->F64(z);
+  }
   Transformd("vpTranslated", TranslationMatrix(x, y, z));
 }
 void vpRotatef(VPfloat angle, VPfloat x, VPfloat y, VPfloat z) {
+  TraceCall t(CallId::kRotatef);
+  if (t) {
+    t->F32(angle);
+    t->F32(x);
+    t->F32(y);
+    t->F32(z);
+  }
   Transformd("vpRotatef", RotationMatrix(angle, x, y, z));
 }
 void vpRotated(VPdouble angle, VPdouble x, VPdouble y, VPdouble z) {
+  TraceCall t(CallId::kRotated);
+  if (t) {
+    t->F64(angle);
+    t->F64(x);
+    t->F64(y);
+    t->F64(z);
+  }
   Transformd("vpRotated", RotationMatrix(angle, x, y, z));
 }
 void vpScalef(VPfloat x, VPfloat y, VPfloat z) {
+  TraceCall t(CallId::kScalef);
+  if (t) {
+    t->F32(x);
+    t->F32(y);
+    t->F32(z);
+  }
   Transformd("vpScalef", ScaleMatrix(x, y, z));
 }
 void vpScaled(VPdouble x, VPdouble y, VPdouble z) {
+  TraceCall t(CallId::kScaled);
+  if (t) {
+    t->F64(x);
+    t->F64(y);
+    t->F64(z);
+  }
   Transformd("vpScaled", ScaleMatrix(x, y, z));
 }
 
@@ -353,6 +503,11 @@ void vpFrustum(VPdouble l, VPdouble r, VPdouble b, VPdouble t, VPdouble n,
                VPdouble f) {
   Context* c = Current("vpFrustum");
   if (!c) return;
+  // `t` is the top plane here.
+  TraceCall tc(CallId::kFrustum);
+  if (tc) {
+    for (double v : {l, r, b, t, n, f}) tc->F64(v);
+  }
   // GL: near or far <= 0, left == right, bottom == top or near == far.
   if (!(n > 0) || !(f > 0) || l == r || b == t || n == f) {
     return Error(c, VP_INVALID_VALUE,
@@ -366,6 +521,11 @@ void vpOrtho(VPdouble l, VPdouble r, VPdouble b, VPdouble t, VPdouble n,
              VPdouble f) {
   Context* c = Current("vpOrtho");
   if (!c) return;
+  // `t` is the top plane here.
+  TraceCall tc(CallId::kOrtho);
+  if (tc) {
+    for (double v : {l, r, b, t, n, f}) tc->F64(v);
+  }
   if (l == r || b == t || n == f) {
     return Error(c, VP_INVALID_VALUE,
                  "vpOrtho: left == right, bottom == top or near == far");
@@ -376,6 +536,13 @@ void vpOrtho(VPdouble l, VPdouble r, VPdouble b, VPdouble t, VPdouble n,
 void vpViewport(VPint x, VPint y, VPsizei width, VPsizei height) {
   Context* c = Current("vpViewport");
   if (!c) return;
+  TraceCall t(CallId::kViewport);
+  if (t) {
+    t->I32(x);
+    t->I32(y);
+    t->I32(width);
+    t->I32(height);
+  }
   if (width <= 0 || height <= 0 || width > VP_MAX_VIEWPORT_DIM ||
       height > VP_MAX_VIEWPORT_DIM) {
     return Error(c, VP_INVALID_VALUE,
@@ -398,6 +565,11 @@ void vpViewport(VPint x, VPint y, VPsizei width, VPsizei height) {
 void vpDepthRange(VPdouble n, VPdouble f) {
   Context* c = Current("vpDepthRange");
   if (!c) return;
+  TraceCall t(CallId::kDepthRange);
+  if (t) {
+    t->F64(n);
+    t->F64(f);
+  }
   const bool near_ok = n >= 0 && n <= 1;
   if (!near_ok || !(f >= 0 && f <= 1)) {
     return Error(c, VP_INVALID_VALUE,
@@ -414,6 +586,8 @@ void vpDepthRange(VPdouble n, VPdouble f) {
 void vpEnableClientState(VPenum array) {
   Context* c = Current("vpEnableClientState");
   if (!c) return;
+  TraceCall t(CallId::kEnableClientState);
+  if (t) t->U32(array);
   if (array != VP_VERTEX_ARRAY) {
     return Error(c, VP_INVALID_ENUM, "vpEnableClientState: array " + Hex(array));
   }
@@ -423,6 +597,8 @@ void vpEnableClientState(VPenum array) {
 void vpDisableClientState(VPenum array) {
   Context* c = Current("vpDisableClientState");
   if (!c) return;
+  TraceCall t(CallId::kDisableClientState);
+  if (t) t->U32(array);
   if (array != VP_VERTEX_ARRAY) {
     return Error(c, VP_INVALID_ENUM, "vpDisableClientState: array " + Hex(array));
   }
@@ -432,6 +608,13 @@ void vpDisableClientState(VPenum array) {
 void vpVertexPointer(VPint size, VPenum type, VPsizei stride, const void* pointer) {
   Context* c = Current("vpVertexPointer");
   if (!c) return;
+  TraceCall t(CallId::kVertexPointer);
+  if (t) {
+    t->I32(size);
+    t->U32(type);
+    t->I32(stride);
+    t.BufferPointer(pointer, c->array_buffer);
+  }
   if (type != VP_FLOAT) {
     return Error(c, VP_INVALID_ENUM, "vpVertexPointer: type " + Hex(type) +
                                          " (only VP_FLOAT)");
@@ -455,6 +638,11 @@ void vpVertexPointer(VPint size, VPenum type, VPsizei stride, const void* pointe
 void vpGenBuffers(VPsizei n, VPuint* buffers) {
   Context* c = Current("vpGenBuffers");
   if (!c) return;
+  TraceCall t(CallId::kGenBuffers);
+  if (t) {
+    t->I32(n);
+    t.ClientPointer(buffers);
+  }
   if (n < 0) return Error(c, VP_INVALID_VALUE, "vpGenBuffers: n < 0");
   if (n > 0 && buffers == nullptr) {
     return Error(c, VP_INVALID_VALUE, "vpGenBuffers: buffers is null");
@@ -477,6 +665,16 @@ void vpGenBuffers(VPsizei n, VPuint* buffers) {
 void vpDeleteBuffers(VPsizei n, const VPuint* buffers) {
   Context* c = Current("vpDeleteBuffers");
   if (!c) return;
+  TraceCall t(CallId::kDeleteBuffers);
+  if (t) {
+    t->I32(n);
+    t.ClientPointer(buffers);
+    // The names are read only when the call is valid (it checks n and the
+    // pointer before it reads).
+    if (n > 0 && buffers != nullptr) {
+      t->Section(trace::Section::kData, buffers, size_t(n) * sizeof(VPuint));
+    }
+  }
   if (n < 0) return Error(c, VP_INVALID_VALUE, "vpDeleteBuffers: n < 0");
   if (n > 0 && buffers == nullptr) {
     return Error(c, VP_INVALID_VALUE, "vpDeleteBuffers: buffers is null");
@@ -501,6 +699,11 @@ void vpDeleteBuffers(VPsizei n, const VPuint* buffers) {
 void vpBindBuffer(VPenum target, VPuint buffer) {
   Context* c = Current("vpBindBuffer");
   if (!c) return;
+  TraceCall t(CallId::kBindBuffer);
+  if (t) {
+    t->U32(target);
+    t->U32(buffer);
+  }
   if (!ValidBufferTarget(target)) {
     return Error(c, VP_INVALID_ENUM, "vpBindBuffer: target " + Hex(target));
   }
@@ -518,6 +721,13 @@ void vpBindBuffer(VPenum target, VPuint buffer) {
 void vpBufferData(VPenum target, VPsizeiptr size, const void* data, VPenum usage) {
   Context* c = Current("vpBufferData");
   if (!c) return;
+  TraceCall t(CallId::kBufferData);
+  if (t) {
+    t->U32(target);
+    t->I64(size);
+    t.ClientPointer(data);
+    t->U32(usage);
+  }
   if (!ValidBufferTarget(target)) {
     return Error(c, VP_INVALID_ENUM, "vpBufferData: target " + Hex(target));
   }
@@ -537,7 +747,10 @@ void vpBufferData(VPenum target, VPsizeiptr size, const void* data, VPenum usage
   }
   try {
     std::vector<uint8_t> bytes(static_cast<size_t>(size));
-    if (data != nullptr && size > 0) std::memcpy(bytes.data(), data, size_t(size));
+    if (data != nullptr && size > 0) {
+      if (t) t->Section(trace::Section::kData, data, size_t(size));
+      std::memcpy(bytes.data(), data, size_t(size));
+    }
     buffer->data = std::move(bytes);
   } catch (const std::bad_alloc&) {
     return Error(c, VP_OUT_OF_MEMORY, "vpBufferData: out of memory");
@@ -551,6 +764,13 @@ void vpBufferData(VPenum target, VPsizeiptr size, const void* data, VPenum usage
 void vpBufferSubData(VPenum target, VPintptr offset, VPsizeiptr size, const void* data) {
   Context* c = Current("vpBufferSubData");
   if (!c) return;
+  TraceCall t(CallId::kBufferSubData);
+  if (t) {
+    t->U32(target);
+    t->I64(offset);
+    t->I64(size);
+    t.ClientPointer(data);
+  }
   if (!ValidBufferTarget(target)) {
     return Error(c, VP_INVALID_ENUM, "vpBufferSubData: target " + Hex(target));
   }
@@ -573,7 +793,10 @@ void vpBufferSubData(VPenum target, VPintptr offset, VPsizeiptr size, const void
   if (size > 0 && data == nullptr) {
     return Error(c, VP_INVALID_VALUE, "vpBufferSubData: data is null");
   }
-  if (size > 0) std::memcpy(buffer->data.data() + offset, data, size_t(size));
+  if (size > 0) {
+    if (t) t->Section(trace::Section::kData, data, size_t(size));
+    std::memcpy(buffer->data.data() + offset, data, size_t(size));
+  }
   buffer->cubes.clear();
   buffer->widened.clear();
   buffer->version = ++c->data_versions;
@@ -582,8 +805,14 @@ void vpBufferSubData(VPenum target, VPintptr offset, VPsizeiptr size, const void
 VPboolean vpIsBuffer(VPuint buffer) {
   Context* c = Current("vpIsBuffer");
   if (!c) return VP_FALSE;
+  TraceCall t(CallId::kIsBuffer);
   auto it = c->buffers.find(buffer);
-  return it != c->buffers.end() && it->second != nullptr ? VP_TRUE : VP_FALSE;
+  const VPboolean result = it != c->buffers.end() && it->second != nullptr ? VP_TRUE : VP_FALSE;
+  if (t) {
+    t->U32(buffer);
+    t->U32(result);
+  }
+  return result;
 }
 
 // --------------------------------------------------------------- draws --
@@ -591,6 +820,12 @@ VPboolean vpIsBuffer(VPuint buffer) {
 void vpDrawArrays(VPenum mode, VPint first, VPsizei count) {
   Context* c = Current("vpDrawArrays");
   if (!c) return;
+  TraceCall t(CallId::kDrawArrays);
+  if (t) {
+    t->U32(mode);
+    t->I32(first);
+    t->I32(count);
+  }
   if (mode != VP_TRIANGLES) {
     return Error(c, VP_INVALID_ENUM, "vpDrawArrays: mode " + Hex(mode) + " (only VP_TRIANGLES)");
   }
@@ -605,6 +840,10 @@ void vpDrawArrays(VPenum mode, VPint first, VPsizei count) {
                      std::to_string(size_t(first) + size_t(count)) +
                      ") beyond the buffer's " + std::to_string(source.available));
   }
+  // Client memory is gone at replay: the vertices the draw reads go along.
+  if (t && c->vertex_array.buffer == 0) {
+    t->VertexSection(source.base, source.stride_floats, size_t(first), size_t(count));
+  }
   DrawCall call = BaseCall(c, source);
   call.positions = source.base + size_t(first) * source.stride_floats;
   call.vertex_count = size_t(count);
@@ -614,6 +853,13 @@ void vpDrawArrays(VPenum mode, VPint first, VPsizei count) {
 void vpDrawElements(VPenum mode, VPsizei count, VPenum type, const void* indices) {
   Context* c = Current("vpDrawElements");
   if (!c) return;
+  TraceCall t(CallId::kDrawElements);
+  if (t) {
+    t->U32(mode);
+    t->I32(count);
+    t->U32(type);
+    t.BufferPointer(indices, c->element_buffer);
+  }
   if (mode != VP_TRIANGLES) {
     return Error(c, VP_INVALID_ENUM, "vpDrawElements: mode " + Hex(mode) + " (only VP_TRIANGLES)");
   }
@@ -713,6 +959,11 @@ void vpDrawElements(VPenum mode, VPsizei count, VPenum type, const void* indices
     call.indices = widened.data();
     call.index_count = widened.size();
   }
+  // The indices have been read; with client vertices they go along even from
+  // an element buffer, so that replay can check them against the vertices.
+  if (t && (c->element_buffer == 0 || c->vertex_array.buffer == 0) && index_bytes != nullptr) {
+    t->Section(trace::Section::kIndices, index_bytes, size_t(count) * index_size);
+  }
   if (count > 0 && size_t(largest) >= source.available) {
     return Error(c, VP_INVALID_OPERATION,
                  "vpDrawElements: index " + std::to_string(largest) +
@@ -720,6 +971,9 @@ void vpDrawElements(VPenum mode, VPsizei count, VPenum type, const void* indices
                      " vertices");
   }
   call.vertex_count = count > 0 ? size_t(largest) + 1 : 0;
+  if (t && c->vertex_array.buffer == 0) {
+    t->VertexSection(source.base, source.stride_floats, 0, call.vertex_count);
+  }
   c->Draw(call, 0, "vpDrawElements");
 }
 
@@ -728,6 +982,11 @@ void vpDrawElements(VPenum mode, VPsizei count, VPenum type, const void* indices
 void vpHint(VPenum target, VPenum mode) {
   Context* c = Current("vpHint");
   if (!c) return;
+  TraceCall t(CallId::kHint);
+  if (t) {
+    t->U32(target);
+    t->U32(mode);
+  }
   if (target != VP_PRECISION_MODE) {
     return Error(c, VP_INVALID_ENUM, "vpHint: target " + Hex(target));
   }
@@ -735,21 +994,32 @@ void vpHint(VPenum target, VPenum mode) {
     c->precision.mode = PrecisionMode::kFloat32;
   } else if (mode == VP_UNIFORM_FIXED) {
     c->precision.mode = PrecisionMode::kUniformFixed;
+  } else if (mode == VP_VIEW_DEPENDENT) {
+    c->precision.mode = PrecisionMode::kViewDependent;
   } else {
-    Error(c, VP_INVALID_ENUM, "vpHint: precision mode " + Hex(mode) +
-                                  (mode == VP_VIEW_DEPENDENT ? " (not implemented yet)" : ""));
+    Error(c, VP_INVALID_ENUM, "vpHint: precision mode " + Hex(mode));
   }
 }
 
 void vpPrecisionf(VPenum pname, VPfloat value) {
   Context* c = Current("vpPrecisionf");
   if (!c) return;
+  TraceCall t(CallId::kPrecisionf);
+  if (t) {
+    t->U32(pname);
+    t->F32(value);
+  }
   SetPrecision(c, "vpPrecisionf", pname, value);
 }
 
 void vpPrecisioni(VPenum pname, VPint value) {
   Context* c = Current("vpPrecisioni");
   if (!c) return;
+  TraceCall t(CallId::kPrecisioni);
+  if (t) {
+    t->U32(pname);
+    t->I32(value);
+  }
   SetPrecision(c, "vpPrecisioni", pname, value);
 }
 
@@ -758,6 +1028,11 @@ void vpPrecisioni(VPenum pname, VPint value) {
 void vpGetDoublev(VPenum pname, VPdouble* params) {
   Context* c = Current("vpGetDoublev");
   if (!c) return;
+  TraceCall t(CallId::kGetDoublev);
+  if (t) {
+    t->U32(pname);
+    t.ClientPointer(params);
+  }
   if (params == nullptr) return Error(c, VP_INVALID_VALUE, "vpGetDoublev: params is null");
   switch (pname) {
     case VP_MODELVIEW_MATRIX:
@@ -787,6 +1062,11 @@ void vpGetDoublev(VPenum pname, VPdouble* params) {
 void vpGetIntegerv(VPenum pname, VPint* params) {
   Context* c = Current("vpGetIntegerv");
   if (!c) return;
+  TraceCall t(CallId::kGetIntegerv);
+  if (t) {
+    t->U32(pname);
+    t.ClientPointer(params);
+  }
   if (params == nullptr) return Error(c, VP_INVALID_VALUE, "vpGetIntegerv: params is null");
   switch (pname) {
     case VP_MATRIX_MODE: params[0] = VPint(c->matrix_mode); return;
@@ -806,8 +1086,9 @@ void vpGetIntegerv(VPenum pname, VPint* params) {
     case VP_ARRAY_BUFFER_BINDING: params[0] = VPint(c->array_buffer); return;
     case VP_ELEMENT_ARRAY_BUFFER_BINDING: params[0] = VPint(c->element_buffer); return;
     case VP_PRECISION_MODE:
-      params[0] = VPint(c->precision.mode == PrecisionMode::kFloat32 ? VP_FLOAT32
-                                                                     : VP_UNIFORM_FIXED);
+      params[0] = VPint(c->precision.mode == PrecisionMode::kFloat32         ? VP_FLOAT32
+                        : c->precision.mode == PrecisionMode::kUniformFixed ? VP_UNIFORM_FIXED
+                                                                            : VP_VIEW_DEPENDENT);
       return;
     case VP_VERTEX_BITS: params[0] = c->precision.fixed_bits; return;
     default:
@@ -820,18 +1101,24 @@ void vpGetIntegerv(VPenum pname, VPint* params) {
 void vpFinish(void) {
   Context* c = Current("vpFinish");
   if (!c) return;
+  TraceCall t(CallId::kFinish);
+  if (t) t->I64(int64_t(t->next_frame()));
   c->EndFrame();
 }
 
 void vpSwapBuffers(void) {
   Context* c = Current("vpSwapBuffers");
   if (!c) return;
+  TraceCall t(CallId::kSwapBuffers);
+  if (t) t->I64(int64_t(t->next_frame()));
   c->EndFrame();
 }
 
 void vpGetFrameStats(VPframestats* stats) {
   Context* c = Current("vpGetFrameStats");
   if (!c) return;
+  TraceCall t(CallId::kGetFrameStats);
+  t.ClientPointer(stats);
   if (stats == nullptr) return Error(c, VP_INVALID_VALUE, "vpGetFrameStats: stats is null");
   *stats = c->last_frame_stats();
 }
@@ -839,12 +1126,20 @@ void vpGetFrameStats(VPframestats* stats) {
 VPuint vpGetStatCount(void) {
   Context* c = Current("vpGetStatCount");
   if (!c) return 0;
-  return VPuint(c->driver().last_frame_stats().size());
+  TraceCall t(CallId::kGetStatCount);
+  const VPuint n = VPuint(c->driver().last_frame_stats().size());
+  if (t) t->U32(n);
+  return n;
 }
 
 void vpGetStat(VPuint index, VPstatinfo* info) {
   Context* c = Current("vpGetStat");
   if (!c) return;
+  TraceCall t(CallId::kGetStat);
+  if (t) {
+    t->U32(index);
+    t.ClientPointer(info);
+  }
   const std::vector<StatValue>& rows = c->driver().last_frame_stats();
   if (info == nullptr) return Error(c, VP_INVALID_VALUE, "vpGetStat: info is null");
   if (index >= rows.size()) {
@@ -862,12 +1157,21 @@ void vpGetStat(VPuint index, VPstatinfo* info) {
 VPuint vpGetOutputVertexCount(void) {
   Context* c = Current("vpGetOutputVertexCount");
   if (!c) return 0;
-  return VPuint(c->driver().chip().last_frame_output().vertex_count());
+  TraceCall t(CallId::kGetOutputVertexCount);
+  const VPuint n = VPuint(c->driver().chip().last_frame_output().vertex_count());
+  if (t) t->U32(n);
+  return n;
 }
 
 void vpReadOutputVertices(VPuint first, VPuint count, VPoutputvertex* out) {
   Context* c = Current("vpReadOutputVertices");
   if (!c) return;
+  TraceCall t(CallId::kReadOutputVertices);
+  if (t) {
+    t->U32(first);
+    t->U32(count);
+    t.ClientPointer(out);
+  }
   const FrameOutput& output = c->driver().chip().last_frame_output();
   if (size_t(first) + size_t(count) > output.vertex_count()) {
     return Error(c, VP_INVALID_VALUE,
@@ -890,8 +1194,13 @@ void vpReadOutputVertices(VPuint first, VPuint count, VPoutputvertex* out) {
     out[i].clipped = output.clipped[v];
     out[i].bits = output.bits[v];
     out[i].draw = VPuint(draw);
-    out[i].vertex = draws.empty() ? VPuint(v)
-                                  : VPuint(draws[draw].first_vertex + (v - draws[draw].first_output));
+    if (draws.empty()) {
+      out[i].vertex = VPuint(v);
+    } else {
+      const FrameDraw& d = draws[draw];
+      const size_t k = v - d.first_output;
+      out[i].vertex = VPuint(d.first_vertex + (d.octree ? d.octree->order[k] : k));
+    }
   }
 }
 

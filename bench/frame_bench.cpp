@@ -13,6 +13,9 @@
 #include <vector>
 
 #include "vpsim/vp.h"
+#include "driver/bounding_cube.h"
+#include "driver/octree.h"
+#include "driver/view_planner.h"
 #include "workloads/mesh_loader.h"
 
 namespace {
@@ -132,6 +135,47 @@ BENCHMARK(BM_PlainFloatTransform)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_SimulatedFrame, uniform_fixed, VPenum(VP_UNIFORM_FIXED))
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_SimulatedFrame, float32, VPenum(VP_FLOAT32))->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_SimulatedFrame, view_dependent, VPenum(VP_VIEW_DEPENDENT))
+    ->Unit(benchmark::kMicrosecond);
+
+// The §4.4 planner alone for the same view: its share of a whole frame.
+void BM_ViewDependentPlanner(benchmark::State& state) {
+  const vpsim::Mesh& mesh = BenchMesh();
+  double p[16], mv[16];
+  ViewMatrices(mesh, p, mv);
+  vpsim::BoundingCube cube;
+  if (!vpsim::ComputeBoundingCube(mesh.positions.data(), 3, mesh.vertex_count(), &cube).ok()) {
+    state.SkipWithError("bad mesh");
+    return;
+  }
+  const vpsim::Octree tree =
+      vpsim::BuildOctree(mesh.positions.data(), 3, mesh.vertex_count(), cube);
+  double object_from_normalized[16], clip_from_object[16], m[16];
+  cube.ObjectFromNormalized(object_from_normalized);
+  auto multiply = [](const double* a, const double* b, double* c) {
+    for (int col = 0; col < 4; ++col) {
+      for (int row = 0; row < 4; ++row) {
+        double sum = 0;
+        for (int k = 0; k < 4; ++k) sum += a[k * 4 + row] * b[col * 4 + k];
+        c[col * 4 + row] = sum;
+      }
+    }
+  };
+  multiply(p, mv, clip_from_object);
+  multiply(clip_from_object, object_from_normalized, m);
+  const vpsim::Viewport viewport{0, 0, 1024, 1024, 0, 1};
+  vpsim::ViewPlan plan;
+  for (auto _ : state) {
+    vpsim::PlanViewDependent(tree, p, m, viewport, 1.0, &plan);
+    benchmark::DoNotOptimize(plan.ranges.data());
+  }
+  state.counters["nodes_visited"] = plan.nodes_visited;
+  state.counters["ranges"] = double(plan.ranges.size());
+  state.counters["ns_per_vertex"] = benchmark::Counter(
+      double(mesh.vertex_count()) * double(state.iterations()),
+      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_ViewDependentPlanner)->Unit(benchmark::kMicrosecond);
 
 // Collects the median ns/vertex of each benchmark and prints the ratios.
 class RatioReporter : public benchmark::ConsoleReporter {

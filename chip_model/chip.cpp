@@ -39,7 +39,10 @@ void FrameOutput::Resize(size_t vertices) {
   count_ = vertices;
 }
 
-Chip::Chip(const ChipConfig& config) : config_(config) {
+Chip::Chip(const ChipConfig& config) : Chip(config, DefaultFidelity()) {}
+
+Chip::Chip(const ChipConfig& config, Fidelity fidelity)
+    : config_(config), fidelity_(fidelity) {
   std::string error;
   VPSIM_CHECK_MSG(config_.Validate(&error), error.c_str());
 }
@@ -129,6 +132,10 @@ void Chip::AddPacketTiming(const Packet& packet, uint64_t stream_bits) {
   stats_.timing.frame_cycles += t.cycles();
   stats_.baseline.frame_cycles += t.cycles();
   stats_.baseline.bus_bytes += work.bus_bytes;
+  FrameWorkItem item;
+  item.work = work;
+  item.baseline = work;
+  work_.push_back(item);
 }
 
 const FixedTransform& Chip::TransformFor(int bits) {
@@ -216,6 +223,12 @@ Status Chip::ExecuteVertexBlock(const Packet& packet) {
   baseline.stream_bits = (baseline.bus_bytes - stream::kHeaderBytes) * 8;
   stats_.baseline.frame_cycles += TimeBatch(config_, baseline).cycles();
   stats_.baseline.bus_bytes += baseline.bus_bytes;
+  FrameWorkItem item;
+  item.kind = FrameWorkItem::Kind::kVertexBlock;
+  item.work = work;
+  item.baseline = baseline;
+  item.first_vertex = first;
+  work_.push_back(item);
   return Status::Ok();
 }
 
@@ -338,6 +351,7 @@ Status Chip::CloseDraw(const Packet& packet, uint32_t vertex_count,
   draw_first_index_ = uint32_t(output_.indices.size());
   CountPacket(packet, packet.payload_bytes, stats_.bus.command_bytes);
   AddPacketTiming(packet, 0);
+  work_.back().kind = FrameWorkItem::Kind::kDraw;
   const uint64_t fill = DrawFillLatency(config_);
   stats_.timing.fill_cycles += fill;
   stats_.timing.frame_cycles += fill;
@@ -351,8 +365,88 @@ const std::vector<uint32_t>* Chip::ResidentIndices(uint32_t buffer_id) const {
   return it == resident_.end() ? nullptr : &it->second.indices;
 }
 
-void Chip::EndFrame() {
+// Replaces the frame's timing counters with the cycle model's and appends its
+// own figures. The approximate figures it reports are the counters the chip
+// accumulated while executing (TimeFrameApproximate over the same items gives
+// the same numbers).
+void Chip::ApplyCycleModel() {
+  const std::span<const uint8_t> clipped(output_.clipped.data(), output_.vertex_count());
+  const CycleTiming cycle = RunCycleModel(config_, work_, clipped);
+  const CycleTiming cycle_baseline = RunCycleModel(config_, work_, clipped, true);
+  const uint64_t approximate = stats_.timing.frame_cycles.value();
+  const uint64_t approximate_baseline = stats_.baseline.frame_cycles.value();
+  TimingStats& t = stats_.timing;
+  for (int s = 0; s < kStageCount; ++s) {
+    t.stage_cycles[s]->Set(cycle.timing.stage_busy_cycles[s]);
+    t.bottleneck_batches[s]->Set(cycle.timing.bottleneck_batches[s]);
+  }
+  t.fill_cycles.Set(cycle.timing.fill_cycles);
+  t.frame_cycles.Set(cycle.timing.frame_cycles);
+  stats_.baseline.frame_cycles.Set(cycle_baseline.timing.frame_cycles);
   last_stats_ = stats_.Snapshot();
+
+  const std::string group = "cycle_model";
+  auto add = [&](const std::string& name, Unit unit, const std::string& description,
+                 double value, bool formula = false) {
+    last_stats_.push_back({group, name, unit, description, value, formula});
+  };
+  add("approximate_frame_cycles", Unit::kCycles,
+      "frame cycles of the approximate model (timing_model.h)", double(approximate));
+  add("approximate_float32_frame_cycles", Unit::kCycles,
+      "float32 baseline frame cycles of the approximate model", double(approximate_baseline));
+  add("approximate_error", Unit::kRatio,
+      "(approximate - cycle) / cycle frame cycles",
+      Ratio(double(approximate) - double(cycle.timing.frame_cycles),
+            double(cycle.timing.frame_cycles)),
+      true);
+  for (int s = 0; s < kStageCount; ++s) {
+    const std::string stage = ToString(static_cast<Stage>(s));
+    add(stage + "_stalled_cycles", Unit::kCycles,
+        "cycles the " + stage + " stage had work but no room downstream",
+        double(cycle.stalled_cycles[s]));
+    add(stage + "_idle_cycles", Unit::kCycles,
+        "cycles the " + stage + " stage had nothing to do",
+        double(cycle.idle_cycles[s]));
+  }
+  add("bottleneck_stage", Unit::kCount,
+      "stage with the most busy cycles in the frame: 0 command, 1 bus, 2 fetch, "
+      "3 transform, 4 divide, 5 output",
+      double(int(cycle.timing.bottleneck())));
+  add("bus_bursts", Unit::kCount, "bus bursts transferred", double(cycle.bus_bursts));
+
+  VertexCacheCounts cache;
+  for (const DrawRecord& d : output_.draws) {
+    if (d.index_count == 0) continue;
+    const uint32_t* indices = nullptr;
+    if (d.index_buffer == 0) {
+      indices = output_.indices.data() + d.first_index;
+    } else {
+      const std::vector<uint32_t>* resident = ResidentIndices(d.index_buffer);
+      VPSIM_CHECK(resident != nullptr);
+      indices = resident->data() + d.first_index;
+    }
+    const VertexCacheCounts c = CountVertexCache(
+        std::span<const uint32_t>(indices, d.index_count), config_.vertex_cache_entries);
+    cache.hits += c.hits;
+    cache.misses += c.misses;
+  }
+  add("vertex_cache_hits", Unit::kCount,
+      "indices a post-transform FIFO of vertex_cache_entries would have hit "
+      "(counted only: this chip transforms each sent vertex once)",
+      double(cache.hits));
+  add("vertex_cache_misses", Unit::kCount,
+      "indices that would have missed it: transforms of an index-driven fetch",
+      double(cache.misses));
+}
+
+void Chip::EndFrame() {
+  if (fidelity_ == Fidelity::kCycle) {
+    ApplyCycleModel();
+  } else {
+    last_stats_ = stats_.Snapshot();
+  }
+  std::swap(last_work_, work_);
+  work_.clear();
   std::swap(last_output_, output_);
   output_.Clear();
   draw_first_vertex_ = 0;

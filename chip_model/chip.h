@@ -2,8 +2,12 @@
 // transform (SIMD) -> clip/divide/viewport -> output, fed by the byte stream of
 // stream_format.h. It computes every output vertex bit-exactly and counts, per
 // frame, bus bytes by category, SIMD lane use and cycles per stage
-// (cycle-approximate, timing_model.h), beside the float32 baseline of the same
-// draws on the same chip.
+// (cycle-approximate, timing_model.h, or cycle-level, cycle_model.h: see
+// Fidelity), beside the float32 baseline of the same draws on the same chip.
+//
+// Every packet's timing work (FrameWorkItem) is recorded as it executes, so
+// any timing model can be run over a completed frame without the arithmetic
+// (last_frame_work()).
 //
 // Frames: statistics and output vertices accumulate until kEndFrame; then the
 // frame's snapshot becomes "the last frame" and the counters reset.
@@ -20,6 +24,9 @@
 #include "chip_model/chip_config.h"
 #include "chip_model/chip_stats.h"
 #include "chip_model/clip_divide_unit.h"
+#include "chip_model/cycle_model.h"
+#include "chip_model/fidelity.h"
+#include "chip_model/timing_model.h"
 #include "chip_model/transform_unit.h"
 #include "core/stats.h"
 #include "core/status.h"
@@ -62,7 +69,18 @@ class Chip {
  public:
   // config must be valid (CHECKed): validation is the caller's job, where the
   // key and the file are known.
+  // The fidelity is DefaultFidelity() (approximate unless changed).
   explicit Chip(const ChipConfig& config);
+  // With the approximate fidelity the statistics are exactly those of the
+  // constructor above. With the cycle fidelity, at each kEndFrame the cycle
+  // model runs over the frame's recorded work (and over its float32
+  // baseline): timing.frame_cycles, the per-stage busy cycles, the
+  // bottleneck counts, fill_cycles (cycles to the first output vertex) and
+  // float32_baseline.frame_cycles are then the cycle model's, and a group
+  // "cycle_model" is appended to the frame's statistics with the approximate
+  // model's figures for comparison, per-stage stalled and idle cycles and the
+  // frame's bottleneck stage. Output vertices are the same in both.
+  Chip(const ChipConfig& config, Fidelity fidelity);
   Chip(const Chip&) = delete;
   Chip& operator=(const Chip&) = delete;
 
@@ -72,6 +90,13 @@ class Chip {
   Status Execute(const uint8_t* data, size_t size);
 
   const ChipConfig& config() const { return config_; }
+  Fidelity fidelity() const { return fidelity_; }
+  // Applies at the next kEndFrame: a frame is timed with the fidelity set
+  // when it ends (the work is recorded either way).
+  void set_fidelity(Fidelity fidelity) { fidelity_ = fidelity; }
+  // The last completed frame's timing work, in stream order (empty before
+  // the first frame).
+  const std::vector<FrameWorkItem>& last_frame_work() const { return last_work_; }
   uint64_t frames_completed() const { return frames_completed_; }
   // Of the last completed frame (empty before the first).
   const std::vector<StatValue>& last_frame_stats() const { return last_stats_; }
@@ -94,9 +119,13 @@ class Chip {
   void CountPacket(const Packet& packet, uint64_t data_bytes,
                    Counter& category);
   void AddPacketTiming(const Packet& packet, uint64_t stream_bits);
+  void ApplyCycleModel();
 
   ChipConfig config_;
+  Fidelity fidelity_ = Fidelity::kApproximate;
   ChipStats stats_;
+  std::vector<FrameWorkItem> work_;
+  std::vector<FrameWorkItem> last_work_;
   double clip_from_normalized_[16] = {};
   bool have_transform_ = false;
   std::array<std::optional<FixedTransform>, 33> fixed_transforms_;

@@ -75,4 +75,32 @@ uint64_t DrawFillLatency(const ChipConfig& config) {
                   config.multiply_latency_cycles);
 }
 
+Stage FrameTiming::bottleneck() const {
+  int best = 0;
+  for (int s = 1; s < kStageCount; ++s) {
+    if (stage_busy_cycles[s] > stage_busy_cycles[best]) best = s;
+  }
+  return static_cast<Stage>(best);
+}
+
+FrameTiming TimeFrameApproximate(const ChipConfig& config,
+                                 std::span<const FrameWorkItem> items,
+                                 bool baseline) {
+  FrameTiming f;
+  const uint64_t fill = DrawFillLatency(config);
+  for (const FrameWorkItem& item : items) {
+    const BatchTiming t = TimeBatch(config, baseline ? item.baseline : item.work);
+    for (int s = 0; s < kStageCount; ++s) f.stage_busy_cycles[s] += t.stage_cycles[s];
+    f.frame_cycles += t.cycles();
+    if (item.kind == FrameWorkItem::Kind::kVertexBlock) {
+      ++f.bottleneck_batches[int(t.bottleneck())];
+    }
+    if (item.kind == FrameWorkItem::Kind::kDraw) {
+      f.fill_cycles += fill;
+      f.frame_cycles += fill;
+    }
+  }
+  return f;
+}
+
 }  // namespace vpsim

@@ -10,6 +10,7 @@
 #define VPSIM_CHIP_MODEL_TIMING_MODEL_H_
 
 #include <cstdint>
+#include <span>
 
 #include "chip_model/chip_config.h"
 #include "chip_model/simd.h"
@@ -52,6 +53,37 @@ BatchTiming TimeBatch(const ChipConfig& config, const BatchWork& work);
 // Latency to fill the pipeline once per draw: bus latency plus one pass
 // through the arithmetic stages.
 uint64_t DrawFillLatency(const ChipConfig& config);
+
+// One timed item of a frame as the chip recorded it, in stream order: every
+// packet's BatchWork (packets = 1), the same packet's float32 baseline, and
+// whether it closed a draw (the approximate model then pays
+// DrawFillLatency). Only counts and widths: any timing model can be run over
+// a recorded frame without redoing the arithmetic.
+struct FrameWorkItem {
+  enum class Kind : uint8_t { kPacket, kVertexBlock, kDraw };
+  Kind kind = Kind::kPacket;
+  BatchWork work;
+  BatchWork baseline;
+  // kVertexBlock: index of the block's first vertex in the frame's output
+  // (FrameOutput), whose `clipped` flags say which vertices were divided.
+  uint64_t first_vertex = 0;
+};
+
+// A frame's timing from either model, in the chip's statistics' terms.
+struct FrameTiming {
+  uint64_t frame_cycles = 0;
+  uint64_t stage_busy_cycles[kStageCount] = {};
+  uint64_t bottleneck_batches[kStageCount] = {};  // vertex blocks only
+  uint64_t fill_cycles = 0;
+  Stage bottleneck() const;  // most busy cycles; ties to the earlier stage
+};
+
+// The approximate model over a recorded frame: exactly the sums the chip
+// accumulates while it executes (TimeBatch per item, DrawFillLatency per
+// draw). baseline: time the float32 baseline items instead.
+FrameTiming TimeFrameApproximate(const ChipConfig& config,
+                                 std::span<const FrameWorkItem> items,
+                                 bool baseline = false);
 
 }  // namespace vpsim
 

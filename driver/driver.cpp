@@ -7,6 +7,7 @@
 
 #include "core/check.h"
 #include "core/fixed_point.h"
+#include "driver/view_planner.h"
 
 namespace vpsim {
 namespace {
@@ -45,16 +46,29 @@ Status NonFiniteVertexError(const float* base, size_t stride, uint32_t first,
 
 }  // namespace
 
-DriverStats::DriverStats() = default;
+DriverStats::DriverStats() {
+  // Figure 9: how many vertices were sent at each width.
+  for (int n = 2; n <= 32; ++n) {
+    vertices_at_bits[n] = &group.AddCounter(
+        "vertices_at_" + std::to_string(n) + "_bits", Unit::kCount,
+        "vertices sent with " + std::to_string(n) + " bits per coordinate" +
+            (n == 32 ? " (or as float32)" : ""));
+  }
+  group.AddFormula("average_bits_per_coordinate", Unit::kBits,
+                   "bits per coordinate over the vertices sent (float32 = 32)",
+                   [this] { return Ratio(double(coordinate_bits_sent.value()),
+                                         3.0 * double(vertices_sent.value())); });
+}
 
 Driver::Driver(const ChipConfig& config)
     : config_(config), chip_(std::make_unique<Chip>(config)) {}
 
 Status Driver::Draw(const DrawCall& call, uint32_t* sent_first,
-                    uint32_t* sent_count) {
+                    uint32_t* sent_count, const uint32_t** sent_order) {
   VPSIM_CHECK(call.positions != nullptr || call.vertex_count == 0);
   if (sent_first != nullptr) *sent_first = 0;
   if (sent_count != nullptr) *sent_count = 0;
+  if (sent_order != nullptr) *sent_order = nullptr;
   // The vertices the draw references: all of them, or the index range.
   uint32_t first = 0, last = 0;
   if (call.resident != nullptr) {
@@ -104,6 +118,25 @@ Status Driver::Draw(const DrawCall& call, uint32_t* sent_first,
     bits = call.policy.fixed_bits > 0 ? call.policy.fixed_bits : last_plan_.bits;
   }
 
+  // The ranges to send and their bits: one range for uniform precision, the
+  // planner's octree ranges for view-dependent (§4.4), whose vertices go in
+  // octree order.
+  const bool view_dependent =
+      bits != 0 && call.policy.mode == PrecisionMode::kViewDependent &&
+      call.policy.fixed_bits == 0 && call.octree != nullptr && first == 0 &&
+      count == call.octree->order.size() &&
+      (call.resident == nullptr || call.resident->max_index < count);
+  const uint32_t* order = nullptr;
+  ranges_.clear();
+  if (view_dependent) {
+    PlanViewDependent(*call.octree, call.projection, transform, call.viewport,
+                      call.policy.tolerance_px, &view_plan_);
+    ranges_ = view_plan_.ranges;
+    order = call.octree->order.data();
+  } else {
+    ranges_.push_back({0, count, bits});
+  }
+
   // Quantise first, so that a bad vertex leaves the stream untouched.
   if (qx_.size() < count) {
     for (auto* v : {&qx_, &qy_, &qz_}) v->resize(count);
@@ -117,21 +150,24 @@ Status Driver::Draw(const DrawCall& call, uint32_t* sent_first,
       fz_[i] = p[2];
     }
   } else {
-    // u = (p - c) / h in [-1, 1]; raw = round(u (2^(n-1) - 1)), stream_format.h.
-    const double scale = (std::ldexp(1.0, bits - 1) - 1.0) / cube.half_extent;
     const double cx = cube.center[0], cy = cube.center[1], cz = cube.center[2];
-    const double limit = std::ldexp(1.0, bits - 1) - 0.5;
     bool finite_and_inside = true;
-    for (uint32_t i = 0; i < count; ++i) {
-      const float* p = base + size_t(i) * call.stride_floats;
-      const double x = (p[0] - cx) * scale, y = (p[1] - cy) * scale,
-                   z = (p[2] - cz) * scale;
-      // NaN fails every comparison, so it is caught here too.
-      finite_and_inside &= std::fabs(x) < limit && std::fabs(y) < limit &&
-                           std::fabs(z) < limit;
-      qx_[i] = int32_t(RoundHalfAway(finite_and_inside ? x : 0.0));
-      qy_[i] = int32_t(RoundHalfAway(finite_and_inside ? y : 0.0));
-      qz_[i] = int32_t(RoundHalfAway(finite_and_inside ? z : 0.0));
+    for (const PlannedRange& range : ranges_) {
+      // u = (p - c) / h in [-1, 1]; raw = round(u (2^(n-1) - 1)), stream_format.h.
+      const double scale = (std::ldexp(1.0, range.bits - 1) - 1.0) / cube.half_extent;
+      const double limit = std::ldexp(1.0, range.bits - 1) - 0.5;
+      for (uint32_t i = range.first; i < range.first + range.count; ++i) {
+        const uint32_t v = order != nullptr ? order[i] : i;
+        const float* p = base + size_t(v) * call.stride_floats;
+        const double x = (p[0] - cx) * scale, y = (p[1] - cy) * scale,
+                     z = (p[2] - cz) * scale;
+        // NaN fails every comparison, so it is caught here too.
+        finite_and_inside &= std::fabs(x) < limit && std::fabs(y) < limit &&
+                             std::fabs(z) < limit;
+        qx_[i] = int32_t(RoundHalfAway(finite_and_inside ? x : 0.0));
+        qy_[i] = int32_t(RoundHalfAway(finite_and_inside ? y : 0.0));
+        qz_[i] = int32_t(RoundHalfAway(finite_and_inside ? z : 0.0));
+      }
     }
     if (!finite_and_inside) {
       return NonFiniteVertexError(base, call.stride_floats, first, count);
@@ -158,22 +194,42 @@ Status Driver::Draw(const DrawCall& call, uint32_t* sent_first,
     sent_viewport_ = vp;
     viewport_sent_ = true;
   }
-  EncodeVertices(bits, count);
+  EncodeVertices(bits == 0 ? 0 : -1, count);
 
+  // In octree order, index v names the vertex at position inverse[v].
+  const uint32_t* inverse = view_dependent ? call.octree->inverse.data() : nullptr;
   uint32_t index_count = 0;
   if (call.resident != nullptr) {
     const ResidentIndexData& r = *call.resident;
-    auto it = uploaded_.find(r.buffer_id);
-    if (it == uploaded_.end() || it->second != r.version) {
-      encoder_.IndexBuffer(r.buffer_id, IndexBits(r.max_index), 0, r.count, r.indices);
-      uploaded_[r.buffer_id] = r.version;
+    const uint32_t* upload = r.indices;
+    uint32_t id = r.buffer_id;
+    if (inverse != nullptr) {
+      // The same static indices renamed to octree order, kept resident under
+      // their own id (the high bit), built once per buffer version.
+      id = r.buffer_id | 0x80000000u;
+      RemappedIndices& remapped = remapped_[id];
+      if (remapped.version != r.version || remapped.octree_id != call.octree->id) {
+        remapped.indices.resize(r.count);
+        for (size_t k = 0; k < r.count; ++k) remapped.indices[k] = inverse[r.indices[k]];
+        remapped.version = r.version;
+        remapped.octree_id = call.octree->id;
+      }
+      upload = remapped.indices.data();
     }
-    encoder_.DrawResident(count, r.buffer_id, call.first_index,
-                          uint32_t(call.index_count), first);
+    // What the chip holds is named by the buffer's version and, renamed, the
+    // octree's id.
+    const uint64_t held = r.version * 1000003u + (inverse != nullptr ? call.octree->id : 0);
+    auto it = uploaded_.find(id);
+    if (it == uploaded_.end() || it->second != held) {
+      encoder_.IndexBuffer(id, IndexBits(r.max_index), 0, r.count, upload);
+      uploaded_[id] = held;
+    }
+    encoder_.DrawResident(count, id, call.first_index, uint32_t(call.index_count),
+                          first);
   } else if (call.indices != nullptr) {
     rebased_.resize(call.index_count);
     for (size_t i = 0; i < call.index_count; ++i) {
-      rebased_[i] = call.indices[i] - first;
+      rebased_[i] = inverse != nullptr ? inverse[call.indices[i]] : call.indices[i] - first;
     }
     encoder_.IndexBlock(IndexBits(count - 1), 0, rebased_.size(), rebased_.data());
     index_count = uint32_t(call.index_count);
@@ -181,14 +237,26 @@ Status Driver::Draw(const DrawCall& call, uint32_t* sent_first,
   if (call.resident == nullptr) encoder_.Draw(count, index_count);
   if (sent_first != nullptr) *sent_first = first;
   if (sent_count != nullptr) *sent_count = count;
+  if (sent_order != nullptr) *sent_order = order;
 
+  for (const PlannedRange& range : ranges_) {
+    stats_.vertices_at_bits[range.bits == 0 ? 32 : range.bits] += range.count;
+    stats_.coordinate_bits_sent += 3 * uint64_t(range.bits == 0 ? 32 : range.bits) * range.count;
+  }
+  if (view_dependent) {
+    ++stats_.view_dependent_draws;
+    stats_.planner_nodes_visited += view_plan_.nodes_visited;
+    if (!view_plan_.reachable) ++stats_.unreachable_draws;
+  }
   ++stats_.draws;
   stats_.vertices_sent += count;
-  const uint64_t sent_bits = bits == 0 ? 32 : uint64_t(bits);
-  if (stats_.vertex_bits_min.value() == 0 || sent_bits < stats_.vertex_bits_min.value()) {
-    stats_.vertex_bits_min.Set(sent_bits);
+  for (const PlannedRange& range : ranges_) {
+    const uint64_t sent_bits = range.bits == 0 ? 32 : uint64_t(range.bits);
+    if (stats_.vertex_bits_min.value() == 0 || sent_bits < stats_.vertex_bits_min.value()) {
+      stats_.vertex_bits_min.Set(sent_bits);
+    }
+    stats_.vertex_bits_max.SetMax(sent_bits);
   }
-  stats_.vertex_bits_max.SetMax(sent_bits);
   if (bits != 0) {
     stats_.paper_bits_max.SetMax(uint64_t(last_plan_.paper_bits));
     stats_.paper_bits_far_plane_max.SetMax(uint64_t(last_plan_.paper_bits_far_plane));
@@ -200,17 +268,24 @@ Status Driver::Draw(const DrawCall& call, uint32_t* sent_first,
   return Status::Ok();
 }
 
-// §7.1: batches of batch_vertices, one vertex block each.
+// §7.1: batches of batch_vertices, one vertex block each; a range's bits
+// hold within its blocks. bits 0: float32 (one range), else ranges_' bits.
 void Driver::EncodeVertices(int bits, uint32_t count) {
   const uint32_t batch = uint32_t(config_.batch_vertices);
-  for (uint32_t start = 0; start < count; start += batch) {
-    const uint32_t n = std::min(batch, count - start);
-    if (bits == 0) {
+  if (bits == 0) {
+    for (uint32_t start = 0; start < count; start += batch) {
+      const uint32_t n = std::min(batch, count - start);
       encoder_.VertexBlockFloat(n, fx_.data() + start, fy_.data() + start,
                                 fz_.data() + start);
-    } else {
-      encoder_.VertexBlockFixed(bits, n, qx_.data() + start, qy_.data() + start,
-                                qz_.data() + start);
+    }
+    return;
+  }
+  for (const PlannedRange& range : ranges_) {
+    const uint32_t end = range.first + range.count;
+    for (uint32_t start = range.first; start < end; start += batch) {
+      const uint32_t n = std::min(batch, end - start);
+      encoder_.VertexBlockFixed(range.bits, n, qx_.data() + start,
+                                qy_.data() + start, qz_.data() + start);
     }
   }
 }

@@ -23,11 +23,17 @@
 #include "core/status.h"
 #include "driver/bounding_cube.h"
 #include "driver/precision.h"
+#include "driver/octree.h"
 #include "driver/stream_encoder.h"
+#include "driver/view_planner.h"
 
 namespace vpsim {
 
-enum class PrecisionMode { kFloat32, kUniformFixed };
+enum class PrecisionMode {
+  kFloat32,        // IEEE single precision, the baseline
+  kUniformFixed,   // one width per draw (§3.5)
+  kViewDependent,  // per octree node (§4); needs static geometry's octree
+};
 
 struct PrecisionPolicy {
   PrecisionMode mode = PrecisionMode::kUniformFixed;
@@ -64,6 +70,9 @@ struct DrawCall {
   uint32_t index_min = 0, index_max = 0;
   // Non-null for geometry from a static buffer object: its cube, computed once.
   const BoundingCube* static_cube = nullptr;
+  // The octree of that geometry, for view-dependent precision. A draw that
+  // does not send the whole buffer falls back to uniform precision.
+  const Octree* octree = nullptr;
   PrecisionPolicy policy;
 };
 
@@ -90,6 +99,13 @@ struct DriverStats {
       "fewest bits per coordinate sent in the frame (0 = float32 only)");
   Counter& vertex_bits_max = group.AddCounter("vertex_bits_max", Unit::kBits,
       "most bits per coordinate sent in the frame (32 for float32)");
+  Counter& coordinate_bits_sent = group.AddCounter("coordinate_bits_sent",
+      Unit::kBits, "sum of the bit widths of the coordinates sent");
+  Counter& view_dependent_draws = group.AddCounter("view_dependent_draws",
+      Unit::kCount, "draws planned per octree node (§4)");
+  Counter& planner_nodes_visited = group.AddCounter("planner_nodes_visited",
+      Unit::kCount, "octree nodes the §4.4 walk visited");
+  Counter* vertices_at_bits[33] = {};
 };
 
 class Driver {
@@ -100,8 +116,10 @@ class Driver {
   // ([min, max] of the indices, or all of them) are sent, and the chip outputs
   // them in order. *first and *count (may be null) say which they were. An
   // error (non-finite positions) leaves the stream as it was.
+  // *order (may be null), when not null on return, gives the source vertex
+  // of each sent vertex (first + order[i]); null means first + i.
   Status Draw(const DrawCall& call, uint32_t* first = nullptr,
-              uint32_t* count = nullptr);
+              uint32_t* count = nullptr, const uint32_t** order = nullptr);
   // Ends the frame: sends the stream to the chip, which executes it.
   Status EndFrame();
 
@@ -129,7 +147,16 @@ class Driver {
   std::vector<int32_t> qx_, qy_, qz_;
   std::vector<float> fx_, fy_, fz_;
   std::vector<uint32_t> rebased_;
-  std::map<uint32_t, uint64_t> uploaded_;  // resident buffer id -> version
+  // Resident buffer id -> what the chip holds under it (see Draw).
+  std::map<uint32_t, uint64_t> uploaded_;
+  std::vector<PlannedRange> ranges_;
+  ViewPlan view_plan_;
+  struct RemappedIndices {
+    uint64_t version = 0;
+    uint64_t octree_id = 0;
+    std::vector<uint32_t> indices;
+  };
+  std::map<uint32_t, RemappedIndices> remapped_;
 };
 
 }  // namespace vpsim

@@ -22,6 +22,8 @@ endfunction()
 
 vpsim_test_suite(core vpsim_core)
 vpsim_test_suite(chip_model vpsim_chip)
+# The chip's tests build their streams with the driver's encoder.
+target_link_libraries(chip_model_tests PRIVATE vpsim_driver)
 vpsim_test_suite(driver vpsim_driver)
 vpsim_test_suite(api vpsim_api)
 # The API suites compare against the analysis module's GL reference.

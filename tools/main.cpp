@@ -4,6 +4,7 @@
 #include <string>
 
 #include "tools/run_command.h"
+#include "tools/trace_commands.h"
 
 namespace {
 
@@ -13,6 +14,10 @@ commands:
   run      simulate an orbiting camera around a mesh on the chip model and
            report bus bytes, lanes, cycles and screen error per frame
            (vpsim run --help)
+  record   do what `vpsim run` does and record its driver API calls to a
+           trace file (vpsim record --help)
+  replay   play a trace back through any chip configuration and report the
+           same statistics per frame (vpsim replay --help)
 )";
 
 }  // namespace
@@ -34,6 +39,34 @@ int main(int argc, char** argv) {
     if (s.ok()) {
       vpsim::RunResult result;
       s = vpsim::Run(options, &result);
+    }
+    if (!s.ok()) {
+      std::fprintf(stderr, "%s\n", s.message().c_str());
+      return 1;
+    }
+    return 0;
+  }
+  if (command == "record" || command == "replay") {
+    bool help = false;
+    vpsim::Status s;
+    if (command == "record") {
+      vpsim::RecordOptions options;
+      s = vpsim::ParseRecordOptions(argc - 1, argv + 1, &options, &help);
+      if (help) {
+        std::fputs(vpsim::RecordUsage().c_str(), stdout);
+        return 0;
+      }
+      vpsim::RecordResult result;
+      if (s.ok()) s = vpsim::Record(options, &result);
+    } else {
+      vpsim::ReplayCommandOptions options;
+      s = vpsim::ParseReplayOptions(argc - 1, argv + 1, &options, &help);
+      if (help) {
+        std::fputs(vpsim::ReplayUsage().c_str(), stdout);
+        return 0;
+      }
+      vpsim::ReplayResult result;
+      if (s.ok()) s = vpsim::ReplayCommand(options, &result);
     }
     if (!s.ok()) {
       std::fprintf(stderr, "%s\n", s.message().c_str());

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -15,6 +16,8 @@
 
 #include "analysis/reference_pipeline.h"
 #include "chip_model/chip_config.h"
+#include "chip_model/fidelity.h"
+#include "chip_model/timing_model.h"
 #include "tools/json_writer.h"
 #include "workloads/camera_path.h"
 #include "workloads/mesh_loader.h"
@@ -137,8 +140,9 @@ options:
   --chip NAME|FILE     chip configuration: a shipped name (geforce2,
                        pci-bus-starved, wide-simd, bit-sliced) or a .cfg file
                        (default geforce2)
-  --mode MODE          uniform (fixed point, one width per draw, the default)
-                       or float32 (the IEEE single-precision baseline)
+  --mode MODE          uniform (fixed point, one width per draw, the default),
+                       view-dependent (widths per octree node, §4) or float32
+                       (the IEEE single-precision baseline)
   --bits N             send N bits per coordinate (2..32) instead of planning
   --fov DEG            vertical field of view (default 60)
   --far-over-near R    far / near plane distance ratio (default 100)
@@ -149,6 +153,10 @@ options:
   --dump-frame K       also write frame K's output vertices as CSV (index, chip
                        window x y z, reference window x y z, error in pixels)
                        and its matrices and viewport as JSON
+  --fidelity F         timing model: approximate (per-batch analytic, the
+                       default) or cycle (cycle-stepped reference with FIFOs,
+                       stalls and bus bursts; also prints the approximate
+                       model's cycles and the difference)
   --quiet              no per-frame lines
   --help               this text
 )";
@@ -184,10 +192,18 @@ Status ParseRunOptions(int argc, const char* const* argv, RunOptions* options,
     } else if (flag == "--chip") {
       o.chip = value;
     } else if (flag == "--mode") {
-      if (value != "uniform" && value != "float32") {
-        s = Status::Error("vpsim run: --mode " + value + ": expected uniform or float32");
+      if (value != "uniform" && value != "float32" && value != "view-dependent") {
+        s = Status::Error("vpsim run: --mode " + value +
+                          ": expected uniform, view-dependent or float32");
       }
       o.mode = value;
+    } else if (flag == "--fidelity") {
+      Fidelity f;
+      if (!ParseFidelity(value, &f).ok()) {
+        s = Status::Error("vpsim run: --fidelity " + value +
+                          ": expected approximate or cycle");
+      }
+      o.fidelity = value;
     } else if (flag == "--bits") {
       s = ParseInt(flag, value, 2, 32, &o.bits);
     } else if (flag == "--fov") {
@@ -225,8 +241,18 @@ Status Run(const RunOptions& options, RunResult* result) {
                        options.chip.ends_with(".cfg");
   const std::string config_path =
       is_path ? options.chip : ConfigsDir() + "/" + options.chip + ".cfg";
+  Fidelity fidelity = Fidelity::kApproximate;
+  if (Status s = ParseFidelity(options.fidelity, &fidelity); !s.ok()) {
+    return Status::Error("vpsim run: --" + s.message());
+  }
+  const bool cycle = fidelity == Fidelity::kCycle;
+  // The API creates its chip with the process default fidelity (it has no
+  // fidelity argument yet); restore the default once the chip exists.
+  const Fidelity previous_fidelity = DefaultFidelity();
+  SetDefaultFidelity(fidelity);
   char error[1024] = "";
   VPcontext* context = vpCreateContextFromConfig(config_path.c_str(), error, sizeof error);
+  SetDefaultFidelity(previous_fidelity);
   if (context == nullptr) return Status::Error(error);
   vpMakeCurrent(context);
 
@@ -247,7 +273,9 @@ Status Run(const RunOptions& options, RunResult* result) {
   vpEnableClientState(VP_VERTEX_ARRAY);
   vpVertexPointer(3, VP_FLOAT, 0, nullptr);
   vpViewport(0, 0, options.width, options.height);
-  vpHint(VP_PRECISION_MODE, options.mode == "float32" ? VP_FLOAT32 : VP_UNIFORM_FIXED);
+  vpHint(VP_PRECISION_MODE, options.mode == "float32"          ? VP_FLOAT32
+                            : options.mode == "view-dependent" ? VP_VIEW_DEPENDENT
+                                                               : VP_UNIFORM_FIXED);
   vpPrecisionf(VP_SCREEN_TOLERANCE, float(options.tolerance_px));
   vpPrecisioni(VP_VERTEX_BITS, options.bits);
   if (VPenum e = vpGetError(); e != VP_NO_ERROR) {
@@ -283,12 +311,16 @@ Status Run(const RunOptions& options, RunResult* result) {
            "object_rms,object_max,max_depth_error\n";
   }
   if (!options.quiet) {
-    std::printf("vpsim run: %s, %zu vertices, %zu triangles, chip %s, %dx%d, tolerance %g px\n",
+    std::printf("vpsim run: %s, %zu vertices, %zu triangles, chip %s, %dx%d, tolerance %g px, "
+                "fidelity %s\n",
                 mesh_path.c_str(), mesh.vertex_count(), mesh.triangle_count(),
-                config.name.c_str(), options.width, options.height, options.tolerance_px);
-    std::printf("%5s %10s %10s %6s %6s %6s %10s %10s %7s %9s %6s\n", "frame", "bytes_f32",
+                config.name.c_str(), options.width, options.height, options.tolerance_px,
+                ToString(fidelity));
+    std::printf("%5s %10s %10s %6s %6s %6s %10s %10s %7s %9s %6s", "frame", "bytes_f32",
                 "bytes_fix", "ratio", "lanes", "bits", "cycles_f32", "cycles_fix",
                 "speedup", "max_px", "viol");
+    if (cycle) std::printf(" %10s %8s %10s", "cyc_approx", "diff_%", "bottleneck");
+    std::printf("\n");
   }
 
   std::vector<analysis::WindowVertex> ref_out;
@@ -310,8 +342,11 @@ Status Run(const RunOptions& options, RunResult* result) {
     reference.MatrixMode(analysis::MatrixStack::kModelview);
     reference.LoadMatrix(view);
 
+    const auto start = std::chrono::steady_clock::now();
     vpDrawElements(VP_TRIANGLES, VPsizei(mesh.indices.size()), VP_UNSIGNED_INT, nullptr);
     vpSwapBuffers();
+    const double simulator_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (VPenum e = vpGetError(); e != VP_NO_ERROR) {
       const std::string message = vpGetErrorMessage();
       vpDestroyContext(context);
@@ -320,12 +355,21 @@ Status Run(const RunOptions& options, RunResult* result) {
 
     FrameResult fr;
     fr.frame = frame;
+    fr.simulator_seconds = simulator_seconds;
     vpGetFrameStats(&fr.stats);
     const VPuint stat_count = vpGetStatCount();
+    int bottleneck = -1;
     for (VPuint i = 0; i < stat_count; ++i) {
       VPstatinfo info;
       vpGetStat(i, &info);
       fr.all_stats.emplace_back(std::string(info.group) + "." + info.name, info.value);
+      if (std::string(info.group) == "cycle_model") {
+        if (std::string(info.name) == "approximate_frame_cycles") {
+          fr.approximate_frame_cycles = uint64_t(info.value);
+        } else if (std::string(info.name) == "bottleneck_stage") {
+          bottleneck = int(info.value);
+        }
+      }
     }
     reference.Transform(mesh.positions.data(), mesh.vertex_count(), &ref_out);
     const VPuint n = vpGetOutputVertexCount();
@@ -342,12 +386,23 @@ Status Run(const RunOptions& options, RunResult* result) {
                                        options.tolerance_px);
     const VPframestats& s = fr.stats;
     if (!options.quiet) {
-      std::printf("%5d %10llu %10llu %6.3f %6.3f %6.2f %10llu %10llu %7.3f %9.4f %6llu\n",
+      std::printf("%5d %10llu %10llu %6.3f %6.3f %6.2f %10llu %10llu %7.3f %9.4f %6llu",
                   frame, (unsigned long long)s.float32_bus_bytes,
                   (unsigned long long)s.bus_bytes, s.bus_bytes_ratio, s.lane_occupancy,
                   s.bits_per_coordinate, (unsigned long long)s.float32_frame_cycles,
                   (unsigned long long)s.frame_cycles, s.speedup, fr.error.max_px,
                   (unsigned long long)fr.error.over_tolerance);
+      if (cycle) {
+        const double diff =
+            s.frame_cycles == 0 ? 0.0
+                                : 100.0 * (double(fr.approximate_frame_cycles) -
+                                           double(s.frame_cycles)) /
+                                      double(s.frame_cycles);
+        std::printf(" %10llu %+8.3f %10s", (unsigned long long)fr.approximate_frame_cycles,
+                    diff,
+                    bottleneck >= 0 ? ToString(static_cast<Stage>(bottleneck)) : "-");
+      }
+      std::printf("\n");
     }
     if (write) {
       csv << frame << ',' << s.draws << ',' << s.vertices << ',' << s.clipped_vertices << ','
@@ -399,6 +454,7 @@ Status Run(const RunOptions& options, RunResult* result) {
     json.Field("height", uint64_t(options.height));
     json.Field("tolerance_px", options.tolerance_px);
     json.Field("mode", options.mode);
+    json.Field("fidelity", options.fidelity);
     json.Key("frames");
     json.BeginArray();
     for (const FrameResult& fr : result->frames) {
@@ -410,6 +466,8 @@ Status Run(const RunOptions& options, RunResult* result) {
       json.Field("violations", fr.error.over_tolerance);
       json.Field("object_rms", fr.error.object_rms);
       json.Field("object_max", fr.error.object_max);
+      json.Field("simulator_seconds", fr.simulator_seconds);
+      if (cycle) json.Field("approximate_frame_cycles", fr.approximate_frame_cycles);
       json.Key("stats");
       json.BeginObject();
       for (const auto& [name, value] : fr.all_stats) json.Field(name, value);
@@ -423,6 +481,26 @@ Status Run(const RunOptions& options, RunResult* result) {
   if (!options.quiet) {
     std::printf("%zu frames, %llu violations, max error %.4f px\n", result->frames.size(),
                 (unsigned long long)result->total_violations(), result->max_error_px());
+    double seconds = 0, cycles = 0, worst = 0, sum = 0;
+    for (const FrameResult& f : result->frames) {
+      seconds += f.simulator_seconds;
+      cycles += double(f.stats.frame_cycles);
+      if (cycle && f.stats.frame_cycles > 0) {
+        const double d = 100.0 *
+                         (double(f.approximate_frame_cycles) - double(f.stats.frame_cycles)) /
+                         double(f.stats.frame_cycles);
+        sum += d;
+        worst = std::fabs(d) > std::fabs(worst) ? d : worst;
+      }
+    }
+    const double frames = double(std::max<size_t>(result->frames.size(), 1));
+    std::printf("fidelity %s: mean frame cycles %.0f, simulator %.3f ms per frame (draw to "
+                "swap, arithmetic included)\n",
+                ToString(fidelity), cycles / frames, 1e3 * seconds / frames);
+    if (cycle) {
+      std::printf("approximate vs cycle frame cycles: mean %+.3f%%, worst %+.3f%%\n",
+                  sum / frames, worst);
+    }
   }
   return Status::Ok();
 }

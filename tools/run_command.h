@@ -23,7 +23,7 @@ struct RunOptions {
   int height = 1024;
   double tolerance_px = 1.0;
   std::string chip = "geforce2";  // shipped name or a .cfg path
-  std::string mode = "uniform";   // uniform | float32
+  std::string mode = "uniform";   // uniform | view-dependent | float32
   int bits = 0;                   // > 0: client-set bits (uniform mode)
   double fov_degrees = 60.0;
   double far_over_near = 100.0;
@@ -31,6 +31,10 @@ struct RunOptions {
   std::string out_dir = "vpsim-out";  // empty: write nothing
   int dump_frame = -1;            // >= 0: write that frame's vertices as CSV
   bool quiet = false;
+  // approximate (per-batch analytic, the default) or cycle (cycle-stepped
+  // reference). In cycle mode the frame's cycle statistics are the cycle
+  // model's and each frame also reports the approximate model's cycles.
+  std::string fidelity = "approximate";
 };
 
 struct FrameResult {
@@ -39,6 +43,10 @@ struct FrameResult {
   // Every statistic of the frame (vpGetStat): "group.name" and value.
   std::vector<std::pair<std::string, double>> all_stats;
   analysis::ScreenError error;
+  // --fidelity cycle: the approximate model's frame cycles of the same frame
+  // (0 in approximate mode), and the host time the frame took to simulate.
+  uint64_t approximate_frame_cycles = 0;
+  double simulator_seconds = 0;
 };
 
 struct RunResult {

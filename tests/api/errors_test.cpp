@@ -313,10 +313,6 @@ const ErrorCase kInvalidEnum[] = {
      "target 0x0C50"},
     {"Hint_NicestMode", NonDefaultState, [] { vpHint(VP_PRECISION_MODE, kNicest); },
      VP_INVALID_ENUM, "vpHint", "mode 0x1102"},
-    // Accepted by the header's enum list, but not implemented yet (§4).
-    {"Hint_ViewDependentNotYet", NonDefaultState,
-     [] { vpHint(VP_PRECISION_MODE, VP_VIEW_DEPENDENT); }, VP_INVALID_ENUM,
-     "vpHint", "not implemented"},
     {"Precisionf_BadPname", NonDefaultState,
      [] { vpPrecisionf(VP_PRECISION_MODE, 1.0f); }, VP_INVALID_ENUM,
      "vpPrecisionf", "pname 0x10001"},

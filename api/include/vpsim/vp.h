@@ -90,7 +90,7 @@ typedef struct VPcontext VPcontext;
 #define VP_PRECISION_MODE 0x10001     /* vpHint target, vpGetIntegerv */
 #define VP_FLOAT32 0x10002            /* IEEE single precision baseline */
 #define VP_UNIFORM_FIXED 0x10003      /* one bit width per draw, §3.5 */
-#define VP_VIEW_DEPENDENT 0x10004     /* per-node bits, §4 (not yet) */
+#define VP_VIEW_DEPENDENT 0x10004     /* per octree node bits, §4 */
 #define VP_SCREEN_TOLERANCE 0x10005   /* pixels, > 0; default 1 */
 #define VP_VERTEX_BITS 0x10006        /* 2..32 set by the client; 0 = planned */
 
@@ -106,6 +106,21 @@ VPcontext* vpCreateContextFromConfig(const char* config_path, char* error,
                                      size_t error_size);
 void vpMakeCurrent(VPcontext* context);
 void vpDestroyContext(VPcontext* context);
+
+/* Tracing (vpsim). vpStartTrace records every later call of the current
+ * context, including calls that fail, with the memory the calls read
+ * (buffer data, matrices, the client-memory vertices and indices a draw
+ * reads), to a binary trace file (workloads/trace_format.h) that
+ * `vpsim replay` plays back on any chip configuration. Replay starts from a
+ * fresh context, so start the trace right after creating the context.
+ * vpStopTrace, or vpDestroyContext, ends the trace and closes the file.
+ * Errors: VP_INVALID_VALUE for a null path; VP_INVALID_OPERATION if the
+ * context already records, if the file cannot be created, for vpStopTrace
+ * without a trace, and for vpStopTrace when writing the trace failed (the
+ * message names the path and the reason). vpStartTrace and vpStopTrace are
+ * not themselves recorded. */
+void vpStartTrace(const char* path);
+void vpStopTrace(void);
 
 VPenum vpGetError(void);
 /* Message of the error vpGetError would return next ("" if none). Valid until

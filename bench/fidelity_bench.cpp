@@ -1,0 +1,233 @@
+// Simulator speed of the two timing fidelities on the same recorded frame:
+// the driver and the chip run a bunny frame once (planning, packing and the
+// bit-exact arithmetic), the chip records the frame's work items, and each
+// benchmark times only the timing model over them: the approximate model
+// (TimeFrameApproximate, per batch) and the cycle model (RunCycleModel, per
+// cycle). One pair per shipped chip configuration. At the end it prints, per
+// configuration, both models' frame cycles, their difference and the speed
+// ratio of the medians (CPU time).
+//
+//   fidelity_bench [benchmark flags] [MESH...]
+// MESH defaults to the full Stanford bunny from ../shared/data/meshes, or the
+// bundled data/meshes/stanford_bunny_bun_zipper_res3.ply.xz without it.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "chip_model/chip.h"
+#include "chip_model/chip_config.h"
+#include "chip_model/cycle_model.h"
+#include "chip_model/timing_model.h"
+#include "driver/driver.h"
+#include "workloads/mesh_loader.h"
+
+namespace {
+
+constexpr const char* kConfigs[] = {"geforce2", "pci-bus-starved", "wide-simd", "bit-sliced"};
+
+std::string DefaultMesh() {
+  const std::string full =
+      std::string(VPSIM_SHARED_MESHES) + "/stanford_bunny_bun_zipper.ply.xz";
+  if (std::filesystem::exists(full)) return full;
+  return std::string(VPSIM_SOURCE_DIR) + "/data/meshes/stanford_bunny_bun_zipper_res3.ply.xz";
+}
+
+// The mesh filling a 1024x1024 window, 60 degree field of view, far/near 100
+// (frame_bench.cpp's view).
+void ViewMatrices(const vpsim::Mesh& mesh, double projection[16], double modelview[16]) {
+  double lo[3] = {1e30, 1e30, 1e30}, hi[3] = {-1e30, -1e30, -1e30};
+  for (size_t i = 0; i < mesh.vertex_count(); ++i) {
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], double(mesh.positions[3 * i + a]));
+      hi[a] = std::max(hi[a], double(mesh.positions[3 * i + a]));
+    }
+  }
+  double c[3], r = 0;
+  for (int a = 0; a < 3; ++a) {
+    c[a] = 0.5 * (lo[a] + hi[a]);
+    r += 0.25 * (hi[a] - lo[a]) * (hi[a] - lo[a]);
+  }
+  r = std::sqrt(r);
+  const double d = 2 * r, n = 0.5 * (d - r), f = 100 * n, t = n * std::tan(M_PI / 6);
+  for (int i = 0; i < 16; ++i) projection[i] = modelview[i] = 0;
+  projection[0] = n / t;
+  projection[5] = n / t;
+  projection[10] = -(f + n) / (f - n);
+  projection[11] = -1;
+  projection[14] = -2 * f * n / (f - n);
+  modelview[0] = modelview[5] = modelview[10] = modelview[15] = 1;
+  modelview[12] = -c[0];
+  modelview[13] = -c[1];
+  modelview[14] = -c[2] - d;
+}
+
+// One frame's recorded work on one chip.
+struct Recorded {
+  std::string label;
+  vpsim::ChipConfig config;
+  std::vector<vpsim::FrameWorkItem> items;
+  std::vector<uint8_t> clipped;
+  uint64_t vertices = 0;
+  uint64_t approximate_cycles = 0;
+  uint64_t cycle_cycles = 0;
+  vpsim::Stage cycle_bottleneck = vpsim::Stage::kCommand;
+};
+
+// The second frame of two: the first uploads the static index buffer, the
+// second is the steady state a camera path repeats.
+bool Record(const vpsim::Mesh& mesh, const std::string& mesh_name, const char* chip,
+            Recorded* out) {
+  vpsim::ChipConfig config;
+  const vpsim::Status s = vpsim::ResolveChipConfig(
+      chip, std::string(VPSIM_SOURCE_DIR) + "/configs", &config);
+  if (!s.ok()) {
+    std::fprintf(stderr, "%s\n", s.message().c_str());
+    return false;
+  }
+  vpsim::Driver driver(config);
+  vpsim::DrawCall call;
+  ViewMatrices(mesh, call.projection, call.modelview);
+  call.viewport = {0, 0, 1024, 1024, 0.0, 1.0};
+  call.positions = mesh.positions.data();
+  call.vertex_count = mesh.vertex_count();
+  // Indices from a static element buffer, resident on the chip after the
+  // first frame, as `vpsim run` draws them.
+  vpsim::ResidentIndexData resident;
+  resident.buffer_id = 1;
+  resident.version = 1;
+  resident.indices = mesh.indices.data();
+  resident.count = mesh.indices.size();
+  for (uint32_t i : mesh.indices) resident.max_index = std::max(resident.max_index, i);
+  call.resident = &resident;
+  call.first_index = 0;
+  call.index_count = mesh.indices.size();
+  call.index_min = 0;
+  call.index_max = resident.max_index;
+  for (int frame = 0; frame < 2; ++frame) {
+    if (vpsim::Status d = driver.Draw(call); !d.ok()) {
+      std::fprintf(stderr, "%s\n", d.message().c_str());
+      return false;
+    }
+    if (vpsim::Status e = driver.EndFrame(); !e.ok()) {
+      std::fprintf(stderr, "%s\n", e.message().c_str());
+      return false;
+    }
+  }
+  const vpsim::Chip& c = driver.chip();
+  out->label = mesh_name + "/" + chip;
+  out->config = config;
+  out->items = c.last_frame_work();
+  const vpsim::FrameOutput& o = c.last_frame_output();
+  out->clipped.assign(o.clipped.begin(), o.clipped.begin() + std::ptrdiff_t(o.vertex_count()));
+  out->vertices = o.vertex_count();
+  out->approximate_cycles = vpsim::TimeFrameApproximate(config, out->items).frame_cycles;
+  const vpsim::CycleTiming t = vpsim::RunCycleModel(config, out->items, out->clipped);
+  out->cycle_cycles = t.timing.frame_cycles;
+  out->cycle_bottleneck = t.timing.bottleneck();
+  return true;
+}
+
+void SetCounters(benchmark::State& state, const Recorded& r, uint64_t cycles) {
+  state.counters["frame_cycles"] = double(cycles);
+  state.counters["ns_per_vertex"] = benchmark::Counter(
+      double(r.vertices) * double(state.iterations()),
+      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+void BM_Approximate(benchmark::State& state, const Recorded* r) {
+  uint64_t cycles = 0;
+  for (auto _ : state) {
+    cycles = vpsim::TimeFrameApproximate(r->config, r->items).frame_cycles;
+    benchmark::DoNotOptimize(cycles);
+  }
+  SetCounters(state, *r, cycles);
+}
+
+void BM_Cycle(benchmark::State& state, const Recorded* r) {
+  uint64_t cycles = 0;
+  for (auto _ : state) {
+    cycles = vpsim::RunCycleModel(r->config, r->items, r->clipped).timing.frame_cycles;
+    benchmark::DoNotOptimize(cycles);
+  }
+  SetCounters(state, *r, cycles);
+}
+
+// Collects the median time of each benchmark and prints, per recorded frame,
+// both fidelities' cycles and the speed ratio.
+class RatioReporter : public benchmark::ConsoleReporter {
+ public:
+  explicit RatioReporter(const std::vector<Recorded>* recorded) : recorded_(recorded) {}
+  void ReportRuns(const std::vector<Run>& runs) override {
+    ConsoleReporter::ReportRuns(runs);
+    for (const Run& run : runs) {
+      if (run.run_type == Run::RT_Aggregate && run.aggregate_name != "median") continue;
+      // CPU time: on a shared host the wall clock also counts the time the
+      // benchmark was not scheduled, which is noise in a ratio.
+      seconds_[run.run_name.function_name] = run.GetAdjustedCPUTime() /
+                                             benchmark::GetTimeUnitMultiplier(run.time_unit);
+    }
+  }
+  void Finalize() override {
+    ConsoleReporter::Finalize();
+    std::printf("\n%-44s %12s %12s %8s %13s %13s %8s %10s\n", "frame", "approx_cyc", "cycle_cyc",
+                "diff_%", "approx_cpu_us", "cycle_cpu_us", "ratio", "bottleneck");
+    for (const Recorded& r : *recorded_) {
+      const auto a = seconds_.find("BM_Approximate/" + r.label);
+      const auto c = seconds_.find("BM_Cycle/" + r.label);
+      if (a == seconds_.end() || c == seconds_.end()) continue;
+      const double diff = 100.0 * (double(r.approximate_cycles) - double(r.cycle_cycles)) /
+                          double(r.cycle_cycles);
+      std::printf("%-44s %12llu %12llu %+8.3f %13.2f %13.2f %7.0fx %10s\n", r.label.c_str(),
+                  (unsigned long long)r.approximate_cycles,
+                  (unsigned long long)r.cycle_cycles, diff, a->second * 1e6, c->second * 1e6,
+                  c->second / a->second, vpsim::ToString(r.cycle_bottleneck));
+    }
+  }
+
+ private:
+  const std::vector<Recorded>* recorded_;
+  std::map<std::string, double> seconds_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  std::vector<std::string> meshes;
+  for (int i = 1; i < argc; ++i) meshes.push_back(argv[i]);
+  if (meshes.empty()) meshes.push_back(DefaultMesh());
+
+  std::vector<Recorded> recorded;
+  recorded.reserve(meshes.size() * std::size(kConfigs));
+  for (const std::string& path : meshes) {
+    vpsim::Mesh mesh;
+    if (vpsim::Status s = vpsim::LoadMesh(path, &mesh); !s.ok()) {
+      std::fprintf(stderr, "%s\n", s.message().c_str());
+      return 1;
+    }
+    std::string name = std::filesystem::path(path).filename().string();
+    name = name.substr(0, name.find('.'));
+    for (const char* chip : kConfigs) {
+      Recorded r;
+      if (!Record(mesh, name, chip, &r)) return 1;
+      recorded.push_back(std::move(r));
+    }
+  }
+  for (const Recorded& r : recorded) {
+    benchmark::RegisterBenchmark(("BM_Approximate/" + r.label).c_str(), BM_Approximate, &r)
+        ->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark(("BM_Cycle/" + r.label).c_str(), BM_Cycle, &r)
+        ->Unit(benchmark::kMicrosecond);
+  }
+  RatioReporter reporter(&recorded);
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  benchmark::Shutdown();
+  return 0;
+}

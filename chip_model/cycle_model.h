@@ -1,0 +1,139 @@
+// Cycle-level timing of the T&L unit (the "cycle" fidelity, DESIGN.md): the
+// timing reference the per-batch analytic model (timing_model.h) is measured
+// against. It steps one core cycle at a time through
+//
+//   bus -> command processor -> fetch/unpack -> transform -> clip/divide ->
+//   output
+//
+// driven by a frame's recorded work items (FrameWorkItem, in stream order),
+// so it never redoes the arithmetic: timing depends on counts, bit widths and
+// which vertices were clipped, not on the values.
+//
+// The rules, each a parameter of ChipConfig and each the rate the
+// approximate model uses, so that the two agree on throughput:
+// - Bus: per packet, bus_transaction_overhead_cycles, then whole bursts of
+//   bus_burst_bytes at bus_bytes_per_cycle(); burst i of a packet completes
+//   at transfer cycle ceil(i * burst / rate) and reaches the chip
+//   bus_latency_cycles later. The chip's input buffer holds
+//   fifo_depth_vertices float32 vertices (12 bytes each, at least one burst);
+//   the bus only starts a burst that has room there (back-pressure).
+// - Command processor: command_cycles_per_packet per packet, once its 8-byte
+//   header has arrived; packets without vertex or index data are consumed
+//   here. Decoded packets wait for the unpacker in a queue of
+//   fifo_depth_vertices packets.
+// - Fetch/unpack: unpack_bits_per_cycle stream bits, no further than the
+//   bytes that have arrived; a vertex is pushed when its last bit is read.
+// - Transform: per cycle simd_mac_issues_per_cycle issues of
+//   simd_width_bits / LaneWidthFor(bits) MAC lanes, 12 MACs per vertex;
+//   result latency 3 * multiply + add.
+// - Clip/divide: one reciprocal and three MACs per vertex inside the view
+//   volume on 32-bit lanes, sharing one issue port (reciprocal_issues and
+//   simd_mac_issues per cycle); clipped vertices pass without cost; result
+//   latency reciprocal + multiply.
+// - Output: output_vertices_per_cycle to triangle setup, which never stalls.
+// - FIFOs of fifo_depth_vertices between fetch, transform, divide and output.
+//   A stage reserves its output slot before it starts a vertex, so a slot is
+//   held from issue to the consumer's pop; it stalls when none is free.
+// - A batch (one packet) never shares a cycle of a stage with the next one:
+//   the last issue of a batch may be partly idle, as in PackOperations.
+//
+// Per cycle each stage is stalled (held up by a full output FIFO or, for the
+// bus, an input buffer without room, even if it did part of its work before),
+// busy (did work, not held up) or idle (nothing to do: input empty, or
+// finished). A batch's bottleneck is the stage with the most busy cycles on
+// it (ties to the earlier stage).
+//
+// Where it stops being accurate: no lighting stage yet (the chip has none);
+// the vertex cache is only counted (CountVertexCache below): this chip
+// transforms every sent vertex exactly once, in stream order, and keeps its
+// output, so indices never cause a re-transform;
+// the bus is a single in-order channel with a fixed latency and no competing
+// traffic; a stage latency of 0 cycles (bus_latency_cycles = 0) acts as 1,
+// because a stage sees its input one cycle after the producer made it.
+#ifndef VPSIM_CHIP_MODEL_CYCLE_MODEL_H_
+#define VPSIM_CHIP_MODEL_CYCLE_MODEL_H_
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "chip_model/chip_config.h"
+#include "chip_model/timing_model.h"
+
+namespace vpsim {
+
+// A FIFO of vertices between two stages. Each entry carries the cycle from
+// which the consumer may pop it (producer's issue cycle + its latency).
+// Capacity counts queued entries plus slots the producer has reserved for
+// vertices still in its pipeline.
+class VertexFifo {
+ public:
+  explicit VertexFifo(int capacity);
+  bool CanReserve() const { return reserved_ + count_ < slots_.size(); }
+  void Reserve();                    // CHECKs CanReserve()
+  void Push(uint64_t ready_cycle);   // fills a reserved slot
+  // Non-empty and the oldest entry is ready at `cycle`.
+  bool FrontReady(uint64_t cycle) const {
+    return count_ > 0 && slots_[head_] <= cycle;
+  }
+  void Pop();
+  size_t size() const { return count_; }
+  size_t reserved() const { return reserved_; }
+  size_t capacity() const { return slots_.size(); }
+
+ private:
+  std::vector<uint64_t> slots_;
+  size_t head_ = 0;
+  size_t count_ = 0;
+  size_t reserved_ = 0;
+};
+
+struct CycleTiming {
+  // frame_cycles: cycles from the first packet's bus request until the last
+  // vertex has left the output stage and the last packet has been consumed.
+  // stage_busy_cycles, bottleneck_batches (per vertex block: the stage with
+  // the most busy cycles on it). fill_cycles: cycles until the first vertex
+  // left the output stage (0 if none did).
+  FrameTiming timing;
+  uint64_t stalled_cycles[kStageCount] = {};
+  uint64_t idle_cycles[kStageCount] = {};
+  uint64_t vertices_out = 0;
+  uint64_t bus_bursts = 0;
+};
+
+// Runs the frame's items. clipped: the frame's per-output-vertex clip flags
+// (FrameOutput::clipped, indexed by FrameWorkItem::first_vertex); empty means
+// "the first `divided` vertices of each block were divided". baseline: time
+// the float32 baseline items instead. Deterministic: the same items and
+// config give the same result.
+CycleTiming RunCycleModel(const ChipConfig& config,
+                          std::span<const FrameWorkItem> items,
+                          std::span<const uint8_t> clipped = {},
+                          bool baseline = false);
+
+// The post-transform vertex cache of an index-driven pipeline: a FIFO of
+// `entries` transformed vertices, looked up by index; a miss inserts the
+// vertex and evicts the oldest insertion, a hit changes nothing (FIFO, not
+// LRU). Counted per draw (the cache starts empty).
+//
+// Where it stops being accurate: this chip receives every vertex a draw uses
+// exactly once, in stream order, and transforms it once whatever the
+// indices, so the counts do not change its timing; they say how many
+// transforms an index-driven fetch of the same draw would have needed
+// (misses) and saved (hits).
+struct VertexCacheCounts {
+  uint64_t hits = 0;
+  uint64_t misses = 0;
+};
+VertexCacheCounts CountVertexCache(std::span<const uint32_t> indices, int entries);
+
+// The cycle model's latencies, shared with the tests.
+uint64_t TransformLatencyCycles(const ChipConfig& config);
+uint64_t DivideLatencyCycles(const ChipConfig& config);
+// Bytes of the chip's input buffer (see above).
+uint64_t InputBufferBytes(const ChipConfig& config);
+
+}  // namespace vpsim
+
+#endif  // VPSIM_CHIP_MODEL_CYCLE_MODEL_H_

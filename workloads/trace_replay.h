@@ -1,0 +1,59 @@
+// ReplayTrace: issues a parsed trace's calls, in order, to a fresh context
+// and collects the statistics of every frame it ends. The replay is a pure
+// function of the trace, the chip configuration and the mode override:
+// the same inputs give the same statistics bit for bit.
+//
+// What replay adds to the recorded calls (none of it changes the modelled
+// statistics, which depend only on what reaches the driver):
+// - after each frame marker, vpGetFrameStats and vpGetStat for the frame's
+//   statistics;
+// - for a draw that read client memory, the pointer is aimed at the recorded
+//   copy (vpVertexPointer, with vpBindBuffer around it when a buffer is
+//   bound); a client vertex pointer that no draw read stays null;
+// - queries get scratch memory for their results.
+// Replay checks that the trace is consistent with the state it builds (a
+// buffer offset only with a buffer bound, client memory only without), so a
+// crafted trace cannot make the API read memory replay does not own; it
+// fails with the offset of the call instead.
+#ifndef VPSIM_WORKLOADS_TRACE_REPLAY_H_
+#define VPSIM_WORKLOADS_TRACE_REPLAY_H_
+
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/status.h"
+#include "vpsim/vp.h"
+#include "workloads/trace_reader.h"
+
+namespace vpsim {
+
+struct ReplayOptions {
+  std::string chip_config_path;  // a .cfg file; empty: the built-in chip
+  std::string mode;              // "" as recorded, or "uniform" | "float32"
+};
+
+struct ReplayFrame {
+  uint64_t frame = 0;
+  VPframestats stats{};
+  // Every statistic of the frame (vpGetStat): "group.name" and value.
+  std::vector<std::pair<std::string, double>> all_stats;
+};
+
+struct ReplayResult {
+  uint64_t calls = 0;
+  // vpGetError calls whose code differed from the recorded one, and the
+  // first of them ("offset N: vpGetError returned 0x0501, recorded 0").
+  uint64_t error_mismatches = 0;
+  std::string first_mismatch;
+  uint64_t errors = 0;  // vpGetError calls that returned an error
+  std::vector<ReplayFrame> frames;
+};
+
+// Leaves no context current.
+Status ReplayTrace(const Trace& trace, const ReplayOptions& options, ReplayResult* result);
+
+}  // namespace vpsim
+
+#endif  // VPSIM_WORKLOADS_TRACE_REPLAY_H_
