@@ -49,7 +49,7 @@ Status NonFiniteVertexError(const float* base, size_t stride, uint32_t first,
 DriverStats::DriverStats() {
   // Figure 9: how many vertices were sent at each width.
   for (int n = 2; n <= 32; ++n) {
-    vertices_at_bits[n] = &group.AddCounter(
+    vertices_at_bits_[n] = &group.AddCounter(
         "vertices_at_" + std::to_string(n) + "_bits", Unit::kCount,
         "vertices sent with " + std::to_string(n) + " bits per coordinate" +
             (n == 32 ? " (or as float32)" : ""));
@@ -240,7 +240,7 @@ Status Driver::Draw(const DrawCall& call, uint32_t* sent_first,
   if (sent_order != nullptr) *sent_order = order;
 
   for (const PlannedRange& range : ranges_) {
-    stats_.vertices_at_bits[range.bits == 0 ? 32 : range.bits] += range.count;
+    stats_.vertices_at_bits(range.bits == 0 ? 32 : range.bits) += range.count;
     stats_.coordinate_bits_sent += 3 * uint64_t(range.bits == 0 ? 32 : range.bits) * range.count;
   }
   if (view_dependent) {

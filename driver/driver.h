@@ -105,7 +105,11 @@ struct DriverStats {
       Unit::kCount, "draws planned per octree node (§4)");
   Counter& planner_nodes_visited = group.AddCounter("planner_nodes_visited",
       Unit::kCount, "octree nodes the §4.4 walk visited");
-  Counter* vertices_at_bits[33] = {};
+  // Figure 9's histogram: vertices sent at n bits per coordinate, n in 2..32.
+  Counter& vertices_at_bits(int bits) { return *vertices_at_bits_[bits]; }
+
+ private:
+  Counter* vertices_at_bits_[33] = {};
 };
 
 class Driver {

@@ -2,6 +2,7 @@
 // the reference, as the README's main job runs it.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 
@@ -70,6 +71,40 @@ TEST(RunE2E, Float32ModeHasNoSavings) {
     EXPECT_EQ(f.stats.bus_bytes, f.stats.float32_bus_bytes);
     EXPECT_EQ(f.stats.frame_cycles, f.stats.float32_frame_cycles);
     EXPECT_EQ(f.error.over_tolerance, 0u);
+  }
+}
+
+// View-dependent precision on the bundled bunny: the guarantee holds, the
+// Figure 9 histogram accounts for every vertex sent, and the average bits is
+// the histogram's mean and no more than uniform precision's.
+TEST(RunE2E, ViewDependentHistogramAndBits) {
+  RunOptions options;
+  options.frames = 6;
+  options.mode = "view-dependent";
+  const RunResult vd = RunOrDie(options);
+  options.mode = "uniform";
+  const RunResult uniform = RunOrDie(options);
+  ASSERT_EQ(vd.frames.size(), uniform.frames.size());
+  for (size_t f = 0; f < vd.frames.size(); ++f) {
+    const FrameResult& frame = vd.frames[f];
+    EXPECT_EQ(frame.error.over_tolerance, 0u);
+    double sent = 0, histogram = 0, weighted = 0, average = -1, vd_draws = 0;
+    for (const auto& [name, value] : frame.all_stats) {
+      if (name == "driver.vertices_sent") sent = value;
+      if (name == "driver.average_bits_per_coordinate") average = value;
+      if (name == "driver.view_dependent_draws") vd_draws = value;
+      int bits = 0;
+      if (std::sscanf(name.c_str(), "driver.vertices_at_%d_bits", &bits) == 1) {
+        histogram += value;
+        weighted += value * bits;
+      }
+    }
+    EXPECT_EQ(vd_draws, 1);
+    EXPECT_GT(sent, 0);
+    EXPECT_EQ(histogram, sent);
+    EXPECT_DOUBLE_EQ(average, weighted / sent);
+    EXPECT_LE(frame.stats.bits_per_coordinate, uniform.frames[f].stats.bits_per_coordinate);
+    EXPECT_LE(frame.stats.bus_position_bytes, uniform.frames[f].stats.bus_position_bytes);
   }
 }
 
