@@ -10,7 +10,8 @@ namespace {
 
 std::mutex registry_mutex;
 std::map<const void*, std::unique_ptr<TraceRecorder>>& Registry() {
-  static auto* registry = new std::map<const void*, std::unique_ptr<TraceRecorder>>;
+  static auto* registry =
+      new std::map<const void*, std::unique_ptr<TraceRecorder>>;
   return *registry;
 }
 
@@ -31,7 +32,8 @@ std::unique_ptr<TraceRecorder> TraceRecorder::Open(const std::string& path,
                                                    Status* status) {
   std::FILE* file = std::fopen(path.c_str(), "wb");
   if (file == nullptr) {
-    *status = Status::Error(path + ": cannot create the trace: " + std::strerror(errno));
+    *status = Status::Error(
+        path + ": cannot create the trace: " + std::strerror(errno));
     return nullptr;
   }
   std::unique_ptr<TraceRecorder> r(new TraceRecorder(file, path));
@@ -71,7 +73,8 @@ void TraceRecorder::Pointer(trace::PointerKind kind, uint64_t value) {
   Append(&value, 8);
 }
 
-void TraceRecorder::Section(trace::Section tag, const void* bytes, size_t size) {
+void TraceRecorder::Section(trace::Section tag, const void* bytes,
+                            size_t size) {
   const uint8_t t = uint8_t(tag);
   const uint64_t n = size;
   Append(&t, 1);
@@ -86,7 +89,8 @@ void TraceRecorder::VertexSection(const float* base, size_t stride_floats,
   Append(&t, 1);
   Append(&n, 8);
   payload_.reserve(payload_.size() + count * 12);
-  for (size_t i = first; i < first + count; ++i) Append(base + i * stride_floats, 12);
+  for (size_t i = first; i < first + count; ++i)
+    Append(base + i * stride_floats, 12);
 }
 
 void TraceRecorder::End() {
@@ -103,7 +107,8 @@ void TraceRecorder::End() {
 void TraceRecorder::Write(const void* bytes, size_t size) {
   if (!error_.ok() || file_ == nullptr) return;
   if (std::fwrite(bytes, 1, size, file_) != size) {
-    error_ = Status::Error(path_ + ": writing the trace failed: " + std::strerror(errno));
+    error_ = Status::Error(
+        path_ + ": writing the trace failed: " + std::strerror(errno));
     return;
   }
   bytes_ += size;
@@ -129,7 +134,8 @@ Status TraceRecorder::Close() {
   Append(&frames_, 8);
   WriteBlock(uint32_t(trace::CallId::kEnd));
   if (std::fclose(file_) != 0 && error_.ok()) {
-    error_ = Status::Error(path_ + ": closing the trace failed: " + std::strerror(errno));
+    error_ = Status::Error(
+        path_ + ": closing the trace failed: " + std::strerror(errno));
   }
   file_ = nullptr;
   NoteRecorderClosed(*this, error_);
@@ -142,7 +148,8 @@ TraceRecorder* RecorderOf(const void* context) {
   return it == Registry().end() ? nullptr : it->second.get();
 }
 
-void AttachRecorder(const void* context, std::unique_ptr<TraceRecorder> recorder) {
+void AttachRecorder(const void* context,
+                    std::unique_ptr<TraceRecorder> recorder) {
   std::unique_ptr<TraceRecorder> replaced;  // closed outside the lock
   std::lock_guard<std::mutex> lock(registry_mutex);
   replaced = std::move(Registry()[context]);
@@ -173,7 +180,8 @@ void StartRequestedTrace(const void* context, const std::string& chip_name) {
     path = next_request.path;
   }
   Status status;
-  std::unique_ptr<TraceRecorder> recorder = TraceRecorder::Open(path, chip_name, &status);
+  std::unique_ptr<TraceRecorder> recorder =
+      TraceRecorder::Open(path, chip_name, &status);
   if (recorder == nullptr) {
     std::lock_guard<std::mutex> lock(registry_mutex);
     next_request.closed = true;
@@ -185,7 +193,8 @@ void StartRequestedTrace(const void* context, const std::string& chip_name) {
 
 void NoteRecorderClosed(const TraceRecorder& recorder, const Status& status) {
   std::lock_guard<std::mutex> lock(registry_mutex);
-  if (next_request.taken && !next_request.closed && recorder.path() == next_request.path) {
+  if (next_request.taken && !next_request.closed &&
+      recorder.path() == next_request.path) {
     next_request.closed = true;
     next_request.status = status;
   }
@@ -199,7 +208,8 @@ Status TakeRecordNextContextStatus() {
     return Status::Error(request.path + ": no context was created to record");
   }
   if (!request.closed) {
-    return Status::Error(request.path + ": the recorded context was not destroyed");
+    return Status::Error(request.path +
+                         ": the recorded context was not destroyed");
   }
   return request.status;
 }

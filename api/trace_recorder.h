@@ -73,7 +73,8 @@ class TraceRecorder {
 
 // The registry of recorders by context (an opaque VPcontext*).
 TraceRecorder* RecorderOf(const void* context);
-void AttachRecorder(const void* context, std::unique_ptr<TraceRecorder> recorder);
+void AttachRecorder(const void* context,
+                    std::unique_ptr<TraceRecorder> recorder);
 std::unique_ptr<TraceRecorder> DetachRecorder(const void* context);
 
 // For `vpsim record`, which records a program that creates its own context:

@@ -188,8 +188,8 @@ Status Chip::ExecuteVertexBlock(const Packet& packet) {
     const FixedClipBatch clip{cx_.data(), cy_.data(), cz_.data(), cw_.data()};
     const int64_t largest =
         TransformFixed(t, count, qx_.data(), qy_.data(), qz_.data(), clip);
-    VPSIM_CHECK_MSG(FitsSigned(largest, view.bits + kTransformGuardBits),
-                    "transform output overflowed its guard bits");
+    VPSIM_CHECK_MSG(FitsSigned(largest, kClipRawBits),
+                    "transform output overflowed kClipRawBits");
     clipped = ClipDivideViewportFixed(t, viewport_, count, clip, out);
     data_bits += 3 * uint64_t(view.bits) * count;
   }

@@ -14,9 +14,9 @@ __extension__ using int128 = __int128;
 // int64 when |v|, w < 2^35 and the shifts are small, else in int128.
 inline bool WithinW(int64_t v, int v_shift, int64_t w, int w_shift) {
   const int64_t magnitude = v < 0 ? -v : v;
-  // Clip raws and w are below 2^35 and w >= 1, so a shift of 40 or more
-  // decides the comparison (row exponents can differ by hundreds when the
-  // matrix entries span a huge range).
+  // Clip raws and w are below 2^39 (kClipRawBits) and w >= 1, so a shift of
+  // 40 or more decides the comparison (row exponents can differ by hundreds
+  // when the matrix entries span a huge range).
   if (v_shift >= 40) return magnitude == 0;
   if (w_shift >= 40) return true;
   if (v_shift <= 27 && w_shift <= 27 && magnitude < (int64_t{1} << 35) &&
@@ -33,21 +33,21 @@ inline bool WithinW(int64_t v, int v_shift, int64_t w, int w_shift) {
   return a <= b;
 }
 
-// round(n * 2^d / w), ties away from zero, for w > 0 and |n 2^d / w| < 2^52.
+// round(n * 2^d / w), ties away from zero, for w > 0, |n| < 2^62 and
+// |n 2^d / w| < 2^52.
 // The divider is modelled as exact. A double quotient gives an estimate that
 // is off by at most one; the exact integer check corrects it, so the result
 // never depends on double rounding. `pow2_d` is 2^d, precomputed per batch,
 // and `inv_w` is 1/w in double, shared by a vertex's three quotients.
-// Fast path in int64 when the operands are small enough (|n 2^d| <= 2^55 for
-// a vertex inside the volume, w < 2^35): den < 2^61 keeps every product below
-// 2^63.
+// Fast path in int64 when the operands are small enough (w < 2^39, so
+// den = w 2^22 < 2^61 keeps every product below 2^63).
 inline int64_t RoundedQuotient(int64_t n, int d, double pow2_d, int64_t w,
                                double inv_w) {
   if (n == 0) return 0;
-  if (d < -62) return 0;  // |n 2^d| < 2^55 2^-62 < 1/2 <= w/2
+  if (d < -64) return 0;  // |n 2^d| < 2^62 2^-65 < 1/2 <= w/2
   const uint64_t a_small = uint64_t(n < 0 ? -n : n);
   const double estimate = std::fabs(double(n) * pow2_d * inv_w);
-  if (d >= 0 ? (d <= 8 && a_small < (uint64_t{1} << 54)) : (d >= -26)) {
+  if (d >= 0 ? (d <= 8 && a_small < (uint64_t{1} << 54)) : (d >= -22)) {
     const int64_t a = int64_t(a_small << (d >= 0 ? d : 0));
     const int64_t den = d >= 0 ? w : w << -d;
     const int64_t threshold = a + den / 2;  // r = floor(threshold / den)

@@ -43,6 +43,16 @@
 // finished). A batch's bottleneck is the stage with the most busy cycles on
 // it (ties to the earlier stage).
 //
+// Where it and the approximate model part: on a long stream of like batches
+// they agree within 1% (tests/chip_model/cycle_model_test.cpp). When
+// consecutive batches are bound by different stages (a vertex block, then a
+// large index upload) the approximate model charges each batch's slowest
+// stage in full and this one overlaps them as far as the FIFOs allow (10-18%
+// apart on synthetic alternating streams). When the input buffer is smaller
+// than the bus's bandwidth-delay product (bus_latency_cycles *
+// bus_bytes_per_cycle()), the latency shows on every burst here and only once
+// per draw there.
+//
 // Where it stops being accurate: no lighting stage yet (the chip has none);
 // the vertex cache is only counted (CountVertexCache below): this chip
 // transforms every sent vertex exactly once, in stream order, and keeps its

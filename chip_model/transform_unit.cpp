@@ -17,22 +17,25 @@ FixedTransform QuantizeTransform(const double clip_from_normalized[16],
   const double one = std::ldexp(1.0, bits - 1);
   const double s = one / (one - 1.0);
   for (int row = 0; row < 4; ++row) {
-    double a[4];
+    double a[3];
     double abs_sum = 0;
-    for (int col = 0; col < 4; ++col) {
-      a[col] = clip_from_normalized[col * 4 + row] * (col < 3 ? s : 1.0);
+    for (int col = 0; col < 3; ++col) {
+      a[col] = clip_from_normalized[col * 4 + row] * s;
       VPSIM_CHECK_MSG(std::isfinite(a[col]), "non-finite transform entry");
       abs_sum += std::fabs(a[col]);
     }
+    const double translation = clip_from_normalized[12 + row];
+    VPSIM_CHECK_MSG(std::isfinite(translation), "non-finite transform entry");
     // Smallest e with sum |A| <= 2^e, then one more wherever rounding an entry
-    // up would reach 2^(n-1), which n bits cannot hold.
+    // up would reach 2^(n-1), which n bits cannot hold, or the translation
+    // would not fit kTranslationRawBits.
     int e = abs_sum > 0 ? int(std::ceil(std::log2(abs_sum))) : 0;
     while (std::ldexp(1.0, e) < abs_sum) ++e;
     for (;;) {
-      bool fits = true;
-      for (int col = 0; col < 4 && fits; ++col) {
-        fits = QuantizeRaw(std::ldexp(a[col], -e), bits - 1, bits,
-                           &t.m[row][col]);
+      bool fits = QuantizeRaw(std::ldexp(translation, -e), bits - 1,
+                              kTranslationRawBits, &t.m[row][3]);
+      for (int col = 0; col < 3 && fits; ++col) {
+        fits = QuantizeRaw(std::ldexp(a[col], -e), bits - 1, bits, &t.m[row][col]);
       }
       if (fits) break;
       ++e;
@@ -47,24 +50,19 @@ int64_t TransformFixed(const FixedTransform& t, size_t count, const int32_t* qx,
                        const int32_t* qy, const int32_t* qz,
                        const FixedClipBatch& out) {
   const int shift = t.bits - 1;
-  // The translation enters the exact sum at the product scale 2^(2n-2).
-  int64_t m[4][4];
-  for (int row = 0; row < 4; ++row) {
-    for (int col = 0; col < 3; ++col) m[row][col] = t.m[row][col];
-    m[row][3] = t.m[row][3] * (int64_t{1} << shift);
-  }
   int64_t* const dst[4] = {out.x, out.y, out.z, out.w};
   int64_t largest = 0;
   // |sum| <= 2^(n-1) * sum |m_ij| <= 2^(2n-2) + 2^n < 2^63 for n <= 32, so
-  // int64 holds every partial sum exactly.
+  // int64 holds every partial sum exactly; the translation raw is added at the
+  // output resolution.
   for (int row = 0; row < 4; ++row) {
-    const int64_t m0 = m[row][0], m1 = m[row][1], m2 = m[row][2],
-                  m3 = m[row][3];
+    const int64_t m0 = t.m[row][0], m1 = t.m[row][1], m2 = t.m[row][2],
+                  translation = t.m[row][3];
     int64_t* d = dst[row];
     int64_t row_largest = 0;
     for (size_t i = 0; i < count; ++i) {
-      const int64_t sum = m0 * qx[i] + m1 * qy[i] + m2 * qz[i] + m3;
-      const int64_t c = RoundShift(sum, shift);
+      const int64_t sum = m0 * qx[i] + m1 * qy[i] + m2 * qz[i];
+      const int64_t c = RoundShift(sum, shift) + translation;
       d[i] = c;
       const int64_t magnitude = c < 0 ? -c : c;
       row_largest = magnitude > row_largest ? magnitude : row_largest;

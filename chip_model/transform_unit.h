@@ -3,21 +3,28 @@
 //
 // Fixed point (§3.3, §3.5, §7.2). The driver sends M = clip_from_normalized in
 // full precision once per draw. For each vertex width n the unit quantises it
-// to n bits: row i is scaled by a power of two 2^e_i so that the sum of its
-// absolute entries is at most 1 (then no partial sum can overflow), and each
-// entry is rounded to n bits. A vertex coordinate arrives as an n-bit raw q with
+// to n bits: the three linear entries of row i are scaled by a power of two
+// 2^e_i so that their absolute sum is at most 1 (then no partial sum of
+// products can overflow) and each is rounded to n bits. The translation M_i3
+// is not a multiplier: it is the accumulator's initial value, so it is kept at
+// the output resolution 2^-(n-1) in up to kTranslationRawBits bits. Keeping it
+// out of the row's scale matters: for an object at distance D and of size h
+// the w row's translation is about D, and scaling the row by D would cost
+// log2(D / h) bits of every product (the view-dependent saving, §4.4, rests
+// on this). A vertex coordinate arrives as an n-bit raw q with
 // u = q / (2^(n-1) - 1) in [-1, 1] (stream_format.h), i.e. the value
 // q / 2^(n-1) scaled by s = 2^(n-1) / (2^(n-1) - 1), which is folded into the
 // matrix before it is quantised. Each output coordinate is the exact 2n-bit sum
-// of three n x n products and the translation, shifted back n-1 bits with one
-// rounding: C_i = round(sum_j m_ij q_j / 2^(n-1) + m_i3), and
+// of three n x n products, shifted back n-1 bits with one rounding, plus the
+// translation raw: C_i = round(sum_j m_ij q_j / 2^(n-1)) + T_i, and
 // clip_i = 2^e_i C_i / 2^(n-1).
 //
 // Error of C_i in units of 2^-(n-1) (so 2^e_i 2^-(n-1) in clip units),
 // against the exact clip coordinate of the unquantised vertex:
-//   vertex representation  1/2 * sum_{j<3} |R_ij|        (<= 1/2)
-//   matrix representation  1/2 * (sum_{j<3} |v_j| + 1)   (<= 2, |v_j| < 1)
-//   the final rounding     1/2
+//   vertex representation      1/2 * sum_{j<3} |R_ij|        (<= 1/2)
+//   matrix representation      1/2 * sum_{j<3} |v_j|         (<= 3/2)
+//   translation representation 1/2
+//   the rounding of the sum    1/2
 // so at most 3 LSB (kTransformErrorLsb): the bound the driver's precision
 // planner uses. The paper's §3.5 charges 3 bits (8 LSB) for the same tree of
 // four multiplies and three adds, because it rounds after every operation.
@@ -31,15 +38,21 @@ namespace vpsim {
 
 // Bound on |C_i - exact| in LSBs of 2^-(n-1), see above.
 inline constexpr double kTransformErrorLsb = 3.0;
-// C_i needs n + 2 bits: |C_i| <= 2^(n-1) + 3.
+// The products' part of C_i needs n + 2 bits: |C_i - T_i| <= 2^(n-1) + 3.
 inline constexpr int kTransformGuardBits = 2;
+// Translation raws fit this many bits (|T| < 2^38); QuantizeTransform raises a
+// row's exponent when one would not, so every C_i fits kClipRawBits and the
+// divide stage's products stay within 64 bits (clip_divide_unit.cpp).
+inline constexpr int kTranslationRawBits = 39;
+inline constexpr int kClipRawBits = 40;
 
 struct FixedTransform {
   int bits = 0;          // n
-  int64_t m[4][4] = {};  // m[row][col], n-bit raws of R = A / 2^e_row
+  // m[row][0..2]: n-bit raws of R = A / 2^e_row; m[row][3]: the translation
+  // raw T at the output resolution (kTranslationRawBits).
+  int64_t m[4][4] = {};
   int exponent[4] = {};  // e_row
-  // Sum over the row of |R_ij| (exact, from the unquantised R): used by the
-  // precision planner's error bound.
+  // Sum over the row's three linear |R_ij| (from the unquantised R).
   double row_abs_sum[4] = {};
 };
 
@@ -57,8 +70,8 @@ struct FixedClipBatch {
 };
 
 // Transforms `count` vertices given as SoA n-bit raws. Returns the largest
-// |C| seen, which the caller CHECKs against kTransformGuardBits (an overflow
-// there would be a bug in QuantizeTransform's row scaling, not the user's).
+// |C| seen, which the caller CHECKs against kClipRawBits (an overflow there
+// would be a bug in QuantizeTransform's scaling, not the user's).
 int64_t TransformFixed(const FixedTransform& t, size_t count, const int32_t* qx,
                        const int32_t* qy, const int32_t* qz,
                        const FixedClipBatch& out);

@@ -20,7 +20,8 @@ enum { kRings = 24, kSegments = 48 };
 static int CheckError(const char* after) {
   const VPenum e = vpGetError();
   if (e == VP_NO_ERROR) return 0;
-  fprintf(stderr, "orbit_client: error 0x%04X after %s: %s\n", e, after, vpGetErrorMessage());
+  fprintf(stderr, "orbit_client: error 0x%04X after %s: %s\n", e, after,
+          vpGetErrorMessage());
   return 1;
 }
 
@@ -36,7 +37,9 @@ int main(int argc, char** argv) {
     } else if (i + 1 < argc && strcmp(argv[i], "--trace") == 0) {
       trace = argv[++i];
     } else {
-      fprintf(stderr, "usage: orbit_client [--frames N] [--chip FILE.cfg] [--trace TRACE]\n");
+      fprintf(stderr,
+              "usage: orbit_client [--frames N] [--chip FILE.cfg] [--trace "
+              "TRACE]\n");
       return 2;
     }
   }
@@ -47,9 +50,11 @@ int main(int argc, char** argv) {
 
   char error[512] = "";
   VPcontext* context =
-      chip != NULL ? vpCreateContextFromConfig(chip, error, sizeof error) : vpCreateContext();
+      chip != NULL ? vpCreateContextFromConfig(chip, error, sizeof error)
+                   : vpCreateContext();
   if (context == NULL) {
-    fprintf(stderr, "orbit_client: %s\n", error[0] != '\0' ? error : "no context");
+    fprintf(stderr, "orbit_client: %s\n",
+            error[0] != '\0' ? error : "no context");
     return 1;
   }
   vpMakeCurrent(context);
@@ -78,13 +83,17 @@ int main(int argc, char** argv) {
     for (int s = 0; s < kSegments; ++s) {
       const unsigned short a = (unsigned short)(r * (kSegments + 1) + s);
       const unsigned short b = (unsigned short)(a + kSegments + 1);
-      const unsigned short quad[6] = {a, b, (unsigned short)(a + 1),
-                                      (unsigned short)(a + 1), b, (unsigned short)(b + 1)};
+      const unsigned short quad[6] = {a,
+                                      b,
+                                      (unsigned short)(a + 1),
+                                      (unsigned short)(a + 1),
+                                      b,
+                                      (unsigned short)(b + 1)};
       for (int k = 0; k < 6; ++k) indices[n++] = quad[k];
     }
   }
-  static const VPfloat ground[] = {-3, -1.2f, -3, 3, -1.2f, -3, 3, -1.2f, 3,
-                                   -3, -1.2f, -3, 3, -1.2f, 3, -3, -1.2f, 3};
+  static const VPfloat ground[] = {-3, -1.2f, -3, 3, -1.2f, -3, 3,  -1.2f, 3,
+                                   -3, -1.2f, -3, 3, -1.2f, 3,  -3, -1.2f, 3};
 
   VPuint buffer;
   vpGenBuffers(1, &buffer);
@@ -97,8 +106,8 @@ int main(int argc, char** argv) {
   vpPrecisionf(VP_SCREEN_TOLERANCE, 0.5f);
   if (CheckError("setup")) return 1;
 
-  printf("%5s %10s %10s %10s %10s\n", "frame", "bytes_f32", "bytes_fix", "cycles_f32",
-         "cycles_fix");
+  printf("%5s %10s %10s %10s %10s\n", "frame", "bytes_f32", "bytes_fix",
+         "cycles_f32", "cycles_fix");
   for (int frame = 0; frame < frames; ++frame) {
     vpLoadIdentity();
     vpTranslatef(0, 0, -5);
@@ -107,7 +116,8 @@ int main(int argc, char** argv) {
 
     vpBindBuffer(VP_ARRAY_BUFFER, buffer);
     if (frame == 0) {
-      vpBufferData(VP_ARRAY_BUFFER, (VPsizeiptr)sizeof positions, positions, VP_STATIC_DRAW);
+      vpBufferData(VP_ARRAY_BUFFER, (VPsizeiptr)sizeof positions, positions,
+                   VP_STATIC_DRAW);
     }
     vpVertexPointer(3, VP_FLOAT, 0, NULL);
     vpDrawElements(VP_TRIANGLES, (VPsizei)(sizeof indices / sizeof indices[0]),
@@ -122,8 +132,10 @@ int main(int argc, char** argv) {
     VPframestats stats;
     vpGetFrameStats(&stats);
     printf("%5d %10llu %10llu %10llu %10llu\n", frame,
-           (unsigned long long)stats.float32_bus_bytes, (unsigned long long)stats.bus_bytes,
-           (unsigned long long)stats.float32_frame_cycles, (unsigned long long)stats.frame_cycles);
+           (unsigned long long)stats.float32_bus_bytes,
+           (unsigned long long)stats.bus_bytes,
+           (unsigned long long)stats.float32_frame_cycles,
+           (unsigned long long)stats.frame_cycles);
   }
   if (trace != NULL) {
     vpStopTrace();

@@ -12,7 +12,8 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size == 0) return 0;
-  static const char* const kExtensions[] = {".ply", ".obj", ".off", ".stl", ".ply.xz"};
+  static const char* const kExtensions[] = {".ply", ".obj", ".off", ".stl",
+                                            ".ply.xz"};
   const std::string path = "/tmp/vpsim_fuzz_mesh_" + std::to_string(getpid()) +
                            kExtensions[data[0] % 5];
   std::FILE* file = std::fopen(path.c_str(), "wb");

@@ -11,7 +11,9 @@
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   vpsim::Trace trace;
   trace.name = "fuzz.vpt";
-  if (!vpsim::ParseTrace(std::span<const uint8_t>(data, size), "fuzz.vpt", &trace).ok()) {
+  if (!vpsim::ParseTrace(std::span<const uint8_t>(data, size), "fuzz.vpt",
+                         &trace)
+           .ok()) {
     return 0;
   }
   vpsim::ReplayResult result;

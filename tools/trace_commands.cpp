@@ -23,10 +23,13 @@ uint64_t FileBytes(const std::string& path) {
 }
 
 // The chip as `vpsim run` resolves it: a shipped name or a .cfg path.
-Status ChipConfigPath(const std::string& chip, std::string* path, std::string* name) {
+Status ChipConfigPath(const std::string& chip, std::string* path,
+                      std::string* name) {
   ChipConfig config;
-  if (Status s = ResolveChipConfig(chip, ConfigsDir(), &config); !s.ok()) return s;
-  const bool is_path = chip.find('/') != std::string::npos || chip.ends_with(".cfg");
+  if (Status s = ResolveChipConfig(chip, ConfigsDir(), &config); !s.ok())
+    return s;
+  const bool is_path =
+      chip.find('/') != std::string::npos || chip.ends_with(".cfg");
   *path = is_path ? chip : ConfigsDir() + "/" + chip + ".cfg";
   *name = config.name;
   return Status::Ok();
@@ -43,8 +46,8 @@ to the trace file TRACE, for `vpsim replay`.
 )";
 }
 
-Status ParseRecordOptions(int argc, const char* const* argv, RecordOptions* options,
-                          bool* help) {
+Status ParseRecordOptions(int argc, const char* const* argv,
+                          RecordOptions* options, bool* help) {
   RecordOptions o;
   std::vector<const char*> run_args = {"run"};
   *help = false;
@@ -55,15 +58,18 @@ Status ParseRecordOptions(int argc, const char* const* argv, RecordOptions* opti
       return Status::Ok();
     }
     if (flag == "-o" || flag == "--output") {
-      if (i + 1 >= argc) return Status::Error("vpsim record: " + flag + " needs a value");
+      if (i + 1 >= argc)
+        return Status::Error("vpsim record: " + flag + " needs a value");
       o.trace_path = argv[++i];
       continue;
     }
     run_args.push_back(argv[i]);
   }
-  if (o.trace_path.empty()) return Status::Error("vpsim record: -o TRACE is required");
+  if (o.trace_path.empty())
+    return Status::Error("vpsim record: -o TRACE is required");
   bool run_help = false;
-  if (Status s = ParseRunOptions(int(run_args.size()), run_args.data(), &o.run, &run_help);
+  if (Status s = ParseRunOptions(int(run_args.size()), run_args.data(), &o.run,
+                                 &run_help);
       !s.ok()) {
     return s;
   }
@@ -80,9 +86,11 @@ Status Record(const RecordOptions& options, RecordResult* result) {
   result->trace_bytes = FileBytes(options.trace_path);
   if (!options.run.quiet) {
     const size_t frames = result->run.frames.size();
-    std::printf("recorded %s: %llu bytes, %zu frames, %.0f bytes per frame\n",
-                options.trace_path.c_str(), (unsigned long long)result->trace_bytes, frames,
-                frames == 0 ? 0.0 : double(result->trace_bytes) / double(frames));
+    std::printf(
+        "recorded %s: %llu bytes, %zu frames, %.0f bytes per frame\n",
+        options.trace_path.c_str(), (unsigned long long)result->trace_bytes,
+        frames,
+        frames == 0 ? 0.0 : double(result->trace_bytes) / double(frames));
   }
   return Status::Ok();
 }
@@ -109,8 +117,8 @@ options:
 )";
 }
 
-Status ParseReplayOptions(int argc, const char* const* argv, ReplayCommandOptions* options,
-                          bool* help) {
+Status ParseReplayOptions(int argc, const char* const* argv,
+                          ReplayCommandOptions* options, bool* help) {
   ReplayCommandOptions o;
   *help = false;
   for (int i = 1; i < argc; ++i) {
@@ -125,18 +133,21 @@ Status ParseReplayOptions(int argc, const char* const* argv, ReplayCommandOption
     }
     if (!flag.starts_with("-")) {
       if (!o.trace_path.empty()) {
-        return Status::Error("vpsim replay: a second trace " + flag + " (one at a time)");
+        return Status::Error("vpsim replay: a second trace " + flag +
+                             " (one at a time)");
       }
       o.trace_path = flag;
       continue;
     }
-    if (i + 1 >= argc) return Status::Error("vpsim replay: " + flag + " needs a value");
+    if (i + 1 >= argc)
+      return Status::Error("vpsim replay: " + flag + " needs a value");
     const std::string value = argv[++i];
     if (flag == "--chip") {
       o.chip = value;
     } else if (flag == "--mode") {
       if (value != "uniform" && value != "float32") {
-        return Status::Error("vpsim replay: --mode " + value + ": expected uniform or float32");
+        return Status::Error("vpsim replay: --mode " + value +
+                             ": expected uniform or float32");
       }
       o.mode = value;
     } else if (flag == "--out") {
@@ -148,20 +159,25 @@ Status ParseReplayOptions(int argc, const char* const* argv, ReplayCommandOption
       }
       o.fidelity = value;
     } else {
-      return Status::Error("vpsim replay: unknown option " + flag + " (see vpsim replay --help)");
+      return Status::Error("vpsim replay: unknown option " + flag +
+                           " (see vpsim replay --help)");
     }
   }
-  if (o.trace_path.empty()) return Status::Error("vpsim replay: no TRACE given");
+  if (o.trace_path.empty())
+    return Status::Error("vpsim replay: no TRACE given");
   *options = o;
   return Status::Ok();
 }
 
-Status ReplayCommand(const ReplayCommandOptions& options, ReplayResult* result) {
+Status ReplayCommand(const ReplayCommandOptions& options,
+                     ReplayResult* result) {
   Trace trace;
   if (Status s = ReadTrace(options.trace_path, &trace); !s.ok()) return s;
   ReplayOptions replay;
   std::string chip_name;
-  if (Status s = ChipConfigPath(options.chip, &replay.chip_config_path, &chip_name); !s.ok()) {
+  if (Status s =
+          ChipConfigPath(options.chip, &replay.chip_config_path, &chip_name);
+      !s.ok()) {
     return s;
   }
   replay.mode = options.mode;
@@ -176,43 +192,53 @@ Status ReplayCommand(const ReplayCommandOptions& options, ReplayResult* result) 
   if (!replayed.ok()) return replayed;
 
   if (!options.quiet) {
-    std::printf("vpsim replay: %s, %zu calls, %llu frames, recorded on %s, replayed on %s, "
-                "fidelity %s%s%s\n",
-                options.trace_path.c_str(), trace.calls.size(), (unsigned long long)trace.frames,
-                trace.chip_name.c_str(), chip_name.c_str(), ToString(fidelity),
-                options.mode.empty() ? "" : ", mode ", options.mode.c_str());
-    std::printf("%5s %10s %10s %6s %6s %6s %10s %10s %7s\n", "frame", "bytes_f32", "bytes_fix",
-                "ratio", "lanes", "bits", "cycles_f32", "cycles_fix", "speedup");
+    std::printf(
+        "vpsim replay: %s, %zu calls, %llu frames, recorded on %s, replayed on "
+        "%s, "
+        "fidelity %s%s%s\n",
+        options.trace_path.c_str(), trace.calls.size(),
+        (unsigned long long)trace.frames, trace.chip_name.c_str(),
+        chip_name.c_str(), ToString(fidelity),
+        options.mode.empty() ? "" : ", mode ", options.mode.c_str());
+    std::printf("%5s %10s %10s %6s %6s %6s %10s %10s %7s\n", "frame",
+                "bytes_f32", "bytes_fix", "ratio", "lanes", "bits",
+                "cycles_f32", "cycles_fix", "speedup");
     for (const ReplayFrame& f : result->frames) {
       const VPframestats& s = f.stats;
-      std::printf("%5llu %10llu %10llu %6.3f %6.3f %6.2f %10llu %10llu %7.3f\n",
-                  (unsigned long long)f.frame, (unsigned long long)s.float32_bus_bytes,
-                  (unsigned long long)s.bus_bytes, s.bus_bytes_ratio, s.lane_occupancy,
-                  s.bits_per_coordinate, (unsigned long long)s.float32_frame_cycles,
-                  (unsigned long long)s.frame_cycles, s.speedup);
+      std::printf(
+          "%5llu %10llu %10llu %6.3f %6.3f %6.2f %10llu %10llu %7.3f\n",
+          (unsigned long long)f.frame, (unsigned long long)s.float32_bus_bytes,
+          (unsigned long long)s.bus_bytes, s.bus_bytes_ratio, s.lane_occupancy,
+          s.bits_per_coordinate, (unsigned long long)s.float32_frame_cycles,
+          (unsigned long long)s.frame_cycles, s.speedup);
     }
-    std::printf("%zu frames, %llu errors read by the client, %llu differing from the recording%s%s\n",
-                result->frames.size(), (unsigned long long)result->errors,
-                (unsigned long long)result->error_mismatches,
-                result->first_mismatch.empty() ? "" : "; first: ",
-                result->first_mismatch.c_str());
+    std::printf(
+        "%zu frames, %llu errors read by the client, %llu differing from the "
+        "recording%s%s\n",
+        result->frames.size(), (unsigned long long)result->errors,
+        (unsigned long long)result->error_mismatches,
+        result->first_mismatch.empty() ? "" : "; first: ",
+        result->first_mismatch.c_str());
   }
   if (options.out_dir.empty()) return Status::Ok();
   if (mkdir(options.out_dir.c_str(), 0755) != 0 && errno != EEXIST) {
-    return Status::Error("vpsim replay: cannot create output folder " + options.out_dir + ": " +
-                         std::strerror(errno));
+    return Status::Error("vpsim replay: cannot create output folder " +
+                         options.out_dir + ": " + std::strerror(errno));
   }
   std::ofstream csv(options.out_dir + "/frames.csv");
   csv.precision(17);
-  csv << "frame,draws,vertices,clipped,bus_bytes,float32_bus_bytes,bus_bytes_ratio,"
+  csv << "frame,draws,vertices,clipped,bus_bytes,float32_bus_bytes,bus_bytes_"
+         "ratio,"
          "lane_occupancy,bit_utilisation,bits_per_coordinate,frame_cycles,"
          "float32_frame_cycles,speedup\n";
   for (const ReplayFrame& f : result->frames) {
     const VPframestats& s = f.stats;
-    csv << f.frame << ',' << s.draws << ',' << s.vertices << ',' << s.clipped_vertices << ','
-        << s.bus_bytes << ',' << s.float32_bus_bytes << ',' << s.bus_bytes_ratio << ','
-        << s.lane_occupancy << ',' << s.bit_utilisation << ',' << s.bits_per_coordinate << ','
-        << s.frame_cycles << ',' << s.float32_frame_cycles << ',' << s.speedup << '\n';
+    csv << f.frame << ',' << s.draws << ',' << s.vertices << ','
+        << s.clipped_vertices << ',' << s.bus_bytes << ','
+        << s.float32_bus_bytes << ',' << s.bus_bytes_ratio << ','
+        << s.lane_occupancy << ',' << s.bit_utilisation << ','
+        << s.bits_per_coordinate << ',' << s.frame_cycles << ','
+        << s.float32_frame_cycles << ',' << s.speedup << '\n';
   }
   std::ofstream out(options.out_dir + "/frames.json");
   JsonWriter json(out);
@@ -221,7 +247,8 @@ Status ReplayCommand(const ReplayCommandOptions& options, ReplayResult* result) 
   json.Field("recorded_chip", trace.chip_name);
   json.Field("chip", chip_name);
   json.Field("fidelity", options.fidelity);
-  json.Field("mode", options.mode.empty() ? std::string("as recorded") : options.mode);
+  json.Field("mode",
+             options.mode.empty() ? std::string("as recorded") : options.mode);
   json.Field("calls", uint64_t(trace.calls.size()));
   json.Field("client_errors", result->errors);
   json.Field("error_mismatches", result->error_mismatches);

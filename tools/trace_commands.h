@@ -23,23 +23,23 @@ struct RecordResult {
 };
 
 // argv[0] is "record": -o/--output TRACE plus any `vpsim run` option.
-Status ParseRecordOptions(int argc, const char* const* argv, RecordOptions* options,
-                          bool* help);
+Status ParseRecordOptions(int argc, const char* const* argv,
+                          RecordOptions* options, bool* help);
 std::string RecordUsage();
 Status Record(const RecordOptions& options, RecordResult* result);
 
 struct ReplayCommandOptions {
   std::string trace_path;
-  std::string chip = "geforce2";  // shipped name or a .cfg path
-  std::string mode;               // "" as recorded, uniform or float32
+  std::string chip = "geforce2";         // shipped name or a .cfg path
+  std::string mode;                      // "" as recorded, uniform or float32
   std::string fidelity = "approximate";  // timing model: approximate | cycle
-  std::string out_dir = "vpsim-out";  // empty: write nothing
+  std::string out_dir = "vpsim-out";     // empty: write nothing
   bool quiet = false;
 };
 
 // argv[0] is "replay".
-Status ParseReplayOptions(int argc, const char* const* argv, ReplayCommandOptions* options,
-                          bool* help);
+Status ParseReplayOptions(int argc, const char* const* argv,
+                          ReplayCommandOptions* options, bool* help);
 std::string ReplayUsage();
 Status ReplayCommand(const ReplayCommandOptions& options, ReplayResult* result);
 

@@ -141,7 +141,16 @@ struct CallSignature {
 
 // Indexed by CallId; kBegin, kEnd and unused ids have a null name.
 inline constexpr CallSignature kSignatures[] = {
-    {}, {}, {}, {}, {}, {}, {}, {}, {}, {},
+    {},
+    {},
+    {},
+    {},
+    {},
+    {},
+    {},
+    {},
+    {},
+    {},
     {"vpGetError", "r", 0},
     {"vpGetErrorMessage", "", 0},
     {"vpMatrixMode", "u", 0},

@@ -35,7 +35,8 @@ std::vector<T> Copy(std::span<const uint8_t> bytes) {
   // The sections sit at arbitrary byte offsets; the API reads floats and
   // names through typed pointers, so they need aligned copies.
   std::vector<T> out(bytes.size() / sizeof(T));
-  if (!out.empty()) std::memcpy(out.data(), bytes.data(), out.size() * sizeof(T));
+  if (!out.empty())
+    std::memcpy(out.data(), bytes.data(), out.size() * sizeof(T));
   return out;
 }
 
@@ -56,29 +57,34 @@ void CollectFrame(uint64_t frame, ReplayResult* result) {
   for (VPuint i = 0; i < n; ++i) {
     VPstatinfo info;
     vpGetStat(i, &info);
-    f.all_stats.emplace_back(std::string(info.group) + "." + info.name, info.value);
+    f.all_stats.emplace_back(std::string(info.group) + "." + info.name,
+                             info.value);
   }
   result->frames.push_back(std::move(f));
 }
 
 }  // namespace
 
-Status ReplayTrace(const Trace& trace, const ReplayOptions& options, ReplayResult* result) {
+Status ReplayTrace(const Trace& trace, const ReplayOptions& options,
+                   ReplayResult* result) {
   VPenum mode = 0;
   if (options.mode == "uniform") {
     mode = VP_UNIFORM_FIXED;
   } else if (options.mode == "float32") {
     mode = VP_FLOAT32;
   } else if (!options.mode.empty()) {
-    return Status::Error("replay: mode " + options.mode + ": expected uniform or float32");
+    return Status::Error("replay: mode " + options.mode +
+                         ": expected uniform or float32");
   }
   char error[1024] = "";
-  VPcontext* context = options.chip_config_path.empty()
-                           ? vpCreateContext()
-                           : vpCreateContextFromConfig(options.chip_config_path.c_str(), error,
-                                                       sizeof error);
+  VPcontext* context =
+      options.chip_config_path.empty()
+          ? vpCreateContext()
+          : vpCreateContextFromConfig(options.chip_config_path.c_str(), error,
+                                      sizeof error);
   if (context == nullptr) {
-    return Status::Error(error[0] != '\0' ? error : "replay: cannot create a context");
+    return Status::Error(error[0] != '\0' ? error
+                                          : "replay: cannot create a context");
   }
   struct Destroy {
     VPcontext* context;
@@ -95,8 +101,9 @@ Status ReplayTrace(const Trace& trace, const ReplayOptions& options, ReplayResul
   std::vector<VPoutputvertex> output_scratch;
   for (const TraceCall& c : trace.calls) {
     auto fail = [&](const std::string& reason) {
-      return Status::Error(trace.name + ": offset " + std::to_string(c.offset) + ": " +
-                           trace::Signature(uint32_t(c.id))->name + ": " + reason);
+      return Status::Error(trace.name + ": offset " + std::to_string(c.offset) +
+                           ": " + trace::Signature(uint32_t(c.id))->name +
+                           ": " + reason);
     };
     const bool null = c.pointer == PointerKind::kNull;
     ++result->calls;
@@ -105,14 +112,21 @@ Status ReplayTrace(const Trace& trace, const ReplayOptions& options, ReplayResul
         const VPenum e = vpGetError();
         if (e != VP_NO_ERROR) ++result->errors;
         if (e != c.U32(0) && result->error_mismatches++ == 0) {
-          result->first_mismatch = "offset " + std::to_string(c.offset) + ": vpGetError returned " +
-                                   Hex(e) + ", recorded " + Hex(c.U32(0));
+          result->first_mismatch = "offset " + std::to_string(c.offset) +
+                                   ": vpGetError returned " + Hex(e) +
+                                   ", recorded " + Hex(c.U32(0));
         }
         break;
       }
-      case CallId::kGetErrorMessage: vpGetErrorMessage(); break;
-      case CallId::kMatrixMode: vpMatrixMode(c.U32(0)); break;
-      case CallId::kLoadIdentity: vpLoadIdentity(); break;
+      case CallId::kGetErrorMessage:
+        vpGetErrorMessage();
+        break;
+      case CallId::kMatrixMode:
+        vpMatrixMode(c.U32(0));
+        break;
+      case CallId::kLoadIdentity:
+        vpLoadIdentity();
+        break;
       case CallId::kLoadMatrixf:
       case CallId::kMultMatrixf: {
         const std::vector<float> m = Copy<float>(c.data);
@@ -127,24 +141,48 @@ Status ReplayTrace(const Trace& trace, const ReplayOptions& options, ReplayResul
         c.id == CallId::kLoadMatrixd ? vpLoadMatrixd(p) : vpMultMatrixd(p);
         break;
       }
-      case CallId::kPushMatrix: vpPushMatrix(); break;
-      case CallId::kPopMatrix: vpPopMatrix(); break;
-      case CallId::kTranslatef: vpTranslatef(c.F32(0), c.F32(1), c.F32(2)); break;
-      case CallId::kTranslated: vpTranslated(c.F64(0), c.F64(1), c.F64(2)); break;
-      case CallId::kRotatef: vpRotatef(c.F32(0), c.F32(1), c.F32(2), c.F32(3)); break;
-      case CallId::kRotated: vpRotated(c.F64(0), c.F64(1), c.F64(2), c.F64(3)); break;
-      case CallId::kScalef: vpScalef(c.F32(0), c.F32(1), c.F32(2)); break;
-      case CallId::kScaled: vpScaled(c.F64(0), c.F64(1), c.F64(2)); break;
+      case CallId::kPushMatrix:
+        vpPushMatrix();
+        break;
+      case CallId::kPopMatrix:
+        vpPopMatrix();
+        break;
+      case CallId::kTranslatef:
+        vpTranslatef(c.F32(0), c.F32(1), c.F32(2));
+        break;
+      case CallId::kTranslated:
+        vpTranslated(c.F64(0), c.F64(1), c.F64(2));
+        break;
+      case CallId::kRotatef:
+        vpRotatef(c.F32(0), c.F32(1), c.F32(2), c.F32(3));
+        break;
+      case CallId::kRotated:
+        vpRotated(c.F64(0), c.F64(1), c.F64(2), c.F64(3));
+        break;
+      case CallId::kScalef:
+        vpScalef(c.F32(0), c.F32(1), c.F32(2));
+        break;
+      case CallId::kScaled:
+        vpScaled(c.F64(0), c.F64(1), c.F64(2));
+        break;
       case CallId::kFrustum:
         vpFrustum(c.F64(0), c.F64(1), c.F64(2), c.F64(3), c.F64(4), c.F64(5));
         break;
       case CallId::kOrtho:
         vpOrtho(c.F64(0), c.F64(1), c.F64(2), c.F64(3), c.F64(4), c.F64(5));
         break;
-      case CallId::kViewport: vpViewport(c.I32(0), c.I32(1), c.I32(2), c.I32(3)); break;
-      case CallId::kDepthRange: vpDepthRange(c.F64(0), c.F64(1)); break;
-      case CallId::kEnableClientState: vpEnableClientState(c.U32(0)); break;
-      case CallId::kDisableClientState: vpDisableClientState(c.U32(0)); break;
+      case CallId::kViewport:
+        vpViewport(c.I32(0), c.I32(1), c.I32(2), c.I32(3));
+        break;
+      case CallId::kDepthRange:
+        vpDepthRange(c.F64(0), c.F64(1));
+        break;
+      case CallId::kEnableClientState:
+        vpEnableClientState(c.U32(0));
+        break;
+      case CallId::kDisableClientState:
+        vpDisableClientState(c.U32(0));
+        break;
       case CallId::kVertexPointer: {
         const bool bound = Binding(VP_ARRAY_BUFFER_BINDING) != 0;
         if (c.pointer == PointerKind::kOffset && !bound) {
@@ -155,9 +193,10 @@ Status ReplayTrace(const Trace& trace, const ReplayOptions& options, ReplayResul
         }
         // Client memory is aimed at the recorded vertices by each draw that
         // read it; until then it is null.
-        const void* p = c.pointer == PointerKind::kOffset
-                            ? reinterpret_cast<const void*>(uintptr_t(c.pointer_value))
-                            : nullptr;
+        const void* p =
+            c.pointer == PointerKind::kOffset
+                ? reinterpret_cast<const void*>(uintptr_t(c.pointer_value))
+                : nullptr;
         vpVertexPointer(c.I32(0), c.U32(1), c.I32(2), p);
         break;
       }
@@ -173,26 +212,37 @@ Status ReplayTrace(const Trace& trace, const ReplayOptions& options, ReplayResul
       case CallId::kDeleteBuffers: {
         const std::vector<VPuint> names = Copy<VPuint>(c.data);
         const VPuint* p = null ? nullptr
-                          : c.has_data ? names.data()
-                                       : reinterpret_cast<const VPuint*>(kNothing);
+                          : c.has_data
+                              ? names.data()
+                              : reinterpret_cast<const VPuint*>(kNothing);
         vpDeleteBuffers(c.I32(0), p);
         break;
       }
-      case CallId::kBindBuffer: vpBindBuffer(c.U32(0), c.U32(1)); break;
+      case CallId::kBindBuffer:
+        vpBindBuffer(c.U32(0), c.U32(1));
+        break;
       case CallId::kBufferData:
         // Without a section the call failed before reading: null fails alike.
-        vpBufferData(c.U32(0), VPsizeiptr(c.I64(1)), c.has_data ? c.data.data() : nullptr,
-                     c.U32(3));
+        vpBufferData(c.U32(0), VPsizeiptr(c.I64(1)),
+                     c.has_data ? c.data.data() : nullptr, c.U32(3));
         break;
       case CallId::kBufferSubData: {
-        const void* p = c.has_data && !c.data.empty() ? static_cast<const void*>(c.data.data())
-                        : !null && c.I64(2) == 0      ? static_cast<const void*>(kNothing)
-                                                      : nullptr;
-        if (c.has_data && c.data.empty()) p = kNothing;
+        // The recorded bytes if the call read them; a client pointer it did
+        // not read (size 0) stays non-null; one that failed earlier becomes
+        // null, which fails at the same check or at "data is null", unread.
+        const void* p = nullptr;
+        if (c.has_data) {
+          p = c.data.empty() ? static_cast<const void*>(kNothing)
+                             : c.data.data();
+        } else if (!null && c.I64(2) == 0) {
+          p = kNothing;
+        }
         vpBufferSubData(c.U32(0), VPintptr(c.I64(1)), VPsizeiptr(c.I64(2)), p);
         break;
       }
-      case CallId::kIsBuffer: vpIsBuffer(c.U32(0)); break;
+      case CallId::kIsBuffer:
+        vpIsBuffer(c.U32(0));
+        break;
       case CallId::kDrawArrays: {
         if (!c.has_vertices) {
           vpDrawArrays(c.U32(0), c.I32(1), c.I32(2));
@@ -202,14 +252,15 @@ Status ReplayTrace(const Trace& trace, const ReplayOptions& options, ReplayResul
         const float* base = vertices.empty() ? kNothing : vertices.data();
         // The API adds first * 12 bytes to the pointer; the copy holds only
         // the vertices from first on.
-        PointVertices(reinterpret_cast<const void*>(reinterpret_cast<uintptr_t>(base) -
-                                                    uintptr_t(c.I32(1)) * 12));
+        PointVertices(reinterpret_cast<const void*>(
+            reinterpret_cast<uintptr_t>(base) - uintptr_t(c.I32(1)) * 12));
         vpDrawArrays(c.U32(0), c.I32(1), c.I32(2));
         PointVertices(nullptr);
         break;
       }
       case CallId::kDrawElements: {
-        const bool element_bound = Binding(VP_ELEMENT_ARRAY_BUFFER_BINDING) != 0;
+        const bool element_bound =
+            Binding(VP_ELEMENT_ARRAY_BUFFER_BINDING) != 0;
         if (c.pointer == PointerKind::kOffset && !element_bound) {
           return fail("an index buffer offset with no element buffer bound");
         }
@@ -219,9 +270,10 @@ Status ReplayTrace(const Trace& trace, const ReplayOptions& options, ReplayResul
         const void* indices =
             c.pointer == PointerKind::kOffset
                 ? reinterpret_cast<const void*>(uintptr_t(c.pointer_value))
-            : c.has_indices ? (c.indices.empty() ? static_cast<const void*>(kNothing)
-                                                 : c.indices.data())
-                            : nullptr;
+            : c.has_indices
+                ? (c.indices.empty() ? static_cast<const void*>(kNothing)
+                                     : c.indices.data())
+                : nullptr;
         if (!c.has_vertices) {
           vpDrawElements(c.U32(0), c.I32(1), c.U32(2), indices);
           break;
@@ -235,7 +287,8 @@ Status ReplayTrace(const Trace& trace, const ReplayOptions& options, ReplayResul
           const VPint element = Binding(VP_ELEMENT_ARRAY_BUFFER_BINDING);
           vpBindBuffer(VP_ELEMENT_ARRAY_BUFFER, 0);
           vpDrawElements(c.U32(0), c.I32(1), c.U32(2),
-                         c.indices.empty() ? static_cast<const void*>(kNothing) : c.indices.data());
+                         c.indices.empty() ? static_cast<const void*>(kNothing)
+                                           : c.indices.data());
           vpBindBuffer(VP_ELEMENT_ARRAY_BUFFER, VPuint(element));
         } else {
           vpDrawElements(c.U32(0), c.I32(1), c.U32(2), indices);
@@ -245,25 +298,42 @@ Status ReplayTrace(const Trace& trace, const ReplayOptions& options, ReplayResul
       }
       case CallId::kHint: {
         VPenum m = c.U32(1);
-        if (mode != 0 && c.U32(0) == VP_PRECISION_MODE && (m == VP_FLOAT32 || m == VP_UNIFORM_FIXED)) {
+        if (mode != 0 && c.U32(0) == VP_PRECISION_MODE &&
+            (m == VP_FLOAT32 || m == VP_UNIFORM_FIXED)) {
           m = mode;
         }
         vpHint(c.U32(0), m);
         break;
       }
-      case CallId::kPrecisionf: vpPrecisionf(c.U32(0), c.F32(1)); break;
-      case CallId::kPrecisioni: vpPrecisioni(c.U32(0), c.I32(1)); break;
-      case CallId::kGetIntegerv: vpGetIntegerv(c.U32(0), null ? nullptr : int_scratch); break;
-      case CallId::kGetDoublev: vpGetDoublev(c.U32(0), null ? nullptr : double_scratch); break;
+      case CallId::kPrecisionf:
+        vpPrecisionf(c.U32(0), c.F32(1));
+        break;
+      case CallId::kPrecisioni:
+        vpPrecisioni(c.U32(0), c.I32(1));
+        break;
+      case CallId::kGetIntegerv:
+        vpGetIntegerv(c.U32(0), null ? nullptr : int_scratch);
+        break;
+      case CallId::kGetDoublev:
+        vpGetDoublev(c.U32(0), null ? nullptr : double_scratch);
+        break;
       case CallId::kFinish:
       case CallId::kSwapBuffers:
         c.id == CallId::kFinish ? vpFinish() : vpSwapBuffers();
         CollectFrame(uint64_t(c.I64(0)), result);
         break;
-      case CallId::kGetFrameStats: vpGetFrameStats(null ? nullptr : &stats_scratch); break;
-      case CallId::kGetStatCount: vpGetStatCount(); break;
-      case CallId::kGetStat: vpGetStat(c.U32(0), null ? nullptr : &stat_scratch); break;
-      case CallId::kGetOutputVertexCount: vpGetOutputVertexCount(); break;
+      case CallId::kGetFrameStats:
+        vpGetFrameStats(null ? nullptr : &stats_scratch);
+        break;
+      case CallId::kGetStatCount:
+        vpGetStatCount();
+        break;
+      case CallId::kGetStat:
+        vpGetStat(c.U32(0), null ? nullptr : &stat_scratch);
+        break;
+      case CallId::kGetOutputVertexCount:
+        vpGetOutputVertexCount();
+        break;
       case CallId::kReadOutputVertices: {
         VPoutputvertex* out = nullptr;
         if (!null) {

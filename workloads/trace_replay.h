@@ -52,7 +52,8 @@ struct ReplayResult {
 };
 
 // Leaves no context current.
-Status ReplayTrace(const Trace& trace, const ReplayOptions& options, ReplayResult* result);
+Status ReplayTrace(const Trace& trace, const ReplayOptions& options,
+                   ReplayResult* result);
 
 }  // namespace vpsim
 

@@ -345,6 +345,35 @@ INSTANTIATE_TEST_SUITE_P(
       return std::string(p.param.name);
     });
 
+// Where the two models part, by design: the approximate model sums each
+// batch's slowest stage, so when consecutive batches are bound by different
+// stages (a transform-bound vertex block, then a bus-bound index upload) it
+// charges both in full, while the cycle model overlaps them as far as the
+// FIFOs allow. And the cycle model's input buffer (12 bytes per FIFO vertex)
+// must cover the bus's bandwidth-delay product; below it the bus latency
+// shows on every burst, which the approximate model pays once per draw.
+TEST(CycleModel, WhereTheModelsDiffer) {
+  std::vector<FrameWorkItem> mixed;
+  for (int i = 0; i < 50; ++i) {
+    mixed.push_back(Block(16, 256, 256));  // transform: 384 cycles, bus 298
+    FrameWorkItem upload = StatePacket(2000);
+    upload.work.stream_bits = upload.baseline.stream_bits = 2000 * 8;
+    mixed.push_back(upload);  // bus: 378 cycles, nothing to transform
+  }
+  ChipConfig c;
+  const uint64_t approximate = TimeFrameApproximate(c, mixed).frame_cycles;
+  EXPECT_GT(PercentDifference(approximate, RunCycleModel(c, mixed).timing.frame_cycles), 5.0);
+
+  // 40 cycles of latency at 5.33 bytes per cycle want 213 bytes in flight.
+  c.fifo_depth_vertices = 8;  // a 96-byte input buffer
+  const std::vector<FrameWorkItem> stream = Stream(16, 20, 256);
+  const CycleTiming starved = RunCycleModel(Valid(c), stream);
+  EXPECT_LT(PercentDifference(TimeFrameApproximate(c, stream).frame_cycles,
+                              starved.timing.frame_cycles),
+            -10.0);
+  EXPECT_GT(starved.stalled_cycles[int(Stage::kBus)], 0u);
+}
+
 // ------------------------------------------------------------ Chip --
 
 double Stat(const std::vector<StatValue>& stats, const std::string& group,

@@ -53,11 +53,16 @@ int ExactSign(const std::vector<double>& v) {
 }
 
 // Sign of |a_0| + |a_1| + |a_2| + |a_3| - 2^e (1 + margin), exactly.
+// Sign of sum_{j<3} |a_j| - 2^e (1 + margin): the linear entries only, the
+// translation is not part of the row's scale (transform_unit.h).
 int CompareAbsSum(const double a[4], int e, double margin = 0) {
   return ExactSign({std::fabs(a[0]), std::fabs(a[1]), std::fabs(a[2]),
-                    std::fabs(a[3]), -std::ldexp(1.0, e),
-                    -std::ldexp(margin, e)});
+                    -std::ldexp(1.0, e), -std::ldexp(margin, e)});
 }
+
+// Bits a raw of column col may use: n for the linear entries, the
+// translation's own width for column 3.
+int ColumnBits(int col, int n) { return col < 3 ? n : kTranslationRawBits; }
 
 // round(x), ties away from zero, written without llround: x - trunc(x) is
 // exact in double.
@@ -150,45 +155,48 @@ TEST_P(QuantizeTransformTest, RowsFitAreScaledToOneAndExponentIsMinimal) {
       const int e = t.exponent[row];
       SCOPED_TRACE("trial " + std::to_string(trial) + " row " +
                    std::to_string(row) + " e " + std::to_string(e));
-      bool all_zero = true;
+      bool linear_zero = true;
       for (int col = 0; col < 4; ++col) {
-        // Every raw fits n bits and is the n-bit rounding of R = A / 2^e.
-        EXPECT_TRUE(FitsSigned(t.m[row][col], n)) << t.m[row][col];
+        // Every raw fits its width and is the rounding of A / 2^e at the
+        // output resolution 2^-(n-1).
+        EXPECT_TRUE(FitsSigned(t.m[row][col], ColumnBits(col, n))) << t.m[row][col];
         const double expected = RefRoundHalfAway(std::ldexp(a[col], n - 1 - e));
         EXPECT_EQ(double(t.m[row][col]), expected) << "col " << col;
-        all_zero &= a[col] == 0;
+        if (col < 3) linear_zero &= a[col] == 0;
       }
-      if (all_zero) {
-        EXPECT_EQ(e, 0);
+      // Minimal: with e - 1 the linear sum exceeds 2^(e-1), or an entry's
+      // rounding does not fit its width.
+      bool e_minus_1_fails = !linear_zero && CompareAbsSum(a, e - 1) > 0;
+      for (int col = 0; col < 4 && !e_minus_1_fails; ++col) {
+        const double r = RefRoundHalfAway(std::ldexp(a[col], n - 1 - (e - 1)));
+        const int b = ColumnBits(col, n);
+        e_minus_1_fails = r > double(MaxRaw(b)) || r < double(MinRaw(b));
+      }
+      if (linear_zero) {
         EXPECT_EQ(t.row_abs_sum[row], 0.0);
+        // Only the translation can set e: 0 if it fits, else minimal.
+        EXPECT_TRUE(e == 0 || e_minus_1_fails);
         continue;
       }
-      // sum_j |R_ij| <= 1, up to the rounding of the double sum that
-      // QuantizeTransform compares with 2^e: exactly, sum <= 1 + gamma_3
-      // (gamma_3 = 3u/(1-3u), u = 2^-53). A power-of-two entry plus entries
-      // below its half ulp sums to exactly 2^e in double but a little more
-      // exactly (rows_with_sum_above_one counts them). What the scaling is
-      // for still holds, and is checked: sum |m| <= 2^(n-1) + 2, so no
-      // partial sum overflows and |C| <= 2^(n-1) + 2; and the 3-LSB bound
-      // has 1.5 2^-(n-1) LSB of slack, far more than gamma_3 / 2.
+      EXPECT_TRUE(e_minus_1_fails);
+      // sum_{j<3} |R_ij| <= 1, up to the rounding of the double sum that
+      // QuantizeTransform compares with 2^e: exactly, sum <= 1 + gamma_2
+      // (taken as gamma_3 to keep the old margin; u = 2^-53). A power-of-two
+      // entry plus entries below its half ulp sums to exactly 2^e in double
+      // but a little more exactly (rows_with_sum_above_one counts them). What
+      // the scaling is for still holds, and is checked: sum |m| <= 2^(n-1) +
+      // 3/2, so no partial sum overflows; and the 3-LSB bound has far more
+      // slack than gamma_3 / 2.
       const double gamma3 = 3 * DBL_EPSILON / 2 / (1 - 3 * DBL_EPSILON / 2);
       EXPECT_LE(CompareAbsSum(a, e, gamma3), 0);
       if (CompareAbsSum(a, e) > 0) ++rows_above_one;
       int64_t abs_m = 0;
-      for (int col = 0; col < 4; ++col) abs_m += std::abs(t.m[row][col]);
+      for (int col = 0; col < 3; ++col) abs_m += std::abs(t.m[row][col]);
       EXPECT_LE(abs_m, (int64_t{1} << (n - 1)) + 2);
-      // Minimal: with e - 1 the sum exceeds 2^(e-1) or an entry's rounding
-      // does not fit n bits.
-      bool e_minus_1_fails = CompareAbsSum(a, e - 1) > 0;
-      for (int col = 0; col < 4 && !e_minus_1_fails; ++col) {
-        const double r = RefRoundHalfAway(std::ldexp(a[col], n - 1 - (e - 1)));
-        e_minus_1_fails = r > double(MaxRaw(n)) || r < double(MinRaw(n));
-      }
-      EXPECT_TRUE(e_minus_1_fails);
-      // row_abs_sum is the double sum of |A| / 2^e: within the rounding of
-      // three additions of the exact value.
+      // row_abs_sum is the double sum of the linear |A| / 2^e: within the
+      // rounding of two additions of the exact value.
       double double_sum = 0;
-      for (double v : a) double_sum += std::fabs(std::ldexp(v, -e));
+      for (int col = 0; col < 3; ++col) double_sum += std::fabs(std::ldexp(a[col], -e));
       EXPECT_NEAR(t.row_abs_sum[row], double_sum, 4 * DBL_EPSILON * double_sum);
     }
   }
@@ -199,9 +207,10 @@ INSTANTIATE_TEST_SUITE_P(Bits, QuantizeTransformTest, ::testing::Range(2, 33),
                          BitsName);
 
 TEST(QuantizeTransform, SinglePlusMinusOneEntries) {
-  // +1 in the translation column: 2^(n-1) does not fit n bits, so e = 1 and
-  // the raw is 2^(n-2); -1 fits as -2^(n-1) with e = 0. In a vertex column
-  // the fold s > 1 makes the sum exceed 1: e = 1, raw round(s 2^(n-2)).
+  // +-1 in the translation column: a raw of +-2^(n-1) at the output
+  // resolution, which the translation's own width holds, so e = 0. In a
+  // vertex column the fold s > 1 makes the sum exceed 1: e = 1, raw
+  // round(s 2^(n-2)).
   for (int n = 2; n <= 32; ++n) {
     SCOPED_TRACE(n);
     const double one = std::ldexp(1.0, n - 1);
@@ -211,10 +220,10 @@ TEST(QuantizeTransform, SinglePlusMinusOneEntries) {
     m[13] = -1;  // row 1, translation
     m[2] = -1;   // row 2, x column
     const FixedTransform t = QuantizeTransform(m, n);
-    EXPECT_EQ(t.exponent[0], 1);
-    EXPECT_EQ(t.m[0][3], int64_t{1} << (n - 2));
+    EXPECT_EQ(t.exponent[0], 0);
+    EXPECT_EQ(t.m[0][3], int64_t{1} << (n - 1));
     EXPECT_EQ(t.exponent[1], 0);
-    EXPECT_EQ(t.m[1][3], MinRaw(n));
+    EXPECT_EQ(t.m[1][3], -(int64_t{1} << (n - 1)));
     EXPECT_EQ(t.exponent[2], 1);
     EXPECT_EQ(double(t.m[2][0]), RefRoundHalfAway(-s * std::ldexp(1.0, n - 2)));
     EXPECT_EQ(t.exponent[3], 0);  // zero row
@@ -222,17 +231,37 @@ TEST(QuantizeTransform, SinglePlusMinusOneEntries) {
 }
 
 TEST(QuantizeTransform, EntryThatRoundsUpToOneBumpsTheExponent) {
-  // R = 1 - 2^-(n+1) has sum <= 1 but rounds to 2^(n-1): one more exponent.
+  // A linear entry A = 1 - 2^-(n+1) has sum <= 1 but rounds to 2^(n-1): one
+  // more exponent. (A is formed as M s, so M = A / s; the double rounding of
+  // that is far below 2^-(n+1).)
   for (int n = 2; n <= 32; ++n) {
     SCOPED_TRACE(n);
+    const double one = std::ldexp(1.0, n - 1);
+    const double s = one / (one - 1.0);
     double m[16] = {};
-    m[12] = 1.0 - std::ldexp(1.0, -(n + 1));
+    m[0] = (1.0 - std::ldexp(1.0, -(n + 1))) / s;
     const FixedTransform t = QuantizeTransform(m, n);
     EXPECT_EQ(t.exponent[0], 1);
-    EXPECT_EQ(t.m[0][3], int64_t{1} << (n - 2));
+    EXPECT_EQ(t.m[0][0], int64_t{1} << (n - 2));
     // Just below the rounding threshold it stays at e = 0.
-    m[12] = 1.0 - std::ldexp(1.0, -n) - std::ldexp(1.0, -(n + 8));
+    m[0] = (1.0 - std::ldexp(1.0, -n) - std::ldexp(1.0, -(n + 8))) / s;
     EXPECT_EQ(QuantizeTransform(m, n).exponent[0], 0);
+  }
+}
+
+TEST(QuantizeTransform, TranslationBeyondItsWidthRaisesTheExponent) {
+  // A translation 2^50 times the linear part: at e = 0 its raw would need
+  // 50 + n bits, beyond kTranslationRawBits, so e rises until it fits.
+  for (int n : {4, 16, 32}) {
+    SCOPED_TRACE(n);
+    double m[16] = {};
+    m[0] = 0.5;
+    m[12] = std::ldexp(1.0, 50);
+    const FixedTransform t = QuantizeTransform(m, n);
+    EXPECT_TRUE(FitsSigned(t.m[0][3], kTranslationRawBits));
+    EXPECT_FALSE(FitsSigned(
+        int64_t(RefRoundHalfAway(std::ldexp(m[12], n - 1 - (t.exponent[0] - 1)))),
+        kTranslationRawBits));
   }
 }
 
@@ -276,9 +305,8 @@ TEST_P(TransformFixedTest, BitExactAgainstInt128Reference) {
       for (size_t i = 0; i < kCount; ++i) {
         const int128 sum = int128(t.m[row][0]) * q[0][i] +
                            int128(t.m[row][1]) * q[1][i] +
-                           int128(t.m[row][2]) * q[2][i] +
-                           int128(t.m[row][3]) * (int128(1) << (n - 1));
-        const int128 expected = RoundDivPow2(sum, n - 1);
+                           int128(t.m[row][2]) * q[2][i];
+        const int128 expected = RoundDivPow2(sum, n - 1) + t.m[row][3];
         ASSERT_EQ(int128(c[row][i]), expected)
             << "trial " << trial << " row " << row << " vertex " << i;
         const int64_t mag = int64_t(expected < 0 ? -expected : expected);
@@ -286,9 +314,8 @@ TEST_P(TransformFixedTest, BitExactAgainstInt128Reference) {
       }
     }
     EXPECT_EQ(largest, expected_largest);
-    // kTransformGuardBits: C fits n + 2 bits; the header's |C| <= 2^(n-1) + 3.
-    EXPECT_TRUE(FitsSigned(largest, n + kTransformGuardBits));
-    EXPECT_LE(largest, (int64_t{1} << (n - 1)) + 3);
+    // Every C fits kClipRawBits, what the divide stage is built for.
+    EXPECT_TRUE(FitsSigned(largest, kClipRawBits));
     largest_seen = std::max(largest_seen, largest);
   }
   // The limit row does reach past 2^(n-1) - 1: the guard bits are used.

@@ -406,7 +406,7 @@ void ChipWindow(const PointSet& set, const BoundingCube& cube,
   const int64_t largest =
       TransformFixed(t, count, q[0].data(), q[1].data(), q[2].data(),
                      {c[0].data(), c[1].data(), c[2].data(), c[3].data()});
-  ASSERT_TRUE(FitsSigned(largest, bits + kTransformGuardBits));
+  ASSERT_TRUE(FitsSigned(largest, kClipRawBits));
   std::vector<double> z(count), w(count);
   x->resize(count);
   y->resize(count);

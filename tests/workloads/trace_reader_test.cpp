@@ -51,7 +51,8 @@ TEST_F(TraceReaderTest, ReadsWhatTheRecorderWrote) {
   for (const TraceCall& c : trace.calls) {
     if (c.id == CallId::kDrawArrays && c.has_vertices) {
       ++client_arrays;
-      EXPECT_EQ(c.vertices.size(), 6u * 12);  // 6 vertices from 3 on, stride removed
+      EXPECT_EQ(c.vertices.size(),
+                6u * 12);  // 6 vertices from 3 on, stride removed
     }
     if (c.id == CallId::kDrawElements && c.has_vertices) {
       ++client_elements;
@@ -65,11 +66,12 @@ TEST_F(TraceReaderTest, ReadsWhatTheRecorderWrote) {
 
 TEST_F(TraceReaderTest, EveryTruncationIsAnErrorWithAnOffset) {
   for (size_t length = 0; length < bytes_->size(); ++length) {
-    const std::vector<uint8_t> prefix(bytes_->begin(), bytes_->begin() + long(length));
     Trace trace;
-    Status s = Parse(prefix, &trace);
+    Status s = ParseTrace(std::span<const uint8_t>(bytes_->data(), length),
+                          "t.vpt", &trace);
     ASSERT_FALSE(s.ok()) << "length " << length;
-    ASSERT_NE(s.message().find("t.vpt: offset "), std::string::npos) << s.message();
+    ASSERT_NE(s.message().find("t.vpt: offset "), std::string::npos)
+        << s.message();
   }
 }
 
@@ -95,7 +97,8 @@ TEST_F(TraceReaderTest, EveryRandomByteFlipIsAnError) {
 // a crash (the API refuses what is wrong in it).
 TEST_F(TraceReaderTest, FlipsBehindValidChecksumsReadOrFailAndReplaySafely) {
   std::mt19937 random(7);
-  std::uniform_int_distribution<size_t> where(trace::kFileHeaderBytes, bytes_->size() - 1);
+  std::uniform_int_distribution<size_t> where(trace::kFileHeaderBytes,
+                                              bytes_->size() - 1);
   std::uniform_int_distribution<int> bits(1, 255);
   int read = 0, rejected = 0;
   for (int i = 0; i < 400; ++i) {
@@ -131,23 +134,31 @@ TEST(TraceReaderHeaderTest, RejectsMalformedHeaders) {
   std::vector<uint8_t> magic = good;
   magic[7] = '2';
   cases.push_back({magic, "offset 0: bad magic"});
-  cases.push_back({TraceBuilder(2).Begin().End(0, 0).bytes(), "offset 8: unsupported version 2"});
-  cases.push_back({TraceBuilder(0).Begin().End(0, 0).bytes(), "offset 8: unsupported version 0"});
+  cases.push_back({TraceBuilder(2).Begin().End(0, 0).bytes(),
+                   "offset 8: unsupported version 2"});
+  cases.push_back({TraceBuilder(0).Begin().End(0, 0).bytes(),
+                   "offset 8: unsupported version 0"});
   std::vector<uint8_t> reserved = good;
   reserved[12] = 1;
   cases.push_back({reserved, "offset 12: nonzero reserved field"});
   cases.push_back({TraceBuilder().bytes(), "offset 16: no end block"});
-  cases.push_back({TraceBuilder().End(0, 0).bytes(), "offset 16: first block has type 2"});
-  cases.push_back({TraceBuilder().Begin().Begin().End(0, 0).bytes(), "a second begin block"});
-  cases.push_back({TraceBuilder().Begin().End(0, 0).End(0, 0).bytes(), "data after the end block"});
-  cases.push_back({TraceBuilder().Begin().End(5, 0).bytes(), "end block counts 5 calls"});
-  cases.push_back({TraceBuilder().Begin().Block(9, {}).End(1, 0).bytes(), "unknown block type 9"});
+  cases.push_back(
+      {TraceBuilder().End(0, 0).bytes(), "offset 16: first block has type 2"});
+  cases.push_back({TraceBuilder().Begin().Begin().End(0, 0).bytes(),
+                   "a second begin block"});
+  cases.push_back({TraceBuilder().Begin().End(0, 0).End(0, 0).bytes(),
+                   "data after the end block"});
+  cases.push_back(
+      {TraceBuilder().Begin().End(5, 0).bytes(), "end block counts 5 calls"});
+  cases.push_back({TraceBuilder().Begin().Block(9, {}).End(1, 0).bytes(),
+                   "unknown block type 9"});
   cases.push_back({TraceBuilder().Begin().Block(1000, {}).End(1, 0).bytes(),
                    "unknown block type 1000"});
   std::vector<uint8_t> api;
   TraceBuilder::U32(api, 99);
   TraceBuilder::U32(api, 0);
-  cases.push_back({TraceBuilder().Block(1, api).End(0, 0).bytes(), "API version 99"});
+  cases.push_back(
+      {TraceBuilder().Block(1, api).End(0, 0).bytes(), "API version 99"});
   for (const Case& c : cases) {
     Trace trace;
     Status s = Parse(c.bytes, &trace);
@@ -166,28 +177,45 @@ TEST(TraceReaderHeaderTest, RejectsAbsurdCountsBeforeAllocating) {
     const char* reason;
   };
   std::vector<Case> cases;
-  cases.push_back({TraceBuilder().Begin().RawBlock(uint32_t(CallId::kPushMatrix),
-                                                   uint64_t{1} << 62, {}).bytes(),
-                   "offset 44: block length 4611686018427387904 beyond the end of the file"});
-  cases.push_back({TraceBuilder().Begin().RawBlock(uint32_t(CallId::kPushMatrix),
-                                                   ~uint64_t{0}, {}).bytes(),
-                   "beyond the end of the file"});
+  cases.push_back(
+      {TraceBuilder()
+           .Begin()
+           .RawBlock(uint32_t(CallId::kPushMatrix), uint64_t{1} << 62, {})
+           .bytes(),
+       "offset 44: block length 4611686018427387904 beyond the end of the "
+       "file"});
+  cases.push_back(
+      {TraceBuilder()
+           .Begin()
+           .RawBlock(uint32_t(CallId::kPushMatrix), ~uint64_t{0}, {})
+           .bytes(),
+       "beyond the end of the file"});
   {  // A section claiming 2^60 bytes inside a small block.
     std::vector<uint8_t> p;
     TraceBuilder::U32(p, VP_ARRAY_BUFFER);
     TraceBuilder::U64(p, uint64_t{1} << 60);
     TraceBuilder::Pointer(p, PointerKind::kClient, 0);
     TraceBuilder::U32(p, VP_STATIC_DRAW);
-    TraceBuilder::Section(p, trace::Section::kData, uint64_t{1} << 60, {1, 2, 3});
-    cases.push_back({TraceBuilder().Begin().Block(uint32_t(CallId::kBufferData), p).End(1, 0).bytes(),
-                     "vpBufferData: section of 1152921504606846976 bytes beyond the block's 3"});
+    TraceBuilder::Section(p, trace::Section::kData, uint64_t{1} << 60,
+                          {1, 2, 3});
+    cases.push_back({TraceBuilder()
+                         .Begin()
+                         .Block(uint32_t(CallId::kBufferData), p)
+                         .End(1, 0)
+                         .bytes(),
+                     "vpBufferData: section of 1152921504606846976 bytes "
+                     "beyond the block's 3"});
   }
   {  // vpDeleteBuffers of 2^30 names with 4 bytes of names.
     std::vector<uint8_t> p;
     TraceBuilder::U32(p, 1u << 30);
     TraceBuilder::Pointer(p, PointerKind::kClient, 0);
     TraceBuilder::Section(p, trace::Section::kData, 4, {1, 0, 0, 0});
-    cases.push_back({TraceBuilder().Begin().Block(uint32_t(CallId::kDeleteBuffers), p).End(1, 0).bytes(),
+    cases.push_back({TraceBuilder()
+                         .Begin()
+                         .Block(uint32_t(CallId::kDeleteBuffers), p)
+                         .End(1, 0)
+                         .bytes(),
                      "vpDeleteBuffers: needs 1073741824 names"});
   }
   {  // Client vertices with an index beyond them.
@@ -197,19 +225,33 @@ TEST(TraceReaderHeaderTest, RejectsAbsurdCountsBeforeAllocating) {
     TraceBuilder::U32(p, VP_UNSIGNED_BYTE);
     TraceBuilder::Pointer(p, PointerKind::kClient, 0);
     TraceBuilder::Section(p, trace::Section::kIndices, 3, {0, 1, 200});
-    TraceBuilder::Section(p, trace::Section::kVertices, 36, std::vector<uint8_t>(36));
-    cases.push_back({TraceBuilder().Begin().Block(uint32_t(CallId::kDrawElements), p).End(1, 0).bytes(),
-                     "vpDrawElements: index 200 beyond the 3 recorded vertices"});
+    TraceBuilder::Section(p, trace::Section::kVertices, 36,
+                          std::vector<uint8_t>(36));
+    cases.push_back(
+        {TraceBuilder()
+             .Begin()
+             .Block(uint32_t(CallId::kDrawElements), p)
+             .End(1, 0)
+             .bytes(),
+         "vpDrawElements: index 200 beyond the 3 recorded vertices"});
   }
   {  // A short payload.
-    cases.push_back({TraceBuilder().Begin().Block(uint32_t(CallId::kViewport), {1, 2, 3}).End(1, 0).bytes(),
+    cases.push_back({TraceBuilder()
+                         .Begin()
+                         .Block(uint32_t(CallId::kViewport), {1, 2, 3})
+                         .End(1, 0)
+                         .bytes(),
                      "vpViewport: payload of 3 bytes, its fields need 16"});
   }
   {  // A section the call does not take.
     std::vector<uint8_t> p;
     TraceBuilder::U32(p, VP_MODELVIEW);
     TraceBuilder::Section(p, trace::Section::kData, 0, {});
-    cases.push_back({TraceBuilder().Begin().Block(uint32_t(CallId::kMatrixMode), p).End(1, 0).bytes(),
+    cases.push_back({TraceBuilder()
+                         .Begin()
+                         .Block(uint32_t(CallId::kMatrixMode), p)
+                         .End(1, 0)
+                         .bytes(),
                      "vpMatrixMode: section tag 1 not taken"});
   }
   for (const Case& c : cases) {
@@ -224,7 +266,8 @@ TEST(TraceReaderFileTest, MissingFileNamesThePath) {
   Trace trace;
   Status s = ReadTrace("/nonexistent/t.vpt", &trace);
   ASSERT_FALSE(s.ok());
-  EXPECT_NE(s.message().find("/nonexistent/t.vpt: cannot open"), std::string::npos);
+  EXPECT_NE(s.message().find("/nonexistent/t.vpt: cannot open"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -35,7 +35,8 @@ class TraceReplayTest : public ::testing::Test {
 };
 
 // Bit for bit: memcmp, not EXPECT_DOUBLE_EQ.
-void ExpectSameStats(const VPframestats& a, const VPframestats& b, uint64_t frame) {
+void ExpectSameStats(const VPframestats& a, const VPframestats& b,
+                     uint64_t frame) {
   EXPECT_EQ(std::memcmp(&a, &b, sizeof a), 0) << "frame " << frame;
 }
 
@@ -46,15 +47,17 @@ TEST_F(TraceReplayTest, ReproducesTheRecordedStatisticsAndErrors) {
   ASSERT_EQ(result.frames.size(), program_.frames.size());
   for (size_t f = 0; f < result.frames.size(); ++f) {
     ExpectSameStats(result.frames[f].stats, program_.frames[f].stats, f);
-    ASSERT_EQ(result.frames[f].all_stats.size(), program_.frames[f].values.size());
+    ASSERT_EQ(result.frames[f].all_stats.size(),
+              program_.frames[f].values.size());
     for (size_t i = 0; i < program_.frames[f].values.size(); ++i) {
-      EXPECT_EQ(std::memcmp(&result.frames[f].all_stats[i].second, &program_.frames[f].values[i],
-                            sizeof(double)),
+      EXPECT_EQ(std::memcmp(&result.frames[f].all_stats[i].second,
+                            &program_.frames[f].values[i], sizeof(double)),
                 0)
           << result.frames[f].all_stats[i].first;
     }
   }
-  EXPECT_GT(program_.frames.back().stats.draws, 2u);  // the client-memory draws drew
+  EXPECT_GT(program_.frames.back().stats.draws,
+            2u);  // the client-memory draws drew
   EXPECT_EQ(result.errors, program_.errors);
   EXPECT_EQ(program_.errors, 2u + 3u);
   EXPECT_EQ(result.error_mismatches, 0u) << result.first_mismatch;
@@ -69,12 +72,15 @@ TEST_F(TraceReplayTest, IsDeterministic) {
   ASSERT_EQ(first.frames.size(), second.frames.size());
   for (size_t f = 0; f < first.frames.size(); ++f) {
     ExpectSameStats(first.frames[f].stats, second.frames[f].stats, f);
-    ASSERT_EQ(first.frames[f].all_stats.size(), second.frames[f].all_stats.size());
+    ASSERT_EQ(first.frames[f].all_stats.size(),
+              second.frames[f].all_stats.size());
     for (size_t i = 0; i < first.frames[f].all_stats.size(); ++i) {
-      EXPECT_EQ(first.frames[f].all_stats[i].first, second.frames[f].all_stats[i].first);
-      EXPECT_EQ(std::memcmp(&first.frames[f].all_stats[i].second,
-                            &second.frames[f].all_stats[i].second, sizeof(double)),
-                0);
+      EXPECT_EQ(first.frames[f].all_stats[i].first,
+                second.frames[f].all_stats[i].first);
+      EXPECT_EQ(
+          std::memcmp(&first.frames[f].all_stats[i].second,
+                      &second.frames[f].all_stats[i].second, sizeof(double)),
+          0);
     }
   }
 }
@@ -112,16 +118,22 @@ TEST(TraceReplayCraftedTest, RefusesAnOffsetWithoutABuffer) {
   TraceBuilder::U32(p, 0);
   TraceBuilder::Pointer(p, PointerKind::kOffset, 0x1000);
   const std::vector<uint8_t> bytes =
-      TraceBuilder().Begin().Block(uint32_t(CallId::kVertexPointer), p).End(1, 0).bytes();
+      TraceBuilder()
+          .Begin()
+          .Block(uint32_t(CallId::kVertexPointer), p)
+          .End(1, 0)
+          .bytes();
   Trace trace;
   trace.name = "crafted.vpt";
   ASSERT_TRUE(ParseTrace(bytes, "crafted.vpt", &trace).ok());
   ReplayResult result;
   Status s = ReplayTrace(trace, ReplayOptions(), &result);
   ASSERT_FALSE(s.ok());
-  EXPECT_NE(s.message().find("crafted.vpt: offset 44: vpVertexPointer: a buffer offset with no "
-                             "array buffer bound"),
-            std::string::npos)
+  EXPECT_NE(
+      s.message().find(
+          "crafted.vpt: offset 44: vpVertexPointer: a buffer offset with no "
+          "array buffer bound"),
+      std::string::npos)
       << s.message();
 }
 
@@ -138,14 +150,15 @@ TEST(TraceReplayCraftedTest, HugeBufferIsTheApisOutOfMemoryNotAnAllocation) {
   TraceBuilder::Pointer(data, PointerKind::kNull, 0);
   TraceBuilder::U32(data, VP_STATIC_DRAW);
   TraceBuilder::U32(get_error, VP_OUT_OF_MEMORY);
-  const std::vector<uint8_t> bytes = TraceBuilder()
-                                         .Begin()
-                                         .Block(uint32_t(CallId::kGenBuffers), gen)
-                                         .Block(uint32_t(CallId::kBindBuffer), bind)
-                                         .Block(uint32_t(CallId::kBufferData), data)
-                                         .Block(uint32_t(CallId::kGetError), get_error)
-                                         .End(4, 0)
-                                         .bytes();
+  const std::vector<uint8_t> bytes =
+      TraceBuilder()
+          .Begin()
+          .Block(uint32_t(CallId::kGenBuffers), gen)
+          .Block(uint32_t(CallId::kBindBuffer), bind)
+          .Block(uint32_t(CallId::kBufferData), data)
+          .Block(uint32_t(CallId::kGetError), get_error)
+          .End(4, 0)
+          .bytes();
   Trace trace;
   ASSERT_TRUE(ParseTrace(bytes, "crafted.vpt", &trace).ok());
   ReplayResult result;

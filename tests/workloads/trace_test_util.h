@@ -21,8 +21,8 @@ namespace vpsim::testing {
 
 inline std::string TempPath(const std::string& name) {
   const char* dir = std::getenv("TMPDIR");
-  return std::string(dir != nullptr ? dir : "/tmp") + "/vpsim_" + std::to_string(getpid()) +
-         "_" + name;
+  return std::string(dir != nullptr ? dir : "/tmp") + "/vpsim_" +
+         std::to_string(getpid()) + "_" + name;
 }
 
 inline std::vector<uint8_t> ReadBytes(const std::string& path) {
@@ -30,9 +30,11 @@ inline std::vector<uint8_t> ReadBytes(const std::string& path) {
   return std::vector<uint8_t>(std::istreambuf_iterator<char>(in), {});
 }
 
-inline void WriteBytes(const std::string& path, const std::vector<uint8_t>& bytes) {
+inline void WriteBytes(const std::string& path,
+                       const std::vector<uint8_t>& bytes) {
   std::ofstream out(path, std::ios::binary);
-  out.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+  out.write(reinterpret_cast<const char*>(bytes.data()),
+            std::streamsize(bytes.size()));
 }
 
 struct LiveFrame {
@@ -49,7 +51,8 @@ struct SmallProgram {
 // by index, client-memory vertices with a stride drawn by vpDrawArrays and by
 // client indices, a vpBufferSubData update, and calls that fail on purpose.
 // Records to path; returns the statistics it saw live.
-inline SmallProgram RecordSmallProgram(const std::string& path, int frames = 3) {
+inline SmallProgram RecordSmallProgram(const std::string& path,
+                                       int frames = 3) {
   SmallProgram program;
   VPcontext* context = vpCreateContext();
   EXPECT_NE(context, nullptr);
@@ -77,7 +80,8 @@ inline SmallProgram RecordSmallProgram(const std::string& path, int frames = 3) 
   // Interleaved xyz + 3 unused floats: stride 24.
   std::vector<float> client;
   for (int i = 0; i < 12; ++i) {
-    const float v[6] = {float(i % 4) * 0.2f, float(i / 4) * 0.3f, 0.05f * float(i), 9, 9, 9};
+    const float v[6] = {
+        float(i % 4) * 0.2f, float(i / 4) * 0.3f, 0.05f * float(i), 9, 9, 9};
     client.insert(client.end(), v, v + 6);
   }
   const uint8_t client_indices[6] = {0, 1, 5, 0, 5, 4};
@@ -90,7 +94,8 @@ inline SmallProgram RecordSmallProgram(const std::string& path, int frames = 3) 
   VPuint ids[2];
   vpGenBuffers(2, ids);
   vpBindBuffer(VP_ARRAY_BUFFER, ids[0]);
-  vpBufferData(VP_ARRAY_BUFFER, VPsizeiptr(grid.size() * 4), grid.data(), VP_DYNAMIC_DRAW);
+  vpBufferData(VP_ARRAY_BUFFER, VPsizeiptr(grid.size() * 4), grid.data(),
+               VP_DYNAMIC_DRAW);
   vpBindBuffer(VP_ELEMENT_ARRAY_BUFFER, ids[1]);
   vpBufferData(VP_ELEMENT_ARRAY_BUFFER, VPsizeiptr(grid_indices.size() * 2),
                grid_indices.data(), VP_STATIC_DRAW);
@@ -111,7 +116,8 @@ inline SmallProgram RecordSmallProgram(const std::string& path, int frames = 3) 
       vpBufferSubData(VP_ARRAY_BUFFER, 0, sizeof moved, moved);
     }
     vpVertexPointer(3, VP_FLOAT, 0, nullptr);  // offset 0 into ids[0]
-    vpDrawElements(VP_TRIANGLES, VPsizei(grid_indices.size()), VP_UNSIGNED_SHORT, nullptr);
+    vpDrawElements(VP_TRIANGLES, VPsizei(grid_indices.size()),
+                   VP_UNSIGNED_SHORT, nullptr);
     vpPushMatrix();
     vpScalef(0.5f, 0.5f, 0.5f);
     vpBindBuffer(VP_ARRAY_BUFFER, 0);
@@ -167,7 +173,8 @@ class TraceBuilder {
     return RawBlock(type, payload.size(), payload);
   }
   // A block whose declared length may differ from its payload.
-  TraceBuilder& RawBlock(uint32_t type, uint64_t length, const std::vector<uint8_t>& payload) {
+  TraceBuilder& RawBlock(uint32_t type, uint64_t length,
+                         const std::vector<uint8_t>& payload) {
     std::vector<uint8_t> header;
     U32(header, type);
     U64(header, length);
@@ -182,7 +189,8 @@ class TraceBuilder {
 
   static void U32(std::vector<uint8_t>& out, uint32_t v) { Put(out, &v, 4); }
   static void U64(std::vector<uint8_t>& out, uint64_t v) { Put(out, &v, 8); }
-  static void Pointer(std::vector<uint8_t>& out, trace::PointerKind kind, uint64_t v) {
+  static void Pointer(std::vector<uint8_t>& out, trace::PointerKind kind,
+                      uint64_t v) {
     out.push_back(uint8_t(kind));
     U64(out, v);
   }
@@ -210,14 +218,17 @@ class TraceBuilder {
 // that does not parse as a block.
 inline void FixChecksums(std::vector<uint8_t>* bytes) {
   size_t pos = trace::kFileHeaderBytes;
-  while (bytes->size() - pos >= trace::kBlockHeaderBytes + trace::kBlockTrailerBytes) {
+  while (bytes->size() - pos >=
+         trace::kBlockHeaderBytes + trace::kBlockTrailerBytes) {
     uint64_t length;
     std::memcpy(&length, bytes->data() + pos + 4, 8);
-    if (length > bytes->size() - pos - trace::kBlockHeaderBytes - trace::kBlockTrailerBytes) {
+    if (length > bytes->size() - pos - trace::kBlockHeaderBytes -
+                     trace::kBlockTrailerBytes) {
       return;
     }
     const size_t n = trace::kBlockHeaderBytes + size_t(length);
-    const uint32_t crc = trace::Crc32(std::span<const uint8_t>(bytes->data() + pos, n));
+    const uint32_t crc =
+        trace::Crc32(std::span<const uint8_t>(bytes->data() + pos, n));
     std::memcpy(bytes->data() + pos + n, &crc, 4);
     pos += n + trace::kBlockTrailerBytes;
   }
