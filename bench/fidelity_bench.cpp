@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/bench_view.h"
 #include "chip_model/chip.h"
 #include "chip_model/chip_config.h"
 #include "chip_model/cycle_model.h"
@@ -32,41 +33,7 @@ namespace {
 
 constexpr const char* kConfigs[] = {"geforce2", "pci-bus-starved", "wide-simd", "bit-sliced"};
 
-std::string DefaultMesh() {
-  const std::string full =
-      std::string(VPSIM_SHARED_MESHES) + "/stanford_bunny_bun_zipper.ply.xz";
-  if (std::filesystem::exists(full)) return full;
-  return std::string(VPSIM_SOURCE_DIR) + "/data/meshes/stanford_bunny_bun_zipper_res3.ply.xz";
-}
 
-// The mesh filling a 1024x1024 window, 60 degree field of view, far/near 100
-// (frame_bench.cpp's view).
-void ViewMatrices(const vpsim::Mesh& mesh, double projection[16], double modelview[16]) {
-  double lo[3] = {1e30, 1e30, 1e30}, hi[3] = {-1e30, -1e30, -1e30};
-  for (size_t i = 0; i < mesh.vertex_count(); ++i) {
-    for (int a = 0; a < 3; ++a) {
-      lo[a] = std::min(lo[a], double(mesh.positions[3 * i + a]));
-      hi[a] = std::max(hi[a], double(mesh.positions[3 * i + a]));
-    }
-  }
-  double c[3], r = 0;
-  for (int a = 0; a < 3; ++a) {
-    c[a] = 0.5 * (lo[a] + hi[a]);
-    r += 0.25 * (hi[a] - lo[a]) * (hi[a] - lo[a]);
-  }
-  r = std::sqrt(r);
-  const double d = 2 * r, n = 0.5 * (d - r), f = 100 * n, t = n * std::tan(M_PI / 6);
-  for (int i = 0; i < 16; ++i) projection[i] = modelview[i] = 0;
-  projection[0] = n / t;
-  projection[5] = n / t;
-  projection[10] = -(f + n) / (f - n);
-  projection[11] = -1;
-  projection[14] = -2 * f * n / (f - n);
-  modelview[0] = modelview[5] = modelview[10] = modelview[15] = 1;
-  modelview[12] = -c[0];
-  modelview[13] = -c[1];
-  modelview[14] = -c[2] - d;
-}
 
 // One frame's recorded work on one chip.
 struct Recorded {
@@ -93,7 +60,7 @@ bool Record(const vpsim::Mesh& mesh, const std::string& mesh_name, const char* c
   }
   vpsim::Driver driver(config);
   vpsim::DrawCall call;
-  ViewMatrices(mesh, call.projection, call.modelview);
+  vpsim::bench::ViewMatrices(mesh, call.projection, call.modelview);
   call.viewport = {0, 0, 1024, 1024, 0.0, 1.0};
   call.positions = mesh.positions.data();
   call.vertex_count = mesh.vertex_count();
@@ -202,7 +169,7 @@ int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   std::vector<std::string> meshes;
   for (int i = 1; i < argc; ++i) meshes.push_back(argv[i]);
-  if (meshes.empty()) meshes.push_back(DefaultMesh());
+  if (meshes.empty()) meshes.push_back(vpsim::bench::DefaultBenchMesh());
 
   std::vector<Recorded> recorded;
   recorded.reserve(meshes.size() * std::size(kConfigs));

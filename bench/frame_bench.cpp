@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/bench_view.h"
 #include "vpsim/vp.h"
 #include "driver/bounding_cube.h"
 #include "driver/octree.h"
@@ -22,10 +23,7 @@ namespace {
 
 const vpsim::Mesh& BenchMesh() {
   static vpsim::Mesh mesh = [] {
-    std::string path = std::string(VPSIM_SHARED_MESHES) + "/stanford_bunny_bun_zipper.ply.xz";
-    if (!std::filesystem::exists(path)) {
-      path = std::string(VPSIM_SOURCE_DIR) + "/data/meshes/stanford_bunny_bun_zipper_res3.ply.xz";
-    }
+    const std::string path = vpsim::bench::DefaultBenchMesh();
     vpsim::Mesh m;
     const vpsim::Status s = vpsim::LoadMesh(path, &m);
     if (!s.ok()) {
@@ -37,38 +35,11 @@ const vpsim::Mesh& BenchMesh() {
   return mesh;
 }
 
-// A view of the bunny filling a 1024x1024 window (as vpsim run's frame 0).
-void ViewMatrices(const vpsim::Mesh& mesh, double projection[16], double modelview[16]) {
-  double lo[3] = {1e30, 1e30, 1e30}, hi[3] = {-1e30, -1e30, -1e30};
-  for (size_t i = 0; i < mesh.vertex_count(); ++i) {
-    for (int a = 0; a < 3; ++a) {
-      lo[a] = std::min(lo[a], double(mesh.positions[3 * i + a]));
-      hi[a] = std::max(hi[a], double(mesh.positions[3 * i + a]));
-    }
-  }
-  double c[3], r = 0;
-  for (int a = 0; a < 3; ++a) {
-    c[a] = 0.5 * (lo[a] + hi[a]);
-    r += 0.25 * (hi[a] - lo[a]) * (hi[a] - lo[a]);
-  }
-  r = std::sqrt(r);
-  const double d = 2 * r, n = 0.5 * (d - r), f = 100 * n, t = n * std::tan(M_PI / 6);
-  for (int i = 0; i < 16; ++i) projection[i] = modelview[i] = 0;
-  projection[0] = n / t;
-  projection[5] = n / t;
-  projection[10] = -(f + n) / (f - n);
-  projection[11] = -1;
-  projection[14] = -2 * f * n / (f - n);
-  modelview[0] = modelview[5] = modelview[10] = modelview[15] = 1;
-  modelview[12] = -c[0];
-  modelview[13] = -c[1];
-  modelview[14] = -c[2] - d;
-}
 
 void BM_PlainFloatTransform(benchmark::State& state) {
   const vpsim::Mesh& mesh = BenchMesh();
   double p[16], mv[16];
-  ViewMatrices(mesh, p, mv);
+  vpsim::bench::ViewMatrices(mesh, p, mv);
   float m[16];
   for (int col = 0; col < 4; ++col) {
     for (int row = 0; row < 4; ++row) {
@@ -98,7 +69,7 @@ void BM_PlainFloatTransform(benchmark::State& state) {
 void BM_SimulatedFrame(benchmark::State& state, VPenum mode) {
   const vpsim::Mesh& mesh = BenchMesh();
   double p[16], mv[16];
-  ViewMatrices(mesh, p, mv);
+  vpsim::bench::ViewMatrices(mesh, p, mv);
   VPcontext* context = vpCreateContext();
   vpMakeCurrent(context);
   VPuint buffers[2];
@@ -142,7 +113,7 @@ BENCHMARK_CAPTURE(BM_SimulatedFrame, view_dependent, VPenum(VP_VIEW_DEPENDENT))
 void BM_ViewDependentPlanner(benchmark::State& state) {
   const vpsim::Mesh& mesh = BenchMesh();
   double p[16], mv[16];
-  ViewMatrices(mesh, p, mv);
+  vpsim::bench::ViewMatrices(mesh, p, mv);
   vpsim::BoundingCube cube;
   if (!vpsim::ComputeBoundingCube(mesh.positions.data(), 3, mesh.vertex_count(), &cube).ok()) {
     state.SkipWithError("bad mesh");
