@@ -17,14 +17,26 @@ const char* ToString(Unit unit) {
   return "unknown";
 }
 
+bool StatGroup::Has(const std::string& name) const {
+  for (const CounterEntry& entry : counters_) {
+    if (entry.name == name) return true;
+  }
+  for (const FormulaEntry& entry : formulas_) {
+    if (entry.name == name) return true;
+  }
+  return false;
+}
+
 Counter& StatGroup::AddCounter(std::string name, Unit unit,
                                std::string description) {
+  VPSIM_CHECK_MSG(!Has(name), ("duplicate statistic " + name_ + "." + name).c_str());
   counters_.push_back({std::move(name), unit, std::move(description), Counter()});
   return counters_.back().counter;
 }
 
 void StatGroup::AddFormula(std::string name, Unit unit, std::string description,
                            std::function<double()> formula) {
+  VPSIM_CHECK_MSG(!Has(name), ("duplicate statistic " + name_ + "." + name).c_str());
   formulas_.push_back(
       {std::move(name), unit, std::move(description), std::move(formula)});
 }

@@ -51,7 +51,8 @@ class StatGroup {
   StatGroup(const StatGroup&) = delete;
   StatGroup& operator=(const StatGroup&) = delete;
 
-  // The returned reference stays valid for the group's lifetime.
+  // The returned reference stays valid for the group's lifetime. Names are
+  // unique within the group (CHECKed).
   Counter& AddCounter(std::string name, Unit unit, std::string description);
   // A derived value, e.g. occupancy = active / issued; evaluated on read.
   // A formula whose denominator is zero should return 0, not NaN.
@@ -59,6 +60,7 @@ class StatGroup {
                   std::function<double()> formula);
 
   const std::string& name() const { return name_; }
+  bool Has(const std::string& name) const;
   void Reset();
   void AppendTo(std::vector<StatValue>* out) const;
   // Value of a counter or formula by name; CHECKs that it exists.

@@ -181,3 +181,19 @@ TEST(StatGroupDeathTest, GetOfUnknownNameIsABug) {
 
 }  // namespace
 }  // namespace vpsim
+
+namespace vpsim {
+namespace {
+
+TEST(StatGroupDeathTest, DuplicateNamesAreABug) {
+  EXPECT_DEATH(
+      {
+        StatGroup group("g");
+        group.AddCounter("x", Unit::kCount, "first");
+        group.AddFormula("x", Unit::kRatio, "second", [] { return 0.0; });
+      },
+      "duplicate statistic g.x");
+}
+
+}  // namespace
+}  // namespace vpsim
