@@ -22,43 +22,19 @@
 #include "core/fixed_point.h"
 #include "driver/bounding_cube.h"
 #include "driver/precision.h"
+#include "tests/driver/test_matrices.h"
 
 namespace vpsim {
 namespace {
 
+using testing_matrices::Frustum;
+using testing_matrices::Mat;
+using testing_matrices::Translate;
+using testing_matrices::operator*;
+
 constexpr double kPi = std::numbers::pi;
 
 // ------------------------------------------------ column-major matrices --
-
-struct Mat {
-  double m[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
-};
-
-Mat operator*(const Mat& a, const Mat& b) {
-  Mat c;
-  for (int col = 0; col < 4; ++col) {
-    for (int row = 0; row < 4; ++row) {
-      double sum = 0;
-      for (int k = 0; k < 4; ++k) sum += a.m[k * 4 + row] * b.m[col * 4 + k];
-      c.m[col * 4 + row] = sum;
-    }
-  }
-  return c;
-}
-
-// glFrustum.
-Mat Frustum(double l, double r, double b, double t, double n, double f) {
-  Mat p;
-  for (double& v : p.m) v = 0;
-  p.m[0] = 2 * n / (r - l);
-  p.m[5] = 2 * n / (t - b);
-  p.m[8] = (r + l) / (r - l);
-  p.m[9] = (t + b) / (t - b);
-  p.m[10] = -(f + n) / (f - n);
-  p.m[11] = -1;
-  p.m[14] = -2 * f * n / (f - n);
-  return p;
-}
 
 // glOrtho.
 Mat Ortho(double l, double r, double b, double t, double n, double f) {
@@ -80,13 +56,6 @@ Mat Scale(double x, double y, double z) {
   return s;
 }
 
-Mat Translate(double x, double y, double z) {
-  Mat t;
-  t.m[12] = x;
-  t.m[13] = y;
-  t.m[14] = z;
-  return t;
-}
 
 // Rotation by `angle` about the unit axis (x, y, z) (glRotate).
 Mat Rotate(double angle, double x, double y, double z) {
