@@ -84,6 +84,8 @@ enum class Opcode : uint16_t {
   kEndFrame = 7,
   kIndexBuffer = 8,
   kDrawResident = 9,
+  // Reserved while they are built: 10-14 lighting (§6, issue 4), 15-19
+  // spatial and temporal coherence (§5, issue 3).
 };
 
 inline constexpr uint16_t kPrimitiveTriangles = 1;

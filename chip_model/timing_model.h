@@ -38,6 +38,11 @@ struct BatchWork {
   uint64_t bus_bytes = 0;       // bytes of the batch's packets
   uint64_t packets = 0;
   uint64_t stream_bits = 0;     // payload bits the unpacker reads
+  // Lighting (§6; issue 4 fills these, issue 5's timing models time them):
+  // vertices lit, and the lighting unit's SIMD issues for the batch, already
+  // packed by operand width (an issue is one simd_width_bits-wide operation).
+  uint64_t lit_vertices = 0;
+  uint64_t lighting_issues = 0;
 };
 
 struct BatchTiming {
