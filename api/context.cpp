@@ -1,6 +1,7 @@
 #include "api/context.h"
 
 #include <cstring>
+#include <iterator>
 
 namespace vpsim {
 namespace {
@@ -106,6 +107,8 @@ VPframestats Context::last_frame_stats() const {
   s.frame_cycles = count("timing", "frame_cycles");
   s.float32_frame_cycles = count("float32_baseline", "frame_cycles");
   s.speedup = get("frame", "speedup");
+  static_assert(std::size(VPframestats{}.stage_cycles) == size_t(kStageCount),
+                "VPframestats::stage_cycles has one entry per chip stage");
   for (int stage = 0; stage < kStageCount; ++stage) {
     const std::string name =
         std::string(ToString(static_cast<Stage>(stage))) + "_cycles";

@@ -45,6 +45,7 @@ Chip::Chip(const ChipConfig& config, Fidelity fidelity)
     : config_(config), fidelity_(fidelity) {
   std::string error;
   VPSIM_CHECK_MSG(config_.Validate(&error), error.c_str());
+  vertex_cache_ = VertexCache(config_.vertex_cache_entries);
 }
 
 Status Chip::Execute(const uint8_t* data, size_t size) {
@@ -210,7 +211,7 @@ Status Chip::ExecuteVertexBlock(const Packet& packet) {
   work.stream_bits = uint64_t(packet.payload_bytes) * 8;
   const BatchTiming t = TimeBatch(config_, work);
   for (int s = 0; s < kStageCount; ++s) *stats_.timing.stage_cycles[s] += t.stage_cycles[s];
-  ++*stats_.timing.bottleneck_batches[int(t.bottleneck())];
+  if (count > 0) ++*stats_.timing.bottleneck_batches[int(t.bottleneck())];
   stats_.timing.frame_cycles += t.cycles();
   ++stats_.timing.batches;
   stats_.transform.Add(t.transform);
@@ -352,12 +353,147 @@ Status Chip::CloseDraw(const Packet& packet, uint32_t vertex_count,
   CountPacket(packet, packet.payload_bytes, stats_.bus.command_bytes);
   AddPacketTiming(packet, 0);
   work_.back().kind = FrameWorkItem::Kind::kDraw;
-  const uint64_t fill = DrawFillLatency(config_);
+  if (config_.indexed_fetch() && r.index_count > 0) {
+    FrameWorkItem draw_item = work_.back();
+    work_.pop_back();
+    WalkIndexedDraw(r, &draw_item);
+  }
+  // The draw's items: it fills the lighting unit too if any was lit.
+  bool lit = false, baseline_lit = false;
+  for (size_t i = draw_first_item_; i < work_.size(); ++i) {
+    lit |= work_[i].work.lit();
+    baseline_lit |= work_[i].baseline.lit();
+  }
+  draw_first_item_ = work_.size();
+  const uint64_t fill = DrawFillLatency(config_, lit);
   stats_.timing.fill_cycles += fill;
   stats_.timing.frame_cycles += fill;
-  stats_.baseline.frame_cycles += fill;
+  stats_.baseline.frame_cycles += DrawFillLatency(config_, baseline_lit);
   ++stats_.timing.draws;
   return Status::Ok();
+}
+
+// vertex_fetch = indexed: walks the draw's indices through the
+// post-transform cache. The draw's vertex blocks keep their bus, command and
+// unpack work (the unpacker stores them in vertex memory) and give up their
+// transform, lighting, divide and output work; the misses take it, in walk
+// order, after the draw packet (draw_item, pushed here): batches of at most
+// batch_vertices consecutive misses of one width. A miss's lighting issues
+// are its block's spread evenly over the block's vertices (rounded up per
+// batch). The transform and divide SIMD counters are recharged to match;
+// the frame's approximate timing is recomputed at EndFrame.
+void Chip::WalkIndexedDraw(const DrawRecord& record, FrameWorkItem* draw_item) {
+  const uint32_t* indices = nullptr;
+  uint32_t base = 0;
+  if (record.index_buffer == 0) {
+    indices = output_.indices.data() + record.first_index;
+  } else {
+    const std::vector<uint32_t>* resident = ResidentIndices(record.index_buffer);
+    VPSIM_CHECK(resident != nullptr);
+    indices = resident->data() + record.first_index;
+    base = record.index_base;
+  }
+  // Which block each of the draw's vertices came in; take back the blocks'
+  // charged work.
+  block_of_.assign(record.vertex_count, 0);
+  for (size_t i = draw_first_item_; i < work_.size(); ++i) {
+    FrameWorkItem& item = work_[i];
+    if (item.kind != FrameWorkItem::Kind::kVertexBlock) continue;
+    VPSIM_CHECK(item.first_vertex >= record.first_vertex);
+    const uint64_t first = item.first_vertex - record.first_vertex;
+    VPSIM_CHECK(first + item.work.vertices <= record.vertex_count);
+    for (uint64_t v = 0; v < item.work.vertices; ++v) block_of_[first + v] = uint32_t(i);
+    const BatchTiming t = TimeBatch(config_, item.work);
+    stats_.transform.Remove(t.transform);
+    stats_.divide.Remove(t.divide);
+    stats_.transform.vertices.Set(stats_.transform.vertices.value() - item.work.vertices);
+    stats_.transform.coordinate_bits.Set(
+        stats_.transform.coordinate_bits.value() -
+        3 * uint64_t(item.work.bits == 0 ? 32 : item.work.bits) * item.work.vertices);
+  }
+  // The blocks' vertex counts are needed below; zero them after the walk.
+  std::vector<FrameWorkItem> batches;
+  FrameWorkItem batch;
+  double batch_lighting = 0, baseline_lighting = 0;
+  auto flush = [&] {
+    if (batch.work.vertices == 0) return;
+    for (BatchWork* w : {&batch.work, &batch.baseline}) {
+      w->divided = batch.work.divided;
+      w->lit_vertices = batch.work.lit_vertices;
+      const uint64_t per_vertex = w->bits == 0 ? 96 : 3 * uint64_t(w->bits);
+      w->stream_bits = per_vertex * w->vertices;
+    }
+    batch.work.lighting_issues = uint64_t(std::ceil(batch_lighting));
+    batch.baseline.lighting_issues = uint64_t(std::ceil(baseline_lighting));
+    batches.push_back(batch);
+    batch = FrameWorkItem();
+    batch_lighting = baseline_lighting = 0;
+  };
+  vertex_cache_.Clear();
+  for (uint32_t i = 0; i < record.index_count; ++i) {
+    const uint32_t v = indices[i] - base;
+    if (vertex_cache_.Access(v)) continue;
+    const FrameWorkItem& block = work_[block_of_[v]];
+    const uint64_t o = record.first_vertex + uint64_t(v);
+    const int bits = output_.bits[o];
+    if (batch.work.vertices > 0 &&
+        (batch.work.bits != bits || batch.work.vertices == uint64_t(config_.batch_vertices))) {
+      flush();
+    }
+    batch.kind = FrameWorkItem::Kind::kIndexedBatch;
+    batch.work.bits = bits;
+    batch.baseline.bits = 0;
+    ++batch.work.vertices;
+    ++batch.baseline.vertices;
+    if (output_.clipped[o] == 0) ++batch.work.divided;
+    if (block.work.lit() && o - block.first_vertex < block.work.lit_vertices) {
+      ++batch.work.lit_vertices;
+      batch_lighting += double(block.work.lighting_issues) / double(block.work.vertices);
+    }
+    if (block.baseline.lit() && o - block.first_vertex < block.baseline.lit_vertices) {
+      baseline_lighting +=
+          double(block.baseline.lighting_issues) / double(block.baseline.vertices);
+    }
+  }
+  flush();
+  for (size_t i = draw_first_item_; i < work_.size(); ++i) {
+    FrameWorkItem& item = work_[i];
+    if (item.kind != FrameWorkItem::Kind::kVertexBlock) continue;
+    for (BatchWork* w : {&item.work, &item.baseline}) {
+      w->vertices = w->divided = w->lit_vertices = w->lighting_issues = 0;
+    }
+  }
+  draw_item->cache_hits = vertex_cache_.hits();
+  draw_item->cache_misses = vertex_cache_.misses();
+  work_.push_back(*draw_item);
+  for (const FrameWorkItem& b : batches) {
+    const BatchTiming t = TimeBatch(config_, b.work);
+    stats_.transform.Add(t.transform);
+    stats_.divide.Add(t.divide);
+    stats_.transform.vertices += b.work.vertices;
+    stats_.transform.coordinate_bits +=
+        3 * uint64_t(b.work.bits == 0 ? 32 : b.work.bits) * b.work.vertices;
+    work_.push_back(b);
+  }
+  stats_.vertex_cache.hits += vertex_cache_.hits();
+  stats_.vertex_cache.misses += vertex_cache_.misses();
+  ++stats_.vertex_cache.indexed_draws;
+  ++indexed_draws_;
+}
+
+// The timing counters as TimeFrameApproximate gives them over the frame's
+// items: needed once an indexed draw has moved work between items after the
+// items were charged.
+void Chip::RetimeFrameApproximate() {
+  const FrameTiming f = TimeFrameApproximate(config_, work_);
+  TimingStats& t = stats_.timing;
+  for (int s = 0; s < kStageCount; ++s) {
+    t.stage_cycles[s]->Set(f.stage_busy_cycles[s]);
+    t.bottleneck_batches[s]->Set(f.bottleneck_batches[s]);
+  }
+  t.fill_cycles.Set(f.fill_cycles);
+  t.frame_cycles.Set(f.frame_cycles);
+  stats_.baseline.frame_cycles.Set(TimeFrameApproximate(config_, work_, true).frame_cycles);
 }
 
 const std::vector<uint32_t>* Chip::ResidentIndices(uint32_t buffer_id) const {
@@ -408,9 +544,12 @@ void Chip::ApplyCycleModel() {
         "cycles the " + stage + " stage had nothing to do",
         double(cycle.idle_cycles[s]));
   }
+  std::string stages;
+  for (int s = 0; s < kStageCount; ++s) {
+    stages += (s > 0 ? ", " : "") + std::to_string(s) + " " + ToString(static_cast<Stage>(s));
+  }
   add("bottleneck_stage", Unit::kCount,
-      "stage with the most busy cycles in the frame: 0 command, 1 bus, 2 fetch, "
-      "3 transform, 4 divide, 5 output",
+      "stage with the most busy cycles in the frame: " + stages,
       double(int(cycle.timing.bottleneck())));
   add("bus_bursts", Unit::kCount, "bus bursts transferred", double(cycle.bus_bursts));
 
@@ -431,15 +570,16 @@ void Chip::ApplyCycleModel() {
     cache.misses += c.misses;
   }
   add("vertex_cache_hits", Unit::kCount,
-      "indices a post-transform FIFO of vertex_cache_entries would have hit "
-      "(counted only: this chip transforms each sent vertex once)",
+      "indices a post-transform FIFO of vertex_cache_entries hits (with "
+      "vertex_fetch = stream only counted; group vertex_cache has the charged ones)",
       double(cache.hits));
   add("vertex_cache_misses", Unit::kCount,
-      "indices that would have missed it: transforms of an index-driven fetch",
+      "indices that miss it: the transforms of an index-driven fetch",
       double(cache.misses));
 }
 
 void Chip::EndFrame() {
+  if (indexed_draws_ > 0) RetimeFrameApproximate();
   if (fidelity_ == Fidelity::kCycle) {
     ApplyCycleModel();
   } else {
@@ -451,6 +591,8 @@ void Chip::EndFrame() {
   output_.Clear();
   draw_first_vertex_ = 0;
   draw_first_index_ = 0;
+  draw_first_item_ = 0;
+  indexed_draws_ = 0;
   stats_.Reset();
   ++frames_completed_;
 }

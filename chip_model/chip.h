@@ -9,6 +9,16 @@
 // any timing model can be run over a completed frame without the arithmetic
 // (last_frame_work()).
 //
+// Vertex fetch (ChipConfig::vertex_fetch): "stream" transforms each vertex a
+// draw sends once, in stream order. "indexed" walks an indexed draw's
+// indices through the post-transform vertex cache (vertex_cache.h) when the
+// draw closes: the draw's vertex blocks are then only unpacked into vertex
+// memory, and the misses are transformed, lit, divided and output in
+// kIndexedBatch work items (timing_model.h); hits skip all of that. The
+// arithmetic is deterministic, so each vertex is still computed once and
+// the output vertices are the same bit for bit: only what is charged
+// changes (transform and divide SIMD counts, timing, group vertex_cache).
+//
 // Frames: statistics and output vertices accumulate until kEndFrame; then the
 // frame's snapshot becomes "the last frame" and the counters reset.
 #ifndef VPSIM_CHIP_MODEL_CHIP_H_
@@ -28,6 +38,7 @@
 #include "chip_model/fidelity.h"
 #include "chip_model/timing_model.h"
 #include "chip_model/transform_unit.h"
+#include "chip_model/vertex_cache.h"
 #include "core/stats.h"
 #include "core/status.h"
 
@@ -120,6 +131,8 @@ class Chip {
                    Counter& category);
   void AddPacketTiming(const Packet& packet, uint64_t stream_bits);
   void ApplyCycleModel();
+  void WalkIndexedDraw(const DrawRecord& record, FrameWorkItem* draw_item);
+  void RetimeFrameApproximate();
 
   ChipConfig config_;
   Fidelity fidelity_ = Fidelity::kApproximate;
@@ -155,6 +168,10 @@ class Chip {
   std::vector<StatValue> last_stats_;
   uint32_t draw_first_vertex_ = 0;
   uint32_t draw_first_index_ = 0;
+  size_t draw_first_item_ = 0;      // work_ index of the draw's first item
+  uint64_t indexed_draws_ = 0;      // this frame, walked through the cache
+  VertexCache vertex_cache_{1};
+  std::vector<uint32_t> block_of_;  // scratch: draw vertex -> its block item
   uint64_t frames_completed_ = 0;
 };
 

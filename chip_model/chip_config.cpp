@@ -65,6 +65,7 @@ constexpr const char kIdentity[] = "Identity";
 constexpr const char kCore[] = "Core";
 constexpr const char kBus[] = "Host bus";
 constexpr const char kSimd[] = "SIMD datapath";
+constexpr const char kLighting[] = "Lighting unit";
 constexpr const char kStages[] = "Vertex fetch, output and buffering";
 
 const KeySpec kKeys[] = {
@@ -109,6 +110,11 @@ const KeySpec kKeys[] = {
               "Reciprocal (divide unit) result latency."),
     VPSIM_KEY(kSimd, reciprocal_issues_per_cycle, "issues/cycle", kPositive,
               "SIMD instructions the divide unit accepts per cycle."),
+    VPSIM_KEY(kLighting, lighting_issues_per_cycle, "issues/cycle", kPositive,
+              "SIMD instructions the lighting unit (§6) issues per cycle."),
+    VPSIM_KEY(kLighting, lighting_latency_cycles, "cycles", kLatency,
+              "From a vertex's first lighting issue to its colour "
+              "(normalisation, dot products, specular power table)."),
     VPSIM_KEY(kStages, unpack_bits_per_cycle, "bits/cycle", kPositive,
               "Stream bits the vertex unpacker consumes per cycle."),
     VPSIM_KEY(kStages, output_vertices_per_cycle, "vertices/cycle", kPositive,
@@ -120,6 +126,13 @@ const KeySpec kKeys[] = {
               "Vertices per transform batch (paper §7.1: a few hundred)."),
     VPSIM_KEY(kStages, vertex_cache_entries, "entries", kPositive,
               "Post-transform vertex cache (FIFO replacement) size."),
+    VPSIM_KEY_WITH_RULE(
+        kStages, vertex_fetch, "-", kNoRange,
+        "stream: each vertex a draw sends is transformed once, in stream "
+        "order. indexed: indexed draws walk their indices through the "
+        "post-transform cache; a miss transforms and lights the vertex, a "
+        "hit skips both.",
+        "stream or indexed"),
     VPSIM_KEY(kStages, fifo_depth_vertices, "vertices", kPositive,
               "Depth of each FIFO between stages."),
 };
@@ -338,6 +351,9 @@ std::optional<Violation> FindViolation(const ChipConfig& c) {
                      std::to_string(lane) + " does not divide it)");
     }
   }
+  if (c.vertex_fetch != "stream" && c.vertex_fetch != "indexed") {
+    return Bad(c, KeyOf(&ChipConfig::vertex_fetch), "must be stream or indexed");
+  }
   if ((c.bus_burst_bytes & (c.bus_burst_bytes - 1)) != 0) {
     return Bad(c, KeyOf(&ChipConfig::bus_burst_bytes),
                "must be a power of two");
@@ -453,12 +469,14 @@ const std::vector<ChipConfigKey>& ChipConfigKeys() {
               }
             } else if constexpr (std::is_same_v<T, bool>) {
               key.range = "true, false";
-            } else {
+            } else if (spec.rule[0] == '\0') {
               key.range = "printable ASCII, no '#'";
             }
           },
           spec.member);
-      if (spec.rule[0] != '\0') key.range += "; " + std::string(spec.rule);
+      if (spec.rule[0] != '\0') {
+        key.range += (key.range.empty() ? "" : "; ") + std::string(spec.rule);
+      }
       result.push_back(std::move(key));
     }
     return result;

@@ -41,15 +41,31 @@ struct ChipConfig {
   int reciprocal_latency_cycles = 6;
   int reciprocal_issues_per_cycle = 1;  // SIMD issues of the divide unit
 
+  // Lighting unit (§6), between transform and clip/divide. Its work per
+  // batch comes as SIMD issues already packed by operand width
+  // (BatchWork::lighting_issues).
+  int lighting_issues_per_cycle = 1;
+  // From a vertex's first lighting issue to its colour: normalisation
+  // (table reciprocal square root, §6), the dot products and the specular
+  // power table, in a pipelined unit.
+  int lighting_latency_cycles = 16;
+
   // Vertex fetch / unpack and output.
   int unpack_bits_per_cycle = 128;     // stream bits the unpacker consumes
   int output_vertices_per_cycle = 1;   // to triangle setup
   int command_cycles_per_packet = 1;   // command processor decode
   int batch_vertices = 256;            // §7.1: batches of a few hundred
   int vertex_cache_entries = 16;       // post-transform FIFO (issue 5)
+  // "stream": every vertex a draw sends is transformed (and lit) once, in
+  // stream order. "indexed": for indexed draws the fetch walks the indices
+  // through the post-transform cache of vertex_cache_entries; a miss
+  // transforms and lights the vertex again, a hit skips both (the output is
+  // the same; only how often the work is charged differs).
+  std::string vertex_fetch = "stream";
   int fifo_depth_vertices = 32;        // between stages (issue 5)
 
   // Derived.
+  bool indexed_fetch() const { return vertex_fetch == "indexed"; }
   double bus_bytes_per_cycle() const {
     return bus_megabytes_per_second / core_clock_mhz;
   }

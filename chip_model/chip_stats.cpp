@@ -2,6 +2,8 @@
 
 #include <string>
 
+#include "core/check.h"
+
 namespace vpsim {
 
 BusStats::BusStats() {
@@ -49,6 +51,26 @@ void SimdStats::Add(const SimdPacking& p) {
   lane_bits += p.lane_bits;
 }
 
+void SimdStats::Remove(const SimdPacking& p) {
+  auto take = [](Counter& c, uint64_t n) {
+    VPSIM_CHECK_MSG(c.value() >= n, "SimdStats::Remove of more than was added");
+    c.Set(c.value() - n);
+  };
+  take(operations, p.active_lanes);
+  take(issues, p.issues);
+  take(active_lanes, p.active_lanes);
+  take(issued_lanes, p.issued_lanes);
+  take(operand_bits, p.operand_bits);
+  take(issued_bits, p.issued_bits);
+  take(lane_bits, p.lane_bits);
+}
+
+VertexCacheStats::VertexCacheStats() {
+  group.AddFormula("hit_rate", Unit::kRatio, "hits / (hits + misses)", [this] {
+    return Ratio(double(hits.value()), double(hits.value() + misses.value()));
+  });
+}
+
 TransformStats::TransformStats() : SimdStats("transform") {
   // Table 2: average bits per vertex coordinate operated upon.
   group.AddFormula("bits_per_coordinate", Unit::kBits,
@@ -94,6 +116,7 @@ void ChipStats::Reset() {
   clip.group.Reset();
   timing.group.Reset();
   baseline.group.Reset();
+  vertex_cache.group.Reset();
   // resident_index_bytes is a level, not a per-frame count: it stays.
   const uint64_t resident = local_memory.resident_index_bytes.value();
   local_memory.group.Reset();
@@ -109,6 +132,7 @@ std::vector<StatValue> ChipStats::Snapshot() const {
   timing.group.AppendTo(&rows);
   baseline.group.AppendTo(&rows);
   local_memory.group.AppendTo(&rows);
+  vertex_cache.group.AppendTo(&rows);
   derived.AppendTo(&rows);
   return rows;
 }

@@ -43,6 +43,9 @@ struct SimdStats {
   Counter& issued_bits;
   Counter& lane_bits;
   void Add(const SimdPacking& p);
+  // Takes back an Add (an indexed draw recharges its vertex blocks' work
+  // as cache misses); CHECKs that it was added.
+  void Remove(const SimdPacking& p);
 };
 
 struct TransformStats : SimdStats {
@@ -96,6 +99,19 @@ struct LocalMemoryStats {
       Unit::kCount, "indices drawn from local memory instead of the bus");
 };
 
+// The index-driven fetch's post-transform cache (vertex_fetch = indexed;
+// all 0 with stream fetch).
+struct VertexCacheStats {
+  VertexCacheStats();
+  StatGroup group{"vertex_cache"};
+  Counter& hits = group.AddCounter("hits", Unit::kCount,
+      "indices found in the post-transform cache: transform and lighting skipped");
+  Counter& misses = group.AddCounter("misses", Unit::kCount,
+      "indices not in the cache: the vertex was transformed and lit again");
+  Counter& indexed_draws = group.AddCounter("indexed_draws", Unit::kCount,
+      "draws whose indices were walked through the cache");
+};
+
 struct ChipStats {
   ChipStats();
   ChipStats(const ChipStats&) = delete;
@@ -107,6 +123,7 @@ struct ChipStats {
   TimingStats timing;
   BaselineStats baseline;
   LocalMemoryStats local_memory;
+  VertexCacheStats vertex_cache;
   StatGroup derived{"frame"};  // cross-group formulas
   void Reset();
   std::vector<StatValue> Snapshot() const;

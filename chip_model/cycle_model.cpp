@@ -16,6 +16,7 @@ constexpr int kBus = int(Stage::kBus);
 constexpr int kCommand = int(Stage::kCommand);
 constexpr int kFetch = int(Stage::kFetch);
 constexpr int kTransform = int(Stage::kTransform);
+constexpr int kLighting = int(Stage::kLighting);
 constexpr int kDivide = int(Stage::kDivide);
 constexpr int kOutput = int(Stage::kOutput);
 
@@ -40,11 +41,22 @@ struct Item {
   uint64_t vertices = 0;
   uint64_t divided = 0;
   uint64_t first_vertex = 0;
+  uint64_t packets = 0;
+  // An indexed batch's data is in vertex memory, not on the bus; its
+  // divided vertices are its first `divided` (FrameWorkItem).
+  bool local = false;
   bool to_fetch = false;    // has stream bits or vertices for the unpacker
   uint64_t stream_bits = 0;
   uint64_t head_bits = 0;   // read before the first vertex
   uint64_t vertex_bits = 0; // per vertex
   uint64_t transform_slots = 0;  // MAC lanes per cycle at this width
+  // Lighting, in units of 1 / lit_vertices issues: a lit vertex costs
+  // lighting_issues units, the unit takes lit_vertices * rate per cycle, so
+  // a batch takes ceil(lighting_issues / rate) cycles, as in TimeBatch.
+  bool lit = false;
+  uint64_t lit_vertices = 0;
+  uint64_t lighting_cost = 0;
+  uint64_t lighting_capacity = 0;
 };
 
 // A stage's position in the item list, and its vertex in progress.
@@ -77,6 +89,11 @@ class Simulator {
   Activity StepCommand();
   Activity StepFetch();
   Activity StepTransform();
+  Activity StepLighting();
+  bool LightingDrained() const {
+    return to_light_.size() == 0 && to_light_.reserved() == 0;
+  }
+  void SkipUnlit(Cursor& c) const;
   Activity StepDivide();
   Activity StepOutput();
   void StartBusPacket(size_t item);
@@ -119,9 +136,10 @@ class Simulator {
   bool fetch_reserved_ = false;
   size_t fetch_packets_left_ = 0;
 
-  VertexFifo to_transform_, to_divide_, to_output_;
-  Cursor transform_, divide_, output_;
-  uint64_t transform_latency_ = 0, divide_latency_ = 0;
+  VertexFifo to_transform_, to_light_, to_divide_, to_output_;
+  Cursor transform_, light_, divide_, output_;
+  bool transform_to_light_ = false;  // where the transform's slot is held
+  uint64_t transform_latency_ = 0, divide_latency_ = 0, lighting_latency_ = 0;
   uint64_t divide_cost_ = 0, divide_capacity_ = 0;
   uint64_t vertices_out_ = 0;
   uint64_t first_output_cycle_ = 0;
@@ -137,6 +155,7 @@ Simulator::Simulator(const ChipConfig& config, std::span<const FrameWorkItem> wo
     : config_(config),
       clipped_(clipped),
       to_transform_(config.fifo_depth_vertices),
+      to_light_(config.fifo_depth_vertices),
       to_divide_(config.fifo_depth_vertices),
       to_output_(config.fifo_depth_vertices) {
   const uint64_t burst = uint64_t(config.bus_burst_bytes);
@@ -145,6 +164,7 @@ Simulator::Simulator(const ChipConfig& config, std::span<const FrameWorkItem> wo
   fetch_queue_capacity_ = size_t(config.fifo_depth_vertices);
   transform_latency_ = TransformLatencyCycles(config);
   divide_latency_ = DivideLatencyCycles(config);
+  lighting_latency_ = uint64_t(config.lighting_latency_cycles);
   // The divide unit's shared issue port in units of 1 / (lanes * rr * mr)
   // cycles: a reciprocal costs mr units, a MAC rr units.
   const uint64_t rr = uint64_t(config.reciprocal_issues_per_cycle);
@@ -164,6 +184,8 @@ Simulator::Simulator(const ChipConfig& config, std::span<const FrameWorkItem> wo
     it.vertices = b.vertices;
     it.divided = b.divided;
     it.first_vertex = w.first_vertex;
+    it.packets = b.packets;
+    it.local = w.kind == FrameWorkItem::Kind::kIndexedBatch;
     it.stream_bits = b.stream_bits;
     it.to_fetch = b.stream_bits > 0 || b.vertices > 0;
     if (b.vertices > 0) {
@@ -183,6 +205,13 @@ Simulator::Simulator(const ChipConfig& config, std::span<const FrameWorkItem> wo
     } else {
       it.head_bits = b.stream_bits;
     }
+    if (b.lit() && b.vertices > 0) {
+      VPSIM_CHECK_MSG(b.lit_vertices <= b.vertices, "cycle model: more lit vertices than vertices");
+      it.lit = true;
+      it.lit_vertices = b.lit_vertices;
+      it.lighting_cost = b.lighting_issues;
+      it.lighting_capacity = b.lit_vertices * uint64_t(config.lighting_issues_per_cycle);
+    }
     total_vertices_ += it.vertices;
     if (it.to_fetch) ++fetch_packets_left_;
     items_.push_back(it);
@@ -192,13 +221,16 @@ Simulator::Simulator(const ChipConfig& config, std::span<const FrameWorkItem> wo
   item_busy_.assign(items_.size(), {});
   StartBusPacket(0);
   SkipEmpty(transform_);
+  SkipUnlit(light_);
   SkipEmpty(divide_);
   SkipEmpty(output_);
 }
 
 void Simulator::StartBusPacket(size_t item) {
   bus_item_ = item;
-  bus_overhead_left_ = uint64_t(config_.bus_transaction_overhead_cycles);
+  // An item that is not a packet (an indexed batch) costs the bus nothing.
+  const bool packet = item < items_.size() && items_[item].packets > 0;
+  bus_overhead_left_ = packet ? uint64_t(config_.bus_transaction_overhead_cycles) : 0;
   bus_transfer_cycle_ = 0;
   bus_burst_ = 0;
   bus_reserved_ = false;
@@ -219,9 +251,18 @@ void Simulator::SkipEmpty(Cursor& c) const {
   }
 }
 
+// The lighting unit sees only the vertices of lit batches.
+void Simulator::SkipUnlit(Cursor& c) const {
+  while (c.item < items_.size() &&
+         (!items_[c.item].lit || c.vertex == items_[c.item].vertices)) {
+    ++c.item;
+    c.vertex = 0;
+  }
+}
+
 bool Simulator::Divided(const Cursor& c) const {
   const Item& it = items_[c.item];
-  if (clipped_.empty()) return c.vertex < it.divided;
+  if (clipped_.empty() || it.local) return c.vertex < it.divided;
   const uint64_t v = it.first_vertex + c.vertex;
   VPSIM_CHECK_MSG(v < clipped_.size(), "cycle model: clip flags shorter than the frame");
   return clipped_[v] == 0;
@@ -287,7 +328,7 @@ Activity Simulator::StepCommand() {
         return acted ? Activity::kBusy : Activity::kIdle;
       }
       cp_started_ = true;
-      cp_left_ = uint64_t(config_.command_cycles_per_packet);
+      cp_left_ = it.packets * uint64_t(config_.command_cycles_per_packet);
       if (it.to_fetch) Release(cp_item_, it.header_bytes);
     }
     if (cp_left_ > 0) {
@@ -345,8 +386,10 @@ Activity Simulator::StepFetch() {
       fetch_reserved_ = true;
     }
     const uint64_t arrived_bits =
-        (arrived_[fetch_item_] > it.header_bytes ? arrived_[fetch_item_] - it.header_bytes : 0) *
-        8;
+        it.local ? it.stream_bits
+                 : (arrived_[fetch_item_] > it.header_bytes ? arrived_[fetch_item_] - it.header_bytes
+                                                            : 0) *
+                       8;
     const uint64_t available = arrived_bits > fetch_consumed_ ? arrived_bits - fetch_consumed_ : 0;
     const uint64_t take = std::min({capacity, segment_end - fetch_consumed_, available});
     if (take > 0) {
@@ -384,11 +427,17 @@ Activity Simulator::StepTransform() {
   while (capacity > 0) {
     if (!to_transform_.FrontReady(now_)) break;
     if (!c.reserved) {
-      if (!to_divide_.CanReserve()) {
+      // A lit batch's vertices go to the lighting unit; an unlit batch's
+      // bypass it, once the lit vertices ahead of them have left it (the
+      // order of vertices never changes).
+      const bool to_light = items_[c.item].lit;
+      VertexFifo& next = to_light ? to_light_ : to_divide_;
+      if (!next.CanReserve() || (!to_light && !LightingDrained())) {
         blocked = Activity::kStalled;
         break;
       }
-      to_divide_.Reserve();
+      next.Reserve();
+      transform_to_light_ = to_light;
       c.reserved = true;
       c.remaining = uint64_t(kTransformMacsPerVertex);
     }
@@ -398,7 +447,7 @@ Activity Simulator::StepTransform() {
     worked = true;
     if (c.remaining > 0) break;
     to_transform_.Pop();
-    to_divide_.Push(now_ + transform_latency_);
+    (transform_to_light_ ? to_light_ : to_divide_).Push(now_ + transform_latency_);
     c.reserved = false;
     ++c.vertex;
     if (c.vertex == items_[c.item].vertices) {
@@ -407,6 +456,45 @@ Activity Simulator::StepTransform() {
     }
   }
   if (worked) work_item_[kTransform] = item;
+  return Classify(worked, blocked);
+}
+
+Activity Simulator::StepLighting() {
+  Cursor& c = light_;
+  if (c.item >= items_.size()) return Activity::kIdle;
+  const size_t item = c.item;
+  const Item& it = items_[item];
+  uint64_t capacity = it.lighting_capacity;
+  bool worked = false;
+  Activity blocked = Activity::kIdle;
+  while (capacity > 0) {
+    if (!to_light_.FrontReady(now_)) break;
+    if (!c.reserved) {
+      if (!to_divide_.CanReserve()) {
+        blocked = Activity::kStalled;
+        break;
+      }
+      to_divide_.Reserve();
+      c.reserved = true;
+      c.remaining = c.vertex < it.lit_vertices ? it.lighting_cost : 0;
+    }
+    const bool lit = c.remaining > 0;
+    const uint64_t pay = std::min(capacity, c.remaining);
+    c.remaining -= pay;
+    capacity -= pay;
+    worked |= pay > 0;
+    if (c.remaining > 0) break;
+    to_light_.Pop();
+    // An unlit vertex of a lit batch passes through without cost.
+    to_divide_.Push(now_ + (lit ? lighting_latency_ : 1));
+    c.reserved = false;
+    ++c.vertex;
+    if (c.vertex == it.vertices) {
+      SkipUnlit(c);
+      break;
+    }
+  }
+  if (worked) work_item_[kLighting] = item;
   return Classify(worked, blocked);
 }
 
@@ -483,7 +571,7 @@ CycleTiming Simulator::Run() {
   // A frame that makes no progress for this long is a bug in the model
   // (a reservation that is never released), not a slow chip.
   const uint64_t patience = 1000000 + uint64_t(config_.bus_latency_cycles) +
-                            transform_latency_ + divide_latency_;
+                            transform_latency_ + lighting_latency_ + divide_latency_;
   uint64_t last_progress = 0;
   for (now_ = 0;; ++now_) {
     bool progress = false;
@@ -496,6 +584,7 @@ CycleTiming Simulator::Run() {
     Activity a[kStageCount];
     a[kOutput] = StepOutput();
     a[kDivide] = StepDivide();
+    a[kLighting] = StepLighting();
     a[kTransform] = StepTransform();
     a[kFetch] = StepFetch();
     a[kCommand] = StepCommand();
@@ -552,26 +641,6 @@ void VertexFifo::Pop() {
   VPSIM_CHECK(count_ > 0);
   head_ = (head_ + 1) % slots_.size();
   --count_;
-}
-
-VertexCacheCounts CountVertexCache(std::span<const uint32_t> indices, int entries) {
-  VertexCacheCounts counts;
-  if (indices.empty()) return counts;
-  // The cache holds the last `entries` misses: a vertex is resident iff it
-  // missed within the last `entries` misses.
-  constexpr uint64_t kNever = ~uint64_t(0);
-  const uint32_t largest = *std::max_element(indices.begin(), indices.end());
-  std::vector<uint64_t> inserted_at(size_t(largest) + 1, kNever);
-  for (uint32_t v : indices) {
-    const uint64_t at = inserted_at[v];
-    if (at != kNever && counts.misses - at < uint64_t(entries)) {
-      ++counts.hits;
-    } else {
-      ++counts.misses;
-      inserted_at[v] = counts.misses;
-    }
-  }
-  return counts;
 }
 
 uint64_t TransformLatencyCycles(const ChipConfig& config) {

@@ -2,8 +2,8 @@
 // timing reference the per-batch analytic model (timing_model.h) is measured
 // against. It steps one core cycle at a time through
 //
-//   bus -> command processor -> fetch/unpack -> transform -> clip/divide ->
-//   output
+//   bus -> command processor -> fetch/unpack -> transform -> lighting ->
+//   clip/divide -> output
 //
 // driven by a frame's recorded work items (FrameWorkItem, in stream order),
 // so it never redoes the arithmetic: timing depends on counts, bit widths and
@@ -26,12 +26,22 @@
 // - Transform: per cycle simd_mac_issues_per_cycle issues of
 //   simd_width_bits / LaneWidthFor(bits) MAC lanes, 12 MACs per vertex;
 //   result latency 3 * multiply + add.
+// - Lighting (§6): a batch with lighting work (BatchWork::lit()) sends its
+//   vertices through the lighting unit, lighting_issues_per_cycle of the
+//   batch's lighting_issues per cycle, spread evenly over its first
+//   lit_vertices vertices (the rest pass without cost, 1 cycle); result
+//   latency lighting_latency_cycles. A batch without lighting work bypasses
+//   the unit (no cycle, no latency: an unlit frame times exactly as it did
+//   before the unit existed), but only once the lit vertices ahead of it
+//   have left the unit, so that vertices stay in order; until then the
+//   transform stalls.
 // - Clip/divide: one reciprocal and three MACs per vertex inside the view
 //   volume on 32-bit lanes, sharing one issue port (reciprocal_issues and
 //   simd_mac_issues per cycle); clipped vertices pass without cost; result
 //   latency reciprocal + multiply.
 // - Output: output_vertices_per_cycle to triangle setup, which never stalls.
-// - FIFOs of fifo_depth_vertices between fetch, transform, divide and output.
+// - FIFOs of fifo_depth_vertices between fetch, transform, lighting, divide
+//   and output.
 //   A stage reserves its output slot before it starts a vertex, so a slot is
 //   held from issue to the consumer's pop; it stalls when none is free.
 // - A batch (one packet) never shares a cycle of a stage with the next one:
@@ -53,11 +63,9 @@
 // bus_bytes_per_cycle()), the latency shows on every burst here and only once
 // per draw there.
 //
-// Where it stops being accurate: no lighting stage yet (the chip has none);
-// the vertex cache is only counted (CountVertexCache below): this chip
-// transforms every sent vertex exactly once, in stream order, and keeps its
-// output, so indices never cause a re-transform;
-// the bus is a single in-order channel with a fixed latency and no competing
+// Where it stops being accurate: the lighting unit is one pipelined stage
+// with an issue rate and a latency, not the §6 dataflow (its issues come
+// precounted per batch); the bus is a single in-order channel with a fixed latency and no competing
 // traffic; a stage latency of 0 cycles (bus_latency_cycles = 0) acts as 1,
 // because a stage sees its input one cycle after the producer made it.
 #ifndef VPSIM_CHIP_MODEL_CYCLE_MODEL_H_
@@ -70,6 +78,7 @@
 
 #include "chip_model/chip_config.h"
 #include "chip_model/timing_model.h"
+#include "chip_model/vertex_cache.h"
 
 namespace vpsim {
 
@@ -121,22 +130,6 @@ CycleTiming RunCycleModel(const ChipConfig& config,
                           std::span<const FrameWorkItem> items,
                           std::span<const uint8_t> clipped = {},
                           bool baseline = false);
-
-// The post-transform vertex cache of an index-driven pipeline: a FIFO of
-// `entries` transformed vertices, looked up by index; a miss inserts the
-// vertex and evicts the oldest insertion, a hit changes nothing (FIFO, not
-// LRU). Counted per draw (the cache starts empty).
-//
-// Where it stops being accurate: this chip receives every vertex a draw uses
-// exactly once, in stream order, and transforms it once whatever the
-// indices, so the counts do not change its timing; they say how many
-// transforms an index-driven fetch of the same draw would have needed
-// (misses) and saved (hits).
-struct VertexCacheCounts {
-  uint64_t hits = 0;
-  uint64_t misses = 0;
-};
-VertexCacheCounts CountVertexCache(std::span<const uint32_t> indices, int entries);
 
 // The cycle model's latencies, shared with the tests.
 uint64_t TransformLatencyCycles(const ChipConfig& config);

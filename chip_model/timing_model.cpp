@@ -15,6 +15,7 @@ const char* ToString(Stage stage) {
     case Stage::kBus: return "bus";
     case Stage::kFetch: return "fetch";
     case Stage::kTransform: return "transform";
+    case Stage::kLighting: return "lighting";
     case Stage::kDivide: return "divide";
     case Stage::kOutput: return "output";
   }
@@ -59,6 +60,8 @@ BatchTiming TimeBatch(const ChipConfig& config, const BatchWork& work) {
       CeilDiv(work.stream_bits, uint64_t(config.unpack_bits_per_cycle));
   t.stage_cycles[int(Stage::kTransform)] =
       CeilDiv(t.transform.issues, uint64_t(config.simd_mac_issues_per_cycle));
+  t.stage_cycles[int(Stage::kLighting)] =
+      CeilDiv(work.lighting_issues, uint64_t(config.lighting_issues_per_cycle));
   t.stage_cycles[int(Stage::kDivide)] =
       CeilDiv(reciprocal.issues, uint64_t(config.reciprocal_issues_per_cycle)) +
       CeilDiv(t.divide.issues - reciprocal.issues,
@@ -68,11 +71,12 @@ BatchTiming TimeBatch(const ChipConfig& config, const BatchWork& work) {
   return t;
 }
 
-uint64_t DrawFillLatency(const ChipConfig& config) {
+uint64_t DrawFillLatency(const ChipConfig& config, bool lit) {
   return uint64_t(config.bus_latency_cycles + config.command_cycles_per_packet +
                   3 * config.multiply_latency_cycles +
                   config.add_latency_cycles + config.reciprocal_latency_cycles +
-                  config.multiply_latency_cycles);
+                  config.multiply_latency_cycles) +
+         (lit ? uint64_t(config.lighting_latency_cycles) : 0);
 }
 
 Stage FrameTiming::bottleneck() const {
@@ -87,17 +91,28 @@ FrameTiming TimeFrameApproximate(const ChipConfig& config,
                                  std::span<const FrameWorkItem> items,
                                  bool baseline) {
   FrameTiming f;
-  const uint64_t fill = DrawFillLatency(config);
-  for (const FrameWorkItem& item : items) {
-    const BatchTiming t = TimeBatch(config, baseline ? item.baseline : item.work);
+  auto work_of = [&](const FrameWorkItem& item) -> const BatchWork& {
+    return baseline ? item.baseline : item.work;
+  };
+  bool draw_lit = false;
+  for (size_t i = 0; i < items.size(); ++i) {
+    const FrameWorkItem& item = items[i];
+    const BatchWork& work = work_of(item);
+    // An indexed batch belongs to the draw before it (and was looked at there).
+    if (item.kind != FrameWorkItem::Kind::kIndexedBatch) draw_lit |= work.lit();
+    const BatchTiming t = TimeBatch(config, work);
     for (int s = 0; s < kStageCount; ++s) f.stage_busy_cycles[s] += t.stage_cycles[s];
     f.frame_cycles += t.cycles();
-    if (item.kind == FrameWorkItem::Kind::kVertexBlock) {
-      ++f.bottleneck_batches[int(t.bottleneck())];
-    }
+    if (item.is_batch()) ++f.bottleneck_batches[int(t.bottleneck())];
     if (item.kind == FrameWorkItem::Kind::kDraw) {
+      for (size_t j = i + 1;
+           j < items.size() && items[j].kind == FrameWorkItem::Kind::kIndexedBatch; ++j) {
+        draw_lit |= work_of(items[j]).lit();
+      }
+      const uint64_t fill = DrawFillLatency(config, draw_lit);
       f.fill_cycles += fill;
       f.frame_cycles += fill;
+      draw_lit = false;
     }
   }
   return f;

@@ -171,7 +171,7 @@ inline void ExpectSameStats(const VPframestats& a, const VPframestats& b) {
   EXPECT_EQ(a.frame_cycles, b.frame_cycles);
   EXPECT_EQ(a.float32_frame_cycles, b.float32_frame_cycles);
   EXPECT_TRUE(SameBits(a.speedup, b.speedup));
-  for (int i = 0; i < 6; ++i) EXPECT_EQ(a.stage_cycles[i], b.stage_cycles[i]) << i;
+  for (int i = 0; i < 7; ++i) EXPECT_EQ(a.stage_cycles[i], b.stage_cycles[i]) << i;
   EXPECT_EQ(a.vertex_bits_min, b.vertex_bits_min);
   EXPECT_EQ(a.vertex_bits_max, b.vertex_bits_max);
   EXPECT_EQ(a.paper_bits_max, b.paper_bits_max);

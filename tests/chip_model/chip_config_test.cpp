@@ -68,11 +68,14 @@ ChipConfig NonDefaultConfig() {
   c.table_lookup_latency_cycles = 6;
   c.reciprocal_latency_cycles = 7;
   c.reciprocal_issues_per_cycle = 8;
+  c.lighting_issues_per_cycle = 14;
+  c.lighting_latency_cycles = 15;
   c.unpack_bits_per_cycle = 9;
   c.output_vertices_per_cycle = 10;
   c.command_cycles_per_packet = 11;
   c.batch_vertices = 65536;
   c.vertex_cache_entries = 12;
+  c.vertex_fetch = "indexed";
   c.fifo_depth_vertices = 13;
   return c;
 }
@@ -523,6 +526,13 @@ TEST(ChipConfigTest, ValidateBoundaries) {
   EXPECT_FALSE(valid([](ChipConfig& c) { c.add_latency_cycles = 0; }));
   EXPECT_FALSE(valid([](ChipConfig& c) { c.simd_mac_issues_per_cycle = 0; }));
   EXPECT_FALSE(valid([](ChipConfig& c) { c.vertex_cache_entries = 0; }));
+  EXPECT_FALSE(valid([](ChipConfig& c) { c.lighting_issues_per_cycle = 0; }));
+  EXPECT_TRUE(valid([](ChipConfig& c) { c.lighting_latency_cycles = 1; }));
+  EXPECT_FALSE(valid([](ChipConfig& c) { c.lighting_latency_cycles = 0; }));
+  EXPECT_TRUE(valid([](ChipConfig& c) { c.vertex_fetch = "indexed"; }));
+  EXPECT_TRUE(valid([](ChipConfig& c) { c.vertex_fetch = "stream"; }));
+  EXPECT_FALSE(valid([](ChipConfig& c) { c.vertex_fetch = "Indexed"; }));
+  EXPECT_FALSE(valid([](ChipConfig& c) { c.vertex_fetch = ""; }));
   EXPECT_FALSE(valid([](ChipConfig& c) { c.name = ""; }));
   EXPECT_FALSE(valid([](ChipConfig& c) { c.name = " padded"; }));
   EXPECT_FALSE(valid([](ChipConfig& c) { c.name = "a#b"; }));
@@ -544,6 +554,18 @@ TEST(ChipConfigTest, ValidateMessageNamesKeyValueAndReason) {
   EXPECT_EQ(error,
             "simd_width_bits = 100: must be a multiple of every lane width "
             "(lane 8 does not divide it)");
+}
+
+TEST(ChipConfigTest, VertexFetchErrorNamesFileLineKeyAndChoices) {
+  ChipConfig c;
+  const Status s = ParseChipConfig("vertex_cache_entries = 8\nvertex_fetch = index\n",
+                                   "my.cfg", &c);
+  ASSERT_FALSE(s.ok());
+  EXPECT_EQ(s.message(), "my.cfg:2: vertex_fetch = index: must be stream or indexed");
+  EXPECT_EQ(c, ChipConfig());  // unchanged
+  ASSERT_TRUE(ParseChipConfig("vertex_fetch = indexed\n", "my.cfg", &c).ok());
+  EXPECT_TRUE(c.indexed_fetch());
+  EXPECT_FALSE(ChipConfig().indexed_fetch());
 }
 
 TEST(ChipConfigTest, BoundaryValuesParse) {

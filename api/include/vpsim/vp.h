@@ -201,8 +201,8 @@ typedef struct VPframestats {
   VPuint64 frame_cycles;          /* modelled T&L cycles */
   VPuint64 float32_frame_cycles;  /* the same draws as float32 */
   double speedup;                 /* float32_frame_cycles / frame_cycles */
-  /* command, bus, fetch, transform, divide, output */
-  VPuint64 stage_cycles[6];
+  /* command, bus, fetch, transform, lighting, divide, output */
+  VPuint64 stage_cycles[7];
   VPuint vertex_bits_min, vertex_bits_max; /* 32 for float32 */
   VPuint paper_bits_max, guard_bits_max;
 } VPframestats;
