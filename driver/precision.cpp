@@ -77,6 +77,83 @@ int BoundBits(const double clip_from_normalized[16], const Viewport& viewport,
   return 33;
 }
 
+NodeBound::NodeBound(const double clip_from_normalized[16],
+                     const Viewport& viewport, double tolerance_px)
+    : half_width_(0.5 * viewport.width),
+      half_height_(0.5 * viewport.height),
+      tolerance_px_(tolerance_px) {
+  std::copy(clip_from_normalized, clip_from_normalized + 16, m_);
+  for (int n = 2; n <= 32; ++n) {
+    const FixedTransform t = QuantizeTransform(clip_from_normalized, n);
+    const double one = std::ldexp(1.0, n - 1);
+    const double s = one / (one - 1.0);
+    for (int i = 0; i < 4; ++i) {
+      Row& row = rows_[n][i];
+      const int e = t.exponent[i];
+      row.lsb = std::ldexp(1.0, e - (n - 1));
+      double r_abs = 0, m_abs = 0;
+      for (int j = 0; j < 3; ++j) {
+        // r_ij = M_ij s 2^(n-1-e): the entry as the unit scales it, unrounded.
+        const double r = std::ldexp(clip_from_normalized[4 * j + i] * s, n - 1 - e);
+        row.delta[j] = (double(t.m[i][j]) - r) * (1.0 - 1.0 / one);
+        r_abs += std::fabs(r);
+        m_abs += std::fabs(double(t.m[i][j]));
+      }
+      const double translation = std::ldexp(clip_from_normalized[12 + i], n - 1 - e);
+      row.offset = double(t.m[i][3]) - translation;
+      // r and t are doubles within a few ulps of the real values: 2^-48
+      // relative covers them and the products below.
+      row.vertex_term = 0.5 * m_abs / one + 0.5 +
+                        (r_abs + std::fabs(translation) + m_abs) * std::ldexp(1.0, -48);
+    }
+  }
+}
+
+double NodeBound::ErrorPx(const NormalizedBox& box, int bits,
+                          double nearest_w) const {
+  VPSIM_CHECK(bits >= 2 && bits <= 32);
+  double c[3], h[3];
+  for (int j = 0; j < 3; ++j) {
+    c[j] = 0.5 * (box.lo[j] + box.hi[j]);
+    h[j] = 0.5 * (box.hi[j] - box.lo[j]);
+  }
+  double d[4];
+  for (int i = 0; i < 4; ++i) {
+    const Row& row = rows_[bits][i];
+    double g = row.offset, spread = 0;
+    for (int j = 0; j < 3; ++j) {
+      g += row.delta[j] * c[j];
+      spread += std::fabs(row.delta[j]) * h[j];
+    }
+    d[i] = (std::fabs(g) + spread + row.vertex_term) * row.lsb;
+  }
+  const double denominator = nearest_w - d[3];
+  if (!(denominator > 0)) return INFINITY;
+  const double rounding = std::ldexp(1.0, -(kWindowFractionBits + 1));
+  double e[2];
+  for (int i = 0; i < 2; ++i) {
+    // |X| over the box (X is affine), then |X^ / W^| <= (|X| + dX) / (w - dw),
+    // and never above 1 for a vertex the clip test keeps.
+    double x = m_[12 + i], spread = 0;
+    for (int j = 0; j < 3; ++j) {
+      x += m_[4 * j + i] * c[j];
+      spread += std::fabs(m_[4 * j + i]) * h[j];
+    }
+    const double reach = (std::fabs(x) + spread) * (1 + 1e-12) + d[i];
+    const double ndc = std::min(1.0, reach / denominator);
+    e[i] = (i == 0 ? half_width_ : half_height_) * (d[i] + ndc * d[3]) / denominator +
+           rounding;
+  }
+  return std::sqrt(e[0] * e[0] + e[1] * e[1]);
+}
+
+int NodeBound::Bits(const NormalizedBox& box, double nearest_w) const {
+  for (int n = 2; n <= 32; ++n) {
+    if (ErrorPx(box, n, nearest_w) <= tolerance_px_) return n;
+  }
+  return 33;
+}
+
 UniformPlan PlanUniform(const double projection[16],
                         const double clip_from_normalized[16],
                         const Viewport& viewport, double tolerance_px) {

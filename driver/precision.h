@@ -14,8 +14,11 @@
 // close to it) or the matrix entries are large, the paper's count falls
 // short and the difference is added as guard bits (counted per draw), so the
 // guarantee holds: every vertex inside the view volume lands within the
-// tolerance of its exact window position. Issue 3 replaces the paper's count
-// with a tighter one; this file is where it goes.
+// tolerance of its exact window position.
+//
+// NodeBound (issue 3) is the tighter bound the view-dependent planner uses:
+// the same chip arithmetic, but evaluated per octree node with the matrix the
+// chip will actually use instead of worst cases (see NodeBound below).
 #ifndef VPSIM_DRIVER_PRECISION_H_
 #define VPSIM_DRIVER_PRECISION_H_
 
@@ -59,6 +62,59 @@ int BoundBits(const double clip_from_normalized[16], const Viewport& viewport,
 // solves, exposed for tests and reports.
 double BoundErrorPx(const double clip_from_normalized[16],
                     const Viewport& viewport, int bits, double nearest_w);
+
+// A box of normalised coordinates ([-1, 1]^3 is the bounding cube), e.g. an
+// octree node's vertex bounds.
+struct NormalizedBox {
+  double lo[3] = {-1, -1, -1};
+  double hi[3] = {1, 1, 1};
+};
+
+// The chip's window error for the vertices of one box, per vertex width n,
+// from the quantised matrix the chip builds (QuantizeTransform is
+// deterministic, so the driver knows it exactly). In units of a row's LSB
+// L_i = 2^(e_i - (n-1)), with r the unquantised row scaled to raws, m^ its
+// rounded entries, t and T^ the translation unrounded and rounded, v the
+// vertex (v = u (1 - 2^-(n-1)), u its normalised coordinate) and q its raws
+// (|q_j - v_j 2^(n-1)| <= 1/2), the chip's C_i differs from the exact clip
+// coordinate by exactly
+//   sum_j (m^_ij - r_ij) v_j + (T^_i - t_i)     known, affine in v
+//   + sum_j m^_ij (q_j - v_j 2^(n-1)) / 2^(n-1)  <= 1/2 sum_j |m^_ij| / 2^(n-1)
+//   + the sum's one rounding                     <= 1/2,
+// so over the box the first term is bounded by its value at the centre plus
+// sum_j |m^_ij - r_ij| times the half size, instead of transform_unit.h's
+// worst case 3/2 + 1/2, and the vertex term uses the row's actual sum
+// instead of 1 (no loss from the power-of-two row scale). Per axis the window
+// error is (W/2) (dX + |ndc| dw) / (w - dw) plus the viewport's rounding, with
+// |ndc| bounded by the box's clip range over its nearest w where that is
+// below 1 (§4.2's projected size, per node), and the axes combined as the
+// Euclidean norm (the tolerance is Euclidean). Every term is an upper bound,
+// so the guarantee of BoundErrorPx holds; the bound is not monotone in n
+// (rounding errors of the entries differ per n), so Bits() scans upward and
+// returns the first n that meets the tolerance.
+class NodeBound {
+ public:
+  NodeBound(const double clip_from_normalized[16], const Viewport& viewport,
+            double tolerance_px);
+  // Window error bound (pixels, Euclidean) of the box's vertices at n bits
+  // when every kept one has clip w >= nearest_w; INFINITY if the w error
+  // could reach nearest_w.
+  double ErrorPx(const NormalizedBox& box, int bits, double nearest_w) const;
+  // Smallest n in [2, 32] with ErrorPx <= tolerance, or 33.
+  int Bits(const NormalizedBox& box, double nearest_w) const;
+
+ private:
+  struct Row {
+    double lsb = 0;         // L_i in clip units
+    double delta[3] = {};   // (m^_ij - r_ij) (1 - 2^-(n-1)), per unit of u
+    double offset = 0;      // T^_i - t_i, plus a margin for its double rounding
+    double vertex_term = 0; // 1/2 sum_j |m^_ij| / 2^(n-1) + 1/2
+  };
+  Row rows_[33][4];
+  double m_[16];
+  double half_width_, half_height_;
+  double tolerance_px_;
+};
 
 struct UniformPlan {
   int bits = 0;        // what the stream is sent with

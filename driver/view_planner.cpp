@@ -8,37 +8,12 @@
 
 namespace vpsim {
 
-BitsForDepth::BitsForDepth(const double clip_from_normalized[16],
-                           const Viewport& viewport, double tolerance_px)
-    : tolerance_px_(tolerance_px) {
-  // The terms of BoundErrorPx that do not depend on w, per n.
-  for (int n = 2; n <= 32; ++n) {
-    const FixedTransform t = QuantizeTransform(clip_from_normalized, n);
-    const double lsb = kTransformErrorLsb * std::ldexp(1.0, -(n - 1));
-    dw_[n] = std::ldexp(lsb, t.exponent[3]);
-    cx_[n] = 0.5 * viewport.width * (std::ldexp(lsb, t.exponent[0]) + dw_[n]);
-    cy_[n] = 0.5 * viewport.height * (std::ldexp(lsb, t.exponent[1]) + dw_[n]);
-  }
-}
-
-int BitsForDepth::Bits(double nearest_w) const {
-  const double rounding = std::ldexp(1.0, -(kWindowFractionBits + 1));
-  for (int n = 2; n <= 32; ++n) {
-    const double denominator = nearest_w - dw_[n];
-    if (denominator <= 0) continue;
-    const double ex = cx_[n] / denominator + rounding;
-    const double ey = cy_[n] / denominator + rounding;
-    if (std::sqrt(ex * ex + ey * ey) <= tolerance_px_) return n;
-  }
-  return 33;
-}
-
 namespace {
 
 struct Walk {
   const Octree& tree;
   const double* m;  // clip_from_normalized
-  const BitsForDepth& bits_for;
+  const NodeBound& bound;
   double near_w;
   ViewPlan* plan;
 
@@ -75,9 +50,14 @@ struct Walk {
     ++plan->nodes_visited;
     double w_min, w_max;
     DepthRange(node, &w_min, &w_max);
+    NormalizedBox box;
+    for (int a = 0; a < 3; ++a) {
+      box.lo[a] = std::nextafter(double(node.lo[a]), -2.0);
+      box.hi[a] = std::nextafter(double(node.hi[a]), 2.0);
+    }
     // V_max from the nearest point, V_min from the farthest (§4.4).
-    const int v_max = bits_for.Bits(std::max(w_min, near_w));
-    const int v_min = bits_for.Bits(std::max(w_max, near_w));
+    const int v_max = bound.Bits(box, std::max(w_min, near_w));
+    const int v_min = bound.Bits(box, std::max(w_max, near_w));
     if (v_max == v_min || node.leaf()) {
       Emit(node.first, node.count, v_max);
       return;
@@ -98,7 +78,7 @@ void PlanViewDependent(const Octree& tree, const double projection[16],
   plan->nodes_visited = 0;
   plan->reachable = true;
   if (tree.nodes.empty()) return;
-  const BitsForDepth bits_for(clip_from_normalized, viewport, tolerance_px);
+  const NodeBound bound(clip_from_normalized, viewport, tolerance_px);
   const DepthPlanes planes = ProjectionPlanes(projection);
   // Inside the view volume w >= near for a frustum; otherwise only w > 0 is
   // known, and the smallest positive w of the cube is the floor we can use.
@@ -107,7 +87,7 @@ void PlanViewDependent(const Octree& tree, const double projection[16],
     const CubeDepth cube = CubeClipDepth(clip_from_normalized);
     near_w = cube.w_min > 0 ? cube.w_min : std::max(cube.w_max, 1.0) * 1e-6;
   }
-  Walk walk{tree, clip_from_normalized, bits_for, near_w, plan};
+  Walk walk{tree, clip_from_normalized, bound, near_w, plan};
   walk.Visit(0);
 }
 

@@ -3,11 +3,14 @@
 //
 // The paper's §4.4 gives a node V_min / V_max from its depth range W'min /
 // W'max and recurses only where they differ. We keep that walk but evaluate
-// each end with the chip's own error bound (precision.h, BoundErrorPx) at the
-// node's nearest clip w, so the guarantee holds node by node: the bound is
-// monotone in w, so a node whose two ends agree needs exactly those bits for
-// all its vertices. A node that reaches behind the near plane is charged as if
-// at the near plane: only its vertices in front of it can survive clipping.
+// each end with the chip's own error bound over the node's box
+// (precision.h, NodeBound: the actual quantised matrix, the node's extent and
+// projected range), so the guarantee holds node by node: V_max, the bits at
+// the node's nearest w, bounds the error of every vertex of the node, and a
+// node is split only where its farthest w would need fewer (its children's
+// boxes and depths then get their own, smaller, counts). A node that reaches
+// behind the near plane is charged as if at the near plane: only its
+// vertices in front of it can survive clipping.
 #ifndef VPSIM_DRIVER_VIEW_PLANNER_H_
 #define VPSIM_DRIVER_VIEW_PLANNER_H_
 
@@ -29,20 +32,6 @@ struct ViewPlan {
   std::vector<PlannedRange> ranges;  // cover the order in sequence
   uint32_t nodes_visited = 0;
   bool reachable = true;  // false: some node needs more than 32 bits
-};
-
-// The bits the chip's bound needs for vertices whose clip w is at least
-// `nearest_w`, for each n precomputed once per frame.
-class BitsForDepth {
- public:
-  BitsForDepth(const double clip_from_normalized[16], const Viewport& viewport,
-               double tolerance_px);
-  // Smallest n in [2, 32] meeting the tolerance at nearest_w, or 33.
-  int Bits(double nearest_w) const;
-
- private:
-  double cx_[33] = {}, cy_[33] = {}, dw_[33] = {};
-  double tolerance_px_;
 };
 
 void PlanViewDependent(const Octree& tree, const double projection[16],

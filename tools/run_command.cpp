@@ -15,9 +15,11 @@
 #include <sstream>
 
 #include "analysis/reference_pipeline.h"
+#include "analysis/representation_limit.h"
 #include "chip_model/chip_config.h"
 #include "chip_model/fidelity.h"
 #include "chip_model/timing_model.h"
+#include "driver/bounding_cube.h"
 #include "tools/json_writer.h"
 #include "workloads/camera_path.h"
 #include "workloads/mesh_loader.h"
@@ -286,6 +288,13 @@ Status Run(const RunOptions& options, RunResult* result) {
 
   analysis::ReferencePipeline reference;
   reference.Viewport(0, 0, options.width, options.height);
+  // The driver's normalisation of the buffer, for the representation limit.
+  BoundingCube cube;
+  if (Status s = ComputeBoundingCube(mesh.positions.data(), 3, mesh.vertex_count(), &cube);
+      !s.ok()) {
+    vpDestroyContext(context);
+    return Status::Error("vpsim run: " + mesh_path + ": " + s.message());
+  }
 
   double center[3];
   const double radius = BoundingRadius(mesh, center);
@@ -308,7 +317,7 @@ Status Run(const RunOptions& options, RunResult* result) {
     csv << "frame,draws,vertices,clipped,bus_bytes,float32_bus_bytes,bus_bytes_ratio,"
            "lane_occupancy,bit_utilisation,bits_per_coordinate,frame_cycles,"
            "float32_frame_cycles,speedup,max_error_px,rms_error_px,violations,"
-           "object_rms,object_max,max_depth_error\n";
+           "object_rms,object_max,max_depth_error,kept_bits,limit_bits\n";
   }
   if (!options.quiet) {
     std::printf("vpsim run: %s, %zu vertices, %zu triangles, chip %s, %dx%d, tolerance %g px, "
@@ -384,6 +393,25 @@ Status Run(const RunOptions& options, RunResult* result) {
     fr.error = analysis::CompareScreen(ref_out, chip_aligned.data(), chip_aligned.size(),
                                        options.width, options.height, 0.0, 1.0,
                                        options.tolerance_px);
+    {
+      double bits = 0, kept = 0;
+      for (const VPoutputvertex& v : chip_out) {
+        if (v.clipped != 0) continue;
+        bits += v.bits == 0 ? 32 : v.bits;
+        ++kept;
+      }
+      fr.kept_bits = kept > 0 ? bits / kept : 0.0;
+      const glm::dmat4 clip_from_object = reference.ClipFromObject();
+      double m[16];
+      for (int c = 0; c < 4; ++c) {
+        for (int r = 0; r < 4; ++r) m[4 * c + r] = clip_from_object[c][r];
+      }
+      fr.limit_bits = analysis::MeanRepresentationLimit(m, cube.half_extent, options.width,
+                                                        options.height, options.tolerance_px,
+                                                        mesh.positions.data(),
+                                                        mesh.vertex_count())
+                          .mean_bits;
+    }
     const VPframestats& s = fr.stats;
     if (!options.quiet) {
       std::printf("%5d %10llu %10llu %6.3f %6.3f %6.2f %10llu %10llu %7.3f %9.4f %6llu",
@@ -411,7 +439,8 @@ Status Run(const RunOptions& options, RunResult* result) {
           << ',' << s.frame_cycles << ',' << s.float32_frame_cycles << ',' << s.speedup
           << ',' << fr.error.max_px << ',' << fr.error.rms_px << ','
           << fr.error.over_tolerance << ',' << fr.error.object_rms << ','
-          << fr.error.object_max << ',' << fr.error.max_depth_error << '\n';
+          << fr.error.object_max << ',' << fr.error.max_depth_error << ',' << fr.kept_bits
+          << ',' << fr.limit_bits << '\n';
     }
     if (write && frame == options.dump_frame) {
       std::ofstream vertices(options.out_dir + "/frame_" + std::to_string(frame) +
@@ -467,6 +496,8 @@ Status Run(const RunOptions& options, RunResult* result) {
       json.Field("object_rms", fr.error.object_rms);
       json.Field("object_max", fr.error.object_max);
       json.Field("simulator_seconds", fr.simulator_seconds);
+      json.Field("kept_bits", fr.kept_bits);
+      json.Field("limit_bits", fr.limit_bits);
       if (cycle) json.Field("approximate_frame_cycles", fr.approximate_frame_cycles);
       json.Key("stats");
       json.BeginObject();
@@ -481,8 +512,10 @@ Status Run(const RunOptions& options, RunResult* result) {
   if (!options.quiet) {
     std::printf("%zu frames, %llu violations, max error %.4f px\n", result->frames.size(),
                 (unsigned long long)result->total_violations(), result->max_error_px());
-    double seconds = 0, cycles = 0, worst = 0, sum = 0;
+    double seconds = 0, cycles = 0, worst = 0, sum = 0, kept_bits = 0, limit_bits = 0;
     for (const FrameResult& f : result->frames) {
+      kept_bits += f.kept_bits;
+      limit_bits += f.limit_bits;
       seconds += f.simulator_seconds;
       cycles += double(f.stats.frame_cycles);
       if (cycle && f.stats.frame_cycles > 0) {
@@ -497,6 +530,9 @@ Status Run(const RunOptions& options, RunResult* result) {
     std::printf("fidelity %s: mean frame cycles %.0f, simulator %.3f ms per frame (draw to "
                 "swap, arithmetic included)\n",
                 ToString(fidelity), cycles / frames, 1e3 * seconds / frames);
+    std::printf("bits per coordinate of the kept vertices: sent %.2f, representation-only "
+                "limit %.2f (mean over frames)\n",
+                kept_bits / frames, limit_bits / frames);
     if (cycle) {
       std::printf("approximate vs cycle frame cycles: mean %+.3f%%, worst %+.3f%%\n",
                   sum / frames, worst);

@@ -47,6 +47,11 @@ struct FrameResult {
   // (0 in approximate mode), and the host time the frame took to simulate.
   uint64_t approximate_frame_cycles = 0;
   double simulator_seconds = 0;
+  // Over the vertices the chip kept: the mean bits they were sent with, and
+  // the mean representation-only limit (analysis/representation_limit.h) of
+  // the vertices inside the view volume.
+  double kept_bits = 0;
+  double limit_bits = 0;
 };
 
 struct RunResult {

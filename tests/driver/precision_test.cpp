@@ -552,6 +552,116 @@ TEST(PrecisionGuarantee, EveryKeptVertexIsWithinTolerance) {
   EXPECT_GE(total_views, 3000);
 }
 
+// NodeBound, the view-dependent planner's bound (issue 3): for cells of the
+// point sets (the whole set, its 8 octants and 64 sub-octants of the cube, as
+// octree nodes), at the bits NodeBound asks for the cell at its nearest w,
+// every kept vertex lands within ErrorPx and the tolerance of its exact
+// window position. Also reports how much tighter than BoundErrorPx it is.
+TEST(PrecisionGuarantee, NodeBoundHoldsForEveryCell) {
+  constexpr int kViewsPerSet = 500;
+  for (const PointSet& set : PointSets()) {
+    std::mt19937_64 rng(99 + set.name.size());
+    const size_t count = set.xyz.size() / 3;
+    BoundingCube cube;
+    ASSERT_TRUE(ComputeBoundingCube(set.xyz.data(), 3, count, &cube).ok());
+    double object_from_normalized[16];
+    cube.ObjectFromNormalized(object_from_normalized);
+    Mat on;
+    std::copy(object_from_normalized, object_from_normalized + 16, on.m);
+    // Cells: level 0, 1 and 2 of the octree over the cube.
+    std::vector<std::vector<size_t>> cells;
+    for (int level = 0; level <= 2; ++level) {
+      const int side = 1 << level;
+      std::vector<std::vector<size_t>> at(size_t(side * side * side));
+      for (size_t i = 0; i < count; ++i) {
+        int key = 0;
+        for (int a = 0; a < 3; ++a) {
+          const double u = (set.xyz[3 * i + size_t(a)] - cube.center[a]) / cube.half_extent;
+          const int k = std::clamp(int((u + 1) * 0.5 * side), 0, side - 1);
+          key = key * side + k;
+        }
+        at[size_t(key)].push_back(i);
+      }
+      for (auto& c : at) {
+        if (!c.empty()) cells.push_back(std::move(c));
+      }
+    }
+    long kept = 0, violations = 0;
+    double worst_over_bound = 0, node_bits = 0, uniform_bits = 0;
+    int planned = 0;
+    std::vector<double> x, y;
+    std::vector<uint8_t> clipped;
+    for (int view = 0; view < kViewsPerSet; ++view) {
+      const View v = RandomView(rng, cube);
+      const Mat transform = (v.projection * v.modelview) * on;
+      const DepthPlanes planes = ProjectionPlanes(v.projection.m);
+      const NodeBound bound(transform.m, v.vp, v.tolerance);
+      for (const std::vector<size_t>& cell : cells) {
+        PointSet points;
+        NormalizedBox box;
+        for (int a = 0; a < 3; ++a) {
+          box.lo[a] = 2;
+          box.hi[a] = -2;
+        }
+        for (size_t i : cell) {
+          for (int a = 0; a < 3; ++a) {
+            points.xyz.push_back(set.xyz[3 * i + size_t(a)]);
+            // As the octree stores it: float of the normalised coordinate.
+            const double u = double(float(
+                (double(set.xyz[3 * i + size_t(a)]) - cube.center[a]) / cube.half_extent));
+            box.lo[a] = std::min(box.lo[a], std::nextafter(u, -2.0));
+            box.hi[a] = std::max(box.hi[a], std::nextafter(u, 2.0));
+          }
+        }
+        double w_min = transform.m[15];
+        for (int a = 0; a < 3; ++a) {
+          const double c = transform.m[4 * a + 3];
+          w_min += std::min(c * box.lo[a], c * box.hi[a]);
+        }
+        const double nearest =
+            planes.perspective ? std::max(w_min, planes.near_distance) : w_min;
+        if (!(nearest > 0)) continue;
+        const int n = bound.Bits(box, nearest);
+        if (n > 32) continue;
+        ++planned;
+        node_bits += n;
+        uniform_bits += std::min(BoundBits(transform.m, v.vp, v.tolerance, nearest), 32);
+        const double limit = bound.ErrorPx(box, n, nearest);
+        ASSERT_LE(limit, v.tolerance);
+        ChipWindow(points, cube, transform.m, v.vp, n, &x, &y, &clipped);
+        for (size_t k = 0; k < cell.size(); ++k) {
+          if (clipped[k]) continue;
+          const size_t i = cell[k];
+          long double c[4];
+          const long double p[3] = {set.xyz[3 * i], set.xyz[3 * i + 1], set.xyz[3 * i + 2]};
+          const Mat pmv = v.projection * v.modelview;
+          for (int row = 0; row < 4; ++row) {
+            c[row] = (long double)pmv.m[row] * p[0] + (long double)pmv.m[4 + row] * p[1] +
+                     (long double)pmv.m[8 + row] * p[2] + pmv.m[12 + row];
+          }
+          const long double wx = v.vp.x + 0.5L * v.vp.width * (1 + c[0] / c[3]);
+          const long double wy = v.vp.y + 0.5L * v.vp.height * (1 + c[1] / c[3]);
+          const double error = double(std::hypot((long double)x[k] - wx, (long double)y[k] - wy));
+          ++kept;
+          if (!(c[3] > 0) || !(error <= limit)) {
+            ++violations;
+            ADD_FAILURE() << set.name << " view " << view << " (" << kKinds[v.kind]
+                          << ") cell of " << cell.size() << ": error " << error
+                          << " px > NodeBound " << limit << " at " << n << " bits";
+          }
+          worst_over_bound = std::max(worst_over_bound, error / limit);
+        }
+      }
+    }
+    EXPECT_EQ(violations, 0) << set.name;
+    EXPECT_GT(kept, 1000) << set.name;
+    std::printf("[ node     ] %-12s cells planned %d, kept %ld, violations %ld, worst error / "
+                "bound %.3f, mean bits %.2f (BoundBits at the same depth %.2f)\n",
+                set.name.c_str(), planned, kept, violations, worst_over_bound,
+                node_bits / std::max(planned, 1), uniform_bits / std::max(planned, 1));
+  }
+}
+
 // Why the guard bits: §3.5 assumes the object fills the screen and its x, y
 // rows are no larger than w's. Here a slab extends 90 times beyond a narrow
 // (10 degree) view, flattened in depth by the modelview, just beyond the near
