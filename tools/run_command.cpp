@@ -19,6 +19,7 @@
 #include "chip_model/fidelity.h"
 #include "chip_model/timing_model.h"
 #include "tools/json_writer.h"
+#include "tools/scene_run.h"
 #include "workloads/camera_path.h"
 #include "workloads/mesh_loader.h"
 
@@ -123,13 +124,18 @@ std::string ConfigsDir() {
 }
 
 std::string RunUsage() {
-  return R"(usage: vpsim run [options]
+  return R"(usage: vpsim run [SCENE] [options]
 
 Orbits a camera around a mesh for some frames, draws it through the driver API
 on the simulated chip and through the double-precision reference, and prints per
 frame: bus bytes (float32 baseline vs fixed point), SIMD lane occupancy, frame
 cycles (float32 vs fixed) and the speed-up, bits per coordinate, the largest
 screen error in pixels and the number of vertices over the tolerance.
+
+SCENE is a scene file (.yaml or .json; scenes/README.md): its meshes,
+objects, camera path, viewport, precision and chip replace the mesh and orbit
+options below; --chip, --mode and --frames (the first N frames of its path)
+still apply, and so do the output options.
 
 options:
   --mesh PATH          PLY, OBJ, OFF or STL, optionally .xz (default: the
@@ -176,6 +182,14 @@ Status ParseRunOptions(int argc, const char* const* argv, RunOptions* options,
       o.quiet = true;
       continue;
     }
+    if (!flag.starts_with("-")) {
+      if (!o.scene.empty()) {
+        return Status::Error("vpsim run: a second scene " + flag + " (one at a time)");
+      }
+      o.scene = flag;
+      continue;
+    }
+    o.flags_given.push_back(flag);
     if (i + 1 >= argc) return Status::Error("vpsim run: " + flag + " needs a value");
     const std::string value = argv[++i];
     Status s;
@@ -226,6 +240,7 @@ Status ParseRunOptions(int argc, const char* const* argv, RunOptions* options,
 }
 
 Status Run(const RunOptions& options, RunResult* result) {
+  if (!options.scene.empty()) return RunScene(options, result);
   const std::string mesh_path =
       options.mesh.empty() ? DataDir() + "/" + kDefaultMesh : options.mesh;
   Mesh mesh;

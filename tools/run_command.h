@@ -35,6 +35,10 @@ struct RunOptions {
   // reference). In cycle mode the frame's cycle statistics are the cycle
   // model's and each frame also reports the approximate model's cycles.
   std::string fidelity = "approximate";
+  // A scene file (YAML or JSON, workloads/scene.h), given as the positional
+  // argument: it sets the workload; see RunScene (tools/scene_run.h).
+  std::string scene;
+  std::vector<std::string> flags_given;  // as typed, e.g. "--chip"
 };
 
 struct FrameResult {

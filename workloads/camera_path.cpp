@@ -1,5 +1,6 @@
 #include "workloads/camera_path.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -28,6 +29,81 @@ CameraPose OrbitPose(const double center[3], double radius,
   pose.up[1] = 1.0;
   pose.up[2] = 0.0;
   return pose;
+}
+
+namespace {
+
+// Hermite basis on [0, 1] with tangents scaled to the segment's length.
+double Hermite(double p0, double p1, double m0, double m1, double t) {
+  const double t2 = t * t, t3 = t2 * t;
+  return (2 * t3 - 3 * t2 + 1) * p0 + (t3 - 2 * t2 + t) * m0 +
+         (-2 * t3 + 3 * t2) * p1 + (t3 - t2) * m1;
+}
+
+// The pose's 9 numbers, eye, target, up.
+double Component(const CameraPose& pose, int i) {
+  return i < 3 ? pose.eye[i] : i < 6 ? pose.target[i - 3] : pose.up[i - 6];
+}
+void SetComponent(CameraPose* pose, int i, double v) {
+  (i < 3 ? pose->eye[i] : i < 6 ? pose->target[i - 3] : pose->up[i - 6]) = v;
+}
+
+}  // namespace
+
+CameraPose FlyThroughPose(std::span<const CameraKey> keys,
+                          CameraInterpolation interpolation, double frame) {
+  VPSIM_CHECK(!keys.empty());
+  if (!(frame > keys.front().frame)) return keys.front().pose;
+  if (frame >= keys.back().frame) return keys.back().pose;
+  // The segment [keys[k], keys[k + 1]) holding frame, by bisection: a long
+  // path is evaluated once per frame.
+  const auto after = std::upper_bound(
+      keys.begin(), keys.end(), frame,
+      [](double f, const CameraKey& key) { return f < key.frame; });
+  const size_t k = size_t(after - keys.begin()) - 1;
+  const CameraKey& a = keys[k];
+  const CameraKey& b = keys[k + 1];
+  const double span = b.frame - a.frame;
+  VPSIM_CHECK(span > 0);
+  const double t = (frame - a.frame) / span;
+  CameraPose pose{};
+  for (int i = 0; i < 9; ++i) {
+    const double p0 = Component(a.pose, i), p1 = Component(b.pose, i);
+    if (interpolation == CameraInterpolation::kLinear) {
+      SetComponent(&pose, i, p0 + (p1 - p0) * t);
+      continue;
+    }
+    // Tangents per frame: central differences over the neighbouring keys,
+    // one-sided at the ends; times the span for the unit parameter.
+    auto tangent = [&](size_t j) {
+      const size_t lo = j == 0 ? 0 : j - 1;
+      const size_t hi = j + 1 == keys.size() ? j : j + 1;
+      return (Component(keys[hi].pose, i) - Component(keys[lo].pose, i)) /
+             (keys[hi].frame - keys[lo].frame);
+    };
+    SetComponent(&pose, i,
+                 Hermite(p0, p1, tangent(k) * span, tangent(k + 1) * span, t));
+  }
+  return pose;
+}
+
+bool ValidLookAt(const CameraPose& pose) {
+  double f[3], length = 0, up = 0;
+  for (int i = 0; i < 3; ++i) {
+    if (!std::isfinite(pose.eye[i]) || !std::isfinite(pose.target[i]) ||
+        !std::isfinite(pose.up[i])) {
+      return false;
+    }
+    f[i] = pose.target[i] - pose.eye[i];
+    length += f[i] * f[i];
+    up += pose.up[i] * pose.up[i];
+  }
+  if (!(length > 0) || !(up > 0)) return false;
+  const double s[3] = {f[1] * pose.up[2] - f[2] * pose.up[1],
+                       f[2] * pose.up[0] - f[0] * pose.up[2],
+                       f[0] * pose.up[1] - f[1] * pose.up[0]};
+  const double cross = s[0] * s[0] + s[1] * s[1] + s[2] * s[2];
+  return cross > 1e-12 * length * up;
 }
 
 double BoundingRadius(const Mesh& mesh, double center[3]) {

@@ -3,6 +3,8 @@
 #ifndef VPSIM_WORKLOADS_CAMERA_PATH_H_
 #define VPSIM_WORKLOADS_CAMERA_PATH_H_
 
+#include <span>
+
 #include "workloads/mesh.h"
 
 namespace vpsim {
@@ -25,6 +27,30 @@ struct CameraPose {
 // caller's bug and fails a CHECK.
 CameraPose OrbitPose(const double center[3], double radius,
                      double elevation_radians, int frame, int frame_count);
+
+// A key of a fly-through: the pose at a frame.
+struct CameraKey {
+  double frame = 0;
+  CameraPose pose{};
+};
+enum class CameraInterpolation {
+  kLinear,      // piecewise linear between keys
+  kCatmullRom,  // C1 Hermite through the keys, tangents by finite
+                // differences over the key frames (non-uniform spacing)
+};
+
+// The pose at `frame` along a key-framed path: eye, target and up each
+// interpolated, up re-orthogonalised later by the look-at. Before the first
+// key and after the last, the end keys hold. Requires at least one key and
+// strictly increasing key frames (the segment used is CHECKed); whether the result is a valid
+// look-at (eye != target, view not parallel to up) is the caller's to check
+// (ValidLookAt), as the scene reader does for every frame.
+CameraPose FlyThroughPose(std::span<const CameraKey> keys,
+                          CameraInterpolation interpolation, double frame);
+
+// eye != target and the view direction not parallel to up (sine of the
+// angle above 1e-6), all finite: gluLookAt's basis is defined.
+bool ValidLookAt(const CameraPose& pose);
 
 // Writes the centre of the mesh's bounding box to `center` and returns the
 // radius of the box's bounding sphere (half its diagonal), so an orbit at a
