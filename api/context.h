@@ -97,6 +97,9 @@ class Context {
   // deleted and re-created buffer of the same name never looks unchanged.
   uint64_t data_versions = 0;
   PrecisionPolicy precision;
+  // Vertices behind a client-memory vertex pointer: unknown (SIZE_MAX) for a
+  // client; trace replay sets it to its recorded copy (SetClientVertexLimit).
+  size_t client_vertex_limit = SIZE_MAX;
 
   // Draw a validated call; an error from the driver becomes VP_INVALID_VALUE.
   // source_offset: the array index of call.positions[0] (vpDrawArrays' first).
@@ -115,6 +118,13 @@ class Context {
   std::vector<FrameDraw> last_draws_;
   uint32_t frame_outputs_ = 0;
 };
+
+// For trace replay only (workloads/trace_replay.cpp): the current context's
+// client-memory vertex pointer holds at most `vertices` vertices, so a draw
+// whose indices reach further (from an element buffer replay cannot see) is
+// VP_INVALID_OPERATION instead of a read past replay's copy. SIZE_MAX, the
+// default, means unknown, as for any client. No current context: no effect.
+void SetClientVertexLimit(size_t vertices);
 
 }  // namespace vpsim
 

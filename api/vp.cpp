@@ -164,6 +164,7 @@ bool ResolvePositions(Context* c, const char* call, PositionSource* out) {
       return false;
     }
     out->base = static_cast<const float*>(va.pointer);
+    out->available = c->client_vertex_limit;
     return true;
   }
   auto it = c->buffers.find(va.buffer);
@@ -225,6 +226,11 @@ DrawCall BaseCall(Context* c, const PositionSource& source) {
 }
 
 }  // namespace
+
+void SetClientVertexLimit(size_t vertices) {
+  if (current != nullptr) current->client_vertex_limit = vertices;
+}
+
 }  // namespace vpsim
 
 using namespace vpsim;

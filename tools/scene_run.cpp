@@ -109,6 +109,9 @@ Status RunScene(const RunOptions& options, RunResult* result) {
   }
   SceneGeometry geometry;
   if (Status s = BuildSceneGeometry(scene, &geometry); !s.ok()) return s;
+  for (const std::string& note : geometry.skipped) {
+    std::fprintf(stderr, "vpsim run: %s: %s\n", scene.path.c_str(), note.c_str());
+  }
 
   // As in Run: the API's chip takes the process default fidelity.
   const Fidelity previous_fidelity = DefaultFidelity();

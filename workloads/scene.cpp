@@ -296,13 +296,23 @@ SceneMesh ParseMesh(const Reader& r, const std::string& name,
   SceneMesh mesh;
   mesh.name = name;
   mesh.line = Reader::Line(node);
-  r.CheckMap(node, key, {"file", "procedural"});
+  r.CheckMap(node, key, {"file", "optional", "procedural"});
   if (bool(node["file"]) == bool(node["procedural"])) {
     r.Fail(node, key, "needs exactly one of file and procedural");
+  }
+  if (node["optional"] && !node["file"]) {
+    r.Fail(node["optional"], key + ".optional", "only for a file mesh");
   }
   if (node["file"]) {
     mesh.file = Resolve(folder, r.Text(node["file"], key + ".file"));
     if (mesh.file.empty()) r.Fail(node["file"], key + ".file", "empty path");
+    if (const YAML::Node o = node["optional"]) {
+      const std::string v = r.Plain(o, key + ".optional", "true or false");
+      if (v != "true" && v != "false") {
+        r.Fail(o, key + ".optional", "expected true or false, got '" + v + "'");
+      }
+      mesh.optional = v == "true";
+    }
     return mesh;
   }
   const YAML::Node p = node["procedural"];
@@ -693,7 +703,7 @@ void ParseDocument(const Reader& r, const YAML::Node& root, Scene* scene) {
   for (size_t i = 0; i < objects.size(); ++i) {
     const YAML::Node o = objects[i];
     const std::string key = "objects[" + std::to_string(i) + "]";
-    r.CheckMap(o, key, {"mesh", "material", "transform", "instances"});
+    r.CheckMap(o, key, {"mesh", "material", "fit", "transform", "instances"});
     SceneObject object;
     object.line = Reader::Line(o);
     if (!o["mesh"]) r.Fail(o, key + ".mesh", "required");
@@ -715,6 +725,7 @@ void ParseDocument(const Reader& r, const YAML::Node& root, Scene* scene) {
       }
       object.material = int(m - scene->materials.begin());
     }
+    if (o["fit"]) object.fit_radius = r.Number(o["fit"], key + ".fit", 0, kBig, true);
     const Matrix4 transform =
         o["transform"] ? ParseTransform(r, o["transform"], key + ".transform")
                        : Identity();
@@ -750,6 +761,35 @@ void ParseDocument(const Reader& r, const YAML::Node& root, Scene* scene) {
                          "limit of " + std::to_string(kMaxSceneTriangles));
     }
     scene->objects.push_back(std::move(object));
+  }
+}
+
+// Grows [lo, hi] by the box's 8 corners under model.
+void ExtendBounds(const BoundingBox& box, const Matrix4& model, bool* any,
+                  double lo[3], double hi[3]) {
+  for (int corner = 0; corner < 8; ++corner) {
+    const double p[3] = {corner & 1 ? box.max[0] : box.min[0],
+                         corner & 2 ? box.max[1] : box.min[1],
+                         corner & 4 ? box.max[2] : box.min[2]};
+    for (int row = 0; row < 3; ++row) {
+      const double w = model[row] * p[0] + model[4 + row] * p[1] +
+                       model[8 + row] * p[2] + model[12 + row];
+      lo[row] = *any ? std::min(lo[row], w) : w;
+      hi[row] = *any ? std::max(hi[row], w) : w;
+    }
+    *any = true;
+  }
+}
+
+// Bounds of a scene mesh's instances (meshes from `first` on).
+void Bounds(const std::vector<Mesh>& meshes,
+            const std::vector<ProceduralInstance>& instances, uint32_t first,
+            const Matrix4& model, double lo[3], double hi[3]) {
+  bool any = false;
+  for (int axis = 0; axis < 3; ++axis) lo[axis] = hi[axis] = 0;
+  for (const ProceduralInstance& inst : instances) {
+    ExtendBounds(ComputeBoundingBox(meshes[first + inst.mesh]),
+                 Multiply(model, inst.model), &any, lo, hi);
   }
 }
 
@@ -811,11 +851,17 @@ Status BuildSceneGeometry(const Scene& scene, SceneGeometry* geometry) {
   // per-frame limit must hold before the procedural ones are generated.
   std::vector<Mesh> loaded(scene.meshes.size());
   std::vector<uint64_t> triangles(scene.meshes.size(), 0);
+  std::vector<bool> absent(scene.meshes.size(), false);
   for (size_t i = 0; i < scene.meshes.size(); ++i) {
     const SceneMesh& m = scene.meshes[i];
     uint64_t instances = 0;
     ProceduralSize(m, &instances, &triangles[i]);
     if (m.kind != SceneMesh::Kind::kFile) continue;
+    struct stat st;
+    if (m.optional && stat(m.file.c_str(), &st) != 0 && errno == ENOENT) {
+      absent[i] = true;
+      continue;
+    }
     if (Status s = LoadMesh(m.file, &loaded[i]); !s.ok()) {
       return Status::Error(scene.path + ":" + std::to_string(m.line) +
                            ": meshes." + m.name + ": " + s.message());
@@ -839,6 +885,14 @@ Status BuildSceneGeometry(const Scene& scene, SceneGeometry* geometry) {
     const SceneMesh& m = scene.meshes[i];
     first[i] = uint32_t(g.meshes.size());
     ProceduralScene generated;
+    if (absent[i]) {
+      size_t objects = 0;
+      for (const SceneObject& o : scene.objects) objects += o.mesh == i;
+      g.skipped.push_back("meshes." + m.name + ": " + m.file +
+                          ": absent, skipped with its " +
+                          std::to_string(objects) + " object(s)");
+      continue;
+    }
     switch (m.kind) {
       case SceneMesh::Kind::kFile:
         g.meshes.push_back(std::move(loaded[i]));
@@ -859,34 +913,38 @@ Status BuildSceneGeometry(const Scene& scene, SceneGeometry* geometry) {
   }
   bool any = false;
   for (const SceneObject& o : scene.objects) {
+    if (absent[o.mesh]) continue;
+    Matrix4 fit = Identity();
+    if (o.fit_radius > 0) {
+      double lo[3], hi[3];
+      Bounds(g.meshes, own[o.mesh], first[o.mesh], Identity(), lo, hi);
+      double squared = 0;
+      for (int axis = 0; axis < 3; ++axis) {
+        squared += 0.25 * (hi[axis] - lo[axis]) * (hi[axis] - lo[axis]);
+      }
+      const double scale = squared > 0 ? o.fit_radius / std::sqrt(squared) : 1.0;
+      fit[0] = fit[5] = fit[10] = scale;
+      for (int axis = 0; axis < 3; ++axis) {
+        fit[12 + axis] = -scale * 0.5 * (lo[axis] + hi[axis]);
+      }
+    }
     for (const Matrix4& model : o.models) {
       for (const ProceduralInstance& inst : own[o.mesh]) {
         SceneDraw d;
         d.mesh = first[o.mesh] + inst.mesh;
         d.material = o.material;
-        d.model = Multiply(model, inst.model);
+        d.model = Multiply(model, Multiply(fit, inst.model));
         const Mesh& mesh = g.meshes[d.mesh];
         g.drawn_triangles += mesh.triangle_count();
         g.drawn_vertices += mesh.vertex_count();
-        const BoundingBox box = ComputeBoundingBox(mesh);
-        for (int corner = 0; corner < 8; ++corner) {
-          const double p[3] = {corner & 1 ? box.max[0] : box.min[0],
-                               corner & 2 ? box.max[1] : box.min[1],
-                               corner & 4 ? box.max[2] : box.min[2]};
-          double w[3];
-          for (int row = 0; row < 3; ++row) {
-            w[row] = d.model[row] * p[0] + d.model[4 + row] * p[1] +
-                     d.model[8 + row] * p[2] + d.model[12 + row];
-          }
-          for (int axis = 0; axis < 3; ++axis) {
-            g.min[axis] = any ? std::min(g.min[axis], w[axis]) : w[axis];
-            g.max[axis] = any ? std::max(g.max[axis], w[axis]) : w[axis];
-          }
-          any = true;
-        }
+        ExtendBounds(ComputeBoundingBox(mesh), d.model, &any, g.min, g.max);
         g.draws.push_back(d);
       }
     }
+  }
+  if (g.draws.empty()) {
+    return Status::Error(scene.path + ": nothing to draw: every object's mesh "
+                         "is absent (" + g.skipped.front() + ")");
   }
   *geometry = std::move(g);
   return Status::Ok();

@@ -21,8 +21,8 @@
 //                               distance_scale, elevation_degrees
 //       type: fly-through       frames, interpolation: linear | catmull-rom,
 //                               keys: [{frame, eye, target, up}, ...]
-//   meshes:                     name -> {file: PATH} (relative to the scene)
-//                               or {procedural: {type: terrain | assembly |
+//   meshes:                     name -> {file: PATH (relative to the scene),
+//                               optional: false} or {procedural: {type: terrain | assembly |
 //                               molecule, ...generator parameters}}
 //   materials:                  name -> {ambient, diffuse, specular,
 //                               emission: [r,g,b,a], shininess: 0..128}
@@ -32,7 +32,7 @@
 //                               quadratic}, spot_direction, spot_exponent
 //                               0..128, spot_cutoff_degrees 0..90}
 //   objects:                    required, >= 1: {mesh: NAME, material: NAME,
-//                               transform: T, instances: [T, ...]}
+//                               fit: RADIUS, transform: T, instances: [T, ...]}
 //
 // A transform T is a map applied in the order scale, rotate, translate:
 // {translate: [x,y,z], rotate: {axis: [x,y,z], degrees: A}, scale: s or
@@ -84,6 +84,10 @@ struct SceneMesh {
   int line = 0;
   enum class Kind { kFile, kTerrain, kAssembly, kMolecule } kind = Kind::kFile;
   std::string file;  // kFile: the path, resolved against the scene's folder
+  // kFile: a missing file skips the mesh and the objects drawing it (with a
+  // note in SceneGeometry::skipped) instead of failing; other load errors
+  // still fail.
+  bool optional = false;
   TerrainParams terrain;
   AssemblyParams assembly;
   MoleculeParams molecule;
@@ -119,6 +123,10 @@ struct SceneObject {
   int line = 0;
   size_t mesh = 0;       // index into Scene::meshes
   int material = -1;     // index into Scene::materials, -1: none
+  // > 0: before the models, centre the mesh's bounding box on the origin and
+  // scale it uniformly so its bounding sphere has this radius (meshes come
+  // in any units: a scanned bunny in metres, a protein in Ångström).
+  double fit_radius = 0.0;
   // Model matrices, one draw each: transform * instance (or the transform
   // alone without instances). For a procedural mesh with its own instances
   // (assembly, molecule) each of these is applied to every generated
@@ -176,6 +184,9 @@ struct SceneGeometry {
   std::vector<Mesh> meshes;
   std::vector<SceneDraw> draws;
   uint64_t drawn_triangles = 0, drawn_vertices = 0;  // per frame
+  // One line per optional mesh whose file is absent ("meshes.dragon:
+  // ../x.ply: absent, skipped with its 1 object").
+  std::vector<std::string> skipped;
   // Axis-aligned bounds of every draw's transformed mesh bounding box.
   double min[3] = {0, 0, 0}, max[3] = {0, 0, 0};
 };

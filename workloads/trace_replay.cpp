@@ -1,7 +1,11 @@
 #include "workloads/trace_replay.h"
 
+#include <algorithm>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
+
+#include "api/context.h"
 
 namespace vpsim {
 namespace {
@@ -254,7 +258,9 @@ Status ReplayTrace(const Trace& trace, const ReplayOptions& options,
         // the vertices from first on.
         PointVertices(reinterpret_cast<const void*>(
             reinterpret_cast<uintptr_t>(base) - uintptr_t(c.I32(1)) * 12));
+        SetClientVertexLimit(size_t(std::max(c.I32(1), 0)) + vertices.size() / 3);
         vpDrawArrays(c.U32(0), c.I32(1), c.I32(2));
+        SetClientVertexLimit(SIZE_MAX);
         PointVertices(nullptr);
         break;
       }
@@ -280,19 +286,15 @@ Status ReplayTrace(const Trace& trace, const ReplayOptions& options,
         }
         const std::vector<float> vertices = Copy<float>(c.vertices);
         PointVertices(vertices.empty() ? kNothing : vertices.data());
-        if (c.pointer == PointerKind::kOffset) {
-          // The recorded indices, checked against the recorded vertices, not
-          // the element buffer's, which replay cannot check: the draw takes
-          // the client-index path here (see the header).
-          const VPint element = Binding(VP_ELEMENT_ARRAY_BUFFER_BINDING);
-          vpBindBuffer(VP_ELEMENT_ARRAY_BUFFER, 0);
-          vpDrawElements(c.U32(0), c.I32(1), c.U32(2),
-                         c.indices.empty() ? static_cast<const void*>(kNothing)
-                                           : c.indices.data());
-          vpBindBuffer(VP_ELEMENT_ARRAY_BUFFER, VPuint(element));
-        } else {
-          vpDrawElements(c.U32(0), c.I32(1), c.U32(2), indices);
-        }
+        // Indices from an element buffer are read from the buffer replay has
+        // rebuilt, as the live draw read them (a static buffer's stay
+        // resident on the chip: same bus bytes); the API is told how many
+        // vertices the copy holds, so an index beyond it (a crafted trace
+        // whose recorded indices differ from the buffer's) fails the draw
+        // instead of reading past the copy.
+        SetClientVertexLimit(vertices.size() / 3);
+        vpDrawElements(c.U32(0), c.I32(1), c.U32(2), indices);
+        SetClientVertexLimit(SIZE_MAX);
         PointVertices(nullptr);
         break;
       }

@@ -9,7 +9,10 @@
 //   statistics;
 // - for a draw that read client memory, the pointer is aimed at the recorded
 //   copy (vpVertexPointer, with vpBindBuffer around it when a buffer is
-//   bound); a client vertex pointer that no draw read stays null;
+//   bound); a client vertex pointer that no draw read stays null; the
+//   API is told the copy's vertex count (SetClientVertexLimit, api/context.h)
+//   so indices from an element buffer are read from the rebuilt buffer, as
+//   live, and bounded by the copy;
 // - queries get scratch memory for their results.
 // Replay checks that the trace is consistent with the state it builds (a
 // buffer offset only with a buffer bound, client memory only without), so a

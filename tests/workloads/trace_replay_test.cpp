@@ -167,5 +167,144 @@ TEST(TraceReplayCraftedTest, HugeBufferIsTheApisOutOfMemoryNotAnAllocation) {
   EXPECT_EQ(result.error_mismatches, 0u) << result.first_mismatch;
 }
 
+// Client-memory vertices indexed through a bound element buffer (static, so
+// resident on the chip, and dynamic): the replay must send what the live run
+// sent, bit for bit, in every statistic.
+TEST(TraceReplayClientVerticesTest, ElementBufferIndicesReplayIdentically) {
+  const std::string path = testing::TempPath("client_vertices_elements.vpt");
+  std::vector<float> vertices;
+  for (int i = 0; i < 40; ++i) {
+    vertices.insert(vertices.end(), {0.05f * float(i % 8) - 0.2f,
+                                     0.07f * float(i / 8) - 0.2f,
+                                     0.01f * float(i)});
+  }
+  std::vector<uint32_t> indices;
+  for (uint32_t i = 0; i + 9 < 40; ++i) {
+    indices.insert(indices.end(), {i, i + 1, i + 9});
+  }
+  std::vector<testing::LiveFrame> live;
+  VPcontext* context = vpCreateContext();
+  ASSERT_NE(context, nullptr);
+  vpMakeCurrent(context);
+  vpStartTrace(path.c_str());
+  vpViewport(0, 0, 512, 512);
+  vpMatrixMode(VP_PROJECTION);
+  vpFrustum(-0.5, 0.5, -0.5, 0.5, 1, 20);
+  vpMatrixMode(VP_MODELVIEW);
+  VPuint ids[2];
+  vpGenBuffers(2, ids);
+  vpEnableClientState(VP_VERTEX_ARRAY);
+  for (int frame = 0; frame < 3; ++frame) {
+    vpLoadIdentity();
+    vpTranslatef(0, 0, -2.5f);
+    vpRotatef(15.0f * float(frame), 0, 1, 0);
+    vpBindBuffer(VP_ARRAY_BUFFER, 0);
+    vpVertexPointer(3, VP_FLOAT, 0, vertices.data());
+    vpBindBuffer(VP_ELEMENT_ARRAY_BUFFER, ids[0]);
+    if (frame == 0) {
+      vpBufferData(VP_ELEMENT_ARRAY_BUFFER, VPsizeiptr(indices.size() * 4),
+                   indices.data(), VP_STATIC_DRAW);
+    }
+    vpDrawElements(VP_TRIANGLES, VPsizei(indices.size()), VP_UNSIGNED_INT,
+                   nullptr);
+    // An offset into the buffer, and a dynamic buffer rewritten each frame.
+    vpDrawElements(VP_TRIANGLES, 30, VP_UNSIGNED_INT,
+                   reinterpret_cast<const void*>(uintptr_t(24)));
+    vpBindBuffer(VP_ELEMENT_ARRAY_BUFFER, ids[1]);
+    vpBufferData(VP_ELEMENT_ARRAY_BUFFER, 12 * 4, indices.data() + 3 * frame,
+                 VP_DYNAMIC_DRAW);
+    vpDrawElements(VP_TRIANGLES, 12, VP_UNSIGNED_INT, nullptr);
+    vpSwapBuffers();
+    ASSERT_EQ(vpGetError(), VPenum(VP_NO_ERROR)) << vpGetErrorMessage();
+    testing::LiveFrame f;
+    vpGetFrameStats(&f.stats);
+    for (VPuint i = 0; i < vpGetStatCount(); ++i) {
+      VPstatinfo info;
+      vpGetStat(i, &info);
+      f.values.push_back(info.value);
+    }
+    live.push_back(f);
+  }
+  vpStopTrace();
+  ASSERT_EQ(vpGetError(), VPenum(VP_NO_ERROR)) << vpGetErrorMessage();
+  vpDestroyContext(context);
+  EXPECT_EQ(live.back().stats.draws, 3u);
+
+  Trace trace;
+  ASSERT_TRUE(ReadTrace(path, &trace).ok());
+  ReplayResult result;
+  const Status s = ReplayTrace(trace, ReplayOptions(), &result);
+  ASSERT_TRUE(s.ok()) << s.message();
+  ASSERT_EQ(result.frames.size(), live.size());
+  for (size_t f = 0; f < live.size(); ++f) {
+    ExpectSameStats(result.frames[f].stats, live[f].stats, f);
+    ASSERT_EQ(result.frames[f].all_stats.size(), live[f].values.size());
+    for (size_t i = 0; i < live[f].values.size(); ++i) {
+      EXPECT_EQ(std::memcmp(&result.frames[f].all_stats[i].second,
+                            &live[f].values[i], sizeof(double)),
+                0)
+          << "frame " << f << " " << result.frames[f].all_stats[i].first
+          << ": replay " << result.frames[f].all_stats[i].second << ", live "
+          << live[f].values[i];
+    }
+  }
+  EXPECT_EQ(result.error_mismatches, 0u) << result.first_mismatch;
+  std::remove(path.c_str());
+}
+
+// A crafted trace: the element buffer's data names a vertex beyond the
+// client vertices recorded with the draw (whose own recorded indices are
+// consistent). Replay must not read past its copy: the API refuses the
+// draw, and replay reports the error the live run did not have.
+TEST(TraceReplayClientVerticesTest, ElementBufferBeyondTheCopyFailsTheDraw) {
+  const std::string path = testing::TempPath("client_vertices_crafted.vpt");
+  const float vertices[9] = {0, 0, -2, 0.5f, 0, -2, 0, 0.5f, -2};
+  const uint32_t indices[3] = {0x0A0B0C00u, 0x0A0B0C01u, 0x0A0B0C02u};
+  const uint32_t small[3] = {0, 1, 2};
+  VPcontext* context = vpCreateContext();
+  ASSERT_NE(context, nullptr);
+  vpMakeCurrent(context);
+  vpStartTrace(path.c_str());
+  vpMatrixMode(VP_PROJECTION);
+  vpFrustum(-1, 1, -1, 1, 1, 10);
+  VPuint id;
+  vpGenBuffers(1, &id);
+  vpBindBuffer(VP_ELEMENT_ARRAY_BUFFER, id);
+  // A marker pattern to find in the trace, then the real indices.
+  vpBufferData(VP_ELEMENT_ARRAY_BUFFER, 12, indices, VP_STATIC_DRAW);
+  vpBufferSubData(VP_ELEMENT_ARRAY_BUFFER, 0, 12, small);
+  vpEnableClientState(VP_VERTEX_ARRAY);
+  vpVertexPointer(3, VP_FLOAT, 0, vertices);
+  vpDrawElements(VP_TRIANGLES, 3, VP_UNSIGNED_INT, nullptr);
+  vpSwapBuffers();
+  ASSERT_EQ(vpGetError(), VPenum(VP_NO_ERROR)) << vpGetErrorMessage();
+  vpStopTrace();
+  vpDestroyContext(context);
+
+  std::vector<uint8_t> bytes = testing::ReadBytes(path);
+  std::remove(path.c_str());
+  // The vpBufferSubData payload holds {0, 1, 2} right after the marker
+  // block; make its last index 1000, far beyond the 3 recorded vertices.
+  const uint8_t pattern[12] = {0, 0, 0, 0, 1, 0, 0, 0, 2, 0, 0, 0};
+  size_t at = 0;
+  for (size_t i = 0; i + 12 <= bytes.size() && at == 0; ++i) {
+    if (std::memcmp(bytes.data() + i, pattern, 12) == 0) at = i;
+  }
+  ASSERT_NE(at, 0u);
+  const uint32_t far = 1000;
+  std::memcpy(bytes.data() + at + 8, &far, 4);
+  testing::FixChecksums(&bytes);
+  Trace trace;
+  const Status parsed = ParseTrace(bytes, "crafted.vpt", &trace);
+  ASSERT_TRUE(parsed.ok()) << parsed.message();
+  ReplayResult result;
+  const Status s = ReplayTrace(trace, ReplayOptions(), &result);
+  ASSERT_TRUE(s.ok()) << s.message();
+  EXPECT_EQ(result.errors, 1u);
+  EXPECT_EQ(result.error_mismatches, 1u);
+  EXPECT_NE(result.first_mismatch.find("0x0502"), std::string::npos)
+      << result.first_mismatch;
+}
+
 }  // namespace
 }  // namespace vpsim
