@@ -104,6 +104,10 @@ class Context {
   void EndFrame();
 
   const Driver& driver() const { return driver_; }
+  // vpHint(VP_FIDELITY_HINT / VP_OUTPUT_HINT): the chip's options, from the
+  // frame the next EndFrame ends.
+  void SetFidelity(Fidelity fidelity) { driver_.mutable_chip().set_fidelity(fidelity); }
+  void SetTimingOnly(bool timing_only) { driver_.mutable_chip().set_timing_only(timing_only); }
   const std::vector<FrameDraw>& last_frame_draws() const { return last_draws_; }
   VPframestats last_frame_stats() const;
 

@@ -987,6 +987,20 @@ void vpHint(VPenum target, VPenum mode) {
     t->U32(target);
     t->U32(mode);
   }
+  if (target == VP_FIDELITY_HINT) {
+    if (mode == VP_APPROXIMATE_FIDELITY) return c->SetFidelity(Fidelity::kApproximate);
+    if (mode == VP_CYCLE_FIDELITY) return c->SetFidelity(Fidelity::kCycle);
+    return Error(c, VP_INVALID_ENUM,
+                 "vpHint: VP_FIDELITY_HINT mode " + Hex(mode) +
+                     " (expected VP_APPROXIMATE_FIDELITY or VP_CYCLE_FIDELITY)");
+  }
+  if (target == VP_OUTPUT_HINT) {
+    if (mode == VP_FULL_OUTPUT) return c->SetTimingOnly(false);
+    if (mode == VP_TIMING_ONLY) return c->SetTimingOnly(true);
+    return Error(c, VP_INVALID_ENUM,
+                 "vpHint: VP_OUTPUT_HINT mode " + Hex(mode) +
+                     " (expected VP_FULL_OUTPUT or VP_TIMING_ONLY)");
+  }
   if (target != VP_PRECISION_MODE) {
     return Error(c, VP_INVALID_ENUM, "vpHint: target " + Hex(target));
   }
@@ -1091,6 +1105,13 @@ void vpGetIntegerv(VPenum pname, VPint* params) {
                                                                             : VP_VIEW_DEPENDENT);
       return;
     case VP_VERTEX_BITS: params[0] = c->precision.fixed_bits; return;
+    case VP_FIDELITY_HINT:
+      params[0] = c->driver().chip().fidelity() == Fidelity::kCycle ? VP_CYCLE_FIDELITY
+                                                                    : VP_APPROXIMATE_FIDELITY;
+      return;
+    case VP_OUTPUT_HINT:
+      params[0] = c->driver().chip().timing_only() ? VP_TIMING_ONLY : VP_FULL_OUTPUT;
+      return;
     default:
       return Error(c, VP_INVALID_ENUM, "vpGetIntegerv: pname " + Hex(pname));
   }
@@ -1173,6 +1194,11 @@ void vpReadOutputVertices(VPuint first, VPuint count, VPoutputvertex* out) {
     t.ClientPointer(out);
   }
   const FrameOutput& output = c->driver().chip().last_frame_output();
+  if (output.timing_only) {
+    return Error(c, VP_INVALID_OPERATION,
+                 "vpReadOutputVertices: the last frame ran with vpHint(VP_OUTPUT_HINT, "
+                 "VP_TIMING_ONLY): it has no output vertices");
+  }
   if (size_t(first) + size_t(count) > output.vertex_count()) {
     return Error(c, VP_INVALID_VALUE,
                  "vpReadOutputVertices: [" + std::to_string(first) + ", " +

@@ -30,9 +30,11 @@ void FrameOutput::Clear() {
   draws.clear();
 }
 
-void FrameOutput::Resize(size_t vertices) {
-  if (vertices > x.size()) {
+void FrameOutput::Resize(size_t vertices, bool positions) {
+  if (positions && vertices > x.size()) {
     for (auto* v : {&x, &y, &z, &w}) v->resize(vertices);
+  }
+  if (vertices > clipped.size()) {
     clipped.resize(vertices);
     bits.resize(vertices);
   }
@@ -48,11 +50,17 @@ Chip::Chip(const ChipConfig& config, Fidelity fidelity)
   vertex_cache_ = VertexCache(config_.vertex_cache_entries);
 }
 
+void Chip::set_timing_only(bool timing_only) {
+  requested_timing_only_ = timing_only;
+  if (!frame_started_) timing_only_ = timing_only;
+}
+
 Status Chip::Execute(const uint8_t* data, size_t size) {
   StreamDecoder decoder(data, size);
   while (!decoder.AtEnd()) {
     Packet packet;
     if (Status s = decoder.Next(&packet); !s.ok()) return s;
+    frame_started_ = true;
     switch (packet.opcode) {
       case stream::Opcode::kStreamBegin:
         CountPacket(packet, packet.payload_bytes, stats_.bus.command_bytes);
@@ -153,10 +161,13 @@ Status Chip::ExecuteVertexBlock(const Packet& packet) {
   }
   const size_t count = view.count;
   const size_t first = output_.vertex_count();
-  output_.Resize(first + count);
-  const WindowBatch out{output_.x.data() + first, output_.y.data() + first,
-                        output_.z.data() + first, output_.w.data() + first,
-                        output_.clipped.data() + first};
+  output_.Resize(first + count, !timing_only_);
+  uint8_t* const clip_flags = output_.clipped.data() + first;
+  WindowBatch out{};
+  if (!timing_only_) {
+    out = {output_.x.data() + first, output_.y.data() + first, output_.z.data() + first,
+           output_.w.data() + first, clip_flags};
+  }
   for (size_t i = 0; i < count; ++i) output_.bits[first + i] = uint8_t(view.bits);
 
   size_t clipped = 0;
@@ -172,8 +183,10 @@ Status Chip::ExecuteVertexBlock(const Packet& packet) {
     }
     TransformFloat(float_transform_, count, fx_.data(), fy_.data(), fz_.data(),
                    fcx_.data(), fcy_.data(), fcz_.data(), fcw_.data());
-    clipped = ClipDivideViewportFloat(viewport_, count, fcx_.data(), fcy_.data(),
-                                      fcz_.data(), fcw_.data(), out);
+    clipped = timing_only_ ? ClipTestFloat(count, fcx_.data(), fcy_.data(), fcz_.data(),
+                                           fcw_.data(), clip_flags)
+                           : ClipDivideViewportFloat(viewport_, count, fcx_.data(), fcy_.data(),
+                                                     fcz_.data(), fcw_.data(), out);
     data_bits += 96 * uint64_t(count);
   } else {
     if (qx_.size() < count) {
@@ -191,7 +204,8 @@ Status Chip::ExecuteVertexBlock(const Packet& packet) {
         TransformFixed(t, count, qx_.data(), qy_.data(), qz_.data(), clip);
     VPSIM_CHECK_MSG(FitsSigned(largest, kClipRawBits),
                     "transform output overflowed kClipRawBits");
-    clipped = ClipDivideViewportFixed(t, viewport_, count, clip, out);
+    clipped = timing_only_ ? ClipTestFixed(t, count, clip, clip_flags)
+                           : ClipDivideViewportFixed(t, viewport_, count, clip, out);
     data_bits += 3 * uint64_t(view.bits) * count;
   }
 
@@ -587,8 +601,11 @@ void Chip::EndFrame() {
   }
   std::swap(last_work_, work_);
   work_.clear();
+  output_.timing_only = timing_only_;
   std::swap(last_output_, output_);
   output_.Clear();
+  timing_only_ = requested_timing_only_;
+  frame_started_ = false;
   draw_first_vertex_ = 0;
   draw_first_index_ = 0;
   draw_first_item_ = 0;

@@ -68,8 +68,12 @@ struct FrameOutput {
   std::vector<uint8_t> bits;       // vertex bits it was sent with, 0 = float32
   std::vector<uint32_t> indices;   // relative to the draw's first vertex
   std::vector<DrawRecord> draws;
+  // The frame ran timing-only (Chip::set_timing_only): clipped, bits,
+  // indices and draws are the frame's, x, y, z and w were not written.
+  bool timing_only = false;
   void Clear();
-  void Resize(size_t vertices);
+  // positions = false: grows only clipped and bits (a timing-only frame).
+  void Resize(size_t vertices, bool positions = true);
   size_t vertex_count() const { return count_; }
 
  private:
@@ -105,6 +109,16 @@ class Chip {
   // Applies at the next kEndFrame: a frame is timed with the fidelity set
   // when it ends (the work is recorded either way).
   void set_fidelity(Fidelity fidelity) { fidelity_ = fidelity; }
+  // A run that asks only for cycles and bytes. Timing depends on bit widths,
+  // counts, indices and which vertices are clipped, so a timing-only frame
+  // still unpacks, transforms (bit-exactly, as always) and clip-tests every
+  // vertex with the same exact integer test (ClipTestFixed, the code the
+  // full stage runs), but skips the divide and viewport and does not store
+  // window coordinates (FrameOutput::timing_only). Every statistic is the
+  // same bit for bit as the full run's. Applies from the next frame: the one
+  // after the next kEndFrame, or the first one.
+  void set_timing_only(bool timing_only);
+  bool timing_only() const { return requested_timing_only_; }
   // The last completed frame's timing work, in stream order (empty before
   // the first frame).
   const std::vector<FrameWorkItem>& last_frame_work() const { return last_work_; }
@@ -136,6 +150,9 @@ class Chip {
 
   ChipConfig config_;
   Fidelity fidelity_ = Fidelity::kApproximate;
+  bool timing_only_ = false;            // of the frame in progress
+  bool requested_timing_only_ = false;  // from the next frame
+  bool frame_started_ = false;
   ChipStats stats_;
   std::vector<FrameWorkItem> work_;
   std::vector<FrameWorkItem> last_work_;

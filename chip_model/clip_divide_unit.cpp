@@ -33,6 +33,27 @@ inline bool WithinW(int64_t v, int v_shift, int64_t w, int w_shift) {
   return a <= b;
 }
 
+// The clip test on the integer clip coordinates, shared by the full stage
+// and the timing-only one so that both decide every vertex alike: inside iff
+// W > 0 and |C_i| 2^e_i <= C_w 2^e_w for x, y, z, shifts made non-negative.
+struct FixedClipTest {
+  explicit FixedClipTest(const FixedTransform& t)
+      : dx(t.exponent[0] - t.exponent[3]),
+        dy(t.exponent[1] - t.exponent[3]),
+        dz(t.exponent[2] - t.exponent[3]) {}
+  static bool Within(int64_t c, int d, int64_t w) {
+    return d >= 0 ? WithinW(c, d, w, 0) : WithinW(c, 0, w, -d);
+  }
+  bool Inside(int64_t x, int64_t y, int64_t z, int64_t w) const {
+    return w > 0 && Within(x, dx, w) && Within(y, dy, w) && Within(z, dz, w);
+  }
+  int dx, dy, dz;
+};
+
+inline bool InsideFloat(float x, float y, float z, float w) {
+  return w > 0 && -w <= x && x <= w && -w <= y && y <= w && -w <= z && z <= w;
+}
+
 // round(n * 2^d / w), ties away from zero, for w > 0, |n| < 2^62 and
 // |n 2^d / w| < 2^52.
 // The divider is modelled as exact. A double quotient gives an estimate that
@@ -91,12 +112,8 @@ size_t ClipDivideViewportFixed(const FixedTransform& t, const Viewport& vp,
       std::llround((vp.depth_far + vp.depth_near) * 0.5 * depth_one);
 
   const int ew = t.exponent[3];
-  const int dx = t.exponent[0] - ew, dy = t.exponent[1] - ew,
-            dz = t.exponent[2] - ew;
-  // Exact containment: |C_i| 2^e_i <= C_w 2^e_w, shifts made non-negative.
-  auto inside = [&](int64_t c, int d, int64_t w) {
-    return d >= 0 ? WithinW(c, d, w, 0) : WithinW(c, 0, w, -d);
-  };
+  const FixedClipTest test(t);
+  const int dx = test.dx, dy = test.dy, dz = test.dz;
   const double window_lsb = std::ldexp(1.0, -g);
   const double pow2_dx = std::ldexp(1.0, dx), pow2_dy = std::ldexp(1.0, dy),
                pow2_dz = std::ldexp(1.0, dz);
@@ -106,8 +123,7 @@ size_t ClipDivideViewportFixed(const FixedTransform& t, const Viewport& vp,
   for (size_t i = 0; i < count; ++i) {
     const int64_t w = clip.w[i];
     out.w[i] = double(w) * w_scale;
-    const bool in = w > 0 && inside(clip.x[i], dx, w) &&
-                    inside(clip.y[i], dy, w) && inside(clip.z[i], dz, w);
+    const bool in = test.Inside(clip.x[i], clip.y[i], clip.z[i], w);
     if (!in) {
       out.x[i] = out.y[i] = out.z[i] = 0.0;
       out.clipped[i] = 1;
@@ -140,8 +156,7 @@ size_t ClipDivideViewportFloat(const Viewport& vp, size_t count, const float* cx
   for (size_t i = 0; i < count; ++i) {
     const float w = cw[i];
     out.w[i] = w;
-    const bool in = w > 0 && -w <= cx[i] && cx[i] <= w && -w <= cy[i] &&
-                    cy[i] <= w && -w <= cz[i] && cz[i] <= w;
+    const bool in = InsideFloat(cx[i], cy[i], cz[i], w);
     if (!in) {
       out.x[i] = out.y[i] = out.z[i] = 0.0;
       out.clipped[i] = 1;
@@ -155,6 +170,27 @@ size_t ClipDivideViewportFloat(const Viewport& vp, size_t count, const float* cx
     out.z[i] = (cz[i] * inv_w) * sz + tz;
   }
   return clipped;
+}
+
+size_t ClipTestFixed(const FixedTransform& t, size_t count, const FixedClipBatch& clip,
+                     uint8_t* clipped) {
+  const FixedClipTest test(t);
+  size_t n = 0;
+  for (size_t i = 0; i < count; ++i) {
+    clipped[i] = test.Inside(clip.x[i], clip.y[i], clip.z[i], clip.w[i]) ? 0 : 1;
+    n += clipped[i];
+  }
+  return n;
+}
+
+size_t ClipTestFloat(size_t count, const float* cx, const float* cy, const float* cz,
+                     const float* cw, uint8_t* clipped) {
+  size_t n = 0;
+  for (size_t i = 0; i < count; ++i) {
+    clipped[i] = InsideFloat(cx[i], cy[i], cz[i], cw[i]) ? 0 : 1;
+    n += clipped[i];
+  }
+  return n;
 }
 
 }  // namespace vpsim

@@ -56,6 +56,15 @@ size_t ClipDivideViewportFloat(const Viewport& vp, size_t count, const float* cx
                                const float* cy, const float* cz, const float* cw,
                                const WindowBatch& out);
 
+// The clip test alone, for a run that asks only for cycles and bytes
+// (Chip::set_timing_only): the same exact decision as the functions above
+// (the same code), without the divide and viewport. clipped[i] = 1 outside
+// the view volume; returns how many.
+size_t ClipTestFixed(const FixedTransform& t, size_t count, const FixedClipBatch& clip,
+                     uint8_t* clipped);
+size_t ClipTestFloat(size_t count, const float* cx, const float* cy, const float* cz,
+                     const float* cw, uint8_t* clipped);
+
 }  // namespace vpsim
 
 #endif  // VPSIM_CHIP_MODEL_CLIP_DIVIDE_UNIT_H_

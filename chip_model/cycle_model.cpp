@@ -93,7 +93,6 @@ class Simulator {
   bool LightingDrained() const {
     return to_light_.size() == 0 && to_light_.reserved() == 0;
   }
-  void SkipUnlit(Cursor& c) const;
   Activity StepDivide();
   Activity StepOutput();
   void StartBusPacket(size_t item);
@@ -137,8 +136,17 @@ class Simulator {
   size_t fetch_packets_left_ = 0;
 
   VertexFifo to_transform_, to_light_, to_divide_, to_output_;
-  Cursor transform_, light_, divide_, output_;
+  Cursor transform_, divide_, output_;
   bool transform_to_light_ = false;  // where the transform's slot is held
+  // Per entry of to_light_, in the same order: its batch and lighting cost
+  // (0 for an unlit vertex passing through).
+  struct LightTicket {
+    size_t item;
+    uint64_t cost;
+  };
+  std::deque<LightTicket> light_tickets_;
+  bool light_reserved_ = false;
+  uint64_t light_remaining_ = 0;
   uint64_t transform_latency_ = 0, divide_latency_ = 0, lighting_latency_ = 0;
   uint64_t divide_cost_ = 0, divide_capacity_ = 0;
   uint64_t vertices_out_ = 0;
@@ -221,7 +229,6 @@ Simulator::Simulator(const ChipConfig& config, std::span<const FrameWorkItem> wo
   item_busy_.assign(items_.size(), {});
   StartBusPacket(0);
   SkipEmpty(transform_);
-  SkipUnlit(light_);
   SkipEmpty(divide_);
   SkipEmpty(output_);
 }
@@ -246,15 +253,6 @@ void Simulator::Release(size_t item, uint64_t upto) {
 
 void Simulator::SkipEmpty(Cursor& c) const {
   while (c.item < items_.size() && c.vertex == items_[c.item].vertices) {
-    ++c.item;
-    c.vertex = 0;
-  }
-}
-
-// The lighting unit sees only the vertices of lit batches.
-void Simulator::SkipUnlit(Cursor& c) const {
-  while (c.item < items_.size() &&
-         (!items_[c.item].lit || c.vertex == items_[c.item].vertices)) {
     ++c.item;
     c.vertex = 0;
   }
@@ -427,10 +425,10 @@ Activity Simulator::StepTransform() {
   while (capacity > 0) {
     if (!to_transform_.FrontReady(now_)) break;
     if (!c.reserved) {
-      // A lit batch's vertices go to the lighting unit; an unlit batch's
-      // bypass it, once the lit vertices ahead of them have left it (the
-      // order of vertices never changes).
-      const bool to_light = items_[c.item].lit;
+      // A lit batch's vertices go to the lighting unit. An unlit batch's
+      // bypass it when it is empty, else pass through it behind the lit
+      // ones (the order of vertices never changes).
+      const bool to_light = items_[c.item].lit || !LightingDrained();
       VertexFifo& next = to_light ? to_light_ : to_divide_;
       if (!next.CanReserve() || (!to_light && !LightingDrained())) {
         blocked = Activity::kStalled;
@@ -447,7 +445,14 @@ Activity Simulator::StepTransform() {
     worked = true;
     if (c.remaining > 0) break;
     to_transform_.Pop();
-    (transform_to_light_ ? to_light_ : to_divide_).Push(now_ + transform_latency_);
+    if (transform_to_light_) {
+      const Item& it = items_[c.item];
+      to_light_.Push(now_ + transform_latency_);
+      light_tickets_.push_back(
+          {c.item, it.lit && c.vertex < it.lit_vertices ? it.lighting_cost : 0});
+    } else {
+      to_divide_.Push(now_ + transform_latency_);
+    }
     c.reserved = false;
     ++c.vertex;
     if (c.vertex == items_[c.item].vertices) {
@@ -459,40 +464,42 @@ Activity Simulator::StepTransform() {
   return Classify(worked, blocked);
 }
 
+// Lighting takes its work from the tickets: a batch's lit vertices cost
+// lighting_cost units of its lighting_capacity per cycle; a vertex of cost 0
+// passes in a cycle. As elsewhere, a cycle's work never spans two batches.
 Activity Simulator::StepLighting() {
-  Cursor& c = light_;
-  if (c.item >= items_.size()) return Activity::kIdle;
-  const size_t item = c.item;
-  const Item& it = items_[item];
-  uint64_t capacity = it.lighting_capacity;
+  size_t item = items_.size();
+  uint64_t capacity = 0;
   bool worked = false;
   Activity blocked = Activity::kIdle;
-  while (capacity > 0) {
-    if (!to_light_.FrontReady(now_)) break;
-    if (!c.reserved) {
+  while (to_light_.FrontReady(now_)) {
+    const LightTicket ticket = light_tickets_.front();
+    if (item == items_.size()) {
+      item = ticket.item;
+      capacity = items_[item].lighting_capacity;
+    } else if (ticket.item != item) {
+      break;
+    }
+    if (!light_reserved_) {
+      if (ticket.cost > 0 && capacity == 0) break;
       if (!to_divide_.CanReserve()) {
         blocked = Activity::kStalled;
         break;
       }
       to_divide_.Reserve();
-      c.reserved = true;
-      c.remaining = c.vertex < it.lit_vertices ? it.lighting_cost : 0;
+      light_reserved_ = true;
+      light_remaining_ = ticket.cost;
     }
-    const bool lit = c.remaining > 0;
-    const uint64_t pay = std::min(capacity, c.remaining);
-    c.remaining -= pay;
+    const bool lit = light_remaining_ > 0;
+    const uint64_t pay = std::min(capacity, light_remaining_);
+    light_remaining_ -= pay;
     capacity -= pay;
     worked |= pay > 0;
-    if (c.remaining > 0) break;
+    if (light_remaining_ > 0) break;
     to_light_.Pop();
-    // An unlit vertex of a lit batch passes through without cost.
+    light_tickets_.pop_front();
     to_divide_.Push(now_ + (lit ? lighting_latency_ : 1));
-    c.reserved = false;
-    ++c.vertex;
-    if (c.vertex == it.vertices) {
-      SkipUnlit(c);
-      break;
-    }
+    light_reserved_ = false;
   }
   if (worked) work_item_[kLighting] = item;
   return Classify(worked, blocked);

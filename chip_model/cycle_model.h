@@ -31,10 +31,10 @@
 //   batch's lighting_issues per cycle, spread evenly over its first
 //   lit_vertices vertices (the rest pass without cost, 1 cycle); result
 //   latency lighting_latency_cycles. A batch without lighting work bypasses
-//   the unit (no cycle, no latency: an unlit frame times exactly as it did
-//   before the unit existed), but only once the lit vertices ahead of it
-//   have left the unit, so that vertices stay in order; until then the
-//   transform stalls.
+//   the unit when the unit is empty (no cycle, no latency: an unlit frame
+//   times exactly as it did before the unit existed); behind lit vertices
+//   still in the unit its vertices pass through it instead, 1 cycle each,
+//   so that vertices stay in order.
 // - Clip/divide: one reciprocal and three MACs per vertex inside the view
 //   volume on 32-bit lanes, sharing one issue port (reciprocal_issues and
 //   simd_mac_issues per cycle); clipped vertices pass without cost; result

@@ -34,8 +34,9 @@ inline Status ParseFidelity(const std::string& text, Fidelity* fidelity) {
 
 // The fidelity a Chip gets when its creator does not choose one (the driver
 // and the API create chips from a ChipConfig alone). Process-wide; set it
-// before creating the context. A bridge until the API can pass a fidelity to
-// the driver: prefer Chip's constructor argument or set_fidelity().
+// before creating the context. Prefer what is per chip: Chip's constructor
+// argument or set_fidelity(), and through the API, per context,
+// vpHint(VP_FIDELITY_HINT, VP_APPROXIMATE_FIDELITY | VP_CYCLE_FIDELITY).
 inline std::atomic<Fidelity>& DefaultFidelityStorage() {
   static std::atomic<Fidelity> fidelity{Fidelity::kApproximate};
   return fidelity;

@@ -128,6 +128,9 @@ class Driver {
   Status EndFrame();
 
   const Chip& chip() const { return *chip_; }
+  // For the chip's simulation options (fidelity, timing-only), which change
+  // no byte the driver sends.
+  Chip& mutable_chip() { return *chip_; }
   // Driver and chip statistics of the last completed frame.
   const std::vector<StatValue>& last_frame_stats() const { return last_stats_; }
   // The planner's answer for the last draw.

@@ -31,6 +31,7 @@ class JsonWriter {
   void Value(const std::string& v) { Separate(); String(v); }
   void Value(const char* v) { Value(std::string(v)); }
   void Value(uint64_t v) { Separate(); out_ << v; }
+  void Value(bool v) { Separate(); out_ << (v ? "true" : "false"); }
   void Value(double v) {
     Separate();
     if (!std::isfinite(v)) {

@@ -157,6 +157,10 @@ options:
                        default) or cycle (cycle-stepped reference with FIFOs,
                        stalls and bus bursts; also prints the approximate
                        model's cycles and the difference)
+  --timing-only        only cycles and bytes: the chip clip-tests exactly but
+                       skips divide, viewport and output storage, and the run
+                       skips the reference comparison (max_px and viol are 0);
+                       every statistic is the same as without it
   --quiet              no per-frame lines
   --help               this text
 )";
@@ -174,6 +178,10 @@ Status ParseRunOptions(int argc, const char* const* argv, RunOptions* options,
     }
     if (flag == "--quiet") {
       o.quiet = true;
+      continue;
+    }
+    if (flag == "--timing-only") {
+      o.timing_only = true;
       continue;
     }
     if (i + 1 >= argc) return Status::Error("vpsim run: " + flag + " needs a value");
@@ -246,15 +254,12 @@ Status Run(const RunOptions& options, RunResult* result) {
     return Status::Error("vpsim run: --" + s.message());
   }
   const bool cycle = fidelity == Fidelity::kCycle;
-  // The API creates its chip with the process default fidelity (it has no
-  // fidelity argument yet); restore the default once the chip exists.
-  const Fidelity previous_fidelity = DefaultFidelity();
-  SetDefaultFidelity(fidelity);
   char error[1024] = "";
   VPcontext* context = vpCreateContextFromConfig(config_path.c_str(), error, sizeof error);
-  SetDefaultFidelity(previous_fidelity);
   if (context == nullptr) return Status::Error(error);
   vpMakeCurrent(context);
+  vpHint(VP_FIDELITY_HINT, cycle ? VP_CYCLE_FIDELITY : VP_APPROXIMATE_FIDELITY);
+  vpHint(VP_OUTPUT_HINT, options.timing_only ? VP_TIMING_ONLY : VP_FULL_OUTPUT);
 
   result->mesh = mesh_path;
   result->vertices = mesh.vertex_count();
@@ -371,6 +376,9 @@ Status Run(const RunOptions& options, RunResult* result) {
         }
       }
     }
+    if (options.timing_only) {
+      fr.error = analysis::ScreenError();
+    } else {
     reference.Transform(mesh.positions.data(), mesh.vertex_count(), &ref_out);
     const VPuint n = vpGetOutputVertexCount();
     chip_out.resize(n);
@@ -384,6 +392,7 @@ Status Run(const RunOptions& options, RunResult* result) {
     fr.error = analysis::CompareScreen(ref_out, chip_aligned.data(), chip_aligned.size(),
                                        options.width, options.height, 0.0, 1.0,
                                        options.tolerance_px);
+    }
     const VPframestats& s = fr.stats;
     if (!options.quiet) {
       std::printf("%5d %10llu %10llu %6.3f %6.3f %6.2f %10llu %10llu %7.3f %9.4f %6llu",
@@ -413,7 +422,7 @@ Status Run(const RunOptions& options, RunResult* result) {
           << fr.error.over_tolerance << ',' << fr.error.object_rms << ','
           << fr.error.object_max << ',' << fr.error.max_depth_error << '\n';
     }
-    if (write && frame == options.dump_frame) {
+    if (write && frame == options.dump_frame && !options.timing_only) {
       std::ofstream vertices(options.out_dir + "/frame_" + std::to_string(frame) +
                              "_vertices.csv");
       vertices << "index,chip_x,chip_y,chip_z,ref_x,ref_y,ref_z,error_px,clipped\n";
@@ -455,6 +464,7 @@ Status Run(const RunOptions& options, RunResult* result) {
     json.Field("tolerance_px", options.tolerance_px);
     json.Field("mode", options.mode);
     json.Field("fidelity", options.fidelity);
+    json.Field("timing_only", options.timing_only);
     json.Key("frames");
     json.BeginArray();
     for (const FrameResult& fr : result->frames) {

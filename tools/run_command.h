@@ -35,6 +35,10 @@ struct RunOptions {
   // reference). In cycle mode the frame's cycle statistics are the cycle
   // model's and each frame also reports the approximate model's cycles.
   std::string fidelity = "approximate";
+  // Only cycles and bytes: the chip skips divide, viewport and output
+  // storage (vpHint(VP_OUTPUT_HINT, VP_TIMING_ONLY)) and the run skips the
+  // reference comparison; the statistics are the same bit for bit.
+  bool timing_only = false;
 };
 
 struct FrameResult {

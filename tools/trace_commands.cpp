@@ -109,7 +109,9 @@ options:
                      (default geforce2), whatever the trace was recorded on
   --mode MODE        uniform or float32: override the precision mode the
                      trace sets (default: as recorded)
-  --fidelity F       timing model: approximate (the default) or cycle
+  --fidelity F       timing model: approximate or cycle, replacing the
+                     trace's vpHint(VP_FIDELITY_HINT) calls (default: as
+                     recorded; approximate until the trace hints)
   --out DIR          output folder for frames.csv and frames.json
                      (default vpsim-out; "" writes nothing)
   --quiet            no per-frame lines
@@ -181,14 +183,8 @@ Status ReplayCommand(const ReplayCommandOptions& options,
     return s;
   }
   replay.mode = options.mode;
-  Fidelity fidelity = Fidelity::kApproximate;
-  if (Status s = ParseFidelity(options.fidelity, &fidelity); !s.ok()) return s;
-  // The API builds its chip with the process default fidelity (as in
-  // `vpsim run`); the default is restored once the replay is done.
-  const Fidelity previous_fidelity = DefaultFidelity();
-  SetDefaultFidelity(fidelity);
+  replay.fidelity = options.fidelity;
   const Status replayed = ReplayTrace(trace, replay, result);
-  SetDefaultFidelity(previous_fidelity);
   if (!replayed.ok()) return replayed;
 
   if (!options.quiet) {
@@ -198,7 +194,7 @@ Status ReplayCommand(const ReplayCommandOptions& options,
         "fidelity %s%s%s\n",
         options.trace_path.c_str(), trace.calls.size(),
         (unsigned long long)trace.frames, trace.chip_name.c_str(),
-        chip_name.c_str(), ToString(fidelity),
+        chip_name.c_str(), options.fidelity.empty() ? "as recorded" : options.fidelity.c_str(),
         options.mode.empty() ? "" : ", mode ", options.mode.c_str());
     std::printf("%5s %10s %10s %6s %6s %6s %10s %10s %7s\n", "frame",
                 "bytes_f32", "bytes_fix", "ratio", "lanes", "bits",
@@ -246,7 +242,7 @@ Status ReplayCommand(const ReplayCommandOptions& options,
   json.Field("trace", options.trace_path);
   json.Field("recorded_chip", trace.chip_name);
   json.Field("chip", chip_name);
-  json.Field("fidelity", options.fidelity);
+  json.Field("fidelity", options.fidelity.empty() ? "as recorded" : options.fidelity);
   json.Field("mode",
              options.mode.empty() ? std::string("as recorded") : options.mode);
   json.Field("calls", uint64_t(trace.calls.size()));

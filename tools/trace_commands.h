@@ -32,7 +32,9 @@ struct ReplayCommandOptions {
   std::string trace_path;
   std::string chip = "geforce2";         // shipped name or a .cfg path
   std::string mode;                      // "" as recorded, uniform or float32
-  std::string fidelity = "approximate";  // timing model: approximate | cycle
+  // Timing model: approximate | cycle; "" as the trace's vpHint calls say
+  // (approximate until one does).
+  std::string fidelity;
   std::string out_dir = "vpsim-out";     // empty: write nothing
   bool quiet = false;
 };

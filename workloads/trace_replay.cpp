@@ -76,6 +76,15 @@ Status ReplayTrace(const Trace& trace, const ReplayOptions& options,
     return Status::Error("replay: mode " + options.mode +
                          ": expected uniform or float32");
   }
+  VPenum fidelity = 0;
+  if (options.fidelity == "approximate") {
+    fidelity = VP_APPROXIMATE_FIDELITY;
+  } else if (options.fidelity == "cycle") {
+    fidelity = VP_CYCLE_FIDELITY;
+  } else if (!options.fidelity.empty()) {
+    return Status::Error("replay: fidelity " + options.fidelity +
+                         ": expected approximate or cycle");
+  }
   char error[1024] = "";
   VPcontext* context =
       options.chip_config_path.empty()
@@ -93,6 +102,7 @@ Status ReplayTrace(const Trace& trace, const ReplayOptions& options,
   vpMakeCurrent(context);
   *result = ReplayResult();
   if (mode != 0) vpHint(VP_PRECISION_MODE, mode);
+  if (fidelity != 0) vpHint(VP_FIDELITY_HINT, fidelity);
 
   VPint int_scratch[16];
   VPdouble double_scratch[16];
@@ -302,6 +312,7 @@ Status ReplayTrace(const Trace& trace, const ReplayOptions& options,
             (m == VP_FLOAT32 || m == VP_UNIFORM_FIXED)) {
           m = mode;
         }
+        if (fidelity != 0 && c.U32(0) == VP_FIDELITY_HINT) m = fidelity;
         vpHint(c.U32(0), m);
         break;
       }

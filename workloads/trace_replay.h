@@ -32,6 +32,10 @@ namespace vpsim {
 struct ReplayOptions {
   std::string chip_config_path;  // a .cfg file; empty: the built-in chip
   std::string mode;              // "" as recorded, or "uniform" | "float32"
+  // "" as recorded (vpHint(VP_FIDELITY_HINT) calls are replayed; the
+  // approximate model until one is), or "approximate" | "cycle", which
+  // replaces every recorded fidelity hint.
+  std::string fidelity;
 };
 
 struct ReplayFrame {

@@ -65,6 +65,15 @@ FrameWorkItem Block(int bits, uint64_t vertices, uint64_t divided) {
   return item;
 }
 
+// The same block with lighting work: `issues` lighting issues over its first
+// `lit` vertices (as the lighting unit of issue 4 will record them).
+FrameWorkItem LitBlock(int bits, uint64_t vertices, uint64_t divided, uint64_t lit,
+                       uint64_t issues) {
+  FrameWorkItem item = Block(bits, vertices, divided);
+  item.work.lit_vertices = item.baseline.lit_vertices = lit;
+  item.work.lighting_issues = item.baseline.lighting_issues = issues;
+  return item;
+}
 
 FrameWorkItem StatePacket(uint64_t payload_bytes, FrameWorkItem::Kind kind =
                                                       FrameWorkItem::Kind::kPacket) {
@@ -76,16 +85,21 @@ FrameWorkItem StatePacket(uint64_t payload_bytes, FrameWorkItem::Kind kind =
   return item;
 }
 
-// `blocks` full batches of one draw, framed like a driver frame.
+// `blocks` full batches of one draw, framed like a driver frame; each with
+// `lighting_issues_per_vertex` lighting issues per vertex (0: unlit).
 std::vector<FrameWorkItem> Stream(int bits, int blocks, uint64_t per_block,
-                                  double divided_fraction = 1.0) {
+                                  double divided_fraction = 1.0,
+                                  double lighting_issues_per_vertex = 0) {
   std::vector<FrameWorkItem> items;
   items.push_back(StatePacket(8));    // stream begin
   items.push_back(StatePacket(128));  // transform
   items.push_back(StatePacket(48));   // viewport
   for (int b = 0; b < blocks; ++b) {
-    items.push_back(Block(bits, per_block,
-                          uint64_t(std::llround(divided_fraction * double(per_block)))));
+    const uint64_t divided = uint64_t(std::llround(divided_fraction * double(per_block)));
+    const uint64_t issues =
+        uint64_t(std::llround(lighting_issues_per_vertex * double(per_block)));
+    items.push_back(issues > 0 ? LitBlock(bits, per_block, divided, per_block, issues)
+                               : Block(bits, per_block, divided));
   }
   items.push_back(StatePacket(8, FrameWorkItem::Kind::kDraw));
   items.push_back(StatePacket(0));  // end frame
@@ -300,6 +314,7 @@ struct SteadyCase {
   double mb_per_s;
   int simd_width_bits;
   Stage bottleneck;
+  double lighting_issues_per_vertex = 0;
 };
 
 class SteadyStateAgreement : public testing::TestWithParam<SteadyCase> {};
@@ -316,7 +331,8 @@ TEST_P(SteadyStateAgreement, WithinOnePercent) {
   c.bus_megabytes_per_second = k.mb_per_s;
   c.simd_width_bits = k.simd_width_bits;
   Valid(c);
-  const std::vector<FrameWorkItem> items = Stream(k.bits, 100, 256);
+  const std::vector<FrameWorkItem> items =
+      Stream(k.bits, 100, 256, 1.0, k.lighting_issues_per_vertex);
   const FrameTiming approximate = TimeFrameApproximate(c, items);
   const CycleTiming cycle = RunCycleModel(c, items);
   EXPECT_EQ(approximate.bottleneck(), k.bottleneck);
@@ -340,7 +356,14 @@ INSTANTIATE_TEST_SUITE_P(
                     SteadyCase{"transform_float32", 0, 4000, 128, Stage::kTransform},
                     SteadyCase{"bus_pci_12bit", 12, 133, 128, Stage::kBus},
                     SteadyCase{"output_8bit_wide", 8, 4000, 256, Stage::kOutput},
-                    SteadyCase{"divide_4bit", 4, 4000, 128, Stage::kDivide}),
+                    SteadyCase{"divide_4bit", 4, 4000, 128, Stage::kDivide},
+                    // Lighting work (synthetic: the lighting unit of issue 4
+                    // will fill these fields): bound by it at 6 issues per
+                    // vertex, still by the transform at 1.
+                    SteadyCase{"lighting_bound_16bit", 16, 1066, 128, Stage::kLighting, 6.0},
+                    SteadyCase{"lit_transform_bound_16bit", 16, 1066, 128, Stage::kTransform,
+                               1.0},
+                    SteadyCase{"lit_bus_pci_12bit", 12, 133, 128, Stage::kBus, 2.5}),
     [](const testing::TestParamInfo<SteadyCase>& p) {
       return std::string(p.param.name);
     });
@@ -372,6 +395,108 @@ TEST(CycleModel, WhereTheModelsDiffer) {
                               starved.timing.frame_cycles),
             -10.0);
   EXPECT_GT(starved.stalled_cycles[int(Stage::kBus)], 0u);
+}
+
+// ---------------------------------------------------------- lighting --
+
+TEST(CycleModelLighting, UnlitFramesDoNotSeeTheLightingUnit) {
+  // Without lighting work the lighting keys change nothing, in either model,
+  // and the lighting stage idles every cycle.
+  const std::vector<FrameWorkItem> items = Stream(10, 5, 200, 0.75);
+  ChipConfig slow;
+  slow.lighting_issues_per_cycle = 1;
+  slow.lighting_latency_cycles = 1000;
+  ChipConfig fast;
+  fast.lighting_issues_per_cycle = 64;
+  fast.lighting_latency_cycles = 1;
+  const CycleTiming a = RunCycleModel(Valid(slow), items);
+  const CycleTiming b = RunCycleModel(Valid(fast), items);
+  EXPECT_EQ(a.timing.frame_cycles, b.timing.frame_cycles);
+  EXPECT_EQ(a.timing.fill_cycles, b.timing.fill_cycles);
+  for (int s = 0; s < kStageCount; ++s) {
+    EXPECT_EQ(a.timing.stage_busy_cycles[s], b.timing.stage_busy_cycles[s]);
+    EXPECT_EQ(a.stalled_cycles[s], b.stalled_cycles[s]);
+  }
+  EXPECT_EQ(a.timing.stage_busy_cycles[int(Stage::kLighting)], 0u);
+  EXPECT_EQ(a.stalled_cycles[int(Stage::kLighting)], 0u);
+  EXPECT_EQ(a.idle_cycles[int(Stage::kLighting)], a.timing.frame_cycles);
+  EXPECT_EQ(TimeFrameApproximate(slow, items).frame_cycles,
+            TimeFrameApproximate(fast, items).frame_cycles);
+}
+
+TEST(CycleModelLighting, LatencyAndIssuesAddExactlyTheirCycles) {
+  // One lit vertex: it leaves the lighting unit lighting_latency_cycles
+  // after its last issue; k issues at one per cycle take k - 1 more cycles.
+  const ChipConfig c = FastBus();
+  const uint64_t unlit = RunCycleModel(c, std::vector<FrameWorkItem>{Block(16, 1, 1)}).timing.frame_cycles;
+  for (uint64_t issues : {1u, 3u}) {
+    SCOPED_TRACE(issues);
+    const std::vector<FrameWorkItem> lit = {LitBlock(16, 1, 1, 1, issues)};
+    const CycleTiming t = RunCycleModel(c, lit);
+    EXPECT_EQ(t.timing.frame_cycles,
+              unlit + uint64_t(c.lighting_latency_cycles) + issues - 1);
+    EXPECT_EQ(t.timing.stage_busy_cycles[int(Stage::kLighting)], issues);
+    ChipConfig later = c;
+    later.lighting_latency_cycles += 1;  // N and N + 1 cycles of latency
+    EXPECT_EQ(RunCycleModel(Valid(later), lit).timing.frame_cycles, t.timing.frame_cycles + 1);
+  }
+  // The approximate model pays the latency in the fill of a lit draw only.
+  std::vector<FrameWorkItem> draw = {LitBlock(16, 8, 8, 8, 4),
+                                     StatePacket(8, FrameWorkItem::Kind::kDraw)};
+  EXPECT_EQ(TimeFrameApproximate(c, draw).fill_cycles, DrawFillLatency(c, true));
+  EXPECT_EQ(DrawFillLatency(c, true), DrawFillLatency(c) + uint64_t(c.lighting_latency_cycles));
+  draw[0] = Block(16, 8, 8);
+  EXPECT_EQ(TimeFrameApproximate(c, draw).fill_cycles, DrawFillLatency(c));
+}
+
+TEST(CycleModelLighting, StallsExactlyWhenItsOutputFifoIsFull) {
+  // 16 lit vertices, one lighting issue each at 16 per cycle, 100 cycles of
+  // latency: the lighting unit starts all 16 before the first leaves, so the
+  // FIFO to the divider must hold 16 (and the transform's, as in
+  // TransformStallsExactlyWhenItsOutputFifoIsFull, 16 too).
+  const std::vector<FrameWorkItem> items = {LitBlock(4, 16, 16, 16, 16)};
+  ChipConfig c = FastBus();
+  c.lighting_issues_per_cycle = 16;
+  c.lighting_latency_cycles = 100;
+  c.fifo_depth_vertices = 16;
+  const CycleTiming fits = RunCycleModel(Valid(c), items);
+  EXPECT_EQ(fits.stalled_cycles[int(Stage::kLighting)], 0u);
+  c.fifo_depth_vertices = 15;
+  const CycleTiming full = RunCycleModel(Valid(c), items);
+  EXPECT_GT(full.stalled_cycles[int(Stage::kLighting)], 0u);
+  EXPECT_GT(full.timing.frame_cycles, fits.timing.frame_cycles);
+  EXPECT_EQ(full.vertices_out, 16u);
+}
+
+TEST(CycleModelLighting, PartlyLitBatchesAndAlternatingLitUnlitStreams) {
+  // A batch whose last vertices are unlit: they pass the unit without cost.
+  const ChipConfig c;
+  const CycleTiming part = RunCycleModel(c, std::vector<FrameWorkItem>{LitBlock(16, 10, 10, 4, 40)});
+  EXPECT_EQ(part.vertices_out, 10u);
+  EXPECT_EQ(part.timing.stage_busy_cycles[int(Stage::kLighting)], 40u);
+  // Lit and unlit batches alternating (lighting-bound, then transform-bound):
+  // the unlit ones wait for the lit ones to leave the unit, and the
+  // approximate model charges each batch's slowest stage in full, while the
+  // cycle model overlaps the transform of one batch with the lighting of the
+  // one before. Both name lighting the bottleneck; the frame cycles part
+  // (as WhereTheModelsDiffer), by less than the whole transform time.
+  std::vector<FrameWorkItem> mixed = Stream(16, 0, 0);
+  mixed.erase(mixed.end() - 2, mixed.end());
+  for (int i = 0; i < 40; ++i) {
+    mixed.push_back(LitBlock(16, 256, 256, 256, 4 * 256));  // lighting 1024 cycles
+    mixed.push_back(Block(16, 256, 256));                   // transform 384
+  }
+  mixed.push_back(StatePacket(8, FrameWorkItem::Kind::kDraw));
+  const CycleTiming t = RunCycleModel(c, mixed);
+  const FrameTiming a = TimeFrameApproximate(c, mixed);
+  EXPECT_EQ(t.timing.bottleneck(), Stage::kLighting);
+  EXPECT_EQ(a.bottleneck(), Stage::kLighting);
+  EXPECT_EQ(t.timing.bottleneck_batches[int(Stage::kLighting)], 40u);
+  EXPECT_EQ(a.bottleneck_batches[int(Stage::kLighting)], 40u);
+  EXPECT_EQ(t.vertices_out, 80u * 256);
+  const double diff = PercentDifference(a.frame_cycles, t.timing.frame_cycles);
+  EXPECT_GT(diff, 0.0);   // the approximate model never overlaps batches
+  EXPECT_LT(diff, 30.0);  // nor charges more than both stages in full
 }
 
 // ------------------------------------------------------------ Chip --

@@ -220,6 +220,35 @@ TEST(TimeBatch, DivideFetchCommandOutput) {
   EXPECT_EQ(Cycles(TimeBatch(two, w), Stage::kDivide), 1u + 2u);
 }
 
+TEST(TimeBatch, LightingIssuesAtTheIssueRateBoundary) {
+  ChipConfig c = RoundConfig();
+  BatchWork w;
+  w.bits = 16;
+  w.vertices = 10;
+  w.lit_vertices = 10;
+  EXPECT_EQ(Cycles(TimeBatch(c, w), Stage::kLighting), 0u);  // no issues: unlit
+  EXPECT_FALSE(w.lit());
+  c.lighting_issues_per_cycle = 4;
+  for (uint64_t k : {1u, 5u}) {
+    SCOPED_TRACE(k);
+    w.lighting_issues = 4 * k;  // N issue cycles
+    EXPECT_EQ(Cycles(TimeBatch(c, w), Stage::kLighting), k);
+    w.lighting_issues = 4 * k + 1;  // one more issue: one more cycle
+    EXPECT_EQ(Cycles(TimeBatch(c, w), Stage::kLighting), k + 1);
+    w.lighting_issues = 4 * k - 1;
+    EXPECT_EQ(Cycles(TimeBatch(c, w), Stage::kLighting), k);
+  }
+  EXPECT_TRUE(w.lit());
+  // Lighting-bound: 10 vertices of 16 bits transform in 15 cycles.
+  w.lighting_issues = 64;
+  const BatchTiming t = TimeBatch(c, w);
+  EXPECT_EQ(Cycles(t, Stage::kTransform), 15u);
+  EXPECT_EQ(Cycles(t, Stage::kLighting), 16u);
+  EXPECT_EQ(t.bottleneck(), Stage::kLighting);
+  w.lighting_issues = 60;  // 15 cycles: a tie goes to the transform
+  EXPECT_EQ(TimeBatch(c, w).bottleneck(), Stage::kTransform);
+}
+
 TEST(TimeBatch, BottleneckIsTheSlowestStageAndFirstOnTies) {
   const ChipConfig c = RoundConfig();
   BatchWork w;
@@ -264,6 +293,7 @@ TEST(TimeBatch, StageNamesAndFillLatency) {
   EXPECT_STREQ(ToString(Stage::kBus), "bus");
   EXPECT_STREQ(ToString(Stage::kFetch), "fetch");
   EXPECT_STREQ(ToString(Stage::kTransform), "transform");
+  EXPECT_STREQ(ToString(Stage::kLighting), "lighting");
   EXPECT_STREQ(ToString(Stage::kDivide), "divide");
   EXPECT_STREQ(ToString(Stage::kOutput), "output");
   const ChipConfig c;

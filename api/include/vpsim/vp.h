@@ -94,6 +94,19 @@ typedef struct VPcontext VPcontext;
 #define VP_SCREEN_TOLERANCE 0x10005   /* pixels, > 0; default 1 */
 #define VP_VERTEX_BITS 0x10006        /* 2..32 set by the client; 0 = planned */
 
+/* Simulation fidelity (vpsim). Per context; applies to the frame ended by
+ * the next vpSwapBuffers or vpFinish, and after. Neither changes a bus byte
+ * or (with full output) an output vertex. */
+#define VP_FIDELITY_HINT 0x10200        /* vpHint target, vpGetIntegerv */
+#define VP_APPROXIMATE_FIDELITY 0x10201 /* per-batch analytic timing, default */
+#define VP_CYCLE_FIDELITY 0x10202       /* cycle-stepped timing reference */
+#define VP_OUTPUT_HINT 0x10203          /* vpHint target, vpGetIntegerv */
+#define VP_FULL_OUTPUT 0x10204          /* window coordinates kept, default */
+/* Cycles and bytes only: the chip clip-tests exactly but skips divide,
+ * viewport and output storage; every statistic is the same as with
+ * VP_FULL_OUTPUT; vpReadOutputVertices is then VP_INVALID_OPERATION. */
+#define VP_TIMING_ONLY 0x10205
+
 #define VP_MAX_VIEWPORT_DIM 16384
 #define VP_MAX_MODELVIEW_DEPTH 32
 #define VP_MAX_PROJECTION_DEPTH 4
