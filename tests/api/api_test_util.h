@@ -46,6 +46,7 @@ struct StateSnapshot {
   VPint array_buffer = 0, element_buffer = 0;
   VPint precision_mode = 0;
   VPint vertex_bits = 0;
+  VPint fidelity = 0, output = 0;  // VP_FIDELITY_HINT, VP_OUTPUT_HINT
   std::array<VPboolean, kProbedBufferNames + 1> is_buffer{};  // [0] is name 0
 
   bool operator==(const StateSnapshot& o) const {
@@ -62,6 +63,7 @@ struct StateSnapshot {
            max_viewport_dims == o.max_viewport_dims &&
            array_buffer == o.array_buffer && element_buffer == o.element_buffer &&
            precision_mode == o.precision_mode && vertex_bits == o.vertex_bits &&
+           fidelity == o.fidelity && output == o.output &&
            is_buffer == o.is_buffer;
   }
 };
@@ -84,7 +86,8 @@ inline std::ostream& operator<<(std::ostream& os, const StateSnapshot& s) {
   list("max_viewport", s.max_viewport_dims);
   os << "bindings " << s.array_buffer << '/' << s.element_buffer
      << " precision 0x" << std::hex << s.precision_mode << std::dec
-     << " vertex_bits " << s.vertex_bits << ' ';
+     << " vertex_bits " << s.vertex_bits << " fidelity 0x" << std::hex << s.fidelity
+     << " output 0x" << s.output << std::dec << ' ';
   list("is_buffer", s.is_buffer);
   return os;
 }
@@ -109,6 +112,8 @@ inline StateSnapshot Snapshot() {
   vpGetIntegerv(VP_ELEMENT_ARRAY_BUFFER_BINDING, &s.element_buffer);
   vpGetIntegerv(VP_PRECISION_MODE, &s.precision_mode);
   vpGetIntegerv(VP_VERTEX_BITS, &s.vertex_bits);
+  vpGetIntegerv(VP_FIDELITY_HINT, &s.fidelity);
+  vpGetIntegerv(VP_OUTPUT_HINT, &s.output);
   for (VPuint name = 0; name <= kProbedBufferNames; ++name) {
     s.is_buffer[name] = vpIsBuffer(name);
   }

@@ -644,6 +644,55 @@ TEST(ChipFidelity, SameOutputsAndApproximateStatsUnchanged) {
   }
 }
 
+// Timing-only: the same statistics bit for bit (clip flags included, so
+// the same vertices divided), in both fidelities and both fetch modes; only
+// the window coordinates are missing.
+TEST(ChipTimingOnly, SameStatisticsAndClipFlagsWithoutWindowCoordinates) {
+  const std::vector<uint8_t> stream = TestStream();
+  for (const char* fetch : {"stream", "indexed"}) {
+    for (Fidelity fidelity : {Fidelity::kApproximate, Fidelity::kCycle}) {
+      SCOPED_TRACE(std::string(fetch) + " " + ToString(fidelity));
+      ChipConfig c;
+      c.vertex_fetch = fetch;
+      Chip full(Valid(c), fidelity), timing(c, fidelity);
+      timing.set_timing_only(true);
+      EXPECT_TRUE(timing.timing_only());
+      ASSERT_TRUE(full.Execute(stream.data(), stream.size()).ok());
+      ASSERT_TRUE(timing.Execute(stream.data(), stream.size()).ok());
+      const std::vector<StatValue>& a = full.last_frame_stats();
+      const std::vector<StatValue>& b = timing.last_frame_stats();
+      ASSERT_EQ(a.size(), b.size());
+      for (size_t i = 0; i < a.size(); ++i) {
+        EXPECT_EQ(a[i].group + "." + a[i].name, b[i].group + "." + b[i].name);
+        EXPECT_EQ(std::bit_cast<uint64_t>(a[i].value), std::bit_cast<uint64_t>(b[i].value))
+            << a[i].group << "." << a[i].name;
+      }
+      const FrameOutput& x = full.last_frame_output();
+      const FrameOutput& y = timing.last_frame_output();
+      EXPECT_FALSE(x.timing_only);
+      EXPECT_TRUE(y.timing_only);
+      ASSERT_EQ(x.vertex_count(), y.vertex_count());
+      size_t clipped = 0;
+      for (size_t i = 0; i < x.vertex_count(); ++i) {
+        ASSERT_EQ(x.clipped[i], y.clipped[i]) << i;
+        ASSERT_EQ(x.bits[i], y.bits[i]) << i;
+        clipped += x.clipped[i];
+      }
+      EXPECT_GT(clipped, 0u);
+      EXPECT_LT(clipped, x.vertex_count());
+      EXPECT_EQ(x.indices, y.indices);
+    }
+  }
+  // Set between frames, it applies from the next frame; mid-frame, from the
+  // frame after.
+  Chip chip(ChipConfig{});
+  ASSERT_TRUE(chip.Execute(stream.data(), stream.size()).ok());
+  EXPECT_FALSE(chip.last_frame_output().timing_only);
+  chip.set_timing_only(true);
+  ASSERT_TRUE(chip.Execute(stream.data(), stream.size()).ok());
+  EXPECT_TRUE(chip.last_frame_output().timing_only);
+}
+
 TEST(ChipFidelity, SetterAndDefault) {
   ChipConfig c;
   Chip chip(c, Fidelity::kCycle);

@@ -50,6 +50,46 @@ TEST(RunE2E, SubPixelToleranceAndSmallObject) {
   }
 }
 
+// --timing-only: the same statistics, bit for bit, on every shipped chip,
+// both fidelities, with stream and indexed fetch (a .cfg written here).
+TEST(RunE2E, TimingOnlyGivesTheSameCyclesAndBytes) {
+  const std::string indexed = testing::TempDir() + "/vpsim_indexed_fetch.cfg";
+  {
+    std::FILE* f = std::fopen(indexed.c_str(), "w");
+    ASSERT_NE(f, nullptr);
+    std::fputs("name = indexed\nvertex_fetch = indexed\n", f);
+    std::fclose(f);
+  }
+  for (const std::string chip : {"geforce2", "pci-bus-starved", indexed.c_str()}) {
+    for (const char* fidelity : {"approximate", "cycle"}) {
+      SCOPED_TRACE(chip + " " + fidelity);
+      RunOptions options;
+      options.frames = 2;
+      options.chip = chip;
+      options.fidelity = fidelity;
+      const RunResult full = RunOrDie(options);
+      options.timing_only = true;
+      const RunResult timing = RunOrDie(options);
+      ASSERT_EQ(full.frames.size(), timing.frames.size());
+      for (size_t i = 0; i < full.frames.size(); ++i) {
+        EXPECT_EQ(std::memcmp(&full.frames[i].stats, &timing.frames[i].stats,
+                              sizeof(VPframestats)),
+                  0);
+        ASSERT_EQ(full.frames[i].all_stats.size(), timing.frames[i].all_stats.size());
+        for (size_t k = 0; k < full.frames[i].all_stats.size(); ++k) {
+          EXPECT_EQ(std::memcmp(&full.frames[i].all_stats[k].second,
+                                &timing.frames[i].all_stats[k].second, sizeof(double)),
+                    0)
+              << full.frames[i].all_stats[k].first;
+        }
+        EXPECT_GT(full.frames[i].error.compared, 0u);
+        EXPECT_EQ(timing.frames[i].error.compared, 0u);  // no reference comparison
+      }
+    }
+  }
+  std::remove(indexed.c_str());
+}
+
 TEST(RunE2E, DeterministicStatistics) {
   RunOptions options;
   options.frames = 3;

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstring>
 
 #include "tests/workloads/trace_test_util.h"
@@ -107,6 +108,54 @@ TEST_F(TraceReplayTest, OneTraceThroughDifferentChipsAndModes) {
   EXPECT_EQ(f.bus_bytes, f.float32_bus_bytes);
   EXPECT_LT(a.bus_bytes, f.bus_bytes);
   EXPECT_EQ(float32.error_mismatches, 0u) << float32.first_mismatch;
+}
+
+// A recorded vpHint(VP_FIDELITY_HINT) is replayed; ReplayOptions::fidelity
+// replaces it.
+TEST(TraceReplayFidelityTest, HonoursTheRecordedHintUnlessOverridden) {
+  const std::string path = testing::TempPath("replay_fidelity.vpt");
+  VPcontext* context = vpCreateContext();
+  ASSERT_NE(context, nullptr);
+  vpMakeCurrent(context);
+  vpStartTrace(path.c_str());
+  vpHint(VP_FIDELITY_HINT, VP_CYCLE_FIDELITY);
+  const float triangle[9] = {-0.5f, -0.5f, -2, 0.5f, -0.5f, -2, 0, 0.5f, -2};
+  vpMatrixMode(VP_PROJECTION);
+  vpFrustum(-1, 1, -1, 1, 1, 10);
+  vpMatrixMode(VP_MODELVIEW);
+  vpEnableClientState(VP_VERTEX_ARRAY);
+  vpVertexPointer(3, VP_FLOAT, 0, triangle);
+  vpDrawArrays(VP_TRIANGLES, 0, 3);
+  vpSwapBuffers();
+  vpStopTrace();
+  ASSERT_EQ(vpGetError(), VPenum(VP_NO_ERROR)) << vpGetErrorMessage();
+  vpDestroyContext(context);
+
+  Trace trace;
+  ASSERT_TRUE(ReadTrace(path, &trace).ok());
+  std::remove(path.c_str());
+  auto has_cycle_group = [](const ReplayResult& r) {
+    for (const auto& [name, value] : r.frames.at(0).all_stats) {
+      if (name.rfind("cycle_model.", 0) == 0) return true;
+    }
+    return false;
+  };
+  ReplayOptions options;
+  ReplayResult as_recorded, approximate, cycle;
+  ASSERT_TRUE(ReplayTrace(trace, options, &as_recorded).ok());
+  EXPECT_TRUE(has_cycle_group(as_recorded));
+  options.fidelity = "approximate";
+  ASSERT_TRUE(ReplayTrace(trace, options, &approximate).ok());
+  EXPECT_FALSE(has_cycle_group(approximate));
+  EXPECT_EQ(approximate.frames[0].stats.bus_bytes, as_recorded.frames[0].stats.bus_bytes);
+  options.fidelity = "cycle";
+  ASSERT_TRUE(ReplayTrace(trace, options, &cycle).ok());
+  EXPECT_TRUE(has_cycle_group(cycle));
+  EXPECT_EQ(cycle.frames[0].stats.frame_cycles, as_recorded.frames[0].stats.frame_cycles);
+  options.fidelity = "exact";
+  const Status bad = ReplayTrace(trace, options, &cycle);
+  EXPECT_FALSE(bad.ok());
+  EXPECT_NE(bad.message().find("exact"), std::string::npos);
 }
 
 TEST(TraceReplayCraftedTest, RefusesAnOffsetWithoutABuffer) {
