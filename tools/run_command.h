@@ -39,6 +39,10 @@ struct RunOptions {
   // argument: it sets the workload; see RunScene (tools/scene_run.h).
   std::string scene;
   std::vector<std::string> flags_given;  // as typed, e.g. "--chip"
+  // Only cycles and bytes: the chip skips divide, viewport and output
+  // storage (vpHint(VP_OUTPUT_HINT, VP_TIMING_ONLY)) and the run skips the
+  // reference comparison; the statistics are the same bit for bit.
+  bool timing_only = false;
 };
 
 struct FrameResult {
