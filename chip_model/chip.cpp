@@ -107,6 +107,9 @@ Status Chip::Execute(const uint8_t* data, size_t size) {
       case stream::Opcode::kDrawResident:
         if (Status s = ExecuteDrawResident(packet); !s.ok()) return s;
         break;
+      case stream::Opcode::kSpatialBlock:
+        if (Status s = ExecuteSpatialBlock(packet); !s.ok()) return s;
+        break;
     }
   }
   return Status::Ok();
@@ -198,6 +201,9 @@ Status Chip::ExecuteVertexBlock(const Packet& packet) {
   const int operand_bits = view.bits == 0 ? 32 : view.bits;
   stats_.transform.vertices += count;
   stats_.transform.coordinate_bits += 3 * uint64_t(operand_bits) * count;
+  stats_.operations.coordinates += 3 * uint64_t(count);
+  stats_.operations.AddMultiplies(12 * uint64_t(count), operand_bits);
+  stats_.operations.AddAdds(12 * uint64_t(count), operand_bits);
   stats_.clip.divided += count - clipped;
   stats_.clip.clipped += clipped;
 
@@ -219,6 +225,100 @@ Status Chip::ExecuteVertexBlock(const Packet& packet) {
   // The same batch as float32, timed without computing it.
   BatchWork baseline = work;
   baseline.bits = 0;
+  baseline.bus_bytes = Float32VertexBlockBytes(count);
+  baseline.stream_bits = (baseline.bus_bytes - stream::kHeaderBytes) * 8;
+  stats_.baseline.frame_cycles += TimeBatch(config_, baseline).cycles();
+  stats_.baseline.bus_bytes += baseline.bus_bytes;
+  FrameWorkItem item;
+  item.kind = FrameWorkItem::Kind::kVertexBlock;
+  item.work = work;
+  item.baseline = baseline;
+  item.first_vertex = first;
+  work_.push_back(item);
+  return Status::Ok();
+}
+
+// §5.1: a node's vertices as its centre plus deltas. The arithmetic is the
+// kVertexBlock path's, summed from the centre (TransformFixedFromCentre), so
+// the outputs are the same bits; what changes is the bus (deltas of
+// delta_bits instead of n-bit raws), the unpacker's bits, and one more
+// transform per block (the centre). The lanes stay those of n bits: the
+// matrix entries the deltas multiply are n-bit operands.
+Status Chip::ExecuteSpatialBlock(const Packet& packet) {
+  SpatialBlockView view;
+  if (Status s = DecodeSpatialBlockHeader(packet, &view); !s.ok()) return s;
+  if (!have_transform_ || !have_viewport_) {
+    return Status::Error(At(packet, "spatial block before the transform and viewport"));
+  }
+  const size_t count = view.count;
+  if (qx_.size() < count) {
+    for (auto* v : {&qx_, &qy_, &qz_}) v->resize(count);
+    for (auto* v : {&cx_, &cy_, &cz_, &cw_}) v->resize(count);
+  }
+  if (Status s = DecodeSpatialBlock(packet, &view, qx_.data(), qy_.data(), qz_.data());
+      !s.ok()) {
+    return s;
+  }
+  const size_t first = output_.vertex_count();
+  output_.Resize(first + count);
+  const WindowBatch out{output_.x.data() + first, output_.y.data() + first,
+                        output_.z.data() + first, output_.w.data() + first,
+                        output_.clipped.data() + first};
+  for (size_t i = 0; i < count; ++i) output_.bits[first + i] = uint8_t(view.bits);
+  const FixedTransform& t = TransformFor(view.bits);
+  const FixedClipBatch clip{cx_.data(), cy_.data(), cz_.data(), cw_.data()};
+  const int64_t largest = TransformFixedFromCentre(t, view.centre, count, qx_.data(),
+                                                   qy_.data(), qz_.data(), clip);
+  VPSIM_CHECK_MSG(FitsSigned(largest, kClipRawBits),
+                  "transform output overflowed kClipRawBits");
+  const size_t clipped = ClipDivideViewportFixed(t, viewport_, count, clip, out);
+
+  // Bus: count and centre are positions, the width word a precision header.
+  const uint64_t position_bytes =
+      CeilDiv(32 + 96 + 3 * uint64_t(view.delta_bits) * count, 8);
+  stats_.bus.header_bytes += stream::kHeaderBytes;
+  stats_.bus.position_bytes += position_bytes;
+  stats_.bus.precision_header_bytes += 4;
+  stats_.bus.padding_bytes += packet.payload_bytes - position_bytes - 4;
+  ++stats_.bus.packets;
+  stats_.transform.vertices += count;
+  stats_.transform.coordinate_bits += 3 * uint64_t(view.bits) * count;
+  stats_.clip.divided += count - clipped;
+  stats_.clip.clipped += clipped;
+  const int d = view.delta_bits;
+  OperationStats& ops = stats_.operations;
+  ops.coordinates += 3 * uint64_t(count);
+  ops.AddMultiplies(12, view.bits);  // the centre, once
+  ops.AddAdds(12, view.bits);
+  if (d > 0) {
+    ops.AddMultiplies(12 * uint64_t(count), d);
+    ops.AddAdds(8 * uint64_t(count), d);
+  }
+  ops.AddAdds(8 * uint64_t(count), view.bits);
+  ++stats_.coherence.spatial_blocks;
+  stats_.coherence.spatial_vertices += count;
+  stats_.coherence.delta_coordinate_bits += 3 * uint64_t(d) * count;
+  if (d == 0) stats_.coherence.limit_vertices += count;
+
+  BatchWork work;
+  work.bits = view.bits;
+  work.vertices = count;
+  work.extra_transforms = 1;  // the centre
+  work.divided = count - clipped;
+  work.bus_bytes = stream::kHeaderBytes + packet.payload_bytes;
+  work.packets = 1;
+  work.stream_bits = uint64_t(packet.payload_bytes) * 8;
+  const BatchTiming timing = TimeBatch(config_, work);
+  for (int s = 0; s < kStageCount; ++s) *stats_.timing.stage_cycles[s] += timing.stage_cycles[s];
+  ++*stats_.timing.bottleneck_batches[int(timing.bottleneck())];
+  stats_.timing.frame_cycles += timing.cycles();
+  ++stats_.timing.batches;
+  stats_.transform.Add(timing.transform);
+  stats_.divide.Add(timing.divide);
+
+  BatchWork baseline = work;
+  baseline.bits = 0;
+  baseline.extra_transforms = 0;
   baseline.bus_bytes = Float32VertexBlockBytes(count);
   baseline.stream_bits = (baseline.bus_bytes - stream::kHeaderBytes) * 8;
   stats_.baseline.frame_cycles += TimeBatch(config_, baseline).cycles();

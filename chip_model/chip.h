@@ -108,6 +108,7 @@ class Chip {
 
  private:
   Status ExecuteVertexBlock(const Packet& packet);
+  Status ExecuteSpatialBlock(const Packet& packet);
   Status ExecuteIndexBlock(const Packet& packet);
   Status ExecuteDraw(const Packet& packet);
   Status ExecuteIndexBuffer(const Packet& packet);

@@ -11,7 +11,56 @@ BusStats::BusStats() {
 
 uint64_t BusStats::total_bytes() const {
   return header_bytes.value() + command_bytes.value() + position_bytes.value() +
-         index_bytes.value() + padding_bytes.value();
+         index_bytes.value() + padding_bytes.value() + precision_header_bytes.value();
+}
+
+namespace {
+
+// Table 3: an operation on `bits`-bit operands in eighths of a 32-bit one.
+uint64_t Eighths(int bits) {
+  if (bits <= 4) return 1;
+  if (bits <= 8) return 2;
+  if (bits <= 16) return 4;
+  return 8 * uint64_t((bits + 31) / 32);
+}
+
+}  // namespace
+
+OperationStats::OperationStats() {
+  group.AddFormula("table2_multiply_bits", Unit::kBits,
+                   "average bits operated on per multiply (Table 2, Mult)",
+                   [this] { return Ratio(double(multiply_bits.value()),
+                                         double(multiplies.value())); });
+  group.AddFormula("table2_add_bits", Unit::kBits,
+                   "average bits operated on per add (Table 2, Add)",
+                   [this] { return Ratio(double(add_bits.value()), double(adds.value())); });
+  group.AddFormula("table3_multiplies_per_coordinate", Unit::kCount,
+                   "equivalent 32-bit multiplies per coordinate (Table 3, Mult)",
+                   [this] { return Ratio(double(multiply_eighths.value()) / 8.0,
+                                         double(coordinates.value())); });
+  group.AddFormula("table3_adds_per_coordinate", Unit::kCount,
+                   "equivalent 32-bit adds per coordinate (Table 3, Add)",
+                   [this] { return Ratio(double(add_eighths.value()) / 8.0,
+                                         double(coordinates.value())); });
+}
+
+void OperationStats::AddMultiplies(uint64_t count, int bits) {
+  multiplies += count;
+  multiply_bits += count * uint64_t(bits);
+  multiply_eighths += count * Eighths(bits);
+}
+
+void OperationStats::AddAdds(uint64_t count, int bits) {
+  adds += count;
+  add_bits += count * uint64_t(bits);
+  add_eighths += count * Eighths(bits);
+}
+
+CoherenceStats::CoherenceStats() {
+  group.AddFormula("average_delta_bits", Unit::kBits,
+                   "delta width per coordinate over the spatial vertices",
+                   [this] { return Ratio(double(delta_coordinate_bits.value()),
+                                         3.0 * double(spatial_vertices.value())); });
 }
 
 SimdStats::SimdStats(const char* name)
@@ -94,6 +143,8 @@ void ChipStats::Reset() {
   clip.group.Reset();
   timing.group.Reset();
   baseline.group.Reset();
+  operations.group.Reset();
+  coherence.group.Reset();
   // resident_index_bytes is a level, not a per-frame count: it stays.
   const uint64_t resident = local_memory.resident_index_bytes.value();
   local_memory.group.Reset();
@@ -109,6 +160,8 @@ std::vector<StatValue> ChipStats::Snapshot() const {
   timing.group.AppendTo(&rows);
   baseline.group.AppendTo(&rows);
   local_memory.group.AppendTo(&rows);
+  operations.group.AppendTo(&rows);
+  coherence.group.AppendTo(&rows);
   derived.AppendTo(&rows);
   return rows;
 }

@@ -25,6 +25,8 @@ struct BusStats {
       "index payload, excluding padding");
   Counter& padding_bytes = group.AddCounter("padding_bytes", Unit::kBytes,
       "zero fill to 32-bit packet boundaries");
+  Counter& precision_header_bytes = group.AddCounter("precision_header_bytes",
+      Unit::kBytes, "per-node width fields of kSpatialBlock (delta bits, reserved)");
   Counter& packets = group.AddCounter("packets", Unit::kCount,
       "packets received");
   BusStats();
@@ -51,6 +53,56 @@ struct TransformStats : SimdStats {
       "vertices transformed");
   Counter& coordinate_bits = group.AddCounter("coordinate_bits", Unit::kBits,
       "sum over transformed vertex coordinates of their bit width");
+};
+
+// The paper's Tables 2 and 3 for the transform, per mode (§5, §8). What an
+// operation "operates on" is its vertex-side operand: a multiply's vertex
+// coordinate or delta (the other operand is the matrix entry, always n
+// bits), an add's vertex-dependent addend: per output row the direct path
+// makes 3 multiplies and 3 adds (2 of products, 1 of the translation) at n
+// bits; the spatial path (§5.1) 3 multiplies at the delta width d, 2 adds of
+// delta products at d and 2 adds at n (onto the centre's sum, and the
+// translation), and once per block the centre's 3 multiplies and 3 adds at
+// n. Table 3 counts each operation as an equivalent 32-bit one by the
+// paper's rule (one 32-bit = two 16-bit = four 8-bit = eight 4-bit: the
+// width rounded up to 4, 8, 16 or 32, over 32; wider ones as several). Per
+// coordinate means per vertex coordinate, 3 per transformed vertex (the
+// paper's Table 3 counts 8 multiplies and 6 adds per coordinate for a 4x4
+// transform in 32 bits; ours is 4 and 4 because the translation is the
+// accumulator's initial value and w = 1 is not multiplied).
+struct OperationStats {
+  OperationStats();
+  StatGroup group{"operations"};
+  Counter& coordinates = group.AddCounter("coordinates", Unit::kCount,
+      "vertex coordinates transformed (3 per vertex, fixed point)");
+  Counter& multiplies = group.AddCounter("multiplies", Unit::kCount,
+      "transform multiplies");
+  Counter& multiply_bits = group.AddCounter("multiply_bits", Unit::kBits,
+      "sum of the multiplies' vertex-side operand widths");
+  Counter& multiply_eighths = group.AddCounter("multiply_eighths", Unit::kCount,
+      "multiplies as eighths of a 32-bit operation (Table 3 rule)");
+  Counter& adds = group.AddCounter("adds", Unit::kCount, "transform adds");
+  Counter& add_bits = group.AddCounter("add_bits", Unit::kBits,
+      "sum of the adds' vertex-dependent operand widths");
+  Counter& add_eighths = group.AddCounter("add_eighths", Unit::kCount,
+      "adds as eighths of a 32-bit operation (Table 3 rule)");
+  // `count` operations of `bits`-bit operands.
+  void AddMultiplies(uint64_t count, int bits);
+  void AddAdds(uint64_t count, int bits);
+};
+
+// Spatial coherence (§5.1): blocks of node centre + deltas.
+struct CoherenceStats {
+  CoherenceStats();
+  StatGroup group{"coherence"};
+  Counter& spatial_blocks = group.AddCounter("spatial_blocks", Unit::kCount,
+      "kSpatialBlock packets (one centre each)");
+  Counter& spatial_vertices = group.AddCounter("spatial_vertices", Unit::kCount,
+      "vertices sent as deltas from their node's centre");
+  Counter& delta_coordinate_bits = group.AddCounter("delta_coordinate_bits",
+      Unit::kBits, "sum over delta coordinates of their width");
+  Counter& limit_vertices = group.AddCounter("limit_vertices", Unit::kCount,
+      "vertices in blocks of delta width 0 (§5.1 LIMIT: the centre's value)");
 };
 
 struct ClipStats {
@@ -107,6 +159,8 @@ struct ChipStats {
   TimingStats timing;
   BaselineStats baseline;
   LocalMemoryStats local_memory;
+  OperationStats operations;
+  CoherenceStats coherence;
   StatGroup derived{"frame"};  // cross-group formulas
   void Reset();
   std::vector<StatValue> Snapshot() const;

@@ -100,7 +100,7 @@ size_t ClipDivideViewportFixed(const FixedTransform& t, const Viewport& vp,
   const double window_lsb = std::ldexp(1.0, -g);
   const double pow2_dx = std::ldexp(1.0, dx), pow2_dy = std::ldexp(1.0, dy),
                pow2_dz = std::ldexp(1.0, dz);
-  const double w_scale = std::ldexp(1.0, ew - (t.bits - 1));
+  const double w_scale = std::ldexp(1.0, ew - t.fraction_bits());
   const double depth_lsb = 1.0 / depth_one;
   size_t clipped = 0;
   for (size_t i = 0; i < count; ++i) {

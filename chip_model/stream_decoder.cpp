@@ -10,6 +10,7 @@
 
 #include "chip_model/bit_unpacker.h"
 #include "core/check.h"
+#include "core/fixed_point.h"
 
 namespace vpsim {
 namespace {
@@ -27,6 +28,8 @@ constexpr uint32_t kViewportPayloadBytes = 6 * 8;
 constexpr uint32_t kDrawPayloadBytes = 8;
 constexpr uint32_t kIndexBufferIdBytes = 4;  // kIndexBuffer's u32 buffer_id
 constexpr uint32_t kDrawResidentPayloadBytes = 20;
+// kSpatialBlock: u32 count, u16 delta_bits, u16 reserved, 3 x i32 centre.
+constexpr uint32_t kSpatialPrefixBytes = 20;
 
 Status Fail(uint64_t offset, const std::string& reason) {
   return Status::Error("stream offset " + std::to_string(offset) + ": " +
@@ -48,8 +51,9 @@ double LoadF64(const uint8_t* p) {
 }
 
 bool IsKnownOpcode(uint16_t value) {
-  return value >= static_cast<uint16_t>(Opcode::kStreamBegin) &&
-         value <= static_cast<uint16_t>(Opcode::kDrawResident);
+  return (value >= static_cast<uint16_t>(Opcode::kStreamBegin) &&
+          value <= static_cast<uint16_t>(Opcode::kDrawResident)) ||
+         value == static_cast<uint16_t>(Opcode::kSpatialBlock);
 }
 
 std::string Name(const Packet& packet) {
@@ -177,6 +181,52 @@ Status ValidateIndexBlock(const Packet& packet, uint32_t skip = 0) {
   return RequireZeroPadding(packet, field_bits);
 }
 
+Status ValidateSpatialBlock(const Packet& packet) {
+  const int bits = packet.aux;
+  if (bits < stream::kMinVertexBits || bits > stream::kMaxVertexBits) {
+    return Fail(packet.offset, "kSpatialBlock bits " + std::to_string(bits) +
+                                   " outside 2..32");
+  }
+  if (packet.payload_bytes < kSpatialPrefixBytes) {
+    return Fail(packet.offset, "kSpatialBlock payload_bytes " +
+                                   std::to_string(packet.payload_bytes) +
+                                   " has no room for its count, widths and centre");
+  }
+  const uint8_t* p = packet.payload;
+  const uint64_t at = packet.offset + kHeaderBytes;
+  const uint64_t count = LoadLittleEndian32(p);
+  const int delta_bits = LoadLittleEndian16(p + 4);
+  const int max_delta_bits = std::min(bits + 1, 32);
+  if (delta_bits > max_delta_bits) {
+    return Fail(at + 4, "kSpatialBlock delta_bits " + std::to_string(delta_bits) +
+                            " outside 0.." + std::to_string(max_delta_bits));
+  }
+  const uint16_t reserved = LoadLittleEndian16(p + 6);
+  if (reserved != 0) {
+    return Fail(at + 6, "kSpatialBlock reserved u16 is " + std::to_string(reserved) +
+                            ", must be 0");
+  }
+  for (int a = 0; a < 3; ++a) {
+    const int64_t centre = int32_t(LoadLittleEndian32(p + 8 + 4 * a));
+    if (!FitsSigned(centre, bits)) {
+      return Fail(at + 8 + 4 * uint64_t(a),
+                  "kSpatialBlock centre " + std::to_string(a) + " = " +
+                      std::to_string(centre) + " does not fit " + std::to_string(bits) +
+                      " bits");
+    }
+  }
+  const uint64_t field_bits = 3 * count * uint64_t(delta_bits);
+  const uint64_t needed = kSpatialPrefixBytes + 4 * CeilDiv(field_bits, 32);
+  if (packet.payload_bytes != needed) {
+    return Fail(packet.offset, "kSpatialBlock of " + std::to_string(count) +
+                                   " vertices at " + std::to_string(delta_bits) +
+                                   "-bit deltas needs payload_bytes " +
+                                   std::to_string(needed) + ", header says " +
+                                   std::to_string(packet.payload_bytes));
+  }
+  return RequireZeroPadding(packet, field_bits);
+}
+
 // Everything O(1) about a packet whose header and payload are in the span.
 Status ValidatePacket(const Packet& packet) {
   switch (packet.opcode) {
@@ -211,6 +261,8 @@ Status ValidatePacket(const Packet& packet) {
                                        " unknown (1 = triangles)");
       }
       return RequirePayloadBytes(packet, kDrawResidentPayloadBytes);
+    case Opcode::kSpatialBlock:
+      return ValidateSpatialBlock(packet);
   }
   return Fail(
       packet.offset,
@@ -269,6 +321,8 @@ const char* ToString(stream::Opcode opcode) {
       return "kIndexBuffer";
     case Opcode::kDrawResident:
       return "kDrawResident";
+    case Opcode::kSpatialBlock:
+      return "kSpatialBlock";
   }
   return "unknown opcode";
 }
@@ -379,6 +433,50 @@ Status UnpackFloatVertices(const Packet& packet, float* x, float* y, float* z) {
     x[i] = std::bit_cast<float>(LoadLittleEndian32(p));
     y[i] = std::bit_cast<float>(LoadLittleEndian32(p + 4));
     z[i] = std::bit_cast<float>(LoadLittleEndian32(p + 8));
+  }
+  return Status::Ok();
+}
+
+Status DecodeSpatialBlockHeader(const Packet& packet, SpatialBlockView* view) {
+  VPSIM_CHECK(view != nullptr);
+  if (Status s = RequirePacket(packet, Opcode::kSpatialBlock); !s.ok()) return s;
+  const uint8_t* p = packet.payload;
+  view->bits = packet.aux;
+  view->count = LoadLittleEndian32(p);
+  view->delta_bits = LoadLittleEndian16(p + 4);
+  for (int a = 0; a < 3; ++a) view->centre[a] = int32_t(LoadLittleEndian32(p + 8 + 4 * a));
+  return Status::Ok();
+}
+
+Status DecodeSpatialBlock(const Packet& packet, SpatialBlockView* view, int32_t* x,
+                          int32_t* y, int32_t* z) {
+  if (Status s = DecodeSpatialBlockHeader(packet, view); !s.ok()) return s;
+  const uint8_t* p = packet.payload;
+  VPSIM_CHECK(view->count == 0 || (x != nullptr && y != nullptr && z != nullptr));
+  if (view->delta_bits == 0) {
+    std::fill(x, x + view->count, 0);
+    std::fill(y, y + view->count, 0);
+    std::fill(z, z + view->count, 0);
+  } else {
+    BitUnpacker unpacker(p + kSpatialPrefixBytes, packet.payload_bytes - kSpatialPrefixBytes);
+    unpacker.GetSignedInterleaved3(view->delta_bits, view->count, x, y, z);
+    VPSIM_CHECK(!unpacker.overrun());
+  }
+  // centre + delta must be an n-bit raw; the first that is not is named by
+  // the offset of its delta field.
+  const int64_t lo = MinRaw(view->bits), hi = MaxRaw(view->bits);
+  int32_t* const out[3] = {x, y, z};
+  for (uint32_t i = 0; i < view->count; ++i) {
+    for (int a = 0; a < 3; ++a) {
+      const int64_t v = int64_t(view->centre[a]) + out[a][i];
+      if (v < lo || v > hi) {
+        const uint64_t bit = (3 * uint64_t(i) + uint64_t(a)) * uint64_t(view->delta_bits);
+        return Fail(packet.offset + kHeaderBytes + kSpatialPrefixBytes + bit / 8,
+                    "kSpatialBlock vertex " + std::to_string(i) + " coordinate " +
+                        std::to_string(a) + ": centre + delta = " + std::to_string(v) +
+                        " does not fit " + std::to_string(view->bits) + " bits");
+      }
+    }
   }
   return Status::Ok();
 }

@@ -89,6 +89,20 @@ Status UnpackFixedVertices(const Packet& packet, int32_t* x, int32_t* y,
                            int32_t* z);
 Status UnpackFloatVertices(const Packet& packet, float* x, float* y, float* z);
 
+// kSpatialBlock (§5.1): the header into *view and the deltas into
+// caller-owned SoA arrays of view->count entries (zeros for delta_bits 0).
+// Also rejects, with the offset of the delta field, a vertex whose centre +
+// delta leaves the n-bit range (O(count)).
+struct SpatialBlockView {
+  int bits = 0;        // n
+  uint32_t count = 0;
+  int delta_bits = 0;  // 0..min(n + 1, 32)
+  int32_t centre[3] = {};
+};
+Status DecodeSpatialBlockHeader(const Packet& packet, SpatialBlockView* view);
+Status DecodeSpatialBlock(const Packet& packet, SpatialBlockView* view, int32_t* x,
+                          int32_t* y, int32_t* z);
+
 // kIndexBlock: replaces *indices with the block's absolute indices (base
 // added), reusing its capacity; cleared on error.
 Status DecodeIndexBlock(const Packet& packet, std::vector<uint32_t>* indices);

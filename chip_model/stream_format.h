@@ -50,6 +50,20 @@
 //                  resident indices [first_index, first_index + index_count)
 //                  of buffer_id; index v names the vertex v - vertex_base of
 //                  the vertex blocks since the last draw.
+//   kSpatialBlock  aux = bits n per coordinate (2..32) of the vertices it
+//                  carries (§5.1, spatial coherence). u32 count, u16
+//                  delta_bits (0..min(n + 1, 32)), u16 reserved = 0, i32
+//                  centre x, y, z (n-bit raws in the kVertexBlock encoding),
+//                  then count deltas dx, dy, dz, each a delta_bits-bit two's
+//                  complement field, packed LSB-first x0 y0 z0 x1 ...,
+//                  zero-filled to a 32-bit boundary. Vertex i's raws are
+//                  centre + delta, each of which must lie in the n-bit range
+//                  (the chip rejects one that does not, naming the field's
+//                  offset). delta_bits 0 sends no fields: every vertex is the
+//                  centre (the LIMIT of §5.1, below which children take their
+//                  parent's value). The chip transforms the centre once and
+//                  each delta, and sums them exactly: the output is bit for
+//                  bit that of a kVertexBlock of the same raws at n bits.
 //
 // Counts are u32 and payload_bytes is a u32, so a block whose payload would
 // exceed 2^32 - 4 bytes cannot be sent in one packet (the encoder
@@ -59,6 +73,7 @@
 // Decoders reject, with the byte offset and the reason: a truncated header or
 // payload, an unknown opcode, a first packet other than kStreamBegin, a bad
 // magic or version, a nonzero reserved field or aux where the format says 0,
+// a kSpatialBlock centre outside its n bits or delta_bits out of range,
 // a kDraw primitive other than kPrimitiveTriangles, payload_bytes that does
 // not match what the opcode's counts require, bits outside their range, a
 // nonzero padding bit, an index whose base + field wraps, and a non-finite
@@ -84,8 +99,9 @@ enum class Opcode : uint16_t {
   kEndFrame = 7,
   kIndexBuffer = 8,
   kDrawResident = 9,
-  // Reserved while they are built: 10-14 lighting (§6, issue 4), 15-19
-  // spatial and temporal coherence (§5, issue 3).
+  // Reserved while they are built: 10-14 lighting (§6, issue 4).
+  kSpatialBlock = 15,
+  // Reserved: 16-19 temporal coherence (§5.2, issue 3).
 };
 
 inline constexpr uint16_t kPrimitiveTriangles = 1;

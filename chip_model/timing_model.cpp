@@ -39,7 +39,8 @@ BatchTiming TimeBatch(const ChipConfig& config, const BatchWork& work) {
   BatchTiming t;
   const int operand_bits = work.bits == 0 ? 32 : work.bits;
   t.transform = PackOperations(config, operand_bits,
-                               work.vertices * kTransformMacsPerVertex);
+                               (work.vertices + work.extra_transforms) *
+                                   kTransformMacsPerVertex);
   // Reciprocals and multiply-adds share the divide unit's lanes.
   const SimdPacking reciprocal =
       PackOperations(config, kDivideOperandBits, work.divided);

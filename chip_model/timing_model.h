@@ -43,6 +43,10 @@ struct BatchWork {
   // packed by operand width (an issue is one simd_width_bits-wide operation).
   uint64_t lit_vertices = 0;
   uint64_t lighting_issues = 0;
+  // Transforms of values that are not output vertices: a kSpatialBlock's
+  // centre (§5.1). The approximate model times their multiply-adds; the
+  // cycle model does not (one per block, at most 1/count of its transforms).
+  uint64_t extra_transforms = 0;
 };
 
 struct BatchTiming {

@@ -32,7 +32,7 @@ FixedTransform QuantizeTransform(const double clip_from_normalized[16],
     int e = abs_sum > 0 ? int(std::ceil(std::log2(abs_sum))) : 0;
     while (std::ldexp(1.0, e) < abs_sum) ++e;
     for (;;) {
-      bool fits = QuantizeRaw(std::ldexp(translation, -e), bits - 1,
+      bool fits = QuantizeRaw(std::ldexp(translation, -e), t.fraction_bits(),
                               kTranslationRawBits, &t.m[row][3]);
       for (int col = 0; col < 3 && fits; ++col) {
         fits = QuantizeRaw(std::ldexp(a[col], -e), bits - 1, bits, &t.m[row][col]);
@@ -49,12 +49,16 @@ FixedTransform QuantizeTransform(const double clip_from_normalized[16],
 int64_t TransformFixed(const FixedTransform& t, size_t count, const int32_t* qx,
                        const int32_t* qy, const int32_t* qz,
                        const FixedClipBatch& out) {
-  const int shift = t.bits - 1;
+  // The sum has 2(n-1) fraction bits; C keeps F = n - 1 + X. For n - 1 < X
+  // the shift is to the left, and exact.
+  const int shift = t.bits - 1 - kClipExtraFractionBits;
+  const int left = shift < 0 ? -shift : 0;
+  const int right = shift > 0 ? shift : 0;
   int64_t* const dst[4] = {out.x, out.y, out.z, out.w};
   int64_t largest = 0;
   // |sum| <= 2^(n-1) * sum |m_ij| <= 2^(2n-2) + 2^n < 2^63 for n <= 32, so
-  // int64 holds every partial sum exactly; the translation raw is added at the
-  // output resolution.
+  // int64 holds every partial sum exactly (and shifted left for n <= 4); the
+  // translation raw is added at the output resolution.
   for (int row = 0; row < 4; ++row) {
     const int64_t m0 = t.m[row][0], m1 = t.m[row][1], m2 = t.m[row][2],
                   translation = t.m[row][3];
@@ -62,7 +66,40 @@ int64_t TransformFixed(const FixedTransform& t, size_t count, const int32_t* qx,
     int64_t row_largest = 0;
     for (size_t i = 0; i < count; ++i) {
       const int64_t sum = m0 * qx[i] + m1 * qy[i] + m2 * qz[i];
-      const int64_t c = RoundShift(sum, shift) + translation;
+      const int64_t c = RoundShift(sum * (int64_t{1} << left), right) + translation;
+      d[i] = c;
+      const int64_t magnitude = c < 0 ? -c : c;
+      row_largest = magnitude > row_largest ? magnitude : row_largest;
+    }
+    largest = row_largest > largest ? row_largest : largest;
+  }
+  return largest;
+}
+
+int64_t TransformFixedFromCentre(const FixedTransform& t, const int32_t centre[3],
+                                 size_t count, const int32_t* dx, const int32_t* dy,
+                                 const int32_t* dz, const FixedClipBatch& out) {
+  const int shift = t.bits - 1 - kClipExtraFractionBits;
+  const int left = shift < 0 ? -shift : 0;
+  const int right = shift > 0 ? shift : 0;
+  int64_t* const dst[4] = {out.x, out.y, out.z, out.w};
+  int64_t largest = 0;
+  for (int row = 0; row < 4; ++row) {
+    // Unsigned: wrap-around is defined, and the final sum is exact (above).
+    const uint64_t m0 = uint64_t(t.m[row][0]), m1 = uint64_t(t.m[row][1]),
+                   m2 = uint64_t(t.m[row][2]);
+    const int64_t translation = t.m[row][3];
+    const uint64_t at_centre = m0 * uint64_t(int64_t(centre[0])) +
+                               m1 * uint64_t(int64_t(centre[1])) +
+                               m2 * uint64_t(int64_t(centre[2]));
+    int64_t* d = dst[row];
+    int64_t row_largest = 0;
+    for (size_t i = 0; i < count; ++i) {
+      const uint64_t wrapped = at_centre + m0 * uint64_t(int64_t(dx[i])) +
+                               m1 * uint64_t(int64_t(dy[i])) +
+                               m2 * uint64_t(int64_t(dz[i]));
+      const int64_t sum = int64_t(wrapped);  // C++20: modular conversion
+      const int64_t c = RoundShift(sum * (int64_t{1} << left), right) + translation;
       d[i] = c;
       const int64_t magnitude = c < 0 ? -c : c;
       row_largest = magnitude > row_largest ? magnitude : row_largest;

@@ -15,19 +15,26 @@
 // u = q / (2^(n-1) - 1) in [-1, 1] (stream_format.h), i.e. the value
 // q / 2^(n-1) scaled by s = 2^(n-1) / (2^(n-1) - 1), which is folded into the
 // matrix before it is quantised. Each output coordinate is the exact 2n-bit sum
-// of three n x n products, shifted back n-1 bits with one rounding, plus the
-// translation raw: C_i = round(sum_j m_ij q_j / 2^(n-1)) + T_i, and
-// clip_i = 2^e_i C_i / 2^(n-1).
+// of three n x n products (a wide accumulator), shifted back with one rounding
+// to F = n - 1 + kClipExtraFractionBits fraction bits, plus the translation
+// raw at that resolution: C_i = round(sum_j m_ij q_j / 2^(n-1-X)) + T_i with
+// X = kClipExtraFractionBits, and clip_i = 2^e_i C_i / 2^F. C is the
+// divider's input, which is wide anyway (kClipRawBits): keeping X bits below
+// the vertex's LSB there costs no lane of the n-bit datapath and makes the
+// sum's rounding and the translation's error 2^-X of an LSB (issue 3: one
+// rounding at the end). Products are exact integers, so the sum over a
+// vertex split as centre + delta (§5.1) is the same integer.
 //
 // Error of C_i in units of 2^-(n-1) (so 2^e_i 2^-(n-1) in clip units),
 // against the exact clip coordinate of the unquantised vertex:
 //   vertex representation      1/2 * sum_{j<3} |R_ij|        (<= 1/2)
 //   matrix representation      1/2 * sum_{j<3} |v_j|         (<= 3/2)
-//   translation representation 1/2
-//   the rounding of the sum    1/2
-// so at most 3 LSB (kTransformErrorLsb): the bound the driver's precision
-// planner uses. The paper's §3.5 charges 3 bits (8 LSB) for the same tree of
-// four multiplies and three adds, because it rounds after every operation.
+//   translation representation 1/2 * 2^-X
+//   the rounding of the sum    1/2 * 2^-X
+// so at most 2 + 2^-X LSB (kTransformErrorLsb). The paper's §3.5 charges 3
+// bits (8 LSB) for the same tree of four multiplies and three adds, because it
+// rounds after every operation. driver/precision.h's NodeBound replaces the
+// matrix term's worst case by the known rounding of the actual entries.
 #ifndef VPSIM_CHIP_MODEL_TRANSFORM_UNIT_H_
 #define VPSIM_CHIP_MODEL_TRANSFORM_UNIT_H_
 
@@ -36,9 +43,13 @@
 
 namespace vpsim {
 
+// X: fraction bits C keeps below the vertex LSB.
+inline constexpr int kClipExtraFractionBits = 4;
 // Bound on |C_i - exact| in LSBs of 2^-(n-1), see above.
-inline constexpr double kTransformErrorLsb = 3.0;
-// The products' part of C_i needs n + 2 bits: |C_i - T_i| <= 2^(n-1) + 3.
+inline constexpr double kTransformErrorLsb =
+    2.0 + 1.0 / double(1 << kClipExtraFractionBits);
+// The products' part of C_i needs n + 2 + X bits: |C_i - T_i| <= (2^(n-1) +
+// 3) 2^X.
 inline constexpr int kTransformGuardBits = 2;
 // Translation raws fit this many bits (|T| < 2^38); QuantizeTransform raises a
 // row's exponent when one would not, so every C_i fits kClipRawBits and the
@@ -49,11 +60,13 @@ inline constexpr int kClipRawBits = 40;
 struct FixedTransform {
   int bits = 0;          // n
   // m[row][0..2]: n-bit raws of R = A / 2^e_row; m[row][3]: the translation
-  // raw T at the output resolution (kTranslationRawBits).
+  // raw T at the output resolution 2^-F (kTranslationRawBits).
   int64_t m[4][4] = {};
   int exponent[4] = {};  // e_row
   // Sum over the row's three linear |R_ij| (from the unquantised R).
   double row_abs_sum[4] = {};
+  // F: fraction bits of the output raws C (and of T).
+  int fraction_bits() const { return bits - 1 + kClipExtraFractionBits; }
 };
 
 // clip_from_normalized: column-major 4x4 (GL layout). bits in [2, 32].
@@ -61,7 +74,7 @@ FixedTransform QuantizeTransform(const double clip_from_normalized[16],
                                  int bits);
 
 // Clip coordinates of a batch as the unit outputs them: raws C with the row
-// exponents of the transform (clip_i = C_i * 2^(e_i - (n-1))).
+// exponents of the transform (clip_i = C_i * 2^(e_i - F)).
 struct FixedClipBatch {
   int64_t* x;
   int64_t* y;
@@ -75,6 +88,18 @@ struct FixedClipBatch {
 int64_t TransformFixed(const FixedTransform& t, size_t count, const int32_t* qx,
                        const int32_t* qy, const int32_t* qz,
                        const FixedClipBatch& out);
+
+// §5.1, spatial coherence: the same transform for vertices given as a
+// centre (n-bit raws, the node's) plus deltas, q = centre + d. The centre's
+// three products per row are formed once; each vertex adds its delta's
+// products to them (the top-down sum M x = M c + M d). Products are exact
+// integers and the sums are taken modulo 2^64, which gives the exact sum
+// because the true sum_j m_ij q_j fits int64 (each q_j an n-bit raw, as for
+// TransformFixed, whatever the deltas' own widths): every output is bit for
+// bit TransformFixed's for the raws q. Same return value.
+int64_t TransformFixedFromCentre(const FixedTransform& t, const int32_t centre[3],
+                                 size_t count, const int32_t* dx, const int32_t* dy,
+                                 const int32_t* dz, const FixedClipBatch& out);
 
 // Float32 baseline: the matrix rounded to float, products and sums in float
 // in the order ((m0 x + m1 y) + m2 z) + m3, as a float T&L unit would.

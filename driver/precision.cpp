@@ -81,7 +81,8 @@ NodeBound::NodeBound(const double clip_from_normalized[16],
                      const Viewport& viewport, double tolerance_px)
     : half_width_(0.5 * viewport.width),
       half_height_(0.5 * viewport.height),
-      tolerance_px_(tolerance_px) {
+      tolerance_px_(tolerance_px),
+      depth_tolerance_ndc_(2 * tolerance_px / std::max(viewport.width, viewport.height)) {
   std::copy(clip_from_normalized, clip_from_normalized + 16, m_);
   for (int n = 2; n <= 32; ++n) {
     const FixedTransform t = QuantizeTransform(clip_from_normalized, n);
@@ -100,56 +101,109 @@ NodeBound::NodeBound(const double clip_from_normalized[16],
         m_abs += std::fabs(double(t.m[i][j]));
       }
       const double translation = std::ldexp(clip_from_normalized[12 + i], n - 1 - e);
-      row.offset = double(t.m[i][3]) - translation;
+      const double extra = std::ldexp(1.0, -kClipExtraFractionBits);
+      row.offset = double(t.m[i][3]) * extra - translation;
       // r and t are doubles within a few ulps of the real values: 2^-48
       // relative covers them and the products below.
-      row.vertex_term = 0.5 * m_abs / one + 0.5 +
+      row.vertex_term = 0.5 * m_abs / one + 0.5 * extra +
                         (r_abs + std::fabs(translation) + m_abs) * std::ldexp(1.0, -48);
     }
   }
 }
 
-double NodeBound::ErrorPx(const NormalizedBox& box, int bits,
-                          double nearest_w) const {
-  VPSIM_CHECK(bits >= 2 && bits <= 32);
-  double c[3], h[3];
+NodeBound::Box NodeBound::Measure(const NormalizedBox& box) const {
+  Box g;
   for (int j = 0; j < 3; ++j) {
-    c[j] = 0.5 * (box.lo[j] + box.hi[j]);
-    h[j] = 0.5 * (box.hi[j] - box.lo[j]);
+    g.c[j] = 0.5 * (box.lo[j] + box.hi[j]);
+    g.h[j] = 0.5 * (box.hi[j] - box.lo[j]);
   }
+  for (int i = 0; i < 2; ++i) {
+    // |X| over the box: X is affine, so centre plus spread.
+    double x = m_[12 + i], spread = 0;
+    for (int j = 0; j < 3; ++j) {
+      x += m_[4 * j + i] * g.c[j];
+      spread += std::fabs(m_[4 * j + i]) * g.h[j];
+    }
+    g.reach[i] = (std::fabs(x) + spread) * (1 + 1e-12);
+  }
+  // z / w over the box: a ratio of affine functions with w > 0 takes its
+  // extremes at the corners; a corner with w <= 0 leaves it unbounded.
+  g.z_lo = INFINITY;
+  g.z_hi = -INFINITY;
+  for (int corner = 0; corner < 8; ++corner) {
+    double z = m_[14], w = m_[15];
+    for (int j = 0; j < 3; ++j) {
+      const double u = corner & (1 << j) ? box.hi[j] : box.lo[j];
+      z += m_[4 * j + 2] * u;
+      w += m_[4 * j + 3] * u;
+    }
+    if (!(w > 0)) {
+      g.z_lo = -INFINITY;
+      g.z_hi = INFINITY;
+      break;
+    }
+    g.z_lo = std::min(g.z_lo, z / w);
+    g.z_hi = std::max(g.z_hi, z / w);
+  }
+  // Rounding of the double evaluation (relative 1e-12 is far above it).
+  g.z_lo -= 1e-12 * (1 + std::fabs(g.z_lo));
+  g.z_hi += 1e-12 * (1 + std::fabs(g.z_hi));
+  return g;
+}
+
+NodeBound::Errors NodeBound::Evaluate(const Box& g, int bits, double nearest_w) const {
   double d[4];
   for (int i = 0; i < 4; ++i) {
     const Row& row = rows_[bits][i];
-    double g = row.offset, spread = 0;
+    double value = row.offset, spread = 0;
     for (int j = 0; j < 3; ++j) {
-      g += row.delta[j] * c[j];
-      spread += std::fabs(row.delta[j]) * h[j];
+      value += row.delta[j] * g.c[j];
+      spread += std::fabs(row.delta[j]) * g.h[j];
     }
-    d[i] = (std::fabs(g) + spread + row.vertex_term) * row.lsb;
+    d[i] = (std::fabs(value) + spread + row.vertex_term) * row.lsb;
   }
+  Errors e;
   const double denominator = nearest_w - d[3];
-  if (!(denominator > 0)) return INFINITY;
+  if (!(denominator > 0)) return e;
   const double rounding = std::ldexp(1.0, -(kWindowFractionBits + 1));
-  double e[2];
+  double px[2];
   for (int i = 0; i < 2; ++i) {
-    // |X| over the box (X is affine), then |X^ / W^| <= (|X| + dX) / (w - dw),
-    // and never above 1 for a vertex the clip test keeps.
-    double x = m_[12 + i], spread = 0;
-    for (int j = 0; j < 3; ++j) {
-      x += m_[4 * j + i] * c[j];
-      spread += std::fabs(m_[4 * j + i]) * h[j];
-    }
-    const double reach = (std::fabs(x) + spread) * (1 + 1e-12) + d[i];
-    const double ndc = std::min(1.0, reach / denominator);
-    e[i] = (i == 0 ? half_width_ : half_height_) * (d[i] + ndc * d[3]) / denominator +
-           rounding;
+    // |X^ / W^| <= (|X| + dX) / (w - dw), and never above 1 for a vertex the
+    // clip test keeps.
+    const double ndc = std::min(1.0, (g.reach[i] + d[i]) / denominator);
+    px[i] = (i == 0 ? half_width_ : half_height_) * (d[i] + ndc * d[3]) / denominator +
+            rounding;
   }
-  return std::sqrt(e[0] * e[0] + e[1] * e[1]);
+  e.window_px = std::sqrt(px[0] * px[0] + px[1] * px[1]);
+  e.depth_ndc = (d[2] + d[3]) / denominator;
+  return e;
+}
+
+double NodeBound::ErrorPx(const NormalizedBox& box, int bits,
+                          double nearest_w) const {
+  VPSIM_CHECK(bits >= 2 && bits <= 32);
+  return Evaluate(Measure(box), bits, nearest_w).window_px;
+}
+
+double NodeBound::DepthErrorNdc(const NormalizedBox& box, int bits,
+                                double nearest_w) const {
+  VPSIM_CHECK(bits >= 2 && bits <= 32);
+  return Evaluate(Measure(box), bits, nearest_w).depth_ndc;
 }
 
 int NodeBound::Bits(const NormalizedBox& box, double nearest_w) const {
+  const Box g = Measure(box);
   for (int n = 2; n <= 32; ++n) {
-    if (ErrorPx(box, n, nearest_w) <= tolerance_px_) return n;
+    const Errors e = Evaluate(g, n, nearest_w);
+    if (!(e.window_px <= tolerance_px_)) continue;
+    // Near the near or far plane the clip decision rests on z: there the
+    // depth error must be within the tolerance too (as NDC of the larger
+    // screen side), so a vertex classified differently from the exact one
+    // lies within the tolerance of the plane.
+    const bool near_depth_plane =
+        g.z_hi + e.depth_ndc >= 1 || g.z_lo - e.depth_ndc <= -1;
+    if (near_depth_plane && !(e.depth_ndc <= depth_tolerance_ndc_)) continue;
+    return n;
   }
   return 33;
 }

@@ -8,7 +8,7 @@
 //    "far" the full scale of w in the chip's normalisation (§3.4 measures d
 //    "where the distance of the farthest point is 1.0"; precision.cpp);
 //  - a bound from this chip's actual arithmetic (transform_unit.h: |error| <=
-//    3 LSB per clip coordinate, scaled by the row exponents; clip_divide_unit.h:
+//    kTransformErrorLsb per clip coordinate, scaled by the row exponents; clip_divide_unit.h:
 //    one rounding of 2^-(G+1) px), evaluated with the real matrix and viewport.
 // §3.5 assumes the object fills the screen; when it is larger (the camera
 // close to it) or the matrix entries are large, the paper's count falls
@@ -21,6 +21,8 @@
 // chip will actually use instead of worst cases (see NodeBound below).
 #ifndef VPSIM_DRIVER_PRECISION_H_
 #define VPSIM_DRIVER_PRECISION_H_
+
+#include <cmath>
 
 #include "chip_model/clip_divide_unit.h"
 #include "chip_model/transform_unit.h"
@@ -80,10 +82,11 @@ struct NormalizedBox {
 // coordinate by exactly
 //   sum_j (m^_ij - r_ij) v_j + (T^_i - t_i)     known, affine in v
 //   + sum_j m^_ij (q_j - v_j 2^(n-1)) / 2^(n-1)  <= 1/2 sum_j |m^_ij| / 2^(n-1)
-//   + the sum's one rounding                     <= 1/2,
+//   + the sum's one rounding                     <= 1/2 2^-X (X =
+//                                                 kClipExtraFractionBits),
 // so over the box the first term is bounded by its value at the centre plus
 // sum_j |m^_ij - r_ij| times the half size, instead of transform_unit.h's
-// worst case 3/2 + 1/2, and the vertex term uses the row's actual sum
+// worst case 3/2 + 2^-(X+1), and the vertex term uses the row's actual sum
 // instead of 1 (no loss from the power-of-two row scale). Per axis the window
 // error is (W/2) (dX + |ndc| dw) / (w - dw) plus the viewport's rounding, with
 // |ndc| bounded by the box's clip range over its nearest w where that is
@@ -92,6 +95,17 @@ struct NormalizedBox {
 // so the guarantee of BoundErrorPx holds; the bound is not monotone in n
 // (rounding errors of the entries differ per n), so Bits() scans upward and
 // returns the first n that meets the tolerance.
+//
+// Guard bits for depth. The tolerance is on window x and y, but the chip's
+// clip test also decides on z at the near and far planes: with the few bits
+// x and y need, a vertex near those planes can fall on the other side of
+// one (a clip mismatch, not a position error). Where the box's exact z / w
+// range (from its corners) comes within the depth error of +-1, Bits() also
+// requires that depth error (NDC) to be within 2 tolerance / max(W, H), the
+// tolerance in NDC of the larger screen side, so any vertex the chip and the
+// exact pipeline classify differently is within the tolerance of the plane
+// (analysis/error_metrics.h counts those as boundary disagreements). Nodes
+// away from the depth planes pay nothing for it.
 class NodeBound {
  public:
   NodeBound(const double clip_from_normalized[16], const Viewport& viewport,
@@ -100,10 +114,25 @@ class NodeBound {
   // when every kept one has clip w >= nearest_w; INFINITY if the w error
   // could reach nearest_w.
   double ErrorPx(const NormalizedBox& box, int bits, double nearest_w) const;
-  // Smallest n in [2, 32] with ErrorPx <= tolerance, or 33.
+  // Bound on |z^/w^ - z/w| (NDC) under the same assumptions.
+  double DepthErrorNdc(const NormalizedBox& box, int bits, double nearest_w) const;
+  // Smallest n in [2, 32] with ErrorPx <= tolerance (and the depth guard
+  // above), or 33.
   int Bits(const NormalizedBox& box, double nearest_w) const;
 
  private:
+  struct Box {
+    double c[3], h[3];  // centre and half size
+    double reach[2];    // bound on |X|, |Y| (exact clip) over the box
+    double z_lo, z_hi;  // exact z / w range over the box
+  };
+  struct Errors {
+    double window_px = INFINITY;
+    double depth_ndc = INFINITY;
+  };
+  Box Measure(const NormalizedBox& box) const;
+  Errors Evaluate(const Box& box, int bits, double nearest_w) const;
+
   struct Row {
     double lsb = 0;         // L_i in clip units
     double delta[3] = {};   // (m^_ij - r_ij) (1 - 2^-(n-1)), per unit of u
@@ -114,6 +143,7 @@ class NodeBound {
   double m_[16];
   double half_width_, half_height_;
   double tolerance_px_;
+  double depth_tolerance_ndc_;
 };
 
 struct UniformPlan {

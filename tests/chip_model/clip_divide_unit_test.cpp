@@ -138,7 +138,7 @@ TEST(ClipFixed, NonPositiveWIsClipped) {
   // Clipped vertices are not divided: zeros, but w is still reported.
   const Out o = RunFixed(Exponents(12, 0, 0, 0, 3), vp, 9, 0, 0, -8);
   EXPECT_EQ(o.x, 0.0);
-  EXPECT_EQ(o.w, std::ldexp(-8.0, 3 - 11));
+  EXPECT_EQ(o.w, std::ldexp(-8.0, 3 - t.fraction_bits()));
 }
 
 // Exponent differences far beyond 64 bits (a tiny object on the view axis,
@@ -218,7 +218,7 @@ TEST(DivideFixed, WindowIsTheExactlyRoundedQuotient) {
     ASSERT_EQ(o.clipped, 0) << "trial " << trial;
     ASSERT_EQ(o.x, ExactWindow(vp.x, vp.width, c[0], d[0], w)) << "trial " << trial;
     ASSERT_EQ(o.y, ExactWindow(vp.y, vp.height, c[1], d[1], w)) << "trial " << trial;
-    ASSERT_EQ(o.w, std::ldexp(double(w), ew - (n - 1)));
+    ASSERT_EQ(o.w, std::ldexp(double(w), ew - t.fraction_bits()));
 
     // The one rounding: within 2^-(G+1) px of the exact affine map.
     const long double ndc_x = ldexpl((long double)c[0], d[0]) / w;

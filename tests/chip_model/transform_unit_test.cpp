@@ -64,6 +64,12 @@ int CompareAbsSum(const double a[4], int e, double margin = 0) {
 // translation's own width for column 3.
 int ColumnBits(int col, int n) { return col < 3 ? n : kTranslationRawBits; }
 
+// Fraction bits of a column's raw: n - 1 for the linear entries, the output's
+// F = n - 1 + kClipExtraFractionBits for the translation.
+int ColumnFraction(int col, int n) {
+  return col < 3 ? n - 1 : n - 1 + kClipExtraFractionBits;
+}
+
 // round(x), ties away from zero, written without llround: x - trunc(x) is
 // exact in double.
 double RefRoundHalfAway(double x) {
@@ -157,10 +163,11 @@ TEST_P(QuantizeTransformTest, RowsFitAreScaledToOneAndExponentIsMinimal) {
                    std::to_string(row) + " e " + std::to_string(e));
       bool linear_zero = true;
       for (int col = 0; col < 4; ++col) {
-        // Every raw fits its width and is the rounding of A / 2^e at the
-        // output resolution 2^-(n-1).
+        // Every raw fits its width and is the rounding of A / 2^e at its
+        // resolution (2^-(n-1), the translation 2^-F).
         EXPECT_TRUE(FitsSigned(t.m[row][col], ColumnBits(col, n))) << t.m[row][col];
-        const double expected = RefRoundHalfAway(std::ldexp(a[col], n - 1 - e));
+        const double expected =
+            RefRoundHalfAway(std::ldexp(a[col], ColumnFraction(col, n) - e));
         EXPECT_EQ(double(t.m[row][col]), expected) << "col " << col;
         if (col < 3) linear_zero &= a[col] == 0;
       }
@@ -168,7 +175,8 @@ TEST_P(QuantizeTransformTest, RowsFitAreScaledToOneAndExponentIsMinimal) {
       // rounding does not fit its width.
       bool e_minus_1_fails = !linear_zero && CompareAbsSum(a, e - 1) > 0;
       for (int col = 0; col < 4 && !e_minus_1_fails; ++col) {
-        const double r = RefRoundHalfAway(std::ldexp(a[col], n - 1 - (e - 1)));
+        const double r =
+            RefRoundHalfAway(std::ldexp(a[col], ColumnFraction(col, n) - (e - 1)));
         const int b = ColumnBits(col, n);
         e_minus_1_fails = r > double(MaxRaw(b)) || r < double(MinRaw(b));
       }
@@ -185,7 +193,7 @@ TEST_P(QuantizeTransformTest, RowsFitAreScaledToOneAndExponentIsMinimal) {
       // entry plus entries below its half ulp sums to exactly 2^e in double
       // but a little more exactly (rows_with_sum_above_one counts them). What
       // the scaling is for still holds, and is checked: sum |m| <= 2^(n-1) +
-      // 3/2, so no partial sum overflows; and the 3-LSB bound has far more
+      // 3/2, so no partial sum overflows; and the kTransformErrorLsb bound has far more
       // slack than gamma_3 / 2.
       const double gamma3 = 3 * DBL_EPSILON / 2 / (1 - 3 * DBL_EPSILON / 2);
       EXPECT_LE(CompareAbsSum(a, e, gamma3), 0);
@@ -207,7 +215,7 @@ INSTANTIATE_TEST_SUITE_P(Bits, QuantizeTransformTest, ::testing::Range(2, 33),
                          BitsName);
 
 TEST(QuantizeTransform, SinglePlusMinusOneEntries) {
-  // +-1 in the translation column: a raw of +-2^(n-1) at the output
+  // +-1 in the translation column: a raw of +-2^F at the output
   // resolution, which the translation's own width holds, so e = 0. In a
   // vertex column the fold s > 1 makes the sum exceed 1: e = 1, raw
   // round(s 2^(n-2)).
@@ -221,9 +229,9 @@ TEST(QuantizeTransform, SinglePlusMinusOneEntries) {
     m[2] = -1;   // row 2, x column
     const FixedTransform t = QuantizeTransform(m, n);
     EXPECT_EQ(t.exponent[0], 0);
-    EXPECT_EQ(t.m[0][3], int64_t{1} << (n - 1));
+    EXPECT_EQ(t.m[0][3], int64_t{1} << t.fraction_bits());
     EXPECT_EQ(t.exponent[1], 0);
-    EXPECT_EQ(t.m[1][3], -(int64_t{1} << (n - 1)));
+    EXPECT_EQ(t.m[1][3], -(int64_t{1} << t.fraction_bits()));
     EXPECT_EQ(t.exponent[2], 1);
     EXPECT_EQ(double(t.m[2][0]), RefRoundHalfAway(-s * std::ldexp(1.0, n - 2)));
     EXPECT_EQ(t.exponent[3], 0);  // zero row
@@ -260,7 +268,7 @@ TEST(QuantizeTransform, TranslationBeyondItsWidthRaisesTheExponent) {
     const FixedTransform t = QuantizeTransform(m, n);
     EXPECT_TRUE(FitsSigned(t.m[0][3], kTranslationRawBits));
     EXPECT_FALSE(FitsSigned(
-        int64_t(RefRoundHalfAway(std::ldexp(m[12], n - 1 - (t.exponent[0] - 1)))),
+        int64_t(RefRoundHalfAway(std::ldexp(m[12], t.fraction_bits() - (t.exponent[0] - 1)))),
         kTranslationRawBits));
   }
 }
@@ -283,7 +291,7 @@ TEST_P(TransformFixedTest, BitExactAgainstInt128Reference) {
     double m[16];
     RandomMatrix(rng, m);
     if (trial % 10 == 0) {
-      // A row at the limit: the translation raw is -2^(n-1), C = -2^(n-1).
+      // A row at the limit: the translation raw is -2^F, C = -2^F.
       for (int i = 0; i < 16; ++i) m[i] = 0;
       m[12] = -1;
     }
@@ -306,7 +314,12 @@ TEST_P(TransformFixedTest, BitExactAgainstInt128Reference) {
         const int128 sum = int128(t.m[row][0]) * q[0][i] +
                            int128(t.m[row][1]) * q[1][i] +
                            int128(t.m[row][2]) * q[2][i];
-        const int128 expected = RoundDivPow2(sum, n - 1) + t.m[row][3];
+        // One rounding to F = n - 1 + X fraction bits (a left shift, exact,
+        // when n - 1 < X).
+        const int shift = n - 1 - kClipExtraFractionBits;
+        const int128 expected =
+            (shift >= 0 ? RoundDivPow2(sum, shift) : sum * (int128(1) << -shift)) +
+            t.m[row][3];
         ASSERT_EQ(int128(c[row][i]), expected)
             << "trial " << trial << " row " << row << " vertex " << i;
         const int64_t mag = int64_t(expected < 0 ? -expected : expected);
@@ -318,8 +331,8 @@ TEST_P(TransformFixedTest, BitExactAgainstInt128Reference) {
     EXPECT_TRUE(FitsSigned(largest, kClipRawBits));
     largest_seen = std::max(largest_seen, largest);
   }
-  // The limit row does reach past 2^(n-1) - 1: the guard bits are used.
-  EXPECT_GE(largest_seen, int64_t{1} << (n - 1));
+  // The limit row does reach past 2^F - 1: the guard bits are used.
+  EXPECT_GE(largest_seen, int64_t{1} << (n - 1 + kClipExtraFractionBits));
 }
 
 // The largest output QuantizeTransform's rows allow: |m_j| <= 2^(n-1) |R_j|
@@ -327,7 +340,8 @@ TEST_P(TransformFixedTest, BitExactAgainstInt128Reference) {
 // entries sit on rounding ties, e.g. R = (-(2^(n-1) - 3/2), -1/2, -1/2, 1/2)
 // / 2^(n-1) -> m = (-(2^(n-1) - 1), -1, -1, 1). With q = -2^(n-1) (the raw
 // the stream format allows beyond the driver's +-(2^(n-1) - 1)):
-// C = 2^(n-1) + 2, beyond n bits and inside n + kTransformGuardBits.
+// C = (2^(n-1) + 2) 2^X - 2^X + 1 (T = 1 at the finer resolution): beyond
+// n + X bits and inside n + X + kTransformGuardBits.
 TEST(TransformFixed, GuardBitsHoldTheLargestOutput) {
   for (int n = 2; n <= 32; ++n) {
     SCOPED_TRACE(n);
@@ -341,10 +355,11 @@ TEST(TransformFixed, GuardBitsHoldTheLargestOutput) {
     int64_t c[4];
     const int64_t largest =
         TransformFixed(t, 1, &q, &q, &q, {&c[0], &c[1], &c[2], &c[3]});
-    EXPECT_EQ(c[0], (int64_t{1} << (n - 1)) + 2);
+    const int x = kClipExtraFractionBits;
+    EXPECT_EQ(c[0], ((int64_t{1} << (n - 1)) + 1) * (int64_t{1} << x) + 1);
     EXPECT_EQ(largest, c[0]);
-    EXPECT_FALSE(FitsSigned(largest, n));
-    EXPECT_TRUE(FitsSigned(largest, n + kTransformGuardBits));
+    EXPECT_FALSE(FitsSigned(largest, n + x));
+    EXPECT_TRUE(FitsSigned(largest, n + x + kTransformGuardBits));
   }
 }
 
@@ -450,14 +465,14 @@ TEST_P(TransformErrorBoundTest, HoldsForRandomAndExtremeVertices) {
         // In LSBs of 2^(e-(n-1)).
         const long double error =
             std::fabs(ldexpl(exact, n - 1 - t.exponent[row]) -
-                      (long double)c[row][i]);
+                      ldexpl((long double)c[row][i], -kClipExtraFractionBits));
         worst = std::max(worst, double(error));
         ASSERT_LE(double(error), kTransformErrorLsb + ReferenceErrorLsb(n))
             << "trial " << trial << " row " << row << " vertex " << i;
       }
     }
   }
-  std::printf("[ bound    ] n=%d random vertices: worst %.4f LSB of %.1f\n", n,
+  std::printf("[ bound    ] n=%d random vertices: worst %.4f LSB of %.4f\n", n,
               worst, kTransformErrorLsb);
 }
 
@@ -502,14 +517,14 @@ TEST_P(TransformErrorBoundTightnessTest, IsNearlyAttainedByAdversarialInputs) {
     const long double exact = (long double)m[0] * u[0] +
                               (long double)m[4] * u[1] +
                               (long double)m[8] * u[2] + (long double)m[12];
-    const double error =
-        double(std::fabs(ldexpl(exact, n - 1) - (long double)c[0]));
+    const double error = double(std::fabs(
+        ldexpl(exact, n - 1) - ldexpl((long double)c[0], -kClipExtraFractionBits)));
     ASSERT_LE(error, kTransformErrorLsb + ReferenceErrorLsb(n));
     worst = std::max(worst, error);
   }
-  std::printf("[ bound    ] n=%d adversarial: worst %.6f LSB of %.1f\n", n,
+  std::printf("[ bound    ] n=%d adversarial: worst %.6f LSB of %.4f\n", n,
               worst, kTransformErrorLsb);
-  // Within 0.1 LSB of the bound: it is not loose (n = 8 reaches ~2.93).
+  // Within 0.1 LSB of the bound: it is not loose (n = 8 reaches ~1.98).
   if (n >= 10) {
     EXPECT_GE(worst, kTransformErrorLsb - 0.1);
   }
