@@ -66,7 +66,8 @@ void BM_PlainFloatTransform(benchmark::State& state) {
       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
-void BM_SimulatedFrame(benchmark::State& state, VPenum mode) {
+// spatial: VP_SPATIAL_COHERENCE (§5.1) with view-dependent precision.
+void BM_SimulatedFrame(benchmark::State& state, VPenum mode, bool spatial = false) {
   const vpsim::Mesh& mesh = BenchMesh();
   double p[16], mv[16];
   vpsim::bench::ViewMatrices(mesh, p, mv);
@@ -84,6 +85,7 @@ void BM_SimulatedFrame(benchmark::State& state, VPenum mode) {
   vpVertexPointer(3, VP_FLOAT, 0, nullptr);
   vpViewport(0, 0, 1024, 1024);
   vpHint(VP_PRECISION_MODE, mode);
+  vpPrecisioni(VP_SPATIAL_COHERENCE, spatial ? 1 : 0);
   vpMatrixMode(VP_PROJECTION);
   vpLoadMatrixd(p);
   vpMatrixMode(VP_MODELVIEW);
@@ -107,6 +109,8 @@ BENCHMARK_CAPTURE(BM_SimulatedFrame, uniform_fixed, VPenum(VP_UNIFORM_FIXED))
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_SimulatedFrame, float32, VPenum(VP_FLOAT32))->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_SimulatedFrame, view_dependent, VPenum(VP_VIEW_DEPENDENT))
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_SimulatedFrame, view_dependent_spatial, VPenum(VP_VIEW_DEPENDENT), true)
     ->Unit(benchmark::kMicrosecond);
 
 // The §4.4 planner alone for the same view: its share of a whole frame.

@@ -110,6 +110,10 @@ Status Chip::Execute(const uint8_t* data, size_t size) {
       case stream::Opcode::kSpatialBlock:
         if (Status s = ExecuteSpatialBlock(packet); !s.ok()) return s;
         break;
+      case stream::Opcode::kTemporalUpload:
+      case stream::Opcode::kTemporalDraw:
+        if (Status s = ExecuteTemporal(packet); !s.ok()) return s;
+        break;
     }
   }
   return Status::Ok();
@@ -319,6 +323,156 @@ Status Chip::ExecuteSpatialBlock(const Packet& packet) {
   BatchWork baseline = work;
   baseline.bits = 0;
   baseline.extra_transforms = 0;
+  baseline.bus_bytes = Float32VertexBlockBytes(count);
+  baseline.stream_bits = (baseline.bus_bytes - stream::kHeaderBytes) * 8;
+  stats_.baseline.frame_cycles += TimeBatch(config_, baseline).cycles();
+  stats_.baseline.bus_bytes += baseline.bus_bytes;
+  FrameWorkItem item;
+  item.kind = FrameWorkItem::Kind::kVertexBlock;
+  item.work = work;
+  item.baseline = baseline;
+  item.first_vertex = first;
+  work_.push_back(item);
+  return Status::Ok();
+}
+
+// §5.2: an upload transforms its vertices as a kVertexBlock and keeps them
+// with their exact row sums; a draw updates the sums by (M' - M) q and
+// outputs from them, bit for bit a fresh transform (transform_unit.h). The
+// lanes are those of n bits (q is an n-bit operand); what the draw saves is
+// the bus (16 bytes instead of the vertices) and the unpacker.
+Status Chip::ExecuteTemporal(const Packet& packet) {
+  TemporalView view;
+  if (Status s = DecodeTemporal(packet, &view, nullptr, nullptr, nullptr); !s.ok()) return s;
+  if (!have_transform_ || !have_viewport_) {
+    return Status::Error(At(packet, std::string(ToString(packet.opcode)) +
+                                        " before the transform and viewport"));
+  }
+  const FixedTransform& t = TransformFor(view.bits);
+  const size_t count = view.count;
+  TemporalSlot* slot = nullptr;
+  int delta_bits = 0;  // width of the largest |m' - m|, Table 2
+  if (view.upload) {
+    slot = &temporal_[view.slot];
+    slot->bits = view.bits;
+    for (auto& a : slot->q) a.resize(count);
+    for (auto& a : slot->sums) a.resize(count);
+    if (Status s = DecodeTemporal(packet, &view, slot->q[0].data(), slot->q[1].data(),
+                                  slot->q[2].data());
+        !s.ok()) {
+      return s;
+    }
+    int64_t* const sums[4] = {slot->sums[0].data(), slot->sums[1].data(),
+                              slot->sums[2].data(), slot->sums[3].data()};
+    RowSums(t, count, slot->q[0].data(), slot->q[1].data(), slot->q[2].data(), sums);
+  } else {
+    auto it = temporal_.find(view.slot);
+    if (it == temporal_.end()) {
+      return Status::Error(At(packet, "kTemporalDraw of slot " + std::to_string(view.slot) +
+                                          ", which the chip does not hold"));
+    }
+    slot = &it->second;
+    if (slot->bits != view.bits || slot->q[0].size() != count) {
+      return Status::Error(At(packet, "kTemporalDraw of slot " + std::to_string(view.slot) +
+                                          ": " + std::to_string(count) + " vertices at " +
+                                          std::to_string(view.bits) + " bits, but it holds " +
+                                          std::to_string(slot->q[0].size()) + " at " +
+                                          std::to_string(slot->bits)));
+    }
+    for (int row = 0; row < 4; ++row) {
+      if (slot->exponent[row] != t.exponent[row]) {
+        return Status::Error(At(packet, "kTemporalDraw of slot " + std::to_string(view.slot) +
+                                            ": row " + std::to_string(row) +
+                                            " exponent changed since its sums were made (" +
+                                            std::to_string(slot->exponent[row]) + " -> " +
+                                            std::to_string(t.exponent[row]) +
+                                            "); dM needs the same scale"));
+      }
+      for (int col = 0; col < 3; ++col) {
+        const int64_t d = t.m[row][col] - slot->m[row][col];
+        if (d == 0) continue;
+        delta_bits = std::max(delta_bits, 1);
+        while (!FitsSigned(d, delta_bits)) ++delta_bits;
+      }
+    }
+    int64_t* const sums[4] = {slot->sums[0].data(), slot->sums[1].data(),
+                              slot->sums[2].data(), slot->sums[3].data()};
+    UpdateRowSums(t, slot->m, count, slot->q[0].data(), slot->q[1].data(),
+                  slot->q[2].data(), sums);
+  }
+  for (int row = 0; row < 4; ++row) {
+    for (int col = 0; col < 3; ++col) slot->m[row][col] = t.m[row][col];
+    slot->exponent[row] = t.exponent[row];
+  }
+  const uint64_t n = uint64_t(view.bits);
+  const uint64_t bytes = CeilDiv(3 * n * count, 8) + CeilDiv(4 * (2 * n + 1) * count, 8) +
+                         CeilDiv(12 * n + 64, 8);
+  stats_.local_memory.temporal_bytes.Set(stats_.local_memory.temporal_bytes.value() -
+                                         slot->stored_bytes + bytes);
+  slot->stored_bytes = bytes;
+
+  if (cx_.size() < count) {
+    for (auto* v : {&cx_, &cy_, &cz_, &cw_}) v->resize(count);
+  }
+  const size_t first = output_.vertex_count();
+  output_.Resize(first + count);
+  const WindowBatch out{output_.x.data() + first, output_.y.data() + first,
+                        output_.z.data() + first, output_.w.data() + first,
+                        output_.clipped.data() + first};
+  for (size_t i = 0; i < count; ++i) output_.bits[first + i] = uint8_t(view.bits);
+  const FixedClipBatch clip{cx_.data(), cy_.data(), cz_.data(), cw_.data()};
+  const int64_t* const sums[4] = {slot->sums[0].data(), slot->sums[1].data(),
+                                  slot->sums[2].data(), slot->sums[3].data()};
+  const int64_t largest = ClipFromRowSums(t, count, sums, clip);
+  VPSIM_CHECK_MSG(FitsSigned(largest, kClipRawBits),
+                  "transform output overflowed kClipRawBits");
+  const size_t clipped = ClipDivideViewportFixed(t, viewport_, count, clip, out);
+
+  const uint64_t position_bytes = view.upload ? CeilDiv(3 * n * count, 8) : 0;
+  stats_.bus.header_bytes += stream::kHeaderBytes;
+  stats_.bus.command_bytes += 8;  // slot and count
+  stats_.bus.position_bytes += position_bytes;
+  stats_.bus.padding_bytes += packet.payload_bytes - 8 - position_bytes;
+  ++stats_.bus.packets;
+  stats_.transform.vertices += count;
+  stats_.transform.coordinate_bits += 3 * n * count;
+  stats_.clip.divided += count - clipped;
+  stats_.clip.clipped += clipped;
+  OperationStats& ops = stats_.operations;
+  ops.coordinates += 3 * uint64_t(count);
+  if (view.upload) {
+    ops.AddMultiplies(12 * uint64_t(count), view.bits);
+    ops.AddAdds(8 * uint64_t(count), view.bits);
+    ++stats_.local_memory.temporal_uploads;
+  } else {
+    // dM q: 3 multiplies and 3 adds onto the kept sum per row at the width
+    // of dM (none when the matrix did not change).
+    if (delta_bits > 0) {
+      ops.AddMultiplies(12 * uint64_t(count), delta_bits);
+      ops.AddAdds(12 * uint64_t(count), delta_bits);
+    }
+    ++stats_.local_memory.temporal_draws;
+    stats_.local_memory.temporal_vertices += count;
+  }
+  ops.AddAdds(4 * uint64_t(count), view.bits);  // the translation
+
+  BatchWork work;
+  work.bits = view.bits;
+  work.vertices = count;
+  work.divided = count - clipped;
+  work.bus_bytes = stream::kHeaderBytes + packet.payload_bytes;
+  work.packets = 1;
+  work.stream_bits = uint64_t(packet.payload_bytes) * 8;
+  const BatchTiming timing = TimeBatch(config_, work);
+  for (int s = 0; s < kStageCount; ++s) *stats_.timing.stage_cycles[s] += timing.stage_cycles[s];
+  ++*stats_.timing.bottleneck_batches[int(timing.bottleneck())];
+  stats_.timing.frame_cycles += timing.cycles();
+  ++stats_.timing.batches;
+  stats_.transform.Add(timing.transform);
+  stats_.divide.Add(timing.divide);
+
+  BatchWork baseline = work;
+  baseline.bits = 0;
   baseline.bus_bytes = Float32VertexBlockBytes(count);
   baseline.stream_bits = (baseline.bus_bytes - stream::kHeaderBytes) * 8;
   stats_.baseline.frame_cycles += TimeBatch(config_, baseline).cycles();

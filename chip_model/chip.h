@@ -109,6 +109,7 @@ class Chip {
  private:
   Status ExecuteVertexBlock(const Packet& packet);
   Status ExecuteSpatialBlock(const Packet& packet);
+  Status ExecuteTemporal(const Packet& packet);
   Status ExecuteIndexBlock(const Packet& packet);
   Status ExecuteDraw(const Packet& packet);
   Status ExecuteIndexBuffer(const Packet& packet);
@@ -150,6 +151,16 @@ class Chip {
     std::vector<CheckedRange> checked;
   };
   std::map<uint32_t, ResidentBuffer> resident_;
+  // §5.2: vertices kept for temporal coherence, by slot.
+  struct TemporalSlot {
+    int bits = 0;
+    std::vector<int32_t> q[3];
+    std::vector<int64_t> sums[4];  // exact row sums under m
+    int64_t m[4][3] = {};
+    int exponent[4] = {};
+    uint64_t stored_bytes = 0;
+  };
+  std::map<uint32_t, TemporalSlot> temporal_;
 
   FrameOutput output_;
   FrameOutput last_output_;

@@ -147,8 +147,10 @@ void ChipStats::Reset() {
   coherence.group.Reset();
   // resident_index_bytes is a level, not a per-frame count: it stays.
   const uint64_t resident = local_memory.resident_index_bytes.value();
+  const uint64_t temporal = local_memory.temporal_bytes.value();
   local_memory.group.Reset();
   local_memory.resident_index_bytes.Set(resident);
+  local_memory.temporal_bytes.Set(temporal);
 }
 
 std::vector<StatValue> ChipStats::Snapshot() const {

@@ -146,6 +146,17 @@ struct LocalMemoryStats {
       Unit::kCount, "index buffers received over the bus this frame");
   Counter& resident_indices_read = group.AddCounter("resident_indices_read",
       Unit::kCount, "indices drawn from local memory instead of the bus");
+  // §5.2: per slot the n-bit raws (3 n bits a vertex), the exact row sums
+  // (4 (2n + 1) bits a vertex) and the n-bit row entries and exponents the
+  // sums were made with (12 n + 64 bits), each part rounded up to bytes.
+  Counter& temporal_bytes = group.AddCounter("temporal_bytes", Unit::kBytes,
+      "temporal-coherence slots held at the end of the frame (raws, row sums, matrix)");
+  Counter& temporal_uploads = group.AddCounter("temporal_uploads", Unit::kCount,
+      "kTemporalUpload packets: vertices sent and kept");
+  Counter& temporal_draws = group.AddCounter("temporal_draws", Unit::kCount,
+      "kTemporalDraw packets: kept vertices retransformed by dM");
+  Counter& temporal_vertices = group.AddCounter("temporal_vertices", Unit::kCount,
+      "vertices transformed from local memory by dM instead of sent");
 };
 
 struct ChipStats {

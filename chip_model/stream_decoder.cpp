@@ -53,7 +53,8 @@ double LoadF64(const uint8_t* p) {
 bool IsKnownOpcode(uint16_t value) {
   return (value >= static_cast<uint16_t>(Opcode::kStreamBegin) &&
           value <= static_cast<uint16_t>(Opcode::kDrawResident)) ||
-         value == static_cast<uint16_t>(Opcode::kSpatialBlock);
+         (value >= static_cast<uint16_t>(Opcode::kSpatialBlock) &&
+          value <= static_cast<uint16_t>(Opcode::kTemporalDraw));
 }
 
 std::string Name(const Packet& packet) {
@@ -227,6 +228,36 @@ Status ValidateSpatialBlock(const Packet& packet) {
   return RequireZeroPadding(packet, field_bits);
 }
 
+// kTemporalUpload: u32 slot, then a kVertexBlock payload; kTemporalDraw: u32
+// slot, u32 count.
+Status ValidateTemporal(const Packet& packet) {
+  const char* name = ToString(packet.opcode);
+  const int bits = packet.aux;
+  if (bits < stream::kMinVertexBits || bits > stream::kMaxVertexBits) {
+    return Fail(packet.offset, std::string(name) + " bits " + std::to_string(bits) +
+                                   " outside 2..32");
+  }
+  if (packet.payload_bytes < 8) {
+    return Fail(packet.offset, std::string(name) + " payload_bytes " +
+                                   std::to_string(packet.payload_bytes) +
+                                   " has no room for its u32 slot and count");
+  }
+  if (LoadLittleEndian32(packet.payload) == 0) {
+    return Fail(packet.offset + kHeaderBytes, std::string(name) + " slot 0");
+  }
+  const uint64_t count = LoadLittleEndian32(packet.payload + 4);
+  const bool upload = packet.opcode == Opcode::kTemporalUpload;
+  const uint64_t field_bits = upload ? 3 * count * uint64_t(bits) : 0;
+  const uint64_t needed = 8 + 4 * CeilDiv(field_bits, 32);
+  if (packet.payload_bytes != needed) {
+    return Fail(packet.offset, std::string(name) + " of " + std::to_string(count) +
+                                   " vertices needs payload_bytes " +
+                                   std::to_string(needed) + ", header says " +
+                                   std::to_string(packet.payload_bytes));
+  }
+  return RequireZeroPadding(packet, field_bits);
+}
+
 // Everything O(1) about a packet whose header and payload are in the span.
 Status ValidatePacket(const Packet& packet) {
   switch (packet.opcode) {
@@ -263,6 +294,9 @@ Status ValidatePacket(const Packet& packet) {
       return RequirePayloadBytes(packet, kDrawResidentPayloadBytes);
     case Opcode::kSpatialBlock:
       return ValidateSpatialBlock(packet);
+    case Opcode::kTemporalUpload:
+    case Opcode::kTemporalDraw:
+      return ValidateTemporal(packet);
   }
   return Fail(
       packet.offset,
@@ -323,6 +357,10 @@ const char* ToString(stream::Opcode opcode) {
       return "kDrawResident";
     case Opcode::kSpatialBlock:
       return "kSpatialBlock";
+    case Opcode::kTemporalUpload:
+      return "kTemporalUpload";
+    case Opcode::kTemporalDraw:
+      return "kTemporalDraw";
   }
   return "unknown opcode";
 }
@@ -477,6 +515,25 @@ Status DecodeSpatialBlock(const Packet& packet, SpatialBlockView* view, int32_t*
                         " does not fit " + std::to_string(view->bits) + " bits");
       }
     }
+  }
+  return Status::Ok();
+}
+
+Status DecodeTemporal(const Packet& packet, TemporalView* view, int32_t* x, int32_t* y,
+                      int32_t* z) {
+  VPSIM_CHECK(view != nullptr);
+  if (packet.opcode != Opcode::kTemporalUpload && packet.opcode != Opcode::kTemporalDraw) {
+    return Fail(packet.offset, "expected kTemporalUpload or kTemporalDraw, got " + Name(packet));
+  }
+  if (Status s = ValidatePacket(packet); !s.ok()) return s;
+  view->bits = packet.aux;
+  view->slot = LoadLittleEndian32(packet.payload);
+  view->count = LoadLittleEndian32(packet.payload + 4);
+  view->upload = packet.opcode == Opcode::kTemporalUpload;
+  if (view->upload && x != nullptr) {
+    BitUnpacker unpacker(packet.payload + 8, packet.payload_bytes - 8);
+    unpacker.GetSignedInterleaved3(view->bits, view->count, x, y, z);
+    VPSIM_CHECK(!unpacker.overrun());
   }
   return Status::Ok();
 }

@@ -103,6 +103,17 @@ Status DecodeSpatialBlockHeader(const Packet& packet, SpatialBlockView* view);
 Status DecodeSpatialBlock(const Packet& packet, SpatialBlockView* view, int32_t* x,
                           int32_t* y, int32_t* z);
 
+// kTemporalUpload / kTemporalDraw (§5.2): slot, count, and for an upload
+// with x non-null the n-bit raws into SoA arrays of count entries.
+struct TemporalView {
+  int bits = 0;
+  uint32_t slot = 0;
+  uint32_t count = 0;
+  bool upload = false;
+};
+Status DecodeTemporal(const Packet& packet, TemporalView* view, int32_t* x, int32_t* y,
+                      int32_t* z);
+
 // kIndexBlock: replaces *indices with the block's absolute indices (base
 // added), reusing its capacity; cleared on error.
 Status DecodeIndexBlock(const Packet& packet, std::vector<uint32_t>* indices);

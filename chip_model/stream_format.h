@@ -64,6 +64,20 @@
 //                  parent's value). The chip transforms the centre once and
 //                  each delta, and sums them exactly: the output is bit for
 //                  bit that of a kVertexBlock of the same raws at n bits.
+//   kTemporalUpload aux = bits n (2..32). u32 slot (> 0), u32 count, then
+//                  count vertices packed exactly as in a kVertexBlock of n
+//                  bits. The chip transforms and outputs them as a
+//                  kVertexBlock, and keeps in its local memory under `slot`
+//                  (replacing what it held) the raws, each row's exact sum
+//                  sum_j m_ij q_j before the rounding, and the transform's
+//                  n-bit row entries and exponents it used (§5.2).
+//   kTemporalDraw  aux = bits n. u32 slot, u32 count: the slot's vertices
+//                  again under the current transform, from the kept sums:
+//                  S' = S + (M' - M) q (§5.2, M'x = Mx + dM x), exactly, so
+//                  the output is bit for bit a fresh transform. The slot
+//                  must hold count vertices at n bits whose row exponents
+//                  equal the current transform's at n (the chip rejects
+//                  anything else, naming the packet).
 //
 // Counts are u32 and payload_bytes is a u32, so a block whose payload would
 // exceed 2^32 - 4 bytes cannot be sent in one packet (the encoder
@@ -101,7 +115,9 @@ enum class Opcode : uint16_t {
   kDrawResident = 9,
   // Reserved while they are built: 10-14 lighting (§6, issue 4).
   kSpatialBlock = 15,
-  // Reserved: 16-19 temporal coherence (§5.2, issue 3).
+  kTemporalUpload = 16,
+  kTemporalDraw = 17,
+  // Reserved: 18-19 coherence (§5, issue 3).
 };
 
 inline constexpr uint16_t kPrimitiveTriangles = 1;

@@ -109,6 +109,53 @@ int64_t TransformFixedFromCentre(const FixedTransform& t, const int32_t centre[3
   return largest;
 }
 
+void RowSums(const FixedTransform& t, size_t count, const int32_t* qx, const int32_t* qy,
+             const int32_t* qz, int64_t* const sums[4]) {
+  for (int row = 0; row < 4; ++row) {
+    const int64_t m0 = t.m[row][0], m1 = t.m[row][1], m2 = t.m[row][2];
+    int64_t* s = sums[row];
+    for (size_t i = 0; i < count; ++i) s[i] = m0 * qx[i] + m1 * qy[i] + m2 * qz[i];
+  }
+}
+
+void UpdateRowSums(const FixedTransform& t, const int64_t previous[4][3], size_t count,
+                   const int32_t* qx, const int32_t* qy, const int32_t* qz,
+                   int64_t* const sums[4]) {
+  for (int row = 0; row < 4; ++row) {
+    // Unsigned: wrap-around is defined, and the final sum is exact (header).
+    const uint64_t d0 = uint64_t(t.m[row][0] - previous[row][0]),
+                   d1 = uint64_t(t.m[row][1] - previous[row][1]),
+                   d2 = uint64_t(t.m[row][2] - previous[row][2]);
+    int64_t* s = sums[row];
+    for (size_t i = 0; i < count; ++i) {
+      const uint64_t updated = uint64_t(s[i]) + d0 * uint64_t(int64_t(qx[i])) +
+                               d1 * uint64_t(int64_t(qy[i])) + d2 * uint64_t(int64_t(qz[i]));
+      s[i] = int64_t(updated);  // C++20: modular conversion
+    }
+  }
+}
+
+int64_t ClipFromRowSums(const FixedTransform& t, size_t count, const int64_t* const sums[4],
+                        const FixedClipBatch& out) {
+  const int shift = t.bits - 1 - kClipExtraFractionBits;
+  const int left = shift < 0 ? -shift : 0;
+  const int right = shift > 0 ? shift : 0;
+  int64_t* const dst[4] = {out.x, out.y, out.z, out.w};
+  int64_t largest = 0;
+  for (int row = 0; row < 4; ++row) {
+    const int64_t translation = t.m[row][3];
+    const int64_t* s = sums[row];
+    int64_t* d = dst[row];
+    for (size_t i = 0; i < count; ++i) {
+      const int64_t c = RoundShift(s[i] * (int64_t{1} << left), right) + translation;
+      d[i] = c;
+      const int64_t magnitude = c < 0 ? -c : c;
+      largest = magnitude > largest ? magnitude : largest;
+    }
+  }
+  return largest;
+}
+
 FloatTransform ToFloatTransform(const double clip_from_object[16]) {
   FloatTransform t;
   for (int row = 0; row < 4; ++row) {

@@ -101,6 +101,24 @@ int64_t TransformFixedFromCentre(const FixedTransform& t, const int32_t centre[3
                                  size_t count, const int32_t* dx, const int32_t* dy,
                                  const int32_t* dz, const FixedClipBatch& out);
 
+// §5.2, temporal coherence, in three steps the chip runs on resident
+// vertices: the exact row sums S_i = sum_j m_ij q_j (before the rounding),
+// their update to a new matrix of the same bits and row exponents,
+// S_i += sum_j (m'_ij - m_ij) q_j (M'x = Mx + dM x), and the outputs C from
+// the sums. The update is exact (modulo 2^64, which is exact because the
+// new sum fits int64 as TransformFixed's does), so after any number of
+// frames the outputs are bit for bit a fresh TransformFixed: nothing builds
+// up, because dM is the difference of the two quantised matrices and each is
+// quantised from the full-precision matrix of its frame (§7.2).
+void RowSums(const FixedTransform& t, size_t count, const int32_t* qx, const int32_t* qy,
+             const int32_t* qz, int64_t* const sums[4]);
+void UpdateRowSums(const FixedTransform& t, const int64_t previous[4][3], size_t count,
+                   const int32_t* qx, const int32_t* qy, const int32_t* qz,
+                   int64_t* const sums[4]);
+// Same return value as TransformFixed.
+int64_t ClipFromRowSums(const FixedTransform& t, size_t count, const int64_t* const sums[4],
+                        const FixedClipBatch& out);
+
 // Float32 baseline: the matrix rounded to float, products and sums in float
 // in the order ((m0 x + m1 y) + m2 z) + m3, as a float T&L unit would.
 struct FloatTransform {

@@ -128,9 +128,10 @@ Status Driver::Draw(const DrawCall& call, uint32_t* sent_first,
       (call.resident == nullptr || call.resident->max_index < count);
   const uint32_t* order = nullptr;
   ranges_.clear();
+  const bool spatial = view_dependent && call.policy.spatial_coherence;
   if (view_dependent) {
     PlanViewDependent(*call.octree, call.projection, transform, call.viewport,
-                      call.policy.tolerance_px, &view_plan_);
+                      call.policy.tolerance_px, &view_plan_, spatial);
     ranges_ = view_plan_.ranges;
     order = call.octree->order.data();
   } else {
@@ -194,7 +195,7 @@ Status Driver::Draw(const DrawCall& call, uint32_t* sent_first,
     sent_viewport_ = vp;
     viewport_sent_ = true;
   }
-  EncodeVertices(bits == 0 ? 0 : -1, count);
+  EncodeVertices(bits == 0 ? 0 : -1, count, spatial);
 
   // In octree order, index v names the vertex at position inverse[v].
   const uint32_t* inverse = view_dependent ? call.octree->inverse.data() : nullptr;
@@ -243,6 +244,7 @@ Status Driver::Draw(const DrawCall& call, uint32_t* sent_first,
     stats_.vertices_at_bits(range.bits == 0 ? 32 : range.bits) += range.count;
     stats_.coordinate_bits_sent += 3 * uint64_t(range.bits == 0 ? 32 : range.bits) * range.count;
   }
+  if (spatial) ++stats_.spatial_draws;
   if (view_dependent) {
     ++stats_.view_dependent_draws;
     stats_.planner_nodes_visited += view_plan_.nodes_visited;
@@ -270,7 +272,7 @@ Status Driver::Draw(const DrawCall& call, uint32_t* sent_first,
 
 // §7.1: batches of batch_vertices, one vertex block each; a range's bits
 // hold within its blocks. bits 0: float32 (one range), else ranges_' bits.
-void Driver::EncodeVertices(int bits, uint32_t count) {
+void Driver::EncodeVertices(int bits, uint32_t count, bool spatial) {
   const uint32_t batch = uint32_t(config_.batch_vertices);
   if (bits == 0) {
     for (uint32_t start = 0; start < count; start += batch) {
@@ -284,10 +286,51 @@ void Driver::EncodeVertices(int bits, uint32_t count) {
     const uint32_t end = range.first + range.count;
     for (uint32_t start = range.first; start < end; start += batch) {
       const uint32_t n = std::min(batch, end - start);
+      if (spatial) {
+        EncodeSpatial(range, start, n);
+        continue;
+      }
       encoder_.VertexBlockFixed(range.bits, n, qx_.data() + start,
                                 qy_.data() + start, qz_.data() + start);
     }
   }
+}
+
+// §5.1: one batch of a node as its centre, the midpoint of the batch's raws
+// per axis, and deltas at the fewest bits that hold them. The octree halves
+// a node's extent per level, so its deltas need about one bit less per
+// level than the vertices' n. The deltas are exact (q = centre + delta), so
+// the chip's output is the same bits as for the plain block.
+void Driver::EncodeSpatial(const PlannedRange& range, uint32_t start, uint32_t n) {
+  if (dx_.size() < n) {
+    for (auto* v : {&dx_, &dy_, &dz_}) v->resize(n);
+  }
+  const int32_t* const q[3] = {qx_.data() + start, qy_.data() + start, qz_.data() + start};
+  int32_t* const d[3] = {dx_.data(), dy_.data(), dz_.data()};
+  int32_t centre[3];
+  int64_t d_lo = 0, d_hi = 0;
+  for (int a = 0; a < 3; ++a) {
+    int64_t lo = INT64_MAX, hi = INT64_MIN;
+    for (uint32_t i = 0; i < n; ++i) {
+      lo = std::min<int64_t>(lo, q[a][i]);
+      hi = std::max<int64_t>(hi, q[a][i]);
+    }
+    centre[a] = int32_t((lo + hi) >> 1);  // floor: within [lo, hi], so n bits
+    for (uint32_t i = 0; i < n; ++i) d[a][i] = q[a][i] - centre[a];
+    d_lo = std::min(d_lo, lo - centre[a]);
+    d_hi = std::max(d_hi, hi - centre[a]);
+  }
+  int delta_bits = 0;
+  if (d_lo != 0 || d_hi != 0) {
+    delta_bits = 1;
+    while (!(FitsSigned(d_lo, delta_bits) && FitsSigned(d_hi, delta_bits))) ++delta_bits;
+  }
+  if (delta_bits > std::min(range.bits + 1, 32)) {
+    ++stats_.spatial_fallback_blocks;
+    encoder_.VertexBlockFixed(range.bits, n, q[0], q[1], q[2]);
+    return;
+  }
+  encoder_.SpatialBlock(range.bits, delta_bits, centre, n, d[0], d[1], d[2]);
 }
 
 Status Driver::EndFrame() {

@@ -39,6 +39,10 @@ struct PrecisionPolicy {
   PrecisionMode mode = PrecisionMode::kUniformFixed;
   double tolerance_px = 1.0;  // requested screen accuracy
   int fixed_bits = 0;         // > 0: the client set the bits; 0: planned
+  // §5.1: view-dependent draws of static geometry send each planned octree
+  // node's vertices as deltas from a centre (kSpatialBlock); the chip's
+  // output is bit for bit the same as without.
+  bool spatial_coherence = false;
 };
 
 // Indices of a static element buffer, widened to 32 bits by the API. The chip
@@ -105,6 +109,11 @@ struct DriverStats {
       Unit::kCount, "draws planned per octree node (§4)");
   Counter& planner_nodes_visited = group.AddCounter("planner_nodes_visited",
       Unit::kCount, "octree nodes the §4.4 walk visited");
+  Counter& spatial_draws = group.AddCounter("spatial_draws", Unit::kCount,
+      "view-dependent draws sent as node centres and deltas (§5.1)");
+  Counter& spatial_fallback_blocks = group.AddCounter("spatial_fallback_blocks",
+      Unit::kCount, "batches of a spatial draw whose deltas did not fit n + 1 bits, "
+      "sent as plain vertex blocks");
   // Figure 9's histogram: vertices sent at n bits per coordinate, n in 2..32.
   Counter& vertices_at_bits(int bits) { return *vertices_at_bits_[bits]; }
 
@@ -134,7 +143,8 @@ class Driver {
   const UniformPlan& last_plan() const { return last_plan_; }
 
  private:
-  void EncodeVertices(int bits, uint32_t count);
+  void EncodeVertices(int bits, uint32_t count, bool spatial);
+  void EncodeSpatial(const PlannedRange& range, uint32_t start, uint32_t n);
 
   ChipConfig config_;
   std::unique_ptr<Chip> chip_;
@@ -149,6 +159,7 @@ class Driver {
   bool viewport_sent_ = false;
   // Scratch, grown once.
   std::vector<int32_t> qx_, qy_, qz_;
+  std::vector<int32_t> dx_, dy_, dz_;
   std::vector<float> fx_, fy_, fz_;
   std::vector<uint32_t> rebased_;
   // Resident buffer id -> what the chip holds under it (see Draw).

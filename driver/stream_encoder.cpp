@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "core/check.h"
+#include "core/fixed_point.h"
 #include "driver/bit_packer.h"
 
 namespace vpsim {
@@ -32,6 +33,16 @@ uint64_t VertexBlockBytes(int bits, size_t count) {
                             ? 12 * n
                             : 4 * CeilDiv(3 * n * uint64_t(bits), 32);
   return stream::kHeaderBytes + kVertexPrefixBytes + body;
+}
+
+// u32 count, u16 delta_bits, u16 reserved, 3 x i32 centre.
+constexpr uint64_t kSpatialPrefixBytes = 20;
+
+uint64_t SpatialBlockBytes(int delta_bits, size_t count) {
+  VPSIM_CHECK(delta_bits >= 0 && delta_bits <= 32);
+  VPSIM_CHECK(count <= kMaxU32);
+  return stream::kHeaderBytes + kSpatialPrefixBytes +
+         4 * CeilDiv(3 * uint64_t(count) * uint64_t(delta_bits), 32);
 }
 
 uint64_t IndexBlockBytes(int bits, size_t count) {
@@ -125,6 +136,37 @@ void StreamEncoder::VertexBlockFixed(int bits, size_t count, const int32_t* x,
       kVertexPrefixBytes + CeilDiv(3 * uint64_t(count) * uint64_t(bits), 8);
   counts_.positions += data;
   counts_.padding += payload - data;
+}
+
+void StreamEncoder::SpatialBlock(int bits, int delta_bits, const int32_t centre[3],
+                                 size_t count, const int32_t* dx, const int32_t* dy,
+                                 const int32_t* dz) {
+  VPSIM_CHECK(bits >= stream::kMinVertexBits && bits <= stream::kMaxVertexBits);
+  VPSIM_CHECK(delta_bits >= 0 && delta_bits <= std::min(bits + 1, 32));
+  VPSIM_CHECK(count == 0 || delta_bits == 0 ||
+              (dx != nullptr && dy != nullptr && dz != nullptr));
+  const int32_t* const d[3] = {dx, dy, dz};
+  for (int a = 0; a < 3; ++a) {
+    VPSIM_CHECK(FitsSigned(centre[a], bits));
+    for (size_t i = 0; i < count && delta_bits > 0; ++i) {
+      VPSIM_CHECK_MSG(FitsSigned(int64_t(centre[a]) + d[a][i], bits),
+                      "spatial block: centre + delta beyond the vertex bits");
+    }
+  }
+  const uint64_t payload = SpatialBlockBytes(delta_bits, count) - stream::kHeaderBytes;
+  PutHeader(stream::Opcode::kSpatialBlock, uint16_t(bits), payload);
+  PutU32(uint32_t(count));
+  PutU32(uint32_t(delta_bits));  // u16 delta_bits, u16 reserved = 0
+  for (int a = 0; a < 3; ++a) PutU32(uint32_t(centre[a]));
+  if (delta_bits > 0) {
+    BitPacker packer(&bytes_);
+    packer.PutSignedInterleaved3(delta_bits, count, dx, dy, dz);
+    packer.Flush();
+  }
+  const uint64_t data = 16 + CeilDiv(3 * uint64_t(count) * uint64_t(delta_bits), 8);
+  counts_.positions += data;
+  counts_.precision_headers += 4;
+  counts_.padding += payload - data - 4;
 }
 
 void StreamEncoder::VertexBlockFloat(size_t count, const float* x,

@@ -43,8 +43,9 @@ struct StreamByteCounts {
   uint64_t positions = 0;
   uint64_t indices = 0;
   uint64_t padding = 0;
+  uint64_t precision_headers = 0;  // kSpatialBlock width words
   uint64_t total() const {
-    return headers + commands + positions + indices + padding;
+    return headers + commands + positions + indices + padding + precision_headers;
   }
 };
 
@@ -70,6 +71,12 @@ class StreamEncoder {
   // CHECK names "array 0/1/2" (x/y/z) and the element.
   void VertexBlockFixed(int bits, size_t count, const int32_t* x,
                         const int32_t* y, const int32_t* z);
+  // kSpatialBlock (§5.1): vertices of `bits` (2..32) as centre + delta, the
+  // deltas SoA of `delta_bits` (0..min(bits + 1, 32); 0 sends none: every
+  // vertex is the centre). The centre must fit `bits`, each delta
+  // `delta_bits`, and centre + delta `bits` (CHECKed).
+  void SpatialBlock(int bits, int delta_bits, const int32_t centre[3], size_t count,
+                    const int32_t* dx, const int32_t* dy, const int32_t* dz);
   // kVertexBlock of IEEE float32 coordinates (aux 0), SoA.
   void VertexBlockFloat(size_t count, const float* x, const float* y,
                         const float* z);
@@ -111,6 +118,7 @@ class StreamEncoder {
 // stream::kFloat32Vertices (0); index bits 1..32.
 uint64_t VertexBlockBytes(int bits, size_t count);
 uint64_t IndexBlockBytes(int bits, size_t count);
+uint64_t SpatialBlockBytes(int delta_bits, size_t count);
 
 }  // namespace vpsim
 

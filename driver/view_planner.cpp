@@ -16,6 +16,7 @@ struct Walk {
   const NodeBound& bound;
   double near_w;
   ViewPlan* plan;
+  bool leaf_ranges;
 
   // w is affine, so the box's corners bound it; widened by a float ulp per
   // coordinate because the box was stored in float.
@@ -37,12 +38,33 @@ struct Walk {
       plan->reachable = false;
       bits = 32;
     }
-    if (!plan->ranges.empty() && plan->ranges.back().bits == bits &&
+    if (!leaf_ranges && !plan->ranges.empty() && plan->ranges.back().bits == bits &&
         plan->ranges.back().first + plan->ranges.back().count == first) {
       plan->ranges.back().count += count;
       return;
     }
     plan->ranges.push_back({first, count, bits});
+  }
+
+  // Spatial coherence (§5.1): the bus bits of a node sent as one block of
+  // deltas from its centre at n bits, estimated from its extent (the deltas
+  // span half of it, in raws of 2^(n-1) - 1 per unit), plus the block's
+  // fixed cost (header, count, width word, centre: 28 bytes).
+  static double SpatialBlockBits(const OctreeNode& node, int n) {
+    double extent = 0;
+    for (int a = 0; a < 3; ++a) extent = std::max(extent, double(node.hi[a] - node.lo[a]));
+    const double half_raws = 0.5 * extent * (std::ldexp(1.0, n - 1) - 1.0);
+    const double delta_bits = 1.0 + std::ceil(std::log2(half_raws + 2.0));
+    return 28.0 * 8.0 + 3.0 * double(node.count) * delta_bits;
+  }
+  // Whether sending the children as their own blocks is estimated to take
+  // fewer bus bits than this node as one block.
+  bool SplitPays(const OctreeNode& node, int n) const {
+    double children = 0;
+    for (int32_t child : node.children) {
+      if (child >= 0) children += SpatialBlockBits(tree.nodes[size_t(child)], n);
+    }
+    return children < SpatialBlockBits(node, n);
   }
 
   void Visit(int32_t index) {
@@ -58,7 +80,7 @@ struct Walk {
     // V_max from the nearest point, V_min from the farthest (§4.4).
     const int v_max = bound.Bits(box, std::max(w_min, near_w));
     const int v_min = bound.Bits(box, std::max(w_max, near_w));
-    if (v_max == v_min || node.leaf()) {
+    if ((v_max == v_min && (!leaf_ranges || !SplitPays(node, v_max))) || node.leaf()) {
       Emit(node.first, node.count, v_max);
       return;
     }
@@ -73,7 +95,7 @@ struct Walk {
 void PlanViewDependent(const Octree& tree, const double projection[16],
                        const double clip_from_normalized[16],
                        const Viewport& viewport, double tolerance_px,
-                       ViewPlan* plan) {
+                       ViewPlan* plan, bool leaf_ranges) {
   plan->ranges.clear();
   plan->nodes_visited = 0;
   plan->reachable = true;
@@ -87,7 +109,7 @@ void PlanViewDependent(const Octree& tree, const double projection[16],
     const CubeDepth cube = CubeClipDepth(clip_from_normalized);
     near_w = cube.w_min > 0 ? cube.w_min : std::max(cube.w_max, 1.0) * 1e-6;
   }
-  Walk walk{tree, clip_from_normalized, bound, near_w, plan};
+  Walk walk{tree, clip_from_normalized, bound, near_w, plan, leaf_ranges};
   walk.Visit(0);
 }
 

@@ -34,10 +34,16 @@ struct ViewPlan {
   bool reachable = true;  // false: some node needs more than 32 bits
 };
 
+// leaf_ranges: one range per planned node, unmerged (spatial coherence,
+// §5.1: each range is sent as deltas from its node's centre), and a node
+// whose bits are settled is still split where its children's blocks are
+// estimated to take fewer bus bits (smaller deltas against one more block
+// header each). Otherwise the walk stops where a node's bits are settled and
+// merges neighbours of equal bits.
 void PlanViewDependent(const Octree& tree, const double projection[16],
                        const double clip_from_normalized[16],
                        const Viewport& viewport, double tolerance_px,
-                       ViewPlan* plan);
+                       ViewPlan* plan, bool leaf_ranges = false);
 
 }  // namespace vpsim
 

@@ -159,6 +159,9 @@ options:
                        default) or cycle (cycle-stepped reference with FIFOs,
                        stalls and bus bursts; also prints the approximate
                        model's cycles and the difference)
+  --spatial            with --mode view-dependent: spatial coherence (§5.1),
+                       each octree node's vertices sent as deltas from its
+                       centre (same output vertices, fewer bus bits)
   --quiet              no per-frame lines
   --help               this text
 )";
@@ -176,6 +179,10 @@ Status ParseRunOptions(int argc, const char* const* argv, RunOptions* options,
     }
     if (flag == "--quiet") {
       o.quiet = true;
+      continue;
+    }
+    if (flag == "--spatial") {
+      o.spatial = true;
       continue;
     }
     if (i + 1 >= argc) return Status::Error("vpsim run: " + flag + " needs a value");
@@ -222,6 +229,10 @@ Status ParseRunOptions(int argc, const char* const* argv, RunOptions* options,
       s = Status::Error("vpsim run: unknown option " + flag + " (see vpsim run --help)");
     }
     if (!s.ok()) return s;
+  }
+  if (o.spatial && o.mode != "view-dependent") {
+    return Status::Error("vpsim run: --spatial needs --mode view-dependent (mode is " +
+                         o.mode + ")");
   }
   *options = o;
   return Status::Ok();
@@ -280,6 +291,7 @@ Status Run(const RunOptions& options, RunResult* result) {
                                                                : VP_UNIFORM_FIXED);
   vpPrecisionf(VP_SCREEN_TOLERANCE, float(options.tolerance_px));
   vpPrecisioni(VP_VERTEX_BITS, options.bits);
+  vpPrecisioni(VP_SPATIAL_COHERENCE, options.spatial ? 1 : 0);
   if (VPenum e = vpGetError(); e != VP_NO_ERROR) {
     const std::string message = vpGetErrorMessage();
     vpDestroyContext(context);

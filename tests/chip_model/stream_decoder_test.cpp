@@ -866,6 +866,125 @@ TEST(StreamDecoderResident, MalformedPacketsNameTheOffset) {
   ExpectError(DecodeAll(bad_primitive.b), 16, "kDrawResident primitive 2");
 }
 
+// ------------------------------------------------------ kSpatialBlock --
+
+// A kSpatialBlock of n-bit vertices: count, delta width, centre, deltas.
+void SpatialBlock(Bytes* s, int bits, int delta_bits, const int32_t centre[3],
+                  const std::vector<int32_t>& deltas_xyz) {
+  const uint32_t count = uint32_t(deltas_xyz.size() / 3);
+  const uint64_t field_bits = uint64_t(deltas_xyz.size()) * uint64_t(delta_bits);
+  s->Header(Opcode::kSpatialBlock, uint16_t(bits), uint32_t(20 + 4 * ((field_bits + 31) / 32)));
+  s->U32(count);
+  s->U16(uint16_t(delta_bits));
+  s->U16(0);
+  for (int a = 0; a < 3; ++a) s->U32(uint32_t(centre[a]));
+  if (delta_bits > 0) {
+    std::vector<uint32_t> fields;
+    for (int32_t d : deltas_xyz) {
+      fields.push_back(delta_bits == 32 ? uint32_t(d)
+                                        : uint32_t(d) & ((uint32_t{1} << delta_bits) - 1));
+    }
+    s->Bits(fields, std::vector<int>(fields.size(), delta_bits));
+  }
+}
+
+TEST(StreamDecoderSpatial, RoundTripAtEveryWidth) {
+  std::mt19937_64 rng(77);
+  for (int n = 2; n <= 32; ++n) {
+    for (int d = 0; d <= std::min(n + 1, 32); ++d) {
+      SCOPED_TRACE("n " + std::to_string(n) + " delta bits " + std::to_string(d));
+      const uint32_t count = 1 + uint32_t(rng() % 40);
+      // A centre and deltas whose sums stay within n bits.
+      int32_t centre[3];
+      std::vector<int32_t> deltas;
+      for (int a = 0; a < 3; ++a) centre[a] = d == 0 ? int32_t(MinRaw(n)) : 0;
+      const int64_t lo = d == 0 ? 0 : std::max(MinRaw(d), MinRaw(n));
+      const int64_t hi = d == 0 ? 0 : std::min(MaxRaw(d), MaxRaw(n));
+      for (uint32_t i = 0; i < 3 * count; ++i) {
+        const int64_t span = hi - lo + 1;
+        deltas.push_back(int32_t(lo + int64_t(rng() % uint64_t(span))));
+      }
+      Bytes s;
+      s.Begin();
+      SpatialBlock(&s, n, d, centre, deltas);
+      const ExactBuffer buffer(s.b);
+      const Packet packet = PacketAt(buffer, 16);
+      SpatialBlockView view;
+      std::vector<int32_t> x(count), y(count), z(count);
+      ASSERT_TRUE(DecodeSpatialBlock(packet, &view, x.data(), y.data(), z.data()).ok());
+      EXPECT_EQ(view.bits, n);
+      EXPECT_EQ(view.delta_bits, d);
+      EXPECT_EQ(view.count, count);
+      for (uint32_t i = 0; i < count; ++i) {
+        ASSERT_EQ(x[i], deltas[3 * i]);
+        ASSERT_EQ(y[i], deltas[3 * i + 1]);
+        ASSERT_EQ(z[i], deltas[3 * i + 2]);
+      }
+    }
+  }
+}
+
+TEST(StreamDecoderSpatial, MalformedPacketsNameTheOffset) {
+  const int32_t centre[3] = {1, -2, 3};
+  const std::vector<int32_t> deltas = {1, -1, 0, 2, -2, 1};
+  auto block = [&](int bits, int delta_bits) {
+    Bytes s;
+    s.Begin();
+    SpatialBlock(&s, bits, delta_bits, centre, deltas);
+    return s.b;
+  };
+  ExpectError(DecodeAll(block(1, 3)), 16, "kSpatialBlock bits 1 outside 2..32");
+  ExpectError(DecodeAll(block(33, 3)), 16, "kSpatialBlock bits 33 outside 2..32");
+  // delta_bits beyond n + 1 (or 32): the width word sits at payload + 4.
+  ExpectError(DecodeAll(block(4, 6)), 16 + 8 + 4, "kSpatialBlock delta_bits 6 outside 0..5");
+  {
+    std::vector<uint8_t> b = block(8, 3);
+    Put16(&b, 16 + 8 + 6, 1);
+    ExpectError(DecodeAll(b), 16 + 8 + 6, "kSpatialBlock reserved u16 is 1");
+  }
+  {
+    // Centre y of 200 does not fit 8 bits.
+    std::vector<uint8_t> b = block(8, 3);
+    Put32(&b, 16 + 8 + 12, 200);
+    ExpectError(DecodeAll(b), 16 + 8 + 12, "kSpatialBlock centre 1 = 200 does not fit 8 bits");
+  }
+  {
+    // The count says 4 vertices (36 field bits, two words); the payload
+    // holds one word.
+    std::vector<uint8_t> b = block(8, 3);
+    Put32(&b, 16 + 8, 4);
+    ExpectError(DecodeAll(b), 16,
+                "kSpatialBlock of 4 vertices at 3-bit deltas needs payload_bytes 28");
+  }
+  {
+    Bytes s;
+    s.Begin();
+    s.Header(Opcode::kSpatialBlock, 8, 12);
+    for (int i = 0; i < 3; ++i) s.U32(0);
+    ExpectError(DecodeAll(s.b), 16, "no room for its count, widths and centre");
+  }
+  {
+    // 18 field bits: bit 18 of the last word must be zero.
+    std::vector<uint8_t> b = block(8, 3);
+    b[16 + 8 + 20 + 2] |= 0x04;
+    ExpectError(DecodeAll(b), 16 + 8 + 20, "kSpatialBlock padding bits are not zero");
+  }
+  {
+    // centre + delta beyond n bits: centre x = 7 at 4 bits, delta +1 -> 8.
+    Bytes s;
+    s.Begin();
+    const int32_t top[3] = {7, 0, 0};
+    SpatialBlock(&s, 4, 3, top, {0, 0, 0, 1, 0, 0});
+    const ExactBuffer buffer(s.b);
+    const Packet packet = PacketAt(buffer, 16);
+    SpatialBlockView view;
+    int32_t x[2], y[2], z[2];
+    // Vertex 1's x field starts at bit 9 of the deltas: byte 1.
+    ExpectError(DecodeSpatialBlock(packet, &view, x, y, z), 16 + 8 + 20 + 1,
+                "kSpatialBlock vertex 1 coordinate 0: centre + delta = 8 does not fit 4 bits");
+  }
+}
+
 TEST(StreamDecoder, ErrorIsSticky) {
   std::vector<uint8_t> b = Golden();
   b[8] = 0;

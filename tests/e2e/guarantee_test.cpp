@@ -27,6 +27,7 @@ struct GuaranteeCase {
   std::string path;
   VPenum mode;
   int views;
+  bool spatial = false;  // VP_SPATIAL_COHERENCE (§5.1)
 };
 
 std::string CaseName(const testing::TestParamInfo<GuaranteeCase>& info) {
@@ -55,6 +56,7 @@ TEST_P(GuaranteeTest, EveryKeptVertexWithinTolerance) {
   vpEnableClientState(VP_VERTEX_ARRAY);
   vpVertexPointer(3, VP_FLOAT, 0, nullptr);
   vpHint(VP_PRECISION_MODE, param.mode);
+  vpPrecisioni(VP_SPATIAL_COHERENCE, param.spatial ? 1 : 0);
   ASSERT_EQ(vpGetError(), VP_NO_ERROR) << vpGetErrorMessage();
   VPint mode = 0;
   vpGetIntegerv(VP_PRECISION_MODE, &mode);
@@ -178,7 +180,10 @@ INSTANTIATE_TEST_SUITE_P(
         GuaranteeCase{"FandiskViewDependent", kShared + "/ajc_fandisk.obj.xz",
                       VP_VIEW_DEPENDENT, 1000},
         GuaranteeCase{"TeapotViewDependent", kShared + "/ajc_teapot.obj.xz",
-                      VP_VIEW_DEPENDENT, 1000}),
+                      VP_VIEW_DEPENDENT, 1000},
+        GuaranteeCase{"BundledBunnySpatial", kBundled, VP_VIEW_DEPENDENT, 1000, true},
+        GuaranteeCase{"FandiskSpatial", kShared + "/ajc_fandisk.obj.xz", VP_VIEW_DEPENDENT,
+                      1000, true}),
     CaseName);
 
 }  // namespace

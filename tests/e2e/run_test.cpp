@@ -108,6 +108,44 @@ TEST(RunE2E, ViewDependentHistogramAndBits) {
   }
 }
 
+// Spatial coherence (§5.1) on the full bunny: the guarantee holds, the
+// representation-only limit is below what is sent, and the deltas take fewer
+// position bytes than view-dependent blocks of whole coordinates; --spatial
+// without view-dependent is an error naming the option.
+TEST(RunE2E, SpatialCoherenceSendsFewerPositionBytes) {
+  const std::string path =
+      std::string(VPSIM_SHARED_MESHES) + "/stanford_bunny_bun_zipper.ply.xz";
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " not present";
+  RunOptions options;
+  options.mesh = path;
+  options.frames = 3;
+  options.mode = "view-dependent";
+  const RunResult vd = RunOrDie(options);
+  options.spatial = true;
+  const RunResult spatial = RunOrDie(options);
+  ASSERT_EQ(vd.frames.size(), spatial.frames.size());
+  for (size_t f = 0; f < vd.frames.size(); ++f) {
+    const FrameResult& frame = spatial.frames[f];
+    EXPECT_EQ(frame.error.over_tolerance, 0u);
+    EXPECT_EQ(frame.error.clip_mismatches, 0u);
+    EXPECT_LE(frame.limit_bits, frame.kept_bits);
+    EXPECT_LT(frame.stats.bus_position_bytes, vd.frames[f].stats.bus_position_bytes);
+    EXPECT_LT(frame.stats.bus_bytes, vd.frames[f].stats.bus_bytes);
+    double blocks = 0;
+    for (const auto& [name, value] : frame.all_stats) {
+      if (name == "coherence.spatial_blocks") blocks = value;
+    }
+    EXPECT_GT(blocks, 0);
+  }
+  const char* argv[] = {"run", "--spatial"};
+  bool help = false;
+  RunOptions parsed;
+  const Status s = ParseRunOptions(2, argv, &parsed, &help);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("--spatial needs --mode view-dependent"), std::string::npos)
+      << s.message();
+}
+
 TEST(RunE2E, BadInputsAreErrorsNamingTheInput) {
   RunOptions options;
   options.out_dir = "";

@@ -93,6 +93,12 @@ typedef struct VPcontext VPcontext;
 #define VP_VIEW_DEPENDENT 0x10004     /* per octree node bits, §4 */
 #define VP_SCREEN_TOLERANCE 0x10005   /* pixels, > 0; default 1 */
 #define VP_VERTEX_BITS 0x10006        /* 2..32 set by the client; 0 = planned */
+/* Coherence (§5, vpsim enums 0x10300-0x103FF). vpPrecisioni(pname, 0 or 1),
+ * vpGetIntegerv. VP_SPATIAL_COHERENCE: view-dependent draws of static
+ * buffers send each octree node's vertices as deltas from its centre
+ * (§5.1); the output vertices are bit for bit the same, the bus carries
+ * fewer bits. Default 0. */
+#define VP_SPATIAL_COHERENCE 0x10300
 
 #define VP_MAX_VIEWPORT_DIM 16384
 #define VP_MAX_MODELVIEW_DEPTH 32
@@ -189,7 +195,9 @@ typedef struct VPframestats {
   VPuint64 draws;
   VPuint64 vertices;          /* transformed */
   VPuint64 clipped_vertices;  /* outside the view volume */
-  VPuint64 bus_bytes;         /* all categories below */
+  VPuint64 bus_bytes;         /* all categories below, and the width words of
+                                 spatial blocks (vpGetStat
+                                 bus.precision_header_bytes) */
   VPuint64 bus_header_bytes, bus_command_bytes, bus_position_bytes,
       bus_index_bytes, bus_padding_bytes;
   VPuint64 float32_bus_bytes;     /* the same draws as float32 */
