@@ -169,6 +169,9 @@ options:
                        skips divide, viewport and output storage, and the run
                        skips the reference comparison (max_px and viol are 0);
                        every statistic is the same as without it
+  --spatial            with --mode view-dependent: spatial coherence (§5.1),
+                       each octree node's vertices sent as deltas from its
+                       centre (same output vertices, fewer bus bits)
   --quiet              no per-frame lines
   --help               this text
 )";
@@ -198,6 +201,10 @@ Status ParseRunOptions(int argc, const char* const* argv, RunOptions* options,
     o.flags_given.push_back(flag);
     if (flag == "--timing-only") {
       o.timing_only = true;
+      continue;
+    }
+    if (flag == "--spatial") {
+      o.spatial = true;
       continue;
     }
     if (i + 1 >= argc) return Status::Error("vpsim run: " + flag + " needs a value");
@@ -244,6 +251,10 @@ Status ParseRunOptions(int argc, const char* const* argv, RunOptions* options,
       s = Status::Error("vpsim run: unknown option " + flag + " (see vpsim run --help)");
     }
     if (!s.ok()) return s;
+  }
+  if (o.spatial && o.mode != "view-dependent") {
+    return Status::Error("vpsim run: --spatial needs --mode view-dependent (mode is " +
+                         o.mode + ")");
   }
   *options = o;
   return Status::Ok();
@@ -300,6 +311,7 @@ Status Run(const RunOptions& options, RunResult* result) {
                                                                : VP_UNIFORM_FIXED);
   vpPrecisionf(VP_SCREEN_TOLERANCE, float(options.tolerance_px));
   vpPrecisioni(VP_VERTEX_BITS, options.bits);
+  vpPrecisioni(VP_SPATIAL_COHERENCE, options.spatial ? 1 : 0);
   if (VPenum e = vpGetError(); e != VP_NO_ERROR) {
     const std::string message = vpGetErrorMessage();
     vpDestroyContext(context);
