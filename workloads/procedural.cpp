@@ -94,7 +94,7 @@ void AddPrism(Mesh& mesh, const std::vector<std::array<double, 2>>& outline,
   for (size_t k = 0; k < n; ++k) {
     const auto& p = outline[k];
     const auto& q = outline[(k + 1) % n];
-    double nx = q[1] - p[1], nz = -(q[0] - p[0]);  // edge x (0, 1, 0)
+    const double nx = -(q[1] - p[1]), nz = q[0] - p[0];  // edge x (0, 1, 0)
     const size_t base = mesh.vertex_count();
     if (smooth) {
       AddVertex(mesh, p[0], y0, p[1], p[0], 0, p[1]);

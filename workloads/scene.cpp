@@ -666,8 +666,6 @@ void ParseDocument(const Reader& r, const YAML::Node& root, Scene* scene) {
       }
     }
   }
-  if (!root["camera"]) r.Fail(root, "camera", "required", 1);
-  ParseCamera(r, root["camera"], &scene->camera);
   if (const YAML::Node m = root["meshes"]) {
     ForEachNamed(r, m, "meshes", [&](const std::string& name,
                                      const YAML::Node& node,
@@ -694,6 +692,8 @@ void ParseDocument(const Reader& r, const YAML::Node& root, Scene* scene) {
           ParseLight(r, l[i], "lights[" + std::to_string(i) + "]"));
     }
   }
+  if (!root["camera"]) r.Fail(root, "camera", "required", 1);
+  ParseCamera(r, root["camera"], &scene->camera);
   const YAML::Node objects = root["objects"];
   if (!objects || !objects.IsSequence() || objects.size() == 0) {
     r.Fail(objects ? objects : root, "objects", "expected a list of objects",
