@@ -1,11 +1,12 @@
-# libFuzzer targets, one per parser: built with -DVPSIM_BUILD_FUZZERS=ON and
+# libFuzzer targets, one per parser (scripts/fuzz.sh builds and runs them
+# all; CI through scripts/test.sh): built with -DVPSIM_BUILD_FUZZERS=ON and
 # -DCMAKE_CXX_COMPILER=clang++ (the root CMakeLists.txt then instruments every
 # library for coverage and AddressSanitizer). Run, e.g.:
 #   build-fuzz/fuzz/fuzz_trace_reader -max_total_time=60 CORPUS_DIR
 if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   message(FATAL_ERROR "VPSIM_BUILD_FUZZERS needs clang++ (-DCMAKE_CXX_COMPILER=clang++)")
 endif()
-foreach(name trace_reader mesh_loader)
+foreach(name trace_reader scene_reader mesh_loader)
   add_executable(fuzz_${name} fuzz_${name}.cpp)
   target_link_libraries(fuzz_${name} PRIVATE vpsim_workloads)
   target_include_directories(fuzz_${name} PRIVATE ${PROJECT_SOURCE_DIR})

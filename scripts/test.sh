@@ -17,4 +17,7 @@ cmake --build build-asan
 ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1 \
 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build-asan --output-on-failure -j "$jobs"
-echo "test.sh: all tests passed (normal and sanitizer builds)"
+
+# The libFuzzer targets (clang), each for VPSIM_FUZZ_SECONDS (default 60).
+scripts/fuzz.sh
+echo "test.sh: all tests passed (normal and sanitizer builds, fuzzers)"
