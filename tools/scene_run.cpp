@@ -110,7 +110,8 @@ Status RunScene(const RunOptions& options, RunResult* result) {
   SceneGeometry geometry;
   if (Status s = BuildSceneGeometry(scene, &geometry); !s.ok()) return s;
   for (const std::string& note : geometry.skipped) {
-    std::fprintf(stderr, "vpsim run: %s: %s\n", scene.path.c_str(), note.c_str());
+    std::fprintf(stderr, "vpsim run: %s: %s\n", scene.path.c_str(),
+                 note.c_str());
   }
 
   // As in Run: the API's chip takes the process default fidelity.
@@ -118,8 +119,8 @@ Status RunScene(const RunOptions& options, RunResult* result) {
   SetDefaultFidelity(fidelity);
   char error[1024] = "";
   ContextGuard guard;
-  guard.context =
-      vpCreateContextFromConfig(ConfigPath(scene.chip).c_str(), error, sizeof error);
+  guard.context = vpCreateContextFromConfig(ConfigPath(scene.chip).c_str(),
+                                            error, sizeof error);
   SetDefaultFidelity(previous_fidelity);
   if (guard.context == nullptr) return Status::Error(error);
   vpMakeCurrent(guard.context);
@@ -135,7 +136,8 @@ Status RunScene(const RunOptions& options, RunResult* result) {
   for (size_t m = 0; m < geometry.meshes.size(); ++m) {
     const Mesh& mesh = geometry.meshes[m];
     vpBindBuffer(VP_ARRAY_BUFFER, buffers[2 * m]);
-    vpBufferData(VP_ARRAY_BUFFER, VPsizeiptr(mesh.positions.size() * sizeof(float)),
+    vpBufferData(VP_ARRAY_BUFFER,
+                 VPsizeiptr(mesh.positions.size() * sizeof(float)),
                  mesh.positions.data(), VP_STATIC_DRAW);
     vpBindBuffer(VP_ELEMENT_ARRAY_BUFFER, buffers[2 * m + 1]);
     vpBufferData(VP_ELEMENT_ARRAY_BUFFER,
@@ -144,9 +146,10 @@ Status RunScene(const RunOptions& options, RunResult* result) {
   }
   vpEnableClientState(VP_VERTEX_ARRAY);
   vpViewport(0, 0, scene.width, scene.height);
-  vpHint(VP_PRECISION_MODE, scene.mode == "float32"          ? VP_FLOAT32
-                            : scene.mode == "view-dependent" ? VP_VIEW_DEPENDENT
-                                                             : VP_UNIFORM_FIXED);
+  vpHint(VP_PRECISION_MODE, scene.mode == "float32" ? VP_FLOAT32
+                            : scene.mode == "view-dependent"
+                                ? VP_VIEW_DEPENDENT
+                                : VP_UNIFORM_FIXED);
   vpPrecisionf(VP_SCREEN_TOLERANCE, float(scene.tolerance_px));
   vpPrecisioni(VP_VERTEX_BITS, scene.bits);
   // TODO(lighting): apply scene.lights (vpLight* for VP_LIGHT0 + i, with the
@@ -155,8 +158,9 @@ Status RunScene(const RunOptions& options, RunResult* result) {
   // (Mesh::normals), once the lighting API is in vp.h. Until then the scene
   // reader validates them and the run is transform-only.
   if (vpGetError() != VP_NO_ERROR) {
-    return Status::Error("vpsim run: " + scene.path +
-                         ": setting up the context failed: " + vpGetErrorMessage());
+    return Status::Error(
+        "vpsim run: " + scene.path +
+        ": setting up the context failed: " + vpGetErrorMessage());
   }
 
   analysis::ReferencePipeline reference;
@@ -164,8 +168,8 @@ Status RunScene(const RunOptions& options, RunResult* result) {
   double near_plane = 0, far_plane = 0;
   SceneClipPlanes(scene, geometry, &near_plane, &far_plane);
   const double aspect = double(scene.width) / scene.height;
-  const double top =
-      near_plane * std::tan(scene.camera.fov_degrees * std::numbers::pi / 360.0);
+  const double top = near_plane * std::tan(scene.camera.fov_degrees *
+                                           std::numbers::pi / 360.0);
   const double right = top * aspect;
 
   const bool write = !options.out_dir.empty();
@@ -178,22 +182,24 @@ Status RunScene(const RunOptions& options, RunResult* result) {
     csv.open(options.out_dir + "/frames.csv");
     csv << "frame,draws,vertices,clipped,bus_bytes,float32_bus_bytes,"
            "bus_bytes_ratio,lane_occupancy,bit_utilisation,bits_per_coordinate,"
-           "frame_cycles,float32_frame_cycles,speedup,max_error_px,rms_error_px,"
+           "frame_cycles,float32_frame_cycles,speedup,max_error_px,rms_error_"
+           "px,"
            "violations,object_rms,object_max,max_depth_error\n";
   }
   if (!options.quiet) {
-    std::printf("vpsim run: scene %s%s%s: %zu meshes, %zu draws, %llu vertices, "
-                "%llu triangles per frame, chip %s, %dx%d, %s, tolerance %g px, "
-                "fidelity %s\n",
-                scene.path.c_str(), scene.name.empty() ? "" : " ",
-                scene.name.c_str(), geometry.meshes.size(), geometry.draws.size(),
-                (unsigned long long)geometry.drawn_vertices,
-                (unsigned long long)geometry.drawn_triangles, config.name.c_str(),
-                scene.width, scene.height, scene.mode.c_str(), scene.tolerance_px,
-                ToString(fidelity));
+    std::printf(
+        "vpsim run: scene %s%s%s: %zu meshes, %zu draws, %llu vertices, "
+        "%llu triangles per frame, chip %s, %dx%d, %s, tolerance %g px, "
+        "fidelity %s\n",
+        scene.path.c_str(), scene.name.empty() ? "" : " ", scene.name.c_str(),
+        geometry.meshes.size(), geometry.draws.size(),
+        (unsigned long long)geometry.drawn_vertices,
+        (unsigned long long)geometry.drawn_triangles, config.name.c_str(),
+        scene.width, scene.height, scene.mode.c_str(), scene.tolerance_px,
+        ToString(fidelity));
     std::printf("%5s %10s %10s %6s %6s %6s %10s %10s %7s %9s %6s\n", "frame",
-                "bytes_f32", "bytes_fix", "ratio", "lanes", "bits", "cycles_f32",
-                "cycles_fix", "speedup", "max_px", "viol");
+                "bytes_f32", "bytes_fix", "ratio", "lanes", "bits",
+                "cycles_f32", "cycles_fix", "speedup", "max_px", "viol");
   }
 
   std::vector<analysis::WindowVertex> ref_out;
@@ -264,7 +270,8 @@ Status RunScene(const RunOptions& options, RunResult* result) {
       reference.LoadMatrix(modelview.data());
       reference.Transform(mesh.positions.data(), mesh.vertex_count(), &ref_out);
       // Vertices the draw did not send stay flagged clipped.
-      aligned.assign(mesh.vertex_count(), analysis::ChipVertex{0, 0, 0, 0, true});
+      aligned.assign(mesh.vertex_count(),
+                     analysis::ChipVertex{0, 0, 0, 0, true});
       for (; next < chip_out.size() && chip_out[next].draw == d; ++next) {
         const VPoutputvertex& v = chip_out[next];
         if (v.vertex < aligned.size()) {
@@ -277,13 +284,14 @@ Status RunScene(const RunOptions& options, RunResult* result) {
     fr.error = errors.Result();
     const VPframestats& s = fr.stats;
     if (!options.quiet) {
-      std::printf("%5d %10llu %10llu %6.3f %6.3f %6.2f %10llu %10llu %7.3f %9.4f %6llu\n",
-                  frame, (unsigned long long)s.float32_bus_bytes,
-                  (unsigned long long)s.bus_bytes, s.bus_bytes_ratio,
-                  s.lane_occupancy, s.bits_per_coordinate,
-                  (unsigned long long)s.float32_frame_cycles,
-                  (unsigned long long)s.frame_cycles, s.speedup, fr.error.max_px,
-                  (unsigned long long)fr.error.over_tolerance);
+      std::printf(
+          "%5d %10llu %10llu %6.3f %6.3f %6.2f %10llu %10llu %7.3f %9.4f "
+          "%6llu\n",
+          frame, (unsigned long long)s.float32_bus_bytes,
+          (unsigned long long)s.bus_bytes, s.bus_bytes_ratio, s.lane_occupancy,
+          s.bits_per_coordinate, (unsigned long long)s.float32_frame_cycles,
+          (unsigned long long)s.frame_cycles, s.speedup, fr.error.max_px,
+          (unsigned long long)fr.error.over_tolerance);
     }
     if (write) {
       csv << frame << ',' << s.draws << ',' << s.vertices << ','
@@ -359,9 +367,10 @@ Status RunScene(const RunOptions& options, RunResult* result) {
                 result->frames.size(),
                 (unsigned long long)result->total_violations(),
                 result->max_error_px());
-    std::printf("fidelity %s: mean frame cycles %.0f, simulator %.3f ms per frame "
-                "(draws to swap, arithmetic included)\n",
-                ToString(fidelity), cycles / count, 1e3 * seconds / count);
+    std::printf(
+        "fidelity %s: mean frame cycles %.0f, simulator %.3f ms per frame "
+        "(draws to swap, arithmetic included)\n",
+        ToString(fidelity), cycles / count, 1e3 * seconds / count);
   }
   return Status::Ok();
 }

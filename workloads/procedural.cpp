@@ -75,9 +75,9 @@ void AddVertex(Mesh& mesh, double x, double y, double z, double nx, double ny,
                double nz) {
   mesh.positions.insert(mesh.positions.end(), {float(x), float(y), float(z)});
   const double length = std::sqrt(nx * nx + ny * ny + nz * nz);
-  mesh.normals.insert(mesh.normals.end(), {float(nx / length),
-                                           float(ny / length),
-                                           float(nz / length)});
+  mesh.normals.insert(
+      mesh.normals.end(),
+      {float(nx / length), float(ny / length), float(nz / length)});
 }
 
 void AddTriangle(Mesh& mesh, size_t a, size_t b, size_t c) {
@@ -144,10 +144,14 @@ int GearPoints(int segments) { return 4 * std::max(3, segments / 2); }
 // Part type t: shape t % 4, stretched along y by variant t / 4.
 uint64_t PartTriangles(int type, int segments) {
   switch (type % 4) {
-    case 0: return PrismTriangles(4);                               // box
-    case 1: return PrismTriangles(uint64_t(segments));              // cylinder
-    case 2: return PrismTriangles(6) + PrismTriangles(uint64_t(segments));
-    default: return PrismTriangles(uint64_t(GearPoints(segments)));  // gear
+    case 0:
+      return PrismTriangles(4);  // box
+    case 1:
+      return PrismTriangles(uint64_t(segments));  // cylinder
+    case 2:
+      return PrismTriangles(6) + PrismTriangles(uint64_t(segments));
+    default:
+      return PrismTriangles(uint64_t(GearPoints(segments)));  // gear
   }
 }
 
@@ -157,8 +161,8 @@ Mesh MakePart(int type, int segments) {
   const double stretch = 1.0 + 0.25 * (type / 4);
   switch (type % 4) {
     case 0:
-      AddPrism(mesh, Circle(4, 0.45 * std::sqrt(2.0), kPi / 4),
-               -0.4 * stretch, 0.4 * stretch, false);
+      AddPrism(mesh, Circle(4, 0.45 * std::sqrt(2.0), kPi / 4), -0.4 * stretch,
+               0.4 * stretch, false);
       break;
     case 1:
       AddPrism(mesh, Circle(segments, 0.35), -0.4 * stretch, 0.4 * stretch,
@@ -188,8 +192,7 @@ int Stacks(int segments) { return segments / 2; }
 
 Status RangeError(const char* name, double value, const char* range) {
   char text[160];
-  std::snprintf(text, sizeof text, "%s %.17g: expected %s", name, value,
-                range);
+  std::snprintf(text, sizeof text, "%s %.17g: expected %s", name, value, range);
   return Status::Error(text);
 }
 
@@ -273,8 +276,7 @@ Status Validate(const MoleculeParams& p) {
     return RangeError("atoms", p.atoms, "an integer in [1, 1000000]");
   }
   if (p.segments < 4 || p.segments > 512 || p.segments % 2 != 0) {
-    return RangeError("segments", p.segments,
-                      "an even integer in [4, 512]");
+    return RangeError("segments", p.segments, "an even integer in [4, 512]");
   }
   if (!Positive(p.bond_length)) {
     return RangeError("bond_length", p.bond_length, "a number > 0");
@@ -418,8 +420,11 @@ ProceduralScene GenerateMolecule(const MoleculeParams& p) {
   }
   AddVertex(sphere, 0, -1, 0, 0, -1, 0);
   const size_t south = sphere.vertex_count() - 1;
-  auto ring = [&](int s, int k) { return 1 + size_t(s - 1) * slices + size_t(k % slices); };
-  for (int k = 0; k < slices; ++k) AddTriangle(sphere, 0, ring(1, k), ring(1, k + 1));
+  auto ring = [&](int s, int k) {
+    return 1 + size_t(s - 1) * slices + size_t(k % slices);
+  };
+  for (int k = 0; k < slices; ++k)
+    AddTriangle(sphere, 0, ring(1, k), ring(1, k + 1));
   for (int s = 1; s + 1 < stacks; ++s) {
     for (int k = 0; k < slices; ++k) {
       AddTriangle(sphere, ring(s, k), ring(s + 1, k), ring(s + 1, k + 1));

@@ -38,11 +38,11 @@ inline constexpr uint64_t kMaxProceduralTriangles = uint64_t{1} << 26;
 // 2 cells^2 triangles. Heights are `octaves` of value noise, each octave
 // twice the frequency and `roughness` times the amplitude of the last.
 struct TerrainParams {
-  int cells = 128;          // per side, 1..5792 (2 cells^2 <= 2^26)
-  double size = 10.0;       // side length, world units, > 0
-  double height = 1.0;      // peak-to-peak scale of the heights, >= 0
-  int octaves = 5;          // 1..16
-  double roughness = 0.5;   // amplitude ratio per octave, (0, 1]
+  int cells = 128;         // per side, 1..5792 (2 cells^2 <= 2^26)
+  double size = 10.0;      // side length, world units, > 0
+  double height = 1.0;     // peak-to-peak scale of the heights, >= 0
+  int octaves = 5;         // 1..16
+  double roughness = 0.5;  // amplitude ratio per octave, (0, 1]
   uint64_t seed = 1;
 };
 
@@ -62,9 +62,9 @@ struct AssemblyParams {
 // `segments` slices and segments / 2 stacks (2 segments (stacks - 1)
 // triangles), scaled by one of four element radii.
 struct MoleculeParams {
-  int atoms = 1000;         // 1..1,000,000
-  int segments = 16;        // 4..512, even
-  double bond_length = 1.5; // world units, > 0
+  int atoms = 1000;          // 1..1,000,000
+  int segments = 16;         // 4..512, even
+  double bond_length = 1.5;  // world units, > 0
   uint64_t seed = 1;
 };
 

@@ -60,7 +60,8 @@ class Reader {
   explicit Reader(const std::string& path) : path_(path) {}
 
   [[noreturn]] void Fail(const YAML::Node& node, const std::string& key,
-                         const std::string& reason, int fallback_line = 0) const {
+                         const std::string& reason,
+                         int fallback_line = 0) const {
     const int line = Line(node, fallback_line);
     std::string message = path_;
     if (line > 0) message += ":" + std::to_string(line);
@@ -89,7 +90,8 @@ class Reader {
       for (const char* a : allowed) known = known || name == a;
       if (!known) {
         std::string list;
-        for (const char* a : allowed) list += std::string(list.empty() ? "" : ", ") + a;
+        for (const char* a : allowed)
+          list += std::string(list.empty() ? "" : ", ") + a;
         Fail(k, full, "unknown key (expected one of: " + list + ")");
       }
       if (std::find(seen.begin(), seen.end(), name) != seen.end()) {
@@ -119,10 +121,10 @@ class Reader {
     char* end = nullptr;
     errno = 0;
     const double v = std::strtod(text.c_str(), &end);
-    const bool parsed = !text.empty() && *end == '\0' && errno == 0 &&
-                        std::isfinite(v);
-    const bool in_range = (lo_open ? v > lo : v >= lo) &&
-                          (hi_open ? v < hi : v <= hi);
+    const bool parsed =
+        !text.empty() && *end == '\0' && errno == 0 && std::isfinite(v);
+    const bool in_range =
+        (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
     if (!parsed || !in_range) {
       Fail(node, key,
            "expected a number in " + std::string(lo_open ? "(" : "[") +
@@ -152,8 +154,8 @@ class Reader {
     errno = 0;
     const unsigned long long v = std::strtoull(text.c_str(), &end, 10);
     // strtoull accepts "-1" and wraps it: digits only.
-    const bool digits = !text.empty() &&
-                        text.find_first_not_of("0123456789") == std::string::npos;
+    const bool digits = !text.empty() && text.find_first_not_of("0123456789") ==
+                                             std::string::npos;
     if (!digits || *end != '\0' || errno != 0) {
       Fail(node, key,
            "expected an integer in [0, 2^64 - 1], got '" + text + "'");
@@ -204,7 +206,8 @@ class Reader {
   }
   static std::string Got(const YAML::Node& node) {
     if (node.IsScalar()) return ", got '" + node.Scalar() + "'";
-    if (node.IsSequence()) return ", got a list of " + std::to_string(node.size());
+    if (node.IsSequence())
+      return ", got a list of " + std::to_string(node.size());
     if (node.IsMap()) return ", got a map";
     return ", got nothing";
   }
@@ -227,8 +230,8 @@ Matrix4 ParseTransform(const Reader& r, const YAML::Node& node,
     }
     Matrix4 out{};
     for (size_t i = 0; i < 16; ++i) {
-      out[i] = r.Number(m[i], key + ".matrix[" + std::to_string(i) + "]",
-                        -kBig, kBig);
+      out[i] = r.Number(m[i], key + ".matrix[" + std::to_string(i) + "]", -kBig,
+                        kBig);
     }
     return out;
   }
@@ -261,9 +264,10 @@ Matrix4 ParseTransform(const Reader& r, const YAML::Node& node,
     const double x = a[0] / length, y = a[1] / length, z = a[2] / length;
     const double angle = degrees * std::numbers::pi / 180.0;
     const double c = std::cos(angle), s = std::sin(angle), t = 1 - c;
-    const double m[3][3] = {{t * x * x + c, t * x * y - s * z, t * x * z + s * y},
-                            {t * x * y + s * z, t * y * y + c, t * y * z - s * x},
-                            {t * x * z - s * y, t * y * z + s * x, t * z * z + c}};
+    const double m[3][3] = {
+        {t * x * x + c, t * x * y - s * z, t * x * z + s * y},
+        {t * x * y + s * z, t * y * y + c, t * y * z - s * x},
+        {t * x * z - s * y, t * y * z + s * x, t * z * z + c}};
     for (int row = 0; row < 3; ++row) {
       for (int col = 0; col < 3; ++col) rotate[col * 4 + row] = m[row][col];
     }
@@ -332,8 +336,9 @@ SceneMesh ParseMesh(const Reader& r, const std::string& name,
   constexpr int64_t kLo = -(int64_t{1} << 31), kHi = (int64_t{1} << 31) - 1;
   if (type == "terrain") {
     mesh.kind = SceneMesh::Kind::kTerrain;
-    r.CheckMap(p, pkey, {"type", "cells", "size", "height", "octaves",
-                         "roughness", "seed"});
+    r.CheckMap(
+        p, pkey,
+        {"type", "cells", "size", "height", "octaves", "roughness", "seed"});
     TerrainParams& t = mesh.terrain;
     integer("cells", &t.cells, kLo, kHi);
     number("size", &t.size);
@@ -344,8 +349,8 @@ SceneMesh ParseMesh(const Reader& r, const std::string& name,
     CheckProcedural(r, p, pkey, t);
   } else if (type == "assembly") {
     mesh.kind = SceneMesh::Kind::kAssembly;
-    r.CheckMap(p, pkey, {"type", "parts", "part_types", "segments", "spacing",
-                         "seed"});
+    r.CheckMap(p, pkey,
+               {"type", "parts", "part_types", "segments", "spacing", "seed"});
     AssemblyParams& a = mesh.assembly;
     integer("parts", &a.parts, kLo, kHi);
     integer("part_types", &a.part_types, kLo, kHi);
@@ -364,8 +369,9 @@ SceneMesh ParseMesh(const Reader& r, const std::string& name,
     CheckProcedural(r, p, pkey, m);
   } else {
     r.Fail(p["type"], pkey + ".type",
-           "unknown generator '" + type + "' (expected terrain, assembly or "
-           "molecule)");
+           "unknown generator '" + type +
+               "' (expected terrain, assembly or "
+               "molecule)");
   }
   return mesh;
 }
@@ -396,7 +402,8 @@ void ProceduralSize(const SceneMesh& mesh, uint64_t* instances,
 
 void ParseCamera(const Reader& r, const YAML::Node& node, SceneCamera* c) {
   const std::string key = "camera";
-  r.CheckMap(node, key, {"fov_degrees", "far_over_near", "near", "far", "path"});
+  r.CheckMap(node, key,
+             {"fov_degrees", "far_over_near", "near", "far", "path"});
   if (node["fov_degrees"]) {
     c->fov_degrees =
         r.Number(node["fov_degrees"], key + ".fov_degrees", 0, 180, true, true);
@@ -405,7 +412,8 @@ void ParseCamera(const Reader& r, const YAML::Node& node, SceneCamera* c) {
     c->far_over_near = r.Number(node["far_over_near"], key + ".far_over_near",
                                 1, 1e7, true, false);
   }
-  if (node["near"]) c->near = r.Number(node["near"], key + ".near", 0, kBig, true);
+  if (node["near"])
+    c->near = r.Number(node["near"], key + ".near", 0, kBig, true);
   if (node["far"]) {
     if (!node["near"]) r.Fail(node["far"], key + ".far", "needs near as well");
     c->far = r.Number(node["far"], key + ".far", c->near, kBig, true);
@@ -417,10 +425,12 @@ void ParseCamera(const Reader& r, const YAML::Node& node, SceneCamera* c) {
   const std::string type = r.Text(path["type"], pkey + ".type");
   if (type == "orbit") {
     c->path = SceneCamera::PathType::kOrbit;
-    r.CheckMap(path, pkey, {"type", "frames", "center", "radius",
-                            "distance_scale", "elevation_degrees"});
+    r.CheckMap(path, pkey,
+               {"type", "frames", "center", "radius", "distance_scale",
+                "elevation_degrees"});
     if (!path["frames"]) r.Fail(path, pkey + ".frames", "required");
-    c->frames = int(r.Integer(path["frames"], pkey + ".frames", 1, kMaxSceneFrames));
+    c->frames =
+        int(r.Integer(path["frames"], pkey + ".frames", 1, kMaxSceneFrames));
     if (path["center"]) {
       c->has_center = true;
       c->center = r.Vector<3>(path["center"], pkey + ".center", -kBig, kBig);
@@ -433,14 +443,14 @@ void ParseCamera(const Reader& r, const YAML::Node& node, SceneCamera* c) {
         r.Fail(path["distance_scale"], pkey + ".distance_scale",
                "excludes radius (it scales the derived radius)");
       }
-      c->distance_scale = r.Number(path["distance_scale"],
-                                   pkey + ".distance_scale", 0.01, 1e6);
+      c->distance_scale =
+          r.Number(path["distance_scale"], pkey + ".distance_scale", 0.01, 1e6);
     }
     if (path["elevation_degrees"]) {
       // At the poles the view is parallel to up (camera_path.h).
-      c->elevation_degrees = r.Number(path["elevation_degrees"],
-                                      pkey + ".elevation_degrees", -90, 90,
-                                      true, true);
+      c->elevation_degrees =
+          r.Number(path["elevation_degrees"], pkey + ".elevation_degrees", -90,
+                   90, true, true);
     }
     return;
   }
@@ -456,7 +466,8 @@ void ParseCamera(const Reader& r, const YAML::Node& node, SceneCamera* c) {
            "there is no distance to derive it from)");
   }
   if (path["interpolation"]) {
-    const std::string i = r.Text(path["interpolation"], pkey + ".interpolation");
+    const std::string i =
+        r.Text(path["interpolation"], pkey + ".interpolation");
     if (i == "linear") {
       c->interpolation = CameraInterpolation::kLinear;
     } else if (i == "catmull-rom") {
@@ -479,17 +490,17 @@ void ParseCamera(const Reader& r, const YAML::Node& node, SceneCamera* c) {
       r.Fail(kn, kkey, "needs frame, eye and target");
     }
     CameraKey key_frame;
-    key_frame.frame = double(
-        r.Integer(kn["frame"], kkey + ".frame", 0, kMaxSceneFrames - 1));
+    key_frame.frame =
+        double(r.Integer(kn["frame"], kkey + ".frame", 0, kMaxSceneFrames - 1));
     if (k == 0 && key_frame.frame != 0) {
       r.Fail(kn["frame"], kkey + ".frame", "the first key must be at frame 0");
     }
     if (k > 0 && !(key_frame.frame > c->keys.back().frame)) {
-      r.Fail(kn["frame"], kkey + ".frame",
-             "key frames must increase strictly");
+      r.Fail(kn["frame"], kkey + ".frame", "key frames must increase strictly");
     }
     const auto eye = r.Vector<3>(kn["eye"], kkey + ".eye", -kBig, kBig);
-    const auto target = r.Vector<3>(kn["target"], kkey + ".target", -kBig, kBig);
+    const auto target =
+        r.Vector<3>(kn["target"], kkey + ".target", -kBig, kBig);
     std::array<double, 3> up = {0, 1, 0};
     if (kn["up"]) up = r.Direction(kn["up"], kkey + ".up");
     for (int i = 0; i < 3; ++i) {
@@ -502,8 +513,8 @@ void ParseCamera(const Reader& r, const YAML::Node& node, SceneCamera* c) {
   const int last = int(c->keys.back().frame);
   c->frames = last + 1;
   if (path["frames"]) {
-    c->frames = int(r.Integer(path["frames"], pkey + ".frames", last + 1,
-                              kMaxSceneFrames));
+    c->frames = int(
+        r.Integer(path["frames"], pkey + ".frames", last + 1, kMaxSceneFrames));
   }
   // Every frame's look-at must be defined; after the last key the pose holds.
   for (int f = 0; f <= last; ++f) {
@@ -522,7 +533,8 @@ SceneLight ParseLight(const Reader& r, const YAML::Node& node,
   const std::string type = r.Text(node["type"], key + ".type");
   if (type == "directional") {
     light.type = SceneLight::Type::kDirectional;
-    r.CheckMap(node, key, {"type", "direction", "ambient", "diffuse", "specular"});
+    r.CheckMap(node, key,
+               {"type", "direction", "ambient", "diffuse", "specular"});
     if (node["direction"]) {
       const auto d = r.Direction(node["direction"], key + ".direction");
       light.position = {d[0], d[1], d[2], 0.0};
@@ -531,25 +543,30 @@ SceneLight ParseLight(const Reader& r, const YAML::Node& node,
     const bool spot = type == "spot";
     light.type = spot ? SceneLight::Type::kSpot : SceneLight::Type::kPoint;
     if (spot) {
-      r.CheckMap(node, key, {"type", "position", "ambient", "diffuse",
-                             "specular", "attenuation", "spot_direction",
-                             "spot_exponent", "spot_cutoff_degrees"});
+      r.CheckMap(
+          node, key,
+          {"type", "position", "ambient", "diffuse", "specular", "attenuation",
+           "spot_direction", "spot_exponent", "spot_cutoff_degrees"});
       light.spot_cutoff_degrees = 45.0;
     } else {
-      r.CheckMap(node, key, {"type", "position", "ambient", "diffuse",
-                             "specular", "attenuation"});
+      r.CheckMap(node, key,
+                 {"type", "position", "ambient", "diffuse", "specular",
+                  "attenuation"});
     }
     if (!node["position"]) r.Fail(node, key + ".position", "required");
-    const auto p = r.Vector<3>(node["position"], key + ".position", -kBig, kBig);
+    const auto p =
+        r.Vector<3>(node["position"], key + ".position", -kBig, kBig);
     light.position = {p[0], p[1], p[2], 1.0};
     if (const YAML::Node a = node["attenuation"]) {
       const std::string akey = key + ".attenuation";
       r.CheckMap(a, akey, {"constant", "linear", "quadratic"});
       if (a["constant"]) {
-        light.constant_attenuation = r.Number(a["constant"], akey + ".constant", 0, kBig);
+        light.constant_attenuation =
+            r.Number(a["constant"], akey + ".constant", 0, kBig);
       }
       if (a["linear"]) {
-        light.linear_attenuation = r.Number(a["linear"], akey + ".linear", 0, kBig);
+        light.linear_attenuation =
+            r.Number(a["linear"], akey + ".linear", 0, kBig);
       }
       if (a["quadratic"]) {
         light.quadratic_attenuation =
@@ -570,16 +587,19 @@ SceneLight ParseLight(const Reader& r, const YAML::Node& node,
             r.Number(node["spot_exponent"], key + ".spot_exponent", 0, 128);
       }
       if (node["spot_cutoff_degrees"]) {
-        light.spot_cutoff_degrees = r.Number(node["spot_cutoff_degrees"],
-                                             key + ".spot_cutoff_degrees", 0, 90);
+        light.spot_cutoff_degrees = r.Number(
+            node["spot_cutoff_degrees"], key + ".spot_cutoff_degrees", 0, 90);
       }
     }
   } else {
-    r.Fail(node["type"], key + ".type",
-           "unknown light '" + type + "' (expected directional, point or spot)");
+    r.Fail(
+        node["type"], key + ".type",
+        "unknown light '" + type + "' (expected directional, point or spot)");
   }
-  if (node["ambient"]) light.ambient = r.Colour(node["ambient"], key + ".ambient");
-  if (node["diffuse"]) light.diffuse = r.Colour(node["diffuse"], key + ".diffuse");
+  if (node["ambient"])
+    light.ambient = r.Colour(node["ambient"], key + ".ambient");
+  if (node["diffuse"])
+    light.diffuse = r.Colour(node["diffuse"], key + ".diffuse");
   if (node["specular"]) {
     light.specular = r.Colour(node["specular"], key + ".specular");
   }
@@ -590,11 +610,14 @@ SceneMaterial ParseMaterial(const Reader& r, const std::string& name,
                             const YAML::Node& node, const std::string& key) {
   SceneMaterial m;
   m.name = name;
-  r.CheckMap(node, key, {"ambient", "diffuse", "specular", "emission", "shininess"});
+  r.CheckMap(node, key,
+             {"ambient", "diffuse", "specular", "emission", "shininess"});
   if (node["ambient"]) m.ambient = r.Colour(node["ambient"], key + ".ambient");
   if (node["diffuse"]) m.diffuse = r.Colour(node["diffuse"], key + ".diffuse");
-  if (node["specular"]) m.specular = r.Colour(node["specular"], key + ".specular");
-  if (node["emission"]) m.emission = r.Colour(node["emission"], key + ".emission");
+  if (node["specular"])
+    m.specular = r.Colour(node["specular"], key + ".specular");
+  if (node["emission"])
+    m.emission = r.Colour(node["emission"], key + ".emission");
   if (node["shininess"]) {
     m.shininess = r.Number(node["shininess"], key + ".shininess", 0, 128);
   }
@@ -624,24 +647,26 @@ void ForEachNamed(const Reader& r, const YAML::Node& node,
 
 void ParseDocument(const Reader& r, const YAML::Node& root, Scene* scene) {
   const std::string folder = Folder(r.path());
-  r.CheckMap(root, "", {"name", "chip", "viewport", "precision", "camera",
-                        "meshes", "materials", "lights", "objects"});
+  r.CheckMap(root, "",
+             {"name", "chip", "viewport", "precision", "camera", "meshes",
+              "materials", "lights", "objects"});
   if (root["name"]) scene->name = r.Text(root["name"], "name");
   if (const YAML::Node chip = root["chip"]) {
     const std::string value = r.Text(chip, "chip");
     if (value.empty()) r.Fail(chip, "chip", "empty");
-    const bool is_path = value.find('/') != std::string::npos ||
-                         value.ends_with(".cfg");
+    const bool is_path =
+        value.find('/') != std::string::npos || value.ends_with(".cfg");
     scene->chip = is_path ? Resolve(folder, value) : value;
   }
   if (const YAML::Node v = root["viewport"]) {
     r.CheckMap(v, "viewport", {"width", "height"});
     if (v["width"]) {
-      scene->width = int(r.Integer(v["width"], "viewport.width", 1, VP_MAX_VIEWPORT_DIM));
+      scene->width =
+          int(r.Integer(v["width"], "viewport.width", 1, VP_MAX_VIEWPORT_DIM));
     }
     if (v["height"]) {
-      scene->height =
-          int(r.Integer(v["height"], "viewport.height", 1, VP_MAX_VIEWPORT_DIM));
+      scene->height = int(
+          r.Integer(v["height"], "viewport.height", 1, VP_MAX_VIEWPORT_DIM));
     }
   }
   if (const YAML::Node p = root["precision"]) {
@@ -656,8 +681,8 @@ void ParseDocument(const Reader& r, const YAML::Node& root, Scene* scene) {
       }
     }
     if (p["tolerance_px"]) {
-      scene->tolerance_px =
-          r.Number(p["tolerance_px"], "precision.tolerance_px", 1.0 / 65536, 1e6);
+      scene->tolerance_px = r.Number(
+          p["tolerance_px"], "precision.tolerance_px", 1.0 / 65536, 1e6);
     }
     if (p["bits"]) {
       scene->bits = int(r.Integer(p["bits"], "precision.bits", 0, 32));
@@ -667,18 +692,20 @@ void ParseDocument(const Reader& r, const YAML::Node& root, Scene* scene) {
     }
   }
   if (const YAML::Node m = root["meshes"]) {
-    ForEachNamed(r, m, "meshes", [&](const std::string& name,
-                                     const YAML::Node& node,
-                                     const std::string& key) {
-      scene->meshes.push_back(ParseMesh(r, name, node, key, folder));
-    });
+    ForEachNamed(
+        r, m, "meshes",
+        [&](const std::string& name, const YAML::Node& node,
+            const std::string& key) {
+          scene->meshes.push_back(ParseMesh(r, name, node, key, folder));
+        });
   }
   if (const YAML::Node m = root["materials"]) {
-    ForEachNamed(r, m, "materials", [&](const std::string& name,
-                                        const YAML::Node& node,
-                                        const std::string& key) {
-      scene->materials.push_back(ParseMaterial(r, name, node, key));
-    });
+    ForEachNamed(
+        r, m, "materials",
+        [&](const std::string& name, const YAML::Node& node,
+            const std::string& key) {
+          scene->materials.push_back(ParseMaterial(r, name, node, key));
+        });
   }
   if (const YAML::Node l = root["lights"]) {
     if (!l.IsSequence()) r.Fail(l, "lights", "expected a list");
@@ -708,10 +735,12 @@ void ParseDocument(const Reader& r, const YAML::Node& root, Scene* scene) {
     object.line = Reader::Line(o);
     if (!o["mesh"]) r.Fail(o, key + ".mesh", "required");
     const std::string mesh = r.Text(o["mesh"], key + ".mesh");
-    const auto found = std::find_if(scene->meshes.begin(), scene->meshes.end(),
-                                    [&](const SceneMesh& m) { return m.name == mesh; });
+    const auto found =
+        std::find_if(scene->meshes.begin(), scene->meshes.end(),
+                     [&](const SceneMesh& m) { return m.name == mesh; });
     if (found == scene->meshes.end()) {
-      r.Fail(o["mesh"], key + ".mesh", "no mesh named '" + mesh + "' in meshes");
+      r.Fail(o["mesh"], key + ".mesh",
+             "no mesh named '" + mesh + "' in meshes");
     }
     object.mesh = size_t(found - scene->meshes.begin());
     if (o["material"]) {
@@ -725,7 +754,8 @@ void ParseDocument(const Reader& r, const YAML::Node& root, Scene* scene) {
       }
       object.material = int(m - scene->materials.begin());
     }
-    if (o["fit"]) object.fit_radius = r.Number(o["fit"], key + ".fit", 0, kBig, true);
+    if (o["fit"])
+      object.fit_radius = r.Number(o["fit"], key + ".fit", 0, kBig, true);
     const Matrix4 transform =
         o["transform"] ? ParseTransform(r, o["transform"], key + ".transform")
                        : Identity();
@@ -734,14 +764,15 @@ void ParseDocument(const Reader& r, const YAML::Node& root, Scene* scene) {
         r.Fail(inst, key + ".instances", "expected a list of transforms");
       }
       if (inst.size() > kMaxSceneInstances) {
-        r.Fail(inst, key + ".instances", "more than " +
-                                             std::to_string(kMaxSceneInstances) +
-                                             " instances");
+        r.Fail(
+            inst, key + ".instances",
+            "more than " + std::to_string(kMaxSceneInstances) + " instances");
       }
       for (size_t k = 0; k < inst.size(); ++k) {
         object.models.push_back(Multiply(
-            transform, ParseTransform(r, inst[k], key + ".instances[" +
-                                                      std::to_string(k) + "]")));
+            transform,
+            ParseTransform(r, inst[k],
+                           key + ".instances[" + std::to_string(k) + "]")));
       }
     } else {
       object.models.push_back(transform);
@@ -752,13 +783,18 @@ void ParseDocument(const Reader& r, const YAML::Node& root, Scene* scene) {
     draws += instances * object.models.size();
     procedural_triangles += triangles * object.models.size();
     if (draws > kMaxSceneInstances) {
-      r.Fail(o, key, std::to_string(draws) + " draws per frame so far, above "
-                         "the limit of " + std::to_string(kMaxSceneInstances));
+      r.Fail(o, key,
+             std::to_string(draws) +
+                 " draws per frame so far, above "
+                 "the limit of " +
+                 std::to_string(kMaxSceneInstances));
     }
     if (procedural_triangles > kMaxSceneTriangles) {
-      r.Fail(o, key, std::to_string(procedural_triangles) +
-                         " procedural triangles per frame so far, above the "
-                         "limit of " + std::to_string(kMaxSceneTriangles));
+      r.Fail(o, key,
+             std::to_string(procedural_triangles) +
+                 " procedural triangles per frame so far, above the "
+                 "limit of " +
+                 std::to_string(kMaxSceneTriangles));
     }
     scene->objects.push_back(std::move(object));
   }
@@ -922,7 +958,8 @@ Status BuildSceneGeometry(const Scene& scene, SceneGeometry* geometry) {
       for (int axis = 0; axis < 3; ++axis) {
         squared += 0.25 * (hi[axis] - lo[axis]) * (hi[axis] - lo[axis]);
       }
-      const double scale = squared > 0 ? o.fit_radius / std::sqrt(squared) : 1.0;
+      const double scale =
+          squared > 0 ? o.fit_radius / std::sqrt(squared) : 1.0;
       fit[0] = fit[5] = fit[10] = scale;
       for (int axis = 0; axis < 3; ++axis) {
         fit[12 + axis] = -scale * 0.5 * (lo[axis] + hi[axis]);
@@ -943,8 +980,10 @@ Status BuildSceneGeometry(const Scene& scene, SceneGeometry* geometry) {
     }
   }
   if (g.draws.empty()) {
-    return Status::Error(scene.path + ": nothing to draw: every object's mesh "
-                         "is absent (" + g.skipped.front() + ")");
+    return Status::Error(scene.path +
+                         ": nothing to draw: every object's mesh "
+                         "is absent (" +
+                         g.skipped.front() + ")");
   }
   *geometry = std::move(g);
   return Status::Ok();
@@ -962,8 +1001,8 @@ double BoundsRadius(const SceneGeometry& g, double center[3]) {
   return std::sqrt(squared);
 }
 
-double OrbitDistance(const Scene& scene, const SceneGeometry& g, double center[3],
-                     double* bounds_radius) {
+double OrbitDistance(const Scene& scene, const SceneGeometry& g,
+                     double center[3], double* bounds_radius) {
   const SceneCamera& c = scene.camera;
   *bounds_radius = BoundsRadius(g, center);
   if (c.has_center) {
@@ -985,9 +1024,11 @@ CameraPose ScenePose(const Scene& scene, const SceneGeometry& geometry,
     return FlyThroughPose(c.keys, c.interpolation, frame);
   }
   double center[3], bounds_radius;
-  const double distance = OrbitDistance(scene, geometry, center, &bounds_radius);
-  return OrbitPose(center, distance, c.elevation_degrees * std::numbers::pi / 180.0,
-                   frame, c.frames);
+  const double distance =
+      OrbitDistance(scene, geometry, center, &bounds_radius);
+  return OrbitPose(center, distance,
+                   c.elevation_degrees * std::numbers::pi / 180.0, frame,
+                   c.frames);
 }
 
 void SceneClipPlanes(const Scene& scene, const SceneGeometry& geometry,
@@ -1000,7 +1041,8 @@ void SceneClipPlanes(const Scene& scene, const SceneGeometry& geometry,
   }
   VPSIM_CHECK(c.path == SceneCamera::PathType::kOrbit);
   double center[3], bounds_radius;
-  const double distance = OrbitDistance(scene, geometry, center, &bounds_radius);
+  const double distance =
+      OrbitDistance(scene, geometry, center, &bounds_radius);
   *near = std::max(distance - bounds_radius, distance * 1e-3) * 0.5;
   *far = *near * c.far_over_near;
 }

@@ -22,8 +22,9 @@
 //       type: fly-through       frames, interpolation: linear | catmull-rom,
 //                               keys: [{frame, eye, target, up}, ...]
 //   meshes:                     name -> {file: PATH (relative to the scene),
-//                               optional: false} or {procedural: {type: terrain | assembly |
-//                               molecule, ...generator parameters}}
+//                               optional: false} or {procedural: {type: terrain
+//                               | assembly | molecule, ...generator
+//                               parameters}}
 //   materials:                  name -> {ambient, diffuse, specular,
 //                               emission: [r,g,b,a], shininess: 0..128}
 //   lights:                     up to 8: {type: directional | point | spot,
@@ -121,8 +122,8 @@ struct SceneLight {
 
 struct SceneObject {
   int line = 0;
-  size_t mesh = 0;       // index into Scene::meshes
-  int material = -1;     // index into Scene::materials, -1: none
+  size_t mesh = 0;    // index into Scene::meshes
+  int material = -1;  // index into Scene::materials, -1: none
   // > 0: before the models, centre the mesh's bounding box on the origin and
   // scale it uniformly so its bounding sphere has this radius (meshes come
   // in any units: a scanned bunny in metres, a protein in Ångström).

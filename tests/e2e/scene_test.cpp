@@ -25,7 +25,8 @@ std::string Source(const std::string& relative) {
 }
 
 std::string Temp(const std::string& name) {
-  return ::testing::TempDir() + "/vpsim_" + std::to_string(getpid()) + "_" + name;
+  return ::testing::TempDir() + "/vpsim_" + std::to_string(getpid()) + "_" +
+         name;
 }
 
 RunOptions SceneOptions(const std::string& scene, int frames) {
@@ -54,7 +55,8 @@ void ExpectContract(const RunResult& result, uint64_t draws) {
 
 TEST(SceneRunE2E, BundledBunnyScene) {
   RunResult result;
-  const Status s = vpsim::Run(SceneOptions(Source("scenes/bunny_orbit.yaml"), 3), &result);
+  const Status s =
+      vpsim::Run(SceneOptions(Source("scenes/bunny_orbit.yaml"), 3), &result);
   ASSERT_TRUE(s.ok()) << s.message();
   EXPECT_EQ(result.frames.size(), 3u);
   EXPECT_EQ(result.triangles, 2u * 3851);
@@ -65,7 +67,8 @@ TEST(SceneRunE2E, ProceduralScenesMeetTheContract) {
   for (const char* name : {"terrain.yaml", "assembly.json", "molecule.yaml"}) {
     SCOPED_TRACE(name);
     RunResult result;
-    const Status s = vpsim::Run(SceneOptions(Source(std::string("scenes/") + name), 1), &result);
+    const Status s = vpsim::Run(
+        SceneOptions(Source(std::string("scenes/") + name), 1), &result);
     ASSERT_TRUE(s.ok()) << s.message();
     ExpectContract(result, result.frames[0].stats.draws);
     EXPECT_GT(result.triangles, 10000u);
@@ -79,7 +82,8 @@ TEST(SceneRunE2E, PaperModelsWhereTheSharedMeshesAreAtHand) {
                  << "skips what is absent";
   }
   RunResult result;
-  const Status s = vpsim::Run(SceneOptions(Source("scenes/paper_models.yaml"), 1), &result);
+  const Status s =
+      vpsim::Run(SceneOptions(Source("scenes/paper_models.yaml"), 1), &result);
   ASSERT_TRUE(s.ok()) << s.message();
   ExpectContract(result, result.frames[0].stats.draws);
 }
@@ -98,7 +102,8 @@ TEST(SceneRunE2E, CommandLineFormsAndErrors) {
   RunResult result;
   const Status s = vpsim::Run(bad, &result);
   ASSERT_FALSE(s.ok());
-  EXPECT_NE(s.message().find("--width with a scene"), std::string::npos) << s.message();
+  EXPECT_NE(s.message().find("--width with a scene"), std::string::npos)
+      << s.message();
 
   const std::string broken = Temp("broken.yaml");
   std::ofstream(broken) << "camera: {path: {type: orbit, frames: 2}}\n"
@@ -106,8 +111,9 @@ TEST(SceneRunE2E, CommandLineFormsAndErrors) {
   const Status e = vpsim::Run(SceneOptions(broken, 0), &result);
   std::remove(broken.c_str());
   ASSERT_FALSE(e.ok());
-  EXPECT_NE(e.message().find(broken + ":3: objects[0].mesh: no mesh named 'nothing'"),
-            std::string::npos)
+  EXPECT_NE(
+      e.message().find(broken + ":3: objects[0].mesh: no mesh named 'nothing'"),
+      std::string::npos)
       << e.message();
 }
 
@@ -118,12 +124,15 @@ void ExpectSameStatistics(const RunResult& live, const ReplayResult& replay) {
                           sizeof(VPframestats)),
               0)
         << "frame " << f;
-    ASSERT_EQ(live.frames[f].all_stats.size(), replay.frames[f].all_stats.size());
+    ASSERT_EQ(live.frames[f].all_stats.size(),
+              replay.frames[f].all_stats.size());
     for (size_t i = 0; i < live.frames[f].all_stats.size(); ++i) {
-      EXPECT_EQ(live.frames[f].all_stats[i].first, replay.frames[f].all_stats[i].first);
-      EXPECT_EQ(std::memcmp(&live.frames[f].all_stats[i].second,
-                            &replay.frames[f].all_stats[i].second, sizeof(double)),
-                0)
+      EXPECT_EQ(live.frames[f].all_stats[i].first,
+                replay.frames[f].all_stats[i].first);
+      EXPECT_EQ(
+          std::memcmp(&live.frames[f].all_stats[i].second,
+                      &replay.frames[f].all_stats[i].second, sizeof(double)),
+          0)
           << "frame " << f << " " << live.frames[f].all_stats[i].first;
     }
   }

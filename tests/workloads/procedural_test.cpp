@@ -50,14 +50,18 @@ void ExpectValidMeshes(const ProceduralScene& scene) {
     for (uint32_t i : mesh.indices) ASSERT_LT(i, mesh.vertex_count());
     for (size_t v = 0; v < mesh.vertex_count(); ++v) {
       const float* n = &mesh.normals[3 * v];
-      ASSERT_NEAR(std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]), 1.0, 1e-6);
+      ASSERT_NEAR(std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]), 1.0,
+                  1e-6);
     }
     size_t inverted = 0;
     for (size_t t = 0; t < mesh.indices.size(); t += 3) {
       const float* p[3];
-      for (int k = 0; k < 3; ++k) p[k] = &mesh.positions[3 * mesh.indices[t + k]];
-      const double e1[3] = {p[1][0] - p[0][0], p[1][1] - p[0][1], p[1][2] - p[0][2]};
-      const double e2[3] = {p[2][0] - p[0][0], p[2][1] - p[0][1], p[2][2] - p[0][2]};
+      for (int k = 0; k < 3; ++k)
+        p[k] = &mesh.positions[3 * mesh.indices[t + k]];
+      const double e1[3] = {p[1][0] - p[0][0], p[1][1] - p[0][1],
+                            p[1][2] - p[0][2]};
+      const double e2[3] = {p[2][0] - p[0][0], p[2][1] - p[0][1],
+                            p[2][2] - p[0][2]};
       const double c[3] = {e1[1] * e2[2] - e1[2] * e2[1],
                            e1[2] * e2[0] - e1[0] * e2[2],
                            e1[0] * e2[1] - e1[1] * e2[0]};
@@ -89,7 +93,8 @@ TEST(ProceduralTest, TerrainCountsDeterminismAndNormals) {
   EXPECT_FALSE(SameBits(a, GenerateTerrain(p)));
   // Heights within +-height/2 (the octaves' amplitudes are normalised).
   for (size_t v = 0; v < a.meshes[0].vertex_count(); ++v) {
-    EXPECT_LE(std::fabs(a.meshes[0].positions[3 * v + 1]), 0.5 * p.height + 1e-6);
+    EXPECT_LE(std::fabs(a.meshes[0].positions[3 * v + 1]),
+              0.5 * p.height + 1e-6);
   }
 }
 

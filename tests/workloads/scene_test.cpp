@@ -65,12 +65,13 @@ TEST(SceneTest, ReadsEveryPart) {
 
 TEST(SceneTest, FilePathsAreRelativeToTheScene) {
   Scene scene;
-  ASSERT_TRUE(ParseScene("chip: mine.cfg\n"
-                         "camera: {path: {type: orbit, frames: 1}}\n"
-                         "meshes: {m: {file: sub/a.ply}, n: {file: /abs/b.ply}}\n"
-                         "objects: [{mesh: m}, {mesh: n}]\n",
-                         "dir/scene.yaml", &scene)
-                  .ok());
+  ASSERT_TRUE(
+      ParseScene("chip: mine.cfg\n"
+                 "camera: {path: {type: orbit, frames: 1}}\n"
+                 "meshes: {m: {file: sub/a.ply}, n: {file: /abs/b.ply}}\n"
+                 "objects: [{mesh: m}, {mesh: n}]\n",
+                 "dir/scene.yaml", &scene)
+          .ok());
   EXPECT_EQ(scene.chip, "dir/mine.cfg");
   EXPECT_EQ(scene.meshes[0].file, "dir/sub/a.ply");
   EXPECT_EQ(scene.meshes[1].file, "/abs/b.ply");
@@ -78,16 +79,16 @@ TEST(SceneTest, FilePathsAreRelativeToTheScene) {
 
 TEST(SceneTest, TransformsComposeScaleRotateTranslateThenInstances) {
   Scene scene;
-  ASSERT_TRUE(ParseScene(
-                  "camera: {path: {type: orbit, frames: 1}}\n"
-                  "meshes: {m: {procedural: {type: terrain, cells: 1}}}\n"
-                  "objects:\n"
-                  "  - mesh: m\n"
-                  "    transform: {translate: [1, 2, 3], scale: 2,\n"
-                  "                rotate: {axis: [0, 0, 1], degrees: 90}}\n"
-                  "    instances: [{}, {translate: [1, 0, 0]}]\n",
-                  "t.yaml", &scene)
-                  .ok());
+  ASSERT_TRUE(
+      ParseScene("camera: {path: {type: orbit, frames: 1}}\n"
+                 "meshes: {m: {procedural: {type: terrain, cells: 1}}}\n"
+                 "objects:\n"
+                 "  - mesh: m\n"
+                 "    transform: {translate: [1, 2, 3], scale: 2,\n"
+                 "                rotate: {axis: [0, 0, 1], degrees: 90}}\n"
+                 "    instances: [{}, {translate: [1, 0, 0]}]\n",
+                 "t.yaml", &scene)
+          .ok());
   ASSERT_EQ(scene.objects[0].models.size(), 2u);
   // x -> scale 2 -> rotate 90° about z -> (0, 2, 0) -> + (1, 2, 3).
   const Matrix4& m = scene.objects[0].models[0];
@@ -145,7 +146,8 @@ const BadScene kBadScenes[] = {
      "camera.path.frames: expected an integer in [1, 1000000], got '0'"},
     {"FramesQuoted", "camera: {path: {type: orbit, frames: \"4\"}}\n",
      "camera.path.frames: expected an integer, got '4'"},
-    {"FovOutOfRange", "camera: {fov_degrees: 180, path: {type: orbit, frames: 1}}\n",
+    {"FovOutOfRange",
+     "camera: {fov_degrees: 180, path: {type: orbit, frames: 1}}\n",
      "camera.fov_degrees: expected a number in (0, 180), got '180'"},
     {"FovNaN", "camera: {fov_degrees: .nan, path: {type: orbit, frames: 1}}\n",
      "camera.fov_degrees: expected a number"},
@@ -172,7 +174,8 @@ const BadScene kBadScenes[] = {
      "camera:\n  near: 0.1\n  path:\n    type: fly-through\n    keys:\n"
      "      - {frame: 0, eye: [0,0,1], target: [0,0,0]}\n"
      "      - {frame: 0, eye: [0,0,2], target: [0,0,0]}\n",
-     "bad.yaml:7: camera.path.keys[1].frame: key frames must increase strictly"},
+     "bad.yaml:7: camera.path.keys[1].frame: key frames must increase "
+     "strictly"},
     {"KeyEyeShort",
      "camera:\n  near: 0.1\n  path:\n    type: fly-through\n    keys:\n"
      "      - {frame: 0, eye: [0,0], target: [0,0,0]}\n",
@@ -194,14 +197,16 @@ const BadScene kBadScenes[] = {
      "      - {frame: 5, eye: [0,0,2], target: [0,0,0]}\n",
      "bad.yaml:5: camera.path.frames: expected an integer in [6, 1000000]"},
     {"BadInterpolation",
-     "camera:\n  near: 0.1\n  path: {type: fly-through, interpolation: cubic}\n",
+     "camera:\n  near: 0.1\n  path: {type: fly-through, interpolation: "
+     "cubic}\n",
      "camera.path.interpolation: expected linear or catmull-rom, got 'cubic'"},
     {"ViewportZero", "viewport: {width: 0}\n",
      "bad.yaml:1: viewport.width: expected an integer in [1, 16384], got '0'"},
     {"ViewportHuge", "viewport: {height: 100000}\n",
      "viewport.height: expected an integer in [1, 16384]"},
     {"BadMode", "precision: {mode: double}\n",
-     "precision.mode: expected uniform, view-dependent or float32, got 'double'"},
+     "precision.mode: expected uniform, view-dependent or float32, got "
+     "'double'"},
     {"BitsOne", "precision: {bits: 1}\n",
      "precision.bits: expected 0 (planned) or 2..32"},
     {"ToleranceNegative", "precision: {tolerance_px: -1}\n",
@@ -245,11 +250,12 @@ const BadScene kBadScenes[] = {
      "meshes:\n  m: {procedural: {type: molecule, atoms: 1000000, "
      "segments: 512}}\n",
      "above the limit of 67108864"},
-    {"SeedNegative",
-     "meshes:\n  m: {procedural: {type: assembly, seed: -1}}\n",
-     "meshes.m.procedural.seed: expected an integer in [0, 2^64 - 1], got '-1'"},
+    {"SeedNegative", "meshes:\n  m: {procedural: {type: assembly, seed: -1}}\n",
+     "meshes.m.procedural.seed: expected an integer in [0, 2^64 - 1], got "
+     "'-1'"},
     {"IntegerOverflow",
-     "meshes:\n  m: {procedural: {type: assembly, parts: 99999999999999999999}}\n",
+     "meshes:\n  m: {procedural: {type: assembly, parts: "
+     "99999999999999999999}}\n",
      "meshes.m.procedural.parts: expected an integer"},
     {"DuplicateMeshName", "meshes:\n  m: {file: a}\n  m: {file: b}\n",
      "bad.yaml:3: meshes.m: duplicate name"},
@@ -277,12 +283,14 @@ const BadScene kBadScenes[] = {
      "objects[0].instances: expected a list of transforms"},
     {"TooManyDraws",
      "camera: {path: {type: orbit, frames: 1}}\n"
-     "meshes: {m: {procedural: {type: molecule, atoms: 1000000, segments: 4}}}\n"
+     "meshes: {m: {procedural: {type: molecule, atoms: 1000000, segments: "
+     "4}}}\n"
      "objects:\n  - {mesh: m, instances: [{}, {}]}\n",
      "bad.yaml:4: objects[0]: 2000000 draws per frame so far, above the limit "
      "of 1048576"},
     {"TooManyLights",
-     "lights: [{type: point, position: [0,0,0]}, {type: point, position: [0,0,0]},"
+     "lights: [{type: point, position: [0,0,0]}, {type: point, position: "
+     "[0,0,0]},"
      "{type: point, position: [0,0,0]}, {type: point, position: [0,0,0]},"
      "{type: point, position: [0,0,0]}, {type: point, position: [0,0,0]},"
      "{type: point, position: [0,0,0]}, {type: point, position: [0,0,0]},"
@@ -311,8 +319,9 @@ const BadScene kBadScenes[] = {
      "materials.m.shininess: expected a number in [0, 128], got '200'"},
     {"MaterialsAsList", "materials: [1]\n",
      "materials: expected a map from names to entries"},
-    {"DeepNesting", "name: [[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[]]]]]]"
-                    "]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]\n",
+    {"DeepNesting",
+     "name: [[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[]]]]]]"
+     "]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]\n",
      "bad.yaml:1: name: expected a string"},
 };
 
@@ -321,11 +330,12 @@ INSTANTIATE_TEST_SUITE_P(All, SceneErrorTest, ::testing::ValuesIn(kBadScenes),
 
 TEST(SceneTest, JsonAndYamlFormsAreTheSame) {
   Scene yaml, json;
-  ASSERT_TRUE(ParseScene("camera: {path: {type: orbit, frames: 3}}\n"
-                         "meshes: {m: {procedural: {type: molecule, atoms: 5}}}\n"
-                         "objects: [{mesh: m}]\n",
-                         "a.yaml", &yaml)
-                  .ok());
+  ASSERT_TRUE(
+      ParseScene("camera: {path: {type: orbit, frames: 3}}\n"
+                 "meshes: {m: {procedural: {type: molecule, atoms: 5}}}\n"
+                 "objects: [{mesh: m}]\n",
+                 "a.yaml", &yaml)
+          .ok());
   ASSERT_TRUE(ParseScene(R"({"camera": {"path": {"type": "orbit", "frames": 3}},
     "meshes": {"m": {"procedural": {"type": "molecule", "atoms": 5}}},
     "objects": [{"mesh": "m"}]})",
@@ -397,16 +407,17 @@ TEST(SceneTest, OversizedFileIsRefusedBeforeReading) {
 
 TEST(SceneGeometryTest, InstancesBoundsAndFit) {
   Scene scene;
-  ASSERT_TRUE(ParseScene(
-                  "camera: {path: {type: orbit, frames: 8}}\n"
-                  "meshes:\n"
-                  "  bunny: {file: " + std::string(VPSIM_SOURCE_DIR) +
-                      "/data/meshes/stanford_bunny_bun_zipper_res3.ply.xz}\n"
-                      "objects:\n"
-                      "  - {mesh: bunny, fit: 2, instances: [{}, {translate: "
-                      "[10, 0, 0]}]}\n",
-                  "g.yaml", &scene)
-                  .ok());
+  ASSERT_TRUE(
+      ParseScene("camera: {path: {type: orbit, frames: 8}}\n"
+                 "meshes:\n"
+                 "  bunny: {file: " +
+                     std::string(VPSIM_SOURCE_DIR) +
+                     "/data/meshes/stanford_bunny_bun_zipper_res3.ply.xz}\n"
+                     "objects:\n"
+                     "  - {mesh: bunny, fit: 2, instances: [{}, {translate: "
+                     "[10, 0, 0]}]}\n",
+                 "g.yaml", &scene)
+          .ok());
   SceneGeometry g;
   const Status s = BuildSceneGeometry(scene, &g);
   ASSERT_TRUE(s.ok()) << s.message();
@@ -417,7 +428,8 @@ TEST(SceneGeometryTest, InstancesBoundsAndFit) {
   // half diagonal of one copy is 2 (float positions: 1e-6 relative).
   double half = 0;
   for (int axis = 0; axis < 3; ++axis) {
-    const double extent = axis == 0 ? g.max[0] - g.min[0] - 10 : g.max[axis] - g.min[axis];
+    const double extent =
+        axis == 0 ? g.max[0] - g.min[0] - 10 : g.max[axis] - g.min[axis];
     half += 0.25 * extent * extent;
   }
   EXPECT_NEAR(std::sqrt(half), 2.0, 1e-5);
@@ -448,12 +460,13 @@ TEST(SceneGeometryTest, MissingMeshNamesTheSceneLineAndMesh) {
 
 TEST(SceneGeometryTest, OptionalAbsentMeshIsSkippedWithANote) {
   Scene scene;
-  ASSERT_TRUE(ParseScene("camera: {path: {type: orbit, frames: 1}}\n"
-                         "meshes:\n  gone: {file: nowhere.ply, optional: true}\n"
-                         "  t: {procedural: {type: terrain, cells: 2}}\n"
-                         "objects: [{mesh: gone}, {mesh: t}]\n",
-                         "m.yaml", &scene)
-                  .ok());
+  ASSERT_TRUE(
+      ParseScene("camera: {path: {type: orbit, frames: 1}}\n"
+                 "meshes:\n  gone: {file: nowhere.ply, optional: true}\n"
+                 "  t: {procedural: {type: terrain, cells: 2}}\n"
+                 "objects: [{mesh: gone}, {mesh: t}]\n",
+                 "m.yaml", &scene)
+          .ok());
   SceneGeometry g;
   ASSERT_TRUE(BuildSceneGeometry(scene, &g).ok());
   ASSERT_EQ(g.skipped.size(), 1u);
@@ -464,11 +477,12 @@ TEST(SceneGeometryTest, OptionalAbsentMeshIsSkippedWithANote) {
   EXPECT_EQ(g.drawn_triangles, 8u);
 
   Scene only;
-  ASSERT_TRUE(ParseScene("camera: {path: {type: orbit, frames: 1}}\n"
-                         "meshes:\n  gone: {file: nowhere.ply, optional: true}\n"
-                         "objects: [{mesh: gone}]\n",
-                         "m.yaml", &only)
-                  .ok());
+  ASSERT_TRUE(
+      ParseScene("camera: {path: {type: orbit, frames: 1}}\n"
+                 "meshes:\n  gone: {file: nowhere.ply, optional: true}\n"
+                 "objects: [{mesh: gone}]\n",
+                 "m.yaml", &only)
+          .ok());
   const Status s = BuildSceneGeometry(only, &g);
   ASSERT_FALSE(s.ok());
   EXPECT_NE(s.message().find("m.yaml: nothing to draw"), std::string::npos);
@@ -476,13 +490,14 @@ TEST(SceneGeometryTest, OptionalAbsentMeshIsSkippedWithANote) {
 
 TEST(SceneGeometryTest, ProceduralInstancesExpandPerObjectModel) {
   Scene scene;
-  ASSERT_TRUE(ParseScene(
-                  "camera: {path: {type: orbit, frames: 1}}\n"
-                  "meshes: {a: {procedural: {type: assembly, parts: 10, "
-                  "part_types: 3}}}\n"
-                  "objects: [{mesh: a, instances: [{}, {translate: [20, 0, 0]}]}]\n",
-                  "p.yaml", &scene)
-                  .ok());
+  ASSERT_TRUE(
+      ParseScene(
+          "camera: {path: {type: orbit, frames: 1}}\n"
+          "meshes: {a: {procedural: {type: assembly, parts: 10, "
+          "part_types: 3}}}\n"
+          "objects: [{mesh: a, instances: [{}, {translate: [20, 0, 0]}]}]\n",
+          "p.yaml", &scene)
+          .ok());
   SceneGeometry g;
   ASSERT_TRUE(BuildSceneGeometry(scene, &g).ok());
   EXPECT_EQ(g.meshes.size(), 3u);
