@@ -25,12 +25,16 @@ seed() {  # seed TARGET FILE...: copies seeds into the target's corpus
 seed trace_reader tests/golden/*.vpt
 seed scene_reader scenes/*.yaml scenes/*.json tests/golden/*.yaml
 # The mesh target's first byte picks the extension (fuzz_mesh_loader.cpp):
-# 0 .ply, 4 .ply.xz.
-mkdir -p build-fuzz/corpus/mesh_loader
-{ printf '\000'; xz -dc data/meshes/stanford_bunny_bun_zipper_res3.ply.xz; } \
-  > build-fuzz/corpus/mesh_loader/bunny.ply
-{ printf '\004'; cat data/meshes/stanford_bunny_bun_zipper_res3.ply.xz; } \
-  > build-fuzz/corpus/mesh_loader/bunny.ply.xz
+# 0 .ply, 1 .obj, 2 .off, 3 .stl, 4 .ply.xz. Small seeds of each (a
+# tetrahedron): a big one makes every run slow.
+m=build-fuzz/corpus/mesh_loader
+mkdir -p $m
+ply='ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\nelement face 4\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n'
+printf "\000$ply" > $m/tetra.ply
+printf '\001v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nvn 0 0 1\nf 1 3 2\nf 1 2 4\nf 1//1 4//1 3//1\nf 2 3 4\n' > $m/tetra.obj
+printf '\002OFF\n4 4 6\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n' > $m/tetra.off
+printf '\003solid t\nfacet normal 0 0 -1\nouter loop\nvertex 0 0 0\nvertex 0 1 0\nvertex 1 0 0\nendloop\nendfacet\nendsolid t\n' > $m/tri.stl
+{ printf '\004'; printf "$ply" | xz -c; } > $m/tetra.ply.xz
 
 for t in "${targets[@]}"; do
   mkdir -p "build-fuzz/crashes/$t"

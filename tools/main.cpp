@@ -13,7 +13,8 @@ const char kUsage[] = R"(usage: vpsim COMMAND [options]
 commands:
   run      simulate an orbiting camera around a mesh on the chip model and
            report bus bytes, lanes, cycles and screen error per frame
-           (vpsim run --help)
+           (vpsim run --help), or draw a scene file: vpsim run SCENE.yaml
+           (scenes/README.md)
   record   do what `vpsim run` does and record its driver API calls to a
            trace file (vpsim record --help)
   replay   play a trace back through any chip configuration and report the

@@ -38,9 +38,10 @@ Status ChipConfigPath(const std::string& chip, std::string* path,
 }  // namespace
 
 std::string RecordUsage() {
-  return R"(usage: vpsim record [vpsim run options] -o TRACE
+  return R"(usage: vpsim record [SCENE] [vpsim run options] -o TRACE
 
-Runs what `vpsim run` runs with the same options (see vpsim run --help) and
+Runs what `vpsim run` runs with the same scene file or options (see vpsim
+run --help) and
 records every call it makes to the driver API, with the data the calls read,
 to the trace file TRACE, for `vpsim replay`.
 )";

@@ -855,8 +855,9 @@ Status ParseScene(const std::string& text, const std::string& path,
     return Status::Error(e.message);
   } catch (const YAML::Exception& e) {
     // A conversion the reader did not foresee: still the file's fault.
-    return Status::Error(path + ":" + std::to_string(e.mark.line + 1) + ": " +
-                         e.msg);
+    const std::string where =
+        e.mark.line >= 0 ? ":" + std::to_string(e.mark.line + 1) : "";
+    return Status::Error(path + where + ": " + e.msg);
   }
   *scene = std::move(parsed);
   return Status::Ok();
