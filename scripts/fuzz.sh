@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets with clang into build-fuzz/ and runs each for
+# VPSIM_FUZZ_SECONDS seconds (default 60) from a seed corpus of the
+# project's own files (traces, scenes, meshes). A crash, leak, timeout or
+# out-of-memory stops the script with a non-zero exit and leaves the input
+# in build-fuzz/crashes/TARGET/; turn it into a regression test.
+# VPSIM_FUZZ_SECONDS=0 builds the targets and only runs the seed corpus.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+seconds=${VPSIM_FUZZ_SECONDS:-60}
+targets=(trace_reader scene_reader mesh_loader)
+
+cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
+  -DVPSIM_BUILD_FUZZERS=ON -DVPSIM_BUILD_TESTS=OFF -DVPSIM_BUILD_BENCH=OFF
+cmake --build build-fuzz --target "${targets[@]/#/fuzz_}"
+
+seed() {  # seed TARGET FILE...: copies seeds into the target's corpus
+  local dir=build-fuzz/corpus/$1
+  shift
+  mkdir -p "$dir"
+  for f in "$@"; do [ -f "$f" ] && cp "$f" "$dir/"; done
+  return 0
+}
+seed trace_reader tests/golden/*.vpt
+seed scene_reader scenes/*.yaml scenes/*.json tests/golden/*.yaml
+# The mesh target's first byte picks the extension (fuzz_mesh_loader.cpp):
+# 0 .ply, 1 .obj, 2 .off, 3 .stl, 4 .ply.xz. Small seeds of each (a
+# tetrahedron): a big one makes every run slow.
+m=build-fuzz/corpus/mesh_loader
+mkdir -p $m
+ply='ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\nelement face 4\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n'
+printf "\000$ply" > $m/tetra.ply
+printf '\001v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nvn 0 0 1\nf 1 3 2\nf 1 2 4\nf 1//1 4//1 3//1\nf 2 3 4\n' > $m/tetra.obj
+printf '\002OFF\n4 4 6\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n' > $m/tetra.off
+printf '\003solid t\nfacet normal 0 0 -1\nouter loop\nvertex 0 0 0\nvertex 0 1 0\nvertex 1 0 0\nendloop\nendfacet\nendsolid t\n' > $m/tri.stl
+{ printf '\004'; printf "$ply" | xz -c; } > $m/tetra.ply.xz
+
+for t in "${targets[@]}"; do
+  mkdir -p "build-fuzz/crashes/$t"
+  runs=()
+  if [ "$seconds" -eq 0 ]; then runs=(-runs=0); fi
+  echo "fuzz.sh: fuzz_$t for ${seconds} s"
+  build-fuzz/fuzz/fuzz_$t -max_total_time="$seconds" -rss_limit_mb=2048 \
+    -timeout=30 -print_final_stats=1 "${runs[@]}" \
+    -artifact_prefix="build-fuzz/crashes/$t/" "build-fuzz/corpus/$t" 2>&1 |
+    grep -E '^(#[0-9]+ *DONE|stat::number_of_executed_units|==[0-9]+==|SUMMARY|INFO: (Running|Done))' || true
+  test "${PIPESTATUS[0]}" -eq 0 || { echo "fuzz.sh: fuzz_$t failed"; exit 1; }
+done
+echo "fuzz.sh: ${targets[*]}: 0 crashes in ${seconds} s each"
