@@ -62,9 +62,26 @@ void Context::Draw(const DrawCall& call, uint32_t source_offset,
     return;
   }
   if (count == 0) return;
-  draws_.push_back({frame_outputs_, count, source_offset + first,
-                    order != nullptr ? octree : nullptr});
+  FrameDraw draw{frame_outputs_, count, source_offset + first,
+                 order != nullptr ? octree : nullptr, {}};
+  if (order != nullptr && (octree == nullptr || order != octree->order.data())) {
+    // The driver's culled order lives until its next draw.
+    draw.culled_order.assign(order, order + count);
+    draw.octree = nullptr;
+  }
+  draws_.push_back(std::move(draw));
   frame_outputs_ += count;
+}
+
+NodeCullingPolicy Context::culling_policy() const {
+  NodeCullingPolicy p;
+  p.frustum = (node_culling & VP_NODE_CULL_FRUSTUM) != 0;
+  p.back_face = cull_face_enabled && (node_culling & VP_NODE_CULL_BACK_FACE) != 0;
+  p.face = cull_face_mode == VP_FRONT          ? CullFaceMode::kFront
+           : cull_face_mode == VP_FRONT_AND_BACK ? CullFaceMode::kFrontAndBack
+                                                 : CullFaceMode::kBack;
+  p.front_is_ccw = front_face == VP_CCW;
+  return p;
 }
 
 void Context::EndFrame() {

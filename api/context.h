@@ -68,6 +68,9 @@ struct FrameDraw {
   // View-dependent draws send vertices in octree order: output i of the draw
   // is source vertex first_vertex + octree->order[i]. Null: in order.
   std::shared_ptr<const Octree> octree;
+  // A culled draw (node_culling.h) sends a subset: output i is source vertex
+  // first_vertex + culled_order[i]. Empty: not culled.
+  std::vector<uint32_t> culled_order;
 };
 
 class Context {
@@ -97,6 +100,17 @@ class Context {
   // deleted and re-created buffer of the same name never looks unchanged.
   uint64_t data_versions = 0;
   PrecisionPolicy precision;
+  // Face culling (GL): VP_CULL_FACE, vpCullFace, vpFrontFace; and the vpsim
+  // switch VP_NODE_CULLING (VP_NODE_CULL_* bits) that lets the driver skip
+  // octree nodes. Back-face nodes are skipped only with VP_CULL_FACE enabled.
+  bool cull_face_enabled = false;
+  VPenum cull_face_mode = VP_BACK;
+  VPenum front_face = VP_CCW;
+  VPint node_culling = 0;
+  // VP_CULL_FACE for vpEnable / vpDisable (wired there at the merge).
+  void SetCullFaceEnabled(bool enabled) { cull_face_enabled = enabled; }
+  // What the driver is asked to skip for a draw.
+  NodeCullingPolicy culling_policy() const;
 
   // Draw a validated call; an error from the driver becomes VP_INVALID_VALUE.
   // source_offset: the array index of call.positions[0] (vpDrawArrays' first).

@@ -114,6 +114,16 @@ void SetPrecision(Context* c, const char* call, VPenum pname, double value) {
     c->precision.fixed_bits = int(value);
     return;
   }
+  if (pname == VP_NODE_CULLING) {
+    const double all = VP_NODE_CULL_FRUSTUM | VP_NODE_CULL_BACK_FACE;
+    if (!(value >= 0 && value <= all) || value != std::floor(value)) {
+      return Error(c, VP_INVALID_VALUE,
+                   std::string(call) + ": VP_NODE_CULLING " + Number(value) +
+                       " (a mask of VP_NODE_CULL_FRUSTUM 0x1 and VP_NODE_CULL_BACK_FACE 0x2)");
+    }
+    c->node_culling = VPint(value);
+    return;
+  }
   Error(c, VP_INVALID_ENUM, std::string(call) + ": pname " + Hex(pname));
 }
 
@@ -221,6 +231,7 @@ DrawCall BaseCall(Context* c, const PositionSource& source) {
   call.stride_floats = source.stride_floats;
   call.static_cube = source.cube;
   call.policy = c->precision;
+  call.culling = c->culling_policy();
   return call;
 }
 
@@ -1023,6 +1034,31 @@ void vpPrecisioni(VPenum pname, VPint value) {
   SetPrecision(c, "vpPrecisioni", pname, value);
 }
 
+// -------------------------------------------------------------- culling --
+
+void vpCullFace(VPenum mode) {
+  Context* c = Current("vpCullFace");
+  if (!c) return;
+  TraceCall t(CallId::kCullFace);
+  if (t) t->U32(mode);
+  if (mode != VP_FRONT && mode != VP_BACK && mode != VP_FRONT_AND_BACK) {
+    return Error(c, VP_INVALID_ENUM,
+                 "vpCullFace: mode " + Hex(mode) + " (VP_FRONT, VP_BACK or VP_FRONT_AND_BACK)");
+  }
+  c->cull_face_mode = mode;
+}
+
+void vpFrontFace(VPenum mode) {
+  Context* c = Current("vpFrontFace");
+  if (!c) return;
+  TraceCall t(CallId::kFrontFace);
+  if (t) t->U32(mode);
+  if (mode != VP_CW && mode != VP_CCW) {
+    return Error(c, VP_INVALID_ENUM, "vpFrontFace: mode " + Hex(mode) + " (VP_CW or VP_CCW)");
+  }
+  c->front_face = mode;
+}
+
 // -------------------------------------------------------------- queries --
 
 void vpGetDoublev(VPenum pname, VPdouble* params) {
@@ -1091,6 +1127,9 @@ void vpGetIntegerv(VPenum pname, VPint* params) {
                                                                             : VP_VIEW_DEPENDENT);
       return;
     case VP_VERTEX_BITS: params[0] = c->precision.fixed_bits; return;
+    case VP_NODE_CULLING: params[0] = c->node_culling; return;
+    case VP_CULL_FACE_MODE: params[0] = VPint(c->cull_face_mode); return;
+    case VP_FRONT_FACE: params[0] = VPint(c->front_face); return;
     default:
       return Error(c, VP_INVALID_ENUM, "vpGetIntegerv: pname " + Hex(pname));
   }
@@ -1199,7 +1238,10 @@ void vpReadOutputVertices(VPuint first, VPuint count, VPoutputvertex* out) {
     } else {
       const FrameDraw& d = draws[draw];
       const size_t k = v - d.first_output;
-      out[i].vertex = VPuint(d.first_vertex + (d.octree ? d.octree->order[k] : k));
+      const size_t source = !d.culled_order.empty() ? d.culled_order[k]
+                            : d.octree               ? d.octree->order[k]
+                                                     : k;
+      out[i].vertex = VPuint(d.first_vertex + source);
     }
   }
 }

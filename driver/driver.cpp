@@ -136,6 +136,13 @@ Status Driver::Draw(const DrawCall& call, uint32_t* sent_first,
   } else {
     ranges_.push_back({0, count, bits});
   }
+  const bool culled =
+      view_dependent && call.culling.any() && CullViewDependent(call, cube, transform, count);
+  if (culled) {
+    ranges_ = culled_.ranges;
+    order = culled_.order.data();
+  }
+  const uint32_t sent = culled ? uint32_t(culled_.order.size()) : count;
 
   // Quantise first, so that a bad vertex leaves the stream untouched.
   if (qx_.size() < count) {
@@ -174,6 +181,10 @@ Status Driver::Draw(const DrawCall& call, uint32_t* sent_first,
     }
   }
 
+  if (sent == 0) {  // everything culled: nothing to send
+    ++stats_.draws;
+    return Status::Ok();
+  }
   if (!frame_open_) {
     encoder_.Begin();
     frame_open_ = true;
@@ -194,12 +205,16 @@ Status Driver::Draw(const DrawCall& call, uint32_t* sent_first,
     sent_viewport_ = vp;
     viewport_sent_ = true;
   }
-  EncodeVertices(bits == 0 ? 0 : -1, count);
+  EncodeVertices(bits == 0 ? 0 : -1, sent);
 
   // In octree order, index v names the vertex at position inverse[v].
   const uint32_t* inverse = view_dependent ? call.octree->inverse.data() : nullptr;
   uint32_t index_count = 0;
-  if (call.resident != nullptr) {
+  if (culled) {
+    // The kept triangles' indices, per frame (see CullViewDependent).
+    encoder_.IndexBlock(IndexBits(sent - 1), 0, culled_.indices.size(), culled_.indices.data());
+    encoder_.Draw(sent, uint32_t(culled_.indices.size()));
+  } else if (call.resident != nullptr) {
     const ResidentIndexData& r = *call.resident;
     const uint32_t* upload = r.indices;
     uint32_t id = r.buffer_id;
@@ -234,9 +249,9 @@ Status Driver::Draw(const DrawCall& call, uint32_t* sent_first,
     encoder_.IndexBlock(IndexBits(count - 1), 0, rebased_.size(), rebased_.data());
     index_count = uint32_t(call.index_count);
   }
-  if (call.resident == nullptr) encoder_.Draw(count, index_count);
+  if (call.resident == nullptr && !culled) encoder_.Draw(count, index_count);
   if (sent_first != nullptr) *sent_first = first;
-  if (sent_count != nullptr) *sent_count = count;
+  if (sent_count != nullptr) *sent_count = sent;
   if (sent_order != nullptr) *sent_order = order;
 
   for (const PlannedRange& range : ranges_) {
@@ -249,7 +264,7 @@ Status Driver::Draw(const DrawCall& call, uint32_t* sent_first,
     if (!view_plan_.reachable) ++stats_.unreachable_draws;
   }
   ++stats_.draws;
-  stats_.vertices_sent += count;
+  stats_.vertices_sent += sent;
   for (const PlannedRange& range : ranges_) {
     const uint64_t sent_bits = range.bits == 0 ? 32 : uint64_t(range.bits);
     if (stats_.vertex_bits_min.value() == 0 || sent_bits < stats_.vertex_bits_min.value()) {
@@ -266,6 +281,67 @@ Status Driver::Draw(const DrawCall& call, uint32_t* sent_first,
     if (!last_plan_.reachable) ++stats_.unreachable_draws;
   }
   return Status::Ok();
+}
+
+// Culled draws cannot use the resident indices: those name every vertex in
+// octree order, and the kept vertices are a per-frame subset. Of the two ways
+// to send the kept triangles, per-frame kIndexBlock and a resident list per
+// culling state, the per-frame block is chosen: the culling state changes
+// with almost every camera move (a resident list would be uploaded as often
+// and cost the same bytes plus chip memory), and it needs no id space beside
+// the API's. When those indices would cost more bus bytes than the skipped
+// vertices save (typically back-face culling alone of a resident mesh), the
+// draw is sent whole, as without culling, and counted as declined.
+bool Driver::CullViewDependent(const DrawCall& call, const BoundingCube& cube,
+                               const double transform[16], uint32_t count) {
+  CullingSource source;
+  source.positions = call.positions;
+  source.stride_floats = call.stride_floats;
+  source.cube = &cube;
+  if (call.resident != nullptr) {
+    source.indexed = true;
+    source.indices = call.resident->indices + call.first_index;
+    source.index_count = call.index_count;
+    source.buffer_id = call.resident->buffer_id;
+    source.version = call.resident->version;
+    source.first_index = call.first_index;
+  } else if (call.indices != nullptr) {
+    source.indexed = true;
+    source.indices = call.indices;
+    source.index_count = call.index_count;
+  } else {
+    source.index_count = count;
+  }
+  if (!culler_.Cull(*call.octree, source, transform, ranges_, call.culling, &culled_)) {
+    return false;
+  }
+  uint64_t whole = 0, kept = 0;
+  for (const PlannedRange& r : ranges_) whole += VertexBlockBytes(r.bits, r.count);
+  for (const PlannedRange& r : culled_.ranges) kept += VertexBlockBytes(r.bits, r.count);
+  if (call.resident == nullptr && call.indices != nullptr) {
+    whole += IndexBlockBytes(IndexBits(count - 1), call.index_count);
+  }
+  const uint32_t sent = uint32_t(culled_.order.size());
+  if (!culled_.indices.empty()) {
+    kept += IndexBlockBytes(IndexBits(sent - 1), culled_.indices.size());
+  }
+  const uint64_t skipped = count - uint64_t(sent);
+  if (kept >= whole) {
+    ++stats_.cull_declined_draws;
+    stats_.cull_declined_vertices += skipped;
+    return false;
+  }
+  const CullResult& r = culler_.last_result();
+  ++stats_.culled_draws;
+  stats_.cull_nodes_frustum += r.nodes_frustum;
+  stats_.cull_nodes_back_face += r.nodes_back_face;
+  stats_.cull_triangles_frustum += r.triangles_frustum;
+  stats_.cull_triangles_back_face += r.triangles_back_face;
+  stats_.cull_vertices_frustum += culled_.vertices_frustum;
+  stats_.cull_vertices_back_face += culled_.vertices_back_face;
+  stats_.cull_vertices_unreferenced += culled_.vertices_unreferenced;
+  stats_.cull_nodes_visited += r.nodes_visited;
+  return true;
 }
 
 // §7.1: batches of batch_vertices, one vertex block each; a range's bits

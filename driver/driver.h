@@ -22,6 +22,7 @@
 #include "core/stats.h"
 #include "core/status.h"
 #include "driver/bounding_cube.h"
+#include "driver/node_culling.h"
 #include "driver/precision.h"
 #include "driver/octree.h"
 #include "driver/stream_encoder.h"
@@ -74,6 +75,9 @@ struct DrawCall {
   // does not send the whole buffer falls back to uniform precision.
   const Octree* octree = nullptr;
   PrecisionPolicy policy;
+  // View-dependent draws only (they have the octree): skip the nodes whose
+  // triangles GL would not draw (node_culling.h).
+  NodeCullingPolicy culling;
 };
 
 struct DriverStats {
@@ -105,6 +109,31 @@ struct DriverStats {
       Unit::kCount, "draws planned per octree node (§4)");
   Counter& planner_nodes_visited = group.AddCounter("planner_nodes_visited",
       Unit::kCount, "octree nodes the §4.4 walk visited");
+  // Node culling (node_culling.h): what was skipped, by reason.
+  Counter& culled_draws = group.AddCounter("culled_draws", Unit::kCount,
+      "view-dependent draws sent with culled nodes left out");
+  Counter& cull_declined_draws = group.AddCounter("cull_declined_draws", Unit::kCount,
+      "draws sent whole because their per-frame indices would cost more bus "
+      "bytes than the culled vertices save");
+  Counter& cull_declined_vertices = group.AddCounter("cull_declined_vertices",
+      Unit::kCount, "vertices the declined draws could have skipped");
+  Counter& cull_nodes_frustum = group.AddCounter("cull_nodes_frustum", Unit::kCount,
+      "octree nodes skipped: triangle box beyond a clip plane");
+  Counter& cull_nodes_back_face = group.AddCounter("cull_nodes_back_face", Unit::kCount,
+      "octree nodes skipped: normal cone facing away (vpCullFace)");
+  Counter& cull_triangles_frustum = group.AddCounter("cull_triangles_frustum",
+      Unit::kCount, "triangles not sent: beyond a clip plane");
+  Counter& cull_triangles_back_face = group.AddCounter("cull_triangles_back_face",
+      Unit::kCount, "triangles not sent: culled faces");
+  Counter& cull_vertices_frustum = group.AddCounter("cull_vertices_frustum",
+      Unit::kCount, "vertices neither sent nor transformed; one of their "
+      "triangles was beyond a clip plane");
+  Counter& cull_vertices_back_face = group.AddCounter("cull_vertices_back_face",
+      Unit::kCount, "vertices neither sent nor transformed; all their triangles culled faces");
+  Counter& cull_vertices_unreferenced = group.AddCounter("cull_vertices_unreferenced",
+      Unit::kCount, "vertices of a culled draw that no triangle uses, not sent");
+  Counter& cull_nodes_visited = group.AddCounter("cull_nodes_visited", Unit::kCount,
+      "octree nodes the culling walk visited");
   // Figure 9's histogram: vertices sent at n bits per coordinate, n in 2..32.
   Counter& vertices_at_bits(int bits) { return *vertices_at_bits_[bits]; }
 
@@ -135,6 +164,10 @@ class Driver {
 
  private:
   void EncodeVertices(int bits, uint32_t count);
+  // The node-culling hook of a view-dependent draw: true when the culled
+  // form (culled_) is to be sent.
+  bool CullViewDependent(const DrawCall& call, const BoundingCube& cube,
+                         const double transform[16], uint32_t count);
 
   ChipConfig config_;
   std::unique_ptr<Chip> chip_;
@@ -161,6 +194,8 @@ class Driver {
     std::vector<uint32_t> indices;
   };
   std::map<uint32_t, RemappedIndices> remapped_;
+  NodeCuller culler_;
+  CulledDraw culled_;
 };
 
 }  // namespace vpsim

@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "analysis/reference_pipeline.h"
+#include "api/context.h"
 #include "chip_model/chip_config.h"
 #include "chip_model/fidelity.h"
 #include "chip_model/timing_model.h"
@@ -157,6 +158,10 @@ options:
                        default) or cycle (cycle-stepped reference with FIFOs,
                        stalls and bus bursts; also prints the approximate
                        model's cycles and the difference)
+  --cull C             skip octree nodes GL would not draw (view-dependent
+                       mode): none (the default), frustum, backface (also
+                       enables VP_CULL_FACE: back faces, CCW front) or all;
+                       the skipped counts are driver.cull_* in frames.json
   --quiet              no per-frame lines
   --help               this text
 )";
@@ -204,6 +209,12 @@ Status ParseRunOptions(int argc, const char* const* argv, RunOptions* options,
                           ": expected approximate or cycle");
       }
       o.fidelity = value;
+    } else if (flag == "--cull") {
+      if (value != "none" && value != "frustum" && value != "backface" && value != "all") {
+        s = Status::Error("vpsim run: --cull " + value +
+                          ": expected none, frustum, backface or all");
+      }
+      o.cull = value;
     } else if (flag == "--bits") {
       s = ParseInt(flag, value, 2, 32, &o.bits);
     } else if (flag == "--fov") {
@@ -278,6 +289,13 @@ Status Run(const RunOptions& options, RunResult* result) {
                                                                : VP_UNIFORM_FIXED);
   vpPrecisionf(VP_SCREEN_TOLERANCE, float(options.tolerance_px));
   vpPrecisioni(VP_VERTEX_BITS, options.bits);
+  const bool cull_frustum = options.cull == "frustum" || options.cull == "all";
+  const bool cull_faces = options.cull == "backface" || options.cull == "all";
+  vpPrecisioni(VP_NODE_CULLING, (cull_frustum ? VP_NODE_CULL_FRUSTUM : 0) |
+                                    (cull_faces ? VP_NODE_CULL_BACK_FACE : 0));
+  // vpEnable(VP_CULL_FACE) once the API has it; until then the context's
+  // own switch (not recorded in traces).
+  if (cull_faces) reinterpret_cast<Context*>(context)->SetCullFaceEnabled(true);
   if (VPenum e = vpGetError(); e != VP_NO_ERROR) {
     const std::string message = vpGetErrorMessage();
     vpDestroyContext(context);
@@ -376,7 +394,7 @@ Status Run(const RunOptions& options, RunResult* result) {
     chip_out.resize(n);
     vpReadOutputVertices(0, n, chip_out.data());
     // Align the chip's output with the reference by source vertex; vertices
-    // the draw did not send (none here) stay flagged clipped.
+    // the draw did not send (culled nodes) stay flagged clipped.
     chip_aligned.assign(mesh.vertex_count(), analysis::ChipVertex{0, 0, 0, 0, true});
     for (const VPoutputvertex& v : chip_out) {
       chip_aligned[v.vertex] = {v.x, v.y, v.z, v.w, v.clipped != 0};
@@ -454,6 +472,7 @@ Status Run(const RunOptions& options, RunResult* result) {
     json.Field("height", uint64_t(options.height));
     json.Field("tolerance_px", options.tolerance_px);
     json.Field("mode", options.mode);
+    json.Field("cull", options.cull);
     json.Field("fidelity", options.fidelity);
     json.Key("frames");
     json.BeginArray();

@@ -35,6 +35,9 @@ struct RunOptions {
   // reference). In cycle mode the frame's cycle statistics are the cycle
   // model's and each frame also reports the approximate model's cycles.
   std::string fidelity = "approximate";
+  // Node culling of view-dependent draws: none | frustum | backface | all
+  // (backface also enables VP_CULL_FACE, culling back faces, CCW front).
+  std::string cull = "none";
 };
 
 struct FrameResult {

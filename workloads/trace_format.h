@@ -114,7 +114,9 @@ enum class CallId : uint32_t {
   kGetStat,
   kGetOutputVertexCount,
   kReadOutputVertices,
-  kLastCall = kReadOutputVertices,
+  kCullFace,
+  kFrontFace,
+  kLastCall = kFrontFace,
 };
 
 enum class PointerKind : uint8_t {
@@ -194,6 +196,8 @@ inline constexpr CallSignature kSignatures[] = {
     {"vpGetStat", "up", 0},
     {"vpGetOutputVertexCount", "r", 0},
     {"vpReadOutputVertices", "uup", 0},
+    {"vpCullFace", "u", 0},
+    {"vpFrontFace", "u", 0},
 };
 static_assert(sizeof kSignatures / sizeof kSignatures[0] ==
               size_t(CallId::kLastCall) + 1);

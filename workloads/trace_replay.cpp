@@ -311,6 +311,12 @@ Status ReplayTrace(const Trace& trace, const ReplayOptions& options,
       case CallId::kPrecisioni:
         vpPrecisioni(c.U32(0), c.I32(1));
         break;
+      case CallId::kCullFace:
+        vpCullFace(c.U32(0));
+        break;
+      case CallId::kFrontFace:
+        vpFrontFace(c.U32(0));
+        break;
       case CallId::kGetIntegerv:
         vpGetIntegerv(c.U32(0), null ? nullptr : int_scratch);
         break;

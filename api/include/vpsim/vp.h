@@ -94,6 +94,29 @@ typedef struct VPcontext VPcontext;
 #define VP_SCREEN_TOLERANCE 0x10005   /* pixels, > 0; default 1 */
 #define VP_VERTEX_BITS 0x10006        /* 2..32 set by the client; 0 = planned */
 
+/* Face culling (GL values). VP_CULL_FACE is the capability of vpEnable; only
+ * with it enabled may the driver skip back-facing octree nodes. */
+#define VP_FRONT 0x0404
+#define VP_BACK 0x0405
+#define VP_FRONT_AND_BACK 0x0408
+#define VP_CW 0x0900
+#define VP_CCW 0x0901
+#define VP_CULL_FACE 0x0B44
+#define VP_CULL_FACE_MODE 0x0B45
+#define VP_FRONT_FACE 0x0B46
+
+/* Node culling (vpsim; enums 0x10400-0x104FF). vpPrecisioni(VP_NODE_CULLING,
+ * mask) lets the driver skip the octree nodes of a view-dependent draw of a
+ * static buffer whose triangles GL would not draw: beyond a clip plane
+ * (VP_NODE_CULL_FRUSTUM) or, with VP_CULL_FACE enabled, culled faces per
+ * vpCullFace / vpFrontFace (VP_NODE_CULL_BACK_FACE). A vertex is skipped only
+ * if every triangle that uses it is; every vertex that is output is the same
+ * bit for bit as without culling. Default 0 (off). Another value is
+ * VP_INVALID_VALUE. */
+#define VP_NODE_CULLING 0x10400
+#define VP_NODE_CULL_FRUSTUM 0x1
+#define VP_NODE_CULL_BACK_FACE 0x2
+
 #define VP_MAX_VIEWPORT_DIM 16384
 #define VP_MAX_MODELVIEW_DEPTH 32
 #define VP_MAX_PROJECTION_DEPTH 4
@@ -173,6 +196,12 @@ void vpDrawElements(VPenum mode, VPsizei count, VPenum type,
 void vpHint(VPenum target, VPenum mode);
 void vpPrecisionf(VPenum pname, VPfloat value);
 void vpPrecisioni(VPenum pname, VPint value);
+
+/* Face culling (GL semantics): which faces are culled (default VP_BACK)
+ * and which winding is front (default VP_CCW, in window coordinates). A bad
+ * mode is VP_INVALID_ENUM. */
+void vpCullFace(VPenum mode);
+void vpFrontFace(VPenum mode);
 
 /* State queries. */
 void vpGetIntegerv(VPenum pname, VPint* params);
