@@ -46,6 +46,7 @@ struct StateSnapshot {
   VPint array_buffer = 0, element_buffer = 0;
   VPint precision_mode = 0;
   VPint vertex_bits = 0;
+  VPint node_culling = 0, cull_face_mode = 0, front_face = 0;
   std::array<VPboolean, kProbedBufferNames + 1> is_buffer{};  // [0] is name 0
 
   bool operator==(const StateSnapshot& o) const {
@@ -62,7 +63,8 @@ struct StateSnapshot {
            max_viewport_dims == o.max_viewport_dims &&
            array_buffer == o.array_buffer && element_buffer == o.element_buffer &&
            precision_mode == o.precision_mode && vertex_bits == o.vertex_bits &&
-           is_buffer == o.is_buffer;
+           node_culling == o.node_culling && cull_face_mode == o.cull_face_mode &&
+           front_face == o.front_face && is_buffer == o.is_buffer;
   }
 };
 
@@ -84,7 +86,9 @@ inline std::ostream& operator<<(std::ostream& os, const StateSnapshot& s) {
   list("max_viewport", s.max_viewport_dims);
   os << "bindings " << s.array_buffer << '/' << s.element_buffer
      << " precision 0x" << std::hex << s.precision_mode << std::dec
-     << " vertex_bits " << s.vertex_bits << ' ';
+     << " vertex_bits " << s.vertex_bits << " node_culling " << s.node_culling
+     << " cull_face 0x" << std::hex << s.cull_face_mode << " front 0x" << s.front_face
+     << std::dec << ' ';
   list("is_buffer", s.is_buffer);
   return os;
 }
@@ -108,6 +112,9 @@ inline StateSnapshot Snapshot() {
   vpGetIntegerv(VP_ARRAY_BUFFER_BINDING, &s.array_buffer);
   vpGetIntegerv(VP_ELEMENT_ARRAY_BUFFER_BINDING, &s.element_buffer);
   vpGetIntegerv(VP_PRECISION_MODE, &s.precision_mode);
+  vpGetIntegerv(VP_NODE_CULLING, &s.node_culling);
+  vpGetIntegerv(VP_CULL_FACE_MODE, &s.cull_face_mode);
+  vpGetIntegerv(VP_FRONT_FACE, &s.front_face);
   vpGetIntegerv(VP_VERTEX_BITS, &s.vertex_bits);
   for (VPuint name = 0; name <= kProbedBufferNames; ++name) {
     s.is_buffer[name] = vpIsBuffer(name);

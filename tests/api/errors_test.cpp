@@ -86,6 +86,14 @@ void NonDefaultState() {
   vpPrecisionf(VP_SCREEN_TOLERANCE, 0.5f);
 }
 
+// Face and node culling away from their defaults.
+void NonDefaultCulling() {
+  NonDefaultState();
+  vpCullFace(VP_FRONT);
+  vpFrontFace(VP_CW);
+  vpPrecisioni(VP_NODE_CULLING, VP_NODE_CULL_FRUSTUM);
+}
+
 void ClientTriangle() {
   NonDefaultState();
   vpEnableClientState(VP_VERTEX_ARRAY);
@@ -319,6 +327,15 @@ const ErrorCase kInvalidEnum[] = {
     {"Precisioni_BadPname", NonDefaultState,
      [] { vpPrecisioni(VP_FLOAT32, 8); }, VP_INVALID_ENUM, "vpPrecisioni",
      "pname 0x10002"},
+    {"CullFace_Ccw", NonDefaultCulling, [] { vpCullFace(VP_CCW); }, VP_INVALID_ENUM,
+     "vpCullFace", "mode 0x0901"},
+    {"CullFace_Zero", NonDefaultCulling, [] { vpCullFace(0); }, VP_INVALID_ENUM,
+     "vpCullFace", "mode 0x0000"},
+    {"FrontFace_Back", NonDefaultCulling, [] { vpFrontFace(VP_BACK); }, VP_INVALID_ENUM,
+     "vpFrontFace", "mode 0x0405"},
+    {"Precisioni_NodeCullingNeighbour", NonDefaultCulling,
+     [] { vpPrecisioni(VP_NODE_CULLING + 1, 1); }, VP_INVALID_ENUM, "vpPrecisioni",
+     "pname 0x10401"},
     {"GetIntegerv_DepthTest", NonDefaultState,
      [] { vpGetIntegerv(kDepthTest, g_ints.data()); }, VP_INVALID_ENUM,
      "vpGetIntegerv", "pname 0x0B71"},
@@ -476,6 +493,19 @@ const ErrorCase kInvalidValue[] = {
     {"Precisioni_VertexBitsNegative", NonDefaultState,
      [] { vpPrecisioni(VP_VERTEX_BITS, -8); }, VP_INVALID_VALUE, "vpPrecisioni",
      "VP_VERTEX_BITS -8"},
+    // Node culling: a mask of the two bits, nothing else.
+    {"Precisioni_NodeCulling4", NonDefaultCulling,
+     [] { vpPrecisioni(VP_NODE_CULLING, 4); }, VP_INVALID_VALUE, "vpPrecisioni",
+     "VP_NODE_CULLING 4"},
+    {"Precisioni_NodeCullingNegative", NonDefaultCulling,
+     [] { vpPrecisioni(VP_NODE_CULLING, -1); }, VP_INVALID_VALUE, "vpPrecisioni",
+     "VP_NODE_CULLING -1"},
+    {"Precisionf_NodeCullingFraction", NonDefaultCulling,
+     [] { vpPrecisionf(VP_NODE_CULLING, 1.5f); }, VP_INVALID_VALUE, "vpPrecisionf",
+     "VP_NODE_CULLING 1.5"},
+    {"Precisionf_NodeCullingNaN", NonDefaultCulling,
+     [] { vpPrecisionf(VP_NODE_CULLING, std::numeric_limits<float>::quiet_NaN()); },
+     VP_INVALID_VALUE, "vpPrecisionf", "VP_NODE_CULLING nan"},
     {"Precisionf_VertexBits33", NonDefaultState,
      [] { vpPrecisionf(VP_VERTEX_BITS, 33.0f); }, VP_INVALID_VALUE, "vpPrecisionf",
      "VP_VERTEX_BITS"},
