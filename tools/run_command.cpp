@@ -16,6 +16,7 @@
 
 #include "analysis/reference_pipeline.h"
 #include "analysis/representation_limit.h"
+#include "api/context.h"
 #include "chip_model/chip_config.h"
 #include "chip_model/fidelity.h"
 #include "chip_model/timing_model.h"
@@ -172,6 +173,10 @@ options:
   --spatial            with --mode view-dependent: spatial coherence (§5.1),
                        each octree node's vertices sent as deltas from its
                        centre (same output vertices, fewer bus bits)
+  --cull C             skip octree nodes GL would not draw (view-dependent
+                       mode): none (the default), frustum, backface (also
+                       enables VP_CULL_FACE: back faces, CCW front) or all;
+                       the skipped counts are driver.cull_* in frames.json
   --quiet              no per-frame lines
   --help               this text
 )";
@@ -235,6 +240,12 @@ Status ParseRunOptions(int argc, const char* const* argv, RunOptions* options,
                           ": expected approximate or cycle");
       }
       o.fidelity = value;
+    } else if (flag == "--cull") {
+      if (value != "none" && value != "frustum" && value != "backface" && value != "all") {
+        s = Status::Error("vpsim run: --cull " + value +
+                          ": expected none, frustum, backface or all");
+      }
+      o.cull = value;
     } else if (flag == "--bits") {
       s = ParseInt(flag, value, 2, 32, &o.bits);
     } else if (flag == "--fov") {
@@ -312,6 +323,13 @@ Status Run(const RunOptions& options, RunResult* result) {
   vpPrecisionf(VP_SCREEN_TOLERANCE, float(options.tolerance_px));
   vpPrecisioni(VP_VERTEX_BITS, options.bits);
   vpPrecisioni(VP_SPATIAL_COHERENCE, options.spatial ? 1 : 0);
+  const bool cull_frustum = options.cull == "frustum" || options.cull == "all";
+  const bool cull_faces = options.cull == "backface" || options.cull == "all";
+  vpPrecisioni(VP_NODE_CULLING, (cull_frustum ? VP_NODE_CULL_FRUSTUM : 0) |
+                                    (cull_faces ? VP_NODE_CULL_BACK_FACE : 0));
+  // vpEnable(VP_CULL_FACE) once the API has it; until then the context's
+  // own switch (not recorded in traces).
+  if (cull_faces) reinterpret_cast<Context*>(context)->SetCullFaceEnabled(true);
   if (VPenum e = vpGetError(); e != VP_NO_ERROR) {
     const std::string message = vpGetErrorMessage();
     vpDestroyContext(context);
@@ -420,7 +438,7 @@ Status Run(const RunOptions& options, RunResult* result) {
     chip_out.resize(n);
     vpReadOutputVertices(0, n, chip_out.data());
     // Align the chip's output with the reference by source vertex; vertices
-    // the draw did not send (none here) stay flagged clipped.
+    // the draw did not send (culled nodes) stay flagged clipped.
     chip_aligned.assign(mesh.vertex_count(), analysis::ChipVertex{0, 0, 0, 0, true});
     for (const VPoutputvertex& v : chip_out) {
       chip_aligned[v.vertex] = {v.x, v.y, v.z, v.w, v.clipped != 0};
@@ -519,6 +537,7 @@ Status Run(const RunOptions& options, RunResult* result) {
     json.Field("height", uint64_t(options.height));
     json.Field("tolerance_px", options.tolerance_px);
     json.Field("mode", options.mode);
+    json.Field("cull", options.cull);
     json.Field("fidelity", options.fidelity);
     json.Field("timing_only", options.timing_only);
     json.Key("frames");

@@ -44,6 +44,9 @@ struct RunOptions {
   // storage (vpHint(VP_OUTPUT_HINT, VP_TIMING_ONLY)) and the run skips the
   // reference comparison; the statistics are the same bit for bit.
   bool timing_only = false;
+  // Node culling of view-dependent draws: none | frustum | backface | all
+  // (backface also enables VP_CULL_FACE, culling back faces, CCW front).
+  std::string cull = "none";
 };
 
 struct FrameResult {

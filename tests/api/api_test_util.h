@@ -47,6 +47,7 @@ struct StateSnapshot {
   VPint precision_mode = 0;
   VPint vertex_bits = 0;
   VPint fidelity = 0, output = 0;  // VP_FIDELITY_HINT, VP_OUTPUT_HINT
+  VPint node_culling = 0, cull_face_mode = 0, front_face = 0;
   std::array<VPboolean, kProbedBufferNames + 1> is_buffer{};  // [0] is name 0
 
   bool operator==(const StateSnapshot& o) const {
@@ -64,7 +65,8 @@ struct StateSnapshot {
            array_buffer == o.array_buffer && element_buffer == o.element_buffer &&
            precision_mode == o.precision_mode && vertex_bits == o.vertex_bits &&
            fidelity == o.fidelity && output == o.output &&
-           is_buffer == o.is_buffer;
+           node_culling == o.node_culling && cull_face_mode == o.cull_face_mode &&
+           front_face == o.front_face && is_buffer == o.is_buffer;
   }
 };
 
@@ -87,7 +89,9 @@ inline std::ostream& operator<<(std::ostream& os, const StateSnapshot& s) {
   os << "bindings " << s.array_buffer << '/' << s.element_buffer
      << " precision 0x" << std::hex << s.precision_mode << std::dec
      << " vertex_bits " << s.vertex_bits << " fidelity 0x" << std::hex << s.fidelity
-     << " output 0x" << s.output << std::dec << ' ';
+     << " output 0x" << s.output << std::dec << " node_culling " << s.node_culling
+     << " cull_face 0x" << std::hex << s.cull_face_mode << " front 0x" << s.front_face
+     << std::dec << ' ';
   list("is_buffer", s.is_buffer);
   return os;
 }
@@ -111,6 +115,9 @@ inline StateSnapshot Snapshot() {
   vpGetIntegerv(VP_ARRAY_BUFFER_BINDING, &s.array_buffer);
   vpGetIntegerv(VP_ELEMENT_ARRAY_BUFFER_BINDING, &s.element_buffer);
   vpGetIntegerv(VP_PRECISION_MODE, &s.precision_mode);
+  vpGetIntegerv(VP_NODE_CULLING, &s.node_culling);
+  vpGetIntegerv(VP_CULL_FACE_MODE, &s.cull_face_mode);
+  vpGetIntegerv(VP_FRONT_FACE, &s.front_face);
   vpGetIntegerv(VP_VERTEX_BITS, &s.vertex_bits);
   vpGetIntegerv(VP_FIDELITY_HINT, &s.fidelity);
   vpGetIntegerv(VP_OUTPUT_HINT, &s.output);
