@@ -96,6 +96,12 @@ VPframestats Context::last_frame_stats() const {
   s.bus_position_bytes = count("bus", "position_bytes");
   s.bus_index_bytes = count("bus", "index_bytes");
   s.bus_padding_bytes = count("bus", "padding_bytes");
+  s.bus_normal_bytes = count("bus", "normal_bytes");
+  s.bus_colour_bytes = count("bus", "colour_bytes");
+  s.bus_light_state_bytes = count("bus", "light_state_bytes");
+  s.lit_vertices = count("lighting", "lit_vertices");
+  s.lighting_issues = count("lighting", "issues");
+  s.float32_lighting_issues = count("lighting", "float32_issues");
   s.float32_bus_bytes = count("float32_baseline", "bus_bytes");
   s.bus_bytes_ratio = get("frame", "bus_bytes_ratio");
   s.lane_occupancy = get("transform", "lane_occupancy");

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "api/matrix_stack.h"
+#include "core/lighting_state.h"
 #include "driver/bounding_cube.h"
 #include "driver/driver.h"
 #include "driver/octree.h"
@@ -89,6 +90,12 @@ class Context {
   MatrixStack projection{VP_MAX_PROJECTION_DEPTH};
   Viewport viewport{0, 0, 1024, 1024, 0.0, 1.0};
   VertexArrayState vertex_array;
+  VertexArrayState normal_array;  // size 3
+  VertexArrayState color_array;   // size 3 or 4
+  LightingState lighting;
+  float current_normal[3] = {0, 0, 1};
+  float current_color[4] = {1, 1, 1, 1};
+  int colour_bits = 8;
   std::map<VPuint, std::unique_ptr<BufferObject>> buffers;
   VPuint next_buffer = 1;
   VPuint array_buffer = 0;

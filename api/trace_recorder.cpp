@@ -93,6 +93,20 @@ void TraceRecorder::VertexSection(const float* base, size_t stride_floats,
     Append(base + i * stride_floats, 12);
 }
 
+void TraceRecorder::ArraySection(trace::Section tag, const float* base,
+                                 size_t stride_floats, int size, int floats,
+                                 size_t first, size_t count) {
+  const uint8_t t = uint8_t(tag);
+  const uint64_t n = uint64_t(count) * 4 * uint64_t(floats);
+  Append(&t, 1);
+  Append(&n, 8);
+  const float one = 1.0f;
+  for (size_t i = first; i < first + count; ++i) {
+    Append(base + i * stride_floats, 4 * size_t(size));
+    for (int k = size; k < floats; ++k) Append(&one, 4);
+  }
+}
+
 void TraceRecorder::End() {
   if (!open_block_) return;
   open_block_ = false;

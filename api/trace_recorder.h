@@ -41,6 +41,11 @@ class TraceRecorder {
   void Pointer(trace::PointerKind kind, uint64_t value);
   void Section(trace::Section tag, const void* bytes, size_t size);
   // count vertices from base + first * stride_floats, packed as 3 x f32.
+  // Normals or colours a draw read from client memory, packed as `floats`
+  // f32 each whatever the stride (kNormals: 3, kColors: 4, a size-3 colour
+  // array's alpha written as 1).
+  void ArraySection(trace::Section tag, const float* base, size_t stride_floats,
+                    int size, int floats, size_t first, size_t count);
   void VertexSection(const float* base, size_t stride_floats, size_t first,
                      size_t count);
   // Writes the block opened by Begin.

@@ -114,6 +114,14 @@ void SetPrecision(Context* c, const char* call, VPenum pname, double value) {
     c->precision.fixed_bits = int(value);
     return;
   }
+  if (pname == VP_COLOR_BITS) {
+    if (!(value >= 1 && value <= 16) || value != std::floor(value)) {
+      return Error(c, VP_INVALID_VALUE, std::string(call) + ": VP_COLOR_BITS " + Number(value) +
+                                            " (an integer 1..16)");
+    }
+    c->colour_bits = int(value);
+    return;
+  }
   Error(c, VP_INVALID_ENUM, std::string(call) + ": pname " + Hex(pname));
 }
 
@@ -136,6 +144,13 @@ BufferObject* Bound(Context* c, VPenum target) {
   if (id == 0) return nullptr;
   auto it = c->buffers.find(id);
   return it == c->buffers.end() ? nullptr : it->second.get();
+}
+
+VertexArrayState* ClientArray(Context* c, VPenum array) {
+  return array == VP_VERTEX_ARRAY   ? &c->vertex_array
+         : array == VP_NORMAL_ARRAY ? &c->normal_array
+         : array == VP_COLOR_ARRAY  ? &c->color_array
+                                    : nullptr;
 }
 
 bool ValidBufferTarget(VPenum target) {
@@ -221,7 +236,77 @@ DrawCall BaseCall(Context* c, const PositionSource& source) {
   call.stride_floats = source.stride_floats;
   call.static_cube = source.cube;
   call.policy = c->precision;
+  call.lighting = &c->lighting;
+  std::copy(c->current_normal, c->current_normal + 3, call.current_normal);
+  std::copy(c->current_color, c->current_color + 4, call.current_color);
+  call.colour_bits = c->colour_bits;
   return call;
+}
+
+// The enabled normal and colour arrays of a draw that reads vertices
+// [0, vertices) of them: client memory or a buffer (checked to hold them).
+// *normals / *colors: the arrays' bases (null: disabled), for the trace.
+bool ResolveAttributes(Context* c, const char* call, size_t vertices, DrawCall* out) {
+  struct Slot {
+    VertexArrayState* array;
+    const char* name;
+    const float** base;
+    size_t* stride;
+  };
+  const Slot slots[] = {
+      {&c->normal_array, "normal", &out->normals, &out->normal_stride_floats},
+      {&c->color_array, "colour", &out->colors, &out->color_stride_floats}};
+  for (const Slot& slot : slots) {
+    const VertexArrayState& a = *slot.array;
+    *slot.base = nullptr;
+    if (!a.enabled) continue;
+    const size_t element = 4 * size_t(a.size);
+    const size_t stride = a.stride == 0 ? element : size_t(a.stride);
+    *slot.stride = stride / 4;
+    if (a.buffer == 0) {
+      if (a.pointer == nullptr) {
+        Error(c, VP_INVALID_OPERATION, std::string(call) + ": " + slot.name + " pointer is null");
+        return false;
+      }
+      *slot.base = static_cast<const float*>(a.pointer);
+      continue;
+    }
+    auto it = c->buffers.find(a.buffer);
+    if (it == c->buffers.end() || it->second == nullptr) {
+      Error(c, VP_INVALID_OPERATION, std::string(call) + ": " + slot.name + " buffer " +
+                                         std::to_string(a.buffer) + " was deleted");
+      return false;
+    }
+    const std::vector<uint8_t>& data = it->second->data;
+    const size_t offset = reinterpret_cast<size_t>(a.pointer);
+    const size_t available =
+        offset % 4 != 0 || offset > data.size() || data.size() - offset < element
+            ? 0
+            : (data.size() - offset - element) / stride + 1;
+    if (vertices > available) {
+      Error(c, VP_INVALID_OPERATION, std::string(call) + ": " + slot.name + " array holds " +
+                                         std::to_string(available) + " of the " +
+                                         std::to_string(vertices) + " vertices drawn");
+      return false;
+    }
+    *slot.base = reinterpret_cast<const float*>(data.data() + offset);
+  }
+  out->color_size = c->color_array.size;
+  return true;
+}
+
+// The client-memory normals and colours a draw read, into the trace.
+void TraceAttributes(TraceRecorder* r, Context* c, const DrawCall& call, size_t first,
+                     size_t count) {
+  if (r == nullptr) return;
+  if (call.normals != nullptr && c->normal_array.buffer == 0) {
+    r->ArraySection(trace::Section::kNormals, call.normals, call.normal_stride_floats, 3, 3,
+                    first, count);
+  }
+  if (call.colors != nullptr && c->color_array.buffer == 0) {
+    r->ArraySection(trace::Section::kColors, call.colors, call.color_stride_floats,
+                    call.color_size, 4, first, count);
+  }
 }
 
 }  // namespace
@@ -588,10 +673,11 @@ void vpEnableClientState(VPenum array) {
   if (!c) return;
   TraceCall t(CallId::kEnableClientState);
   if (t) t->U32(array);
-  if (array != VP_VERTEX_ARRAY) {
+  VertexArrayState* a = ClientArray(c, array);
+  if (a == nullptr) {
     return Error(c, VP_INVALID_ENUM, "vpEnableClientState: array " + Hex(array));
   }
-  c->vertex_array.enabled = true;
+  a->enabled = true;
 }
 
 void vpDisableClientState(VPenum array) {
@@ -599,10 +685,11 @@ void vpDisableClientState(VPenum array) {
   if (!c) return;
   TraceCall t(CallId::kDisableClientState);
   if (t) t->U32(array);
-  if (array != VP_VERTEX_ARRAY) {
+  VertexArrayState* a = ClientArray(c, array);
+  if (a == nullptr) {
     return Error(c, VP_INVALID_ENUM, "vpDisableClientState: array " + Hex(array));
   }
-  c->vertex_array.enabled = false;
+  a->enabled = false;
 }
 
 void vpVertexPointer(VPint size, VPenum type, VPsizei stride, const void* pointer) {
@@ -689,9 +776,11 @@ void vpDeleteBuffers(VPsizei n, const VPuint* buffers) {
     // array's too, so a buffer later made under the same name is not drawn
     // from. The pointer was an offset into the buffer; it is cleared so that a
     // draw is VP_INVALID_OPERATION instead of a read at address `offset`.
-    if (c->vertex_array.buffer == id) {
-      c->vertex_array.buffer = 0;
-      c->vertex_array.pointer = nullptr;
+    for (VertexArrayState* a : {&c->vertex_array, &c->normal_array, &c->color_array}) {
+      if (a->buffer == id) {
+        a->buffer = 0;
+        a->pointer = nullptr;
+      }
     }
   }
 }
@@ -845,7 +934,11 @@ void vpDrawArrays(VPenum mode, VPint first, VPsizei count) {
     t->VertexSection(source.base, source.stride_floats, size_t(first), size_t(count));
   }
   DrawCall call = BaseCall(c, source);
+  if (!ResolveAttributes(c, "vpDrawArrays", size_t(first) + size_t(count), &call)) return;
+  if (t) TraceAttributes(current_recorder, c, call, size_t(first), size_t(count));
   call.positions = source.base + size_t(first) * source.stride_floats;
+  if (call.normals != nullptr) call.normals += size_t(first) * call.normal_stride_floats;
+  if (call.colors != nullptr) call.colors += size_t(first) * call.color_stride_floats;
   call.vertex_count = size_t(count);
   c->Draw(call, uint32_t(first), "vpDrawArrays");
 }
@@ -961,7 +1054,10 @@ void vpDrawElements(VPenum mode, VPsizei count, VPenum type, const void* indices
   }
   // The indices have been read; with client vertices they go along even from
   // an element buffer, so that replay can check them against the vertices.
-  if (t && (c->element_buffer == 0 || c->vertex_array.buffer == 0) && index_bytes != nullptr) {
+  const bool client_arrays =
+      c->vertex_array.buffer == 0 || (c->normal_array.enabled && c->normal_array.buffer == 0) ||
+      (c->color_array.enabled && c->color_array.buffer == 0);
+  if (t && (c->element_buffer == 0 || client_arrays) && index_bytes != nullptr) {
     t->Section(trace::Section::kIndices, index_bytes, size_t(count) * index_size);
   }
   if (count > 0 && size_t(largest) >= source.available) {
@@ -971,9 +1067,11 @@ void vpDrawElements(VPenum mode, VPsizei count, VPenum type, const void* indices
                      " vertices");
   }
   call.vertex_count = count > 0 ? size_t(largest) + 1 : 0;
+  if (!ResolveAttributes(c, "vpDrawElements", call.vertex_count, &call)) return;
   if (t && c->vertex_array.buffer == 0) {
     t->VertexSection(source.base, source.stride_floats, 0, call.vertex_count);
   }
+  if (t) TraceAttributes(current_recorder, c, call, 0, call.vertex_count);
   c->Draw(call, 0, "vpDrawElements");
 }
 
@@ -1091,6 +1189,9 @@ void vpGetIntegerv(VPenum pname, VPint* params) {
                                                                             : VP_VIEW_DEPENDENT);
       return;
     case VP_VERTEX_BITS: params[0] = c->precision.fixed_bits; return;
+    case VP_COLOR_BITS: params[0] = c->colour_bits; return;
+    case VP_MAX_LIGHTS: params[0] = VP_MAX_LIGHTS_COUNT; return;
+    case VP_SHADE_MODEL: params[0] = VPint(c->lighting.flat_shading ? VP_FLAT : VP_SMOOTH); return;
     default:
       return Error(c, VP_INVALID_ENUM, "vpGetIntegerv: pname " + Hex(pname));
   }
@@ -1194,6 +1295,10 @@ void vpReadOutputVertices(VPuint first, VPuint count, VPoutputvertex* out) {
     out[i].clipped = output.clipped[v];
     out[i].bits = output.bits[v];
     out[i].draw = VPuint(draw);
+    out[i].r = output.r[v];
+    out[i].g = output.g[v];
+    out[i].b = output.b[v];
+    out[i].a = output.a[v];
     if (draws.empty()) {
       out[i].vertex = VPuint(v);
     } else {
@@ -1202,6 +1307,522 @@ void vpReadOutputVertices(VPuint first, VPuint count, VPoutputvertex* out) {
       out[i].vertex = VPuint(d.first_vertex + (d.octree ? d.octree->order[k] : k));
     }
   }
+}
+
+}  // extern "C"
+
+// ------------------------------------------------------------- lighting --
+
+namespace vpsim {
+namespace {
+
+// The capability table of vpEnable, vpDisable and vpIsEnabled: one row per
+// capability, naming the state it switches. Add a row for a new capability.
+struct Capability {
+  VPenum cap;
+  bool* (*state)(Context*);
+};
+const Capability kCapabilities[] = {
+    {VP_LIGHTING, [](Context* c) { return &c->lighting.lighting; }},
+    {VP_NORMALIZE, [](Context* c) { return &c->lighting.normalize; }},
+    {VP_RESCALE_NORMAL, [](Context* c) { return &c->lighting.rescale_normal; }},
+    {VP_COLOR_MATERIAL, [](Context* c) { return &c->lighting.color_material; }},
+    {VP_LIGHT0, [](Context* c) { return &c->lighting.lights[0].enabled; }},
+    {VP_LIGHT1, [](Context* c) { return &c->lighting.lights[1].enabled; }},
+    {VP_LIGHT2, [](Context* c) { return &c->lighting.lights[2].enabled; }},
+    {VP_LIGHT3, [](Context* c) { return &c->lighting.lights[3].enabled; }},
+    {VP_LIGHT4, [](Context* c) { return &c->lighting.lights[4].enabled; }},
+    {VP_LIGHT5, [](Context* c) { return &c->lighting.lights[5].enabled; }},
+    {VP_LIGHT6, [](Context* c) { return &c->lighting.lights[6].enabled; }},
+    {VP_LIGHT7, [](Context* c) { return &c->lighting.lights[7].enabled; }},
+};
+
+bool* CapabilityState(Context* c, VPenum cap) {
+  for (const Capability& row : kCapabilities) {
+    if (row.cap == cap) return row.state(c);
+  }
+  return nullptr;
+}
+
+void SetCapability(const char* call, VPenum cap, bool on) {
+  Context* c = Current(call);
+  if (!c) return;
+  bool* state = CapabilityState(c, cap);
+  if (state == nullptr) return Error(c, VP_INVALID_ENUM, std::string(call) + ": cap " + Hex(cap));
+  *state = on;
+}
+
+// GL's mapping of an integer colour component to [-1, 1].
+double IntColor(VPint v) { return (2.0 * double(v) + 1.0) / 4294967295.0; }
+
+bool IsColorPname(VPenum p) { return p == VP_AMBIENT || p == VP_DIFFUSE || p == VP_SPECULAR; }
+
+// How many values the vector forms read for a pname (0: an unknown pname,
+// nothing is read).
+int LightValues(VPenum p) {
+  if (IsColorPname(p) || p == VP_POSITION) return 4;
+  if (p == VP_SPOT_DIRECTION) return 3;
+  if (p == VP_SPOT_EXPONENT || p == VP_SPOT_CUTOFF || p == VP_CONSTANT_ATTENUATION ||
+      p == VP_LINEAR_ATTENUATION || p == VP_QUADRATIC_ATTENUATION) {
+    return 1;
+  }
+  return 0;
+}
+int LightModelValues(VPenum p) {
+  return p == VP_LIGHT_MODEL_AMBIENT ? 4
+         : p == VP_LIGHT_MODEL_LOCAL_VIEWER || p == VP_LIGHT_MODEL_TWO_SIDE ? 1
+                                                                           : 0;
+}
+int MaterialValues(VPenum p) {
+  return p == VP_SHININESS ? 1
+         : p == VP_AMBIENT || p == VP_DIFFUSE || p == VP_SPECULAR || p == VP_EMISSION ||
+                 p == VP_AMBIENT_AND_DIFFUSE
+             ? 4
+             : 0;
+}
+
+// vpLight*: `values` as doubles (integer colours already mapped); `count`
+// how many the call supplies (1 for the scalar forms).
+void SetLight(const char* call, VPenum light, VPenum pname, const double* values, int count) {
+  Context* c = Current(call);
+  if (!c) return;
+  if (light < VP_LIGHT0 || light >= VP_LIGHT0 + VP_MAX_LIGHTS_COUNT) {
+    return Error(c, VP_INVALID_ENUM, std::string(call) + ": light " + Hex(light));
+  }
+  const bool vector_pname = IsColorPname(pname) || pname == VP_POSITION || pname == VP_SPOT_DIRECTION;
+  const bool scalar_pname = pname == VP_SPOT_EXPONENT || pname == VP_SPOT_CUTOFF ||
+                            pname == VP_CONSTANT_ATTENUATION || pname == VP_LINEAR_ATTENUATION ||
+                            pname == VP_QUADRATIC_ATTENUATION;
+  if (!scalar_pname && !(vector_pname && count > 1)) {
+    return Error(c, VP_INVALID_ENUM, std::string(call) + ": pname " + Hex(pname) +
+                                         (vector_pname ? " needs the vector form" : ""));
+  }
+  if (values == nullptr) return Error(c, VP_INVALID_VALUE, std::string(call) + ": params is null");
+  const int n = pname == VP_SPOT_DIRECTION ? 3 : vector_pname ? 4 : 1;
+  for (int i = 0; i < n; ++i) {
+    if (!std::isfinite(values[i])) {
+      return Error(c, VP_INVALID_VALUE, std::string(call) + ": " + Hex(pname) + " value " +
+                                            std::to_string(i) + " is not finite");
+    }
+  }
+  const double v = values[0];
+  LightSourceState& l = c->lighting.lights[light - VP_LIGHT0];
+  const std::string what = std::string(call) + ": ";
+  const Matrix4& mv = c->modelview.top();
+  switch (pname) {
+    case VP_AMBIENT: std::copy(values, values + 4, l.ambient.begin()); return;
+    case VP_DIFFUSE: std::copy(values, values + 4, l.diffuse.begin()); return;
+    case VP_SPECULAR: std::copy(values, values + 4, l.specular.begin()); return;
+    case VP_POSITION:
+      // Eye coordinates: the modelview at the call (GL 2.1 §2.14.1).
+      for (int r = 0; r < 4; ++r) {
+        l.position[r] = mv[r] * values[0] + mv[4 + r] * values[1] + mv[8 + r] * values[2] +
+                        mv[12 + r] * values[3];
+      }
+      return;
+    case VP_SPOT_DIRECTION:
+      for (int r = 0; r < 3; ++r) {
+        l.spot_direction[r] = mv[r] * values[0] + mv[4 + r] * values[1] + mv[8 + r] * values[2];
+      }
+      return;
+    case VP_SPOT_EXPONENT:
+      if (!(v >= 0 && v <= 128)) {
+        return Error(c, VP_INVALID_VALUE, what + "VP_SPOT_EXPONENT " + Number(v) + " outside [0, 128]");
+      }
+      l.spot_exponent = v;
+      return;
+    case VP_SPOT_CUTOFF:
+      if (!((v >= 0 && v <= 90) || v == 180)) {
+        return Error(c, VP_INVALID_VALUE,
+                     what + "VP_SPOT_CUTOFF " + Number(v) + " outside [0, 90] and not 180");
+      }
+      l.spot_cutoff = v;
+      return;
+    default:
+      if (v < 0) {
+        return Error(c, VP_INVALID_VALUE, what + "attenuation " + Hex(pname) + " " + Number(v) + " < 0");
+      }
+      (pname == VP_CONSTANT_ATTENUATION ? l.constant_attenuation
+       : pname == VP_LINEAR_ATTENUATION ? l.linear_attenuation
+                                        : l.quadratic_attenuation) = v;
+      return;
+  }
+}
+
+void SetLightModel(const char* call, VPenum pname, const double* values, int count) {
+  Context* c = Current(call);
+  if (!c) return;
+  if (pname != VP_LIGHT_MODEL_AMBIENT && pname != VP_LIGHT_MODEL_LOCAL_VIEWER &&
+      pname != VP_LIGHT_MODEL_TWO_SIDE) {
+    return Error(c, VP_INVALID_ENUM, std::string(call) + ": pname " + Hex(pname));
+  }
+  if (pname == VP_LIGHT_MODEL_AMBIENT && count == 1) {
+    return Error(c, VP_INVALID_ENUM,
+                 std::string(call) + ": VP_LIGHT_MODEL_AMBIENT needs the vector form");
+  }
+  if (values == nullptr) return Error(c, VP_INVALID_VALUE, std::string(call) + ": params is null");
+  const int n = pname == VP_LIGHT_MODEL_AMBIENT ? 4 : 1;
+  for (int i = 0; i < n; ++i) {
+    if (!std::isfinite(values[i])) {
+      return Error(c, VP_INVALID_VALUE, std::string(call) + ": value " + std::to_string(i) +
+                                            " is not finite");
+    }
+  }
+  if (pname == VP_LIGHT_MODEL_AMBIENT) {
+    std::copy(values, values + 4, c->lighting.global_ambient.begin());
+  } else if (pname == VP_LIGHT_MODEL_LOCAL_VIEWER) {
+    c->lighting.local_viewer = values[0] != 0;
+  } else {
+    if (values[0] != 0) {
+      return Error(c, VP_INVALID_VALUE, std::string(call) +
+                                            ": VP_LIGHT_MODEL_TWO_SIDE: two-sided lighting is "
+                                            "not modelled (front faces only)");
+    }
+    c->lighting.two_side = false;
+  }
+}
+
+bool ValidFace(VPenum face) {
+  return face == VP_FRONT || face == VP_BACK || face == VP_FRONT_AND_BACK;
+}
+
+void SetMaterial(const char* call, VPenum face, VPenum pname, const double* values, int count) {
+  Context* c = Current(call);
+  if (!c) return;
+  if (!ValidFace(face)) return Error(c, VP_INVALID_ENUM, std::string(call) + ": face " + Hex(face));
+  const bool vector_pname = pname == VP_AMBIENT || pname == VP_DIFFUSE || pname == VP_SPECULAR ||
+                            pname == VP_EMISSION || pname == VP_AMBIENT_AND_DIFFUSE;
+  if (pname != VP_SHININESS && !(vector_pname && count > 1)) {
+    return Error(c, VP_INVALID_ENUM, std::string(call) + ": pname " + Hex(pname) +
+                                         (vector_pname ? " needs the vector form" : ""));
+  }
+  if (values == nullptr) return Error(c, VP_INVALID_VALUE, std::string(call) + ": params is null");
+  const int n = vector_pname ? 4 : 1;
+  for (int i = 0; i < n; ++i) {
+    if (!std::isfinite(values[i])) {
+      return Error(c, VP_INVALID_VALUE, std::string(call) + ": value " + std::to_string(i) +
+                                            " is not finite");
+    }
+  }
+  if (pname == VP_SHININESS && !(values[0] >= 0 && values[0] <= 128)) {
+    return Error(c, VP_INVALID_VALUE,
+                 std::string(call) + ": VP_SHININESS " + Number(values[0]) + " outside [0, 128]");
+  }
+  for (MaterialState* m : {&c->lighting.front, &c->lighting.back}) {
+    if ((m == &c->lighting.front && face == VP_BACK) ||
+        (m == &c->lighting.back && face == VP_FRONT)) {
+      continue;
+    }
+    std::array<double, 4> v{};
+    std::copy(values, values + n, v.begin());
+    switch (pname) {
+      case VP_AMBIENT: m->ambient = v; break;
+      case VP_DIFFUSE: m->diffuse = v; break;
+      case VP_SPECULAR: m->specular = v; break;
+      case VP_EMISSION: m->emission = v; break;
+      case VP_AMBIENT_AND_DIFFUSE: m->ambient = m->diffuse = v; break;
+      default: m->shininess = values[0]; break;
+    }
+  }
+}
+
+void SetArrayPointer(const char* call, VertexArrayState* array, VPint size, VPenum type,
+                     VPsizei stride, const void* pointer) {
+  Context* c = Current(call);
+  if (!c) return;
+  if (type != VP_FLOAT) {
+    return Error(c, VP_INVALID_ENUM, std::string(call) + ": type " + Hex(type) + " (only VP_FLOAT)");
+  }
+  if (stride < 0 || stride % 4 != 0 || (stride != 0 && stride < 4 * size)) {
+    return Error(c, VP_INVALID_VALUE, std::string(call) + ": stride " + std::to_string(stride) +
+                                          " (0 or a multiple of 4 >= " +
+                                          std::to_string(4 * size) + ")");
+  }
+  array->size = size;
+  array->type = type;
+  array->stride = stride;
+  array->pointer = pointer;
+  array->buffer = c->array_buffer;
+}
+
+}  // namespace
+}  // namespace vpsim
+
+extern "C" {
+
+void vpEnable(VPenum cap) {
+  TraceCall t(CallId::kEnable);
+  if (t) t->U32(cap);
+  SetCapability("vpEnable", cap, true);
+}
+
+void vpDisable(VPenum cap) {
+  TraceCall t(CallId::kDisable);
+  if (t) t->U32(cap);
+  SetCapability("vpDisable", cap, false);
+}
+
+VPboolean vpIsEnabled(VPenum cap) {
+  Context* c = Current("vpIsEnabled");
+  if (!c) return VP_FALSE;
+  TraceCall t(CallId::kIsEnabled);
+  const bool* state = CapabilityState(c, cap);
+  const VPboolean result = state != nullptr && *state ? VP_TRUE : VP_FALSE;
+  if (t) {
+    t->U32(cap);
+    t->U32(result);
+  }
+  if (state == nullptr) Error(c, VP_INVALID_ENUM, "vpIsEnabled: cap " + Hex(cap));
+  return result;
+}
+
+void vpLightf(VPenum light, VPenum pname, VPfloat param) {
+  TraceCall t(CallId::kLightf);
+  if (t) {
+    t->U32(light);
+    t->U32(pname);
+    t->F32(param);
+  }
+  const double v = param;
+  SetLight("vpLightf", light, pname, &v, 1);
+}
+
+void vpLightfv(VPenum light, VPenum pname, const VPfloat* params) {
+  TraceCall t(CallId::kLightfv);
+  if (t) {
+    t->U32(light);
+    t->U32(pname);
+    t.ClientPointer(params);
+    if (params != nullptr) t->Section(trace::Section::kData, params, 4 * size_t(LightValues(pname)));
+  }
+  double v[4] = {0, 0, 0, 0};
+  if (params != nullptr) {
+    for (int i = 0; i < LightValues(pname); ++i) v[i] = params[i];
+  }
+  SetLight("vpLightfv", light, pname, params != nullptr ? v : nullptr, 4);
+}
+
+void vpLighti(VPenum light, VPenum pname, VPint param) {
+  TraceCall t(CallId::kLighti);
+  if (t) {
+    t->U32(light);
+    t->U32(pname);
+    t->I32(param);
+  }
+  const double v = param;
+  SetLight("vpLighti", light, pname, &v, 1);
+}
+
+void vpLightiv(VPenum light, VPenum pname, const VPint* params) {
+  TraceCall t(CallId::kLightiv);
+  if (t) {
+    t->U32(light);
+    t->U32(pname);
+    t.ClientPointer(params);
+    if (params != nullptr) t->Section(trace::Section::kData, params, 4 * size_t(LightValues(pname)));
+  }
+  double v[4] = {0, 0, 0, 0};
+  if (params != nullptr) {
+    for (int i = 0; i < LightValues(pname); ++i) {
+      v[i] = IsColorPname(pname) ? IntColor(params[i]) : params[i];
+    }
+  }
+  SetLight("vpLightiv", light, pname, params != nullptr ? v : nullptr, 4);
+}
+
+void vpLightModelf(VPenum pname, VPfloat param) {
+  TraceCall t(CallId::kLightModelf);
+  if (t) {
+    t->U32(pname);
+    t->F32(param);
+  }
+  const double v = param;
+  SetLightModel("vpLightModelf", pname, &v, 1);
+}
+
+void vpLightModelfv(VPenum pname, const VPfloat* params) {
+  TraceCall t(CallId::kLightModelfv);
+  if (t) {
+    t->U32(pname);
+    t.ClientPointer(params);
+    if (params != nullptr) {
+      t->Section(trace::Section::kData, params, 4 * size_t(LightModelValues(pname)));
+    }
+  }
+  double v[4] = {0, 0, 0, 0};
+  if (params != nullptr) {
+    for (int i = 0; i < LightModelValues(pname); ++i) v[i] = params[i];
+  }
+  SetLightModel("vpLightModelfv", pname, params != nullptr ? v : nullptr, 4);
+}
+
+void vpLightModeli(VPenum pname, VPint param) {
+  TraceCall t(CallId::kLightModeli);
+  if (t) {
+    t->U32(pname);
+    t->I32(param);
+  }
+  const double v = param;
+  SetLightModel("vpLightModeli", pname, &v, 1);
+}
+
+void vpLightModeliv(VPenum pname, const VPint* params) {
+  TraceCall t(CallId::kLightModeliv);
+  if (t) {
+    t->U32(pname);
+    t.ClientPointer(params);
+    if (params != nullptr) {
+      t->Section(trace::Section::kData, params, 4 * size_t(LightModelValues(pname)));
+    }
+  }
+  double v[4] = {0, 0, 0, 0};
+  if (params != nullptr) {
+    const bool ambient = pname == VP_LIGHT_MODEL_AMBIENT;
+    for (int i = 0; i < LightModelValues(pname); ++i) {
+      v[i] = ambient ? IntColor(params[i]) : params[i];
+    }
+  }
+  SetLightModel("vpLightModeliv", pname, params != nullptr ? v : nullptr, 4);
+}
+
+void vpMaterialf(VPenum face, VPenum pname, VPfloat param) {
+  TraceCall t(CallId::kMaterialf);
+  if (t) {
+    t->U32(face);
+    t->U32(pname);
+    t->F32(param);
+  }
+  const double v = param;
+  SetMaterial("vpMaterialf", face, pname, &v, 1);
+}
+
+void vpMaterialfv(VPenum face, VPenum pname, const VPfloat* params) {
+  TraceCall t(CallId::kMaterialfv);
+  if (t) {
+    t->U32(face);
+    t->U32(pname);
+    t.ClientPointer(params);
+    if (params != nullptr) {
+      t->Section(trace::Section::kData, params, 4 * size_t(MaterialValues(pname)));
+    }
+  }
+  double v[4] = {0, 0, 0, 0};
+  if (params != nullptr) {
+    for (int i = 0; i < MaterialValues(pname); ++i) v[i] = params[i];
+  }
+  SetMaterial("vpMaterialfv", face, pname, params != nullptr ? v : nullptr, 4);
+}
+
+void vpColorMaterial(VPenum face, VPenum mode) {
+  Context* c = Current("vpColorMaterial");
+  if (!c) return;
+  TraceCall t(CallId::kColorMaterial);
+  if (t) {
+    t->U32(face);
+    t->U32(mode);
+  }
+  if (!ValidFace(face)) return Error(c, VP_INVALID_ENUM, "vpColorMaterial: face " + Hex(face));
+  ColorMaterialMode m;
+  switch (mode) {
+    case VP_EMISSION: m = ColorMaterialMode::kEmission; break;
+    case VP_AMBIENT: m = ColorMaterialMode::kAmbient; break;
+    case VP_DIFFUSE: m = ColorMaterialMode::kDiffuse; break;
+    case VP_SPECULAR: m = ColorMaterialMode::kSpecular; break;
+    case VP_AMBIENT_AND_DIFFUSE: m = ColorMaterialMode::kAmbientAndDiffuse; break;
+    default: return Error(c, VP_INVALID_ENUM, "vpColorMaterial: mode " + Hex(mode));
+  }
+  c->lighting.color_material_mode = m;
+}
+
+void vpShadeModel(VPenum mode) {
+  Context* c = Current("vpShadeModel");
+  if (!c) return;
+  TraceCall t(CallId::kShadeModel);
+  if (t) t->U32(mode);
+  if (mode != VP_FLAT && mode != VP_SMOOTH) {
+    return Error(c, VP_INVALID_ENUM, "vpShadeModel: mode " + Hex(mode));
+  }
+  c->lighting.flat_shading = mode == VP_FLAT;
+}
+
+void vpNormal3f(VPfloat nx, VPfloat ny, VPfloat nz) {
+  Context* c = Current("vpNormal3f");
+  if (!c) return;
+  TraceCall t(CallId::kNormal3f);
+  if (t) {
+    t->F32(nx);
+    t->F32(ny);
+    t->F32(nz);
+  }
+  if (!std::isfinite(nx) || !std::isfinite(ny) || !std::isfinite(nz)) {
+    return Error(c, VP_INVALID_VALUE, "vpNormal3f: a component is not finite");
+  }
+  c->current_normal[0] = nx;
+  c->current_normal[1] = ny;
+  c->current_normal[2] = nz;
+}
+
+static void SetColor(const char* call, const float v[4]) {
+  Context* c = Current(call);
+  if (!c) return;
+  for (int i = 0; i < 4; ++i) {
+    if (!(v[i] >= 0 && v[i] <= 1)) {
+      return Error(c, VP_INVALID_VALUE, std::string(call) + ": component " + std::to_string(i) +
+                                            " " + Number(v[i]) + " outside [0, 1]");
+    }
+  }
+  std::copy(v, v + 4, c->current_color);
+}
+
+void vpColor3f(VPfloat r, VPfloat g, VPfloat b) {
+  TraceCall t(CallId::kColor3f);
+  if (t) {
+    t->F32(r);
+    t->F32(g);
+    t->F32(b);
+  }
+  const float v[4] = {r, g, b, 1};
+  SetColor("vpColor3f", v);
+}
+
+void vpColor4f(VPfloat r, VPfloat g, VPfloat b, VPfloat a) {
+  TraceCall t(CallId::kColor4f);
+  if (t) {
+    t->F32(r);
+    t->F32(g);
+    t->F32(b);
+    t->F32(a);
+  }
+  const float v[4] = {r, g, b, a};
+  SetColor("vpColor4f", v);
+}
+
+void vpNormalPointer(VPenum type, VPsizei stride, const void* pointer) {
+  Context* c = Current("vpNormalPointer");
+  if (!c) return;
+  TraceCall t(CallId::kNormalPointer);
+  if (t) {
+    t->U32(type);
+    t->I32(stride);
+    t.BufferPointer(pointer, c->array_buffer);
+  }
+  SetArrayPointer("vpNormalPointer", &c->normal_array, 3, type, stride, pointer);
+}
+
+void vpColorPointer(VPint size, VPenum type, VPsizei stride, const void* pointer) {
+  Context* c = Current("vpColorPointer");
+  if (!c) return;
+  TraceCall t(CallId::kColorPointer);
+  if (t) {
+    t->I32(size);
+    t->U32(type);
+    t->I32(stride);
+    t.BufferPointer(pointer, c->array_buffer);
+  }
+  if (size != 3 && size != 4) {
+    return Error(c, VP_INVALID_VALUE, "vpColorPointer: size " + std::to_string(size) + " (3 or 4)");
+  }
+  SetArrayPointer("vpColorPointer", &c->color_array, size, type, stride, pointer);
 }
 
 }  // extern "C"

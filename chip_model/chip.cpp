@@ -1,5 +1,6 @@
 #include "chip_model/chip.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -16,6 +17,8 @@ std::string At(const Packet& packet, const std::string& reason) {
 }
 
 uint64_t CeilDiv(uint64_t a, uint64_t b) { return (a + b - 1) / b; }
+
+constexpr size_t kMaxLightsInChip = stream::kMaxLightsInStream;
 
 // Bytes the float32 form of an n-vertex block takes on the bus.
 uint64_t Float32VertexBlockBytes(uint64_t count) {
@@ -35,6 +38,7 @@ void FrameOutput::Resize(size_t vertices) {
     for (auto* v : {&x, &y, &z, &w}) v->resize(vertices);
     clipped.resize(vertices);
     bits.resize(vertices);
+    for (auto* v : {&r, &g, &b, &a}) v->resize(vertices);
   }
   count_ = vertices;
 }
@@ -107,6 +111,13 @@ Status Chip::Execute(const uint8_t* data, size_t size) {
       case stream::Opcode::kDrawResident:
         if (Status s = ExecuteDrawResident(packet); !s.ok()) return s;
         break;
+      case stream::Opcode::kSetLighting:
+        if (Status s = ExecuteLighting(packet); !s.ok()) return s;
+        break;
+      case stream::Opcode::kNormalBlock:
+      case stream::Opcode::kColorBlock:
+        if (Status s = ExecuteAttributeBlock(packet); !s.ok()) return s;
+        break;
     }
   }
   return Status::Ok();
@@ -171,6 +182,14 @@ Status Chip::ExecuteVertexBlock(const Packet& packet) {
     }
     TransformFloat(float_transform_, count, fx_.data(), fy_.data(), fz_.data(),
                    fcx_.data(), fcy_.data(), fcz_.data(), fcw_.data());
+    if (px_.size() < count) {
+      for (auto* v : {&px_, &py_, &pz_}) v->resize(count);
+    }
+    for (size_t i = 0; i < count; ++i) {
+      px_[i] = fx_[i];
+      py_[i] = fy_[i];
+      pz_[i] = fz_[i];
+    }
     clipped = ClipDivideViewportFloat(viewport_, count, fcx_.data(), fcy_.data(),
                                       fcz_.data(), fcw_.data(), out);
     data_bits += 96 * uint64_t(count);
@@ -183,6 +202,15 @@ Status Chip::ExecuteVertexBlock(const Packet& packet) {
         !s.ok()) {
       output_.Resize(first);
       return s;
+    }
+    if (px_.size() < count) {
+      for (auto* v : {&px_, &py_, &pz_}) v->resize(count);
+    }
+    const double unit = 1.0 / (std::ldexp(1.0, view.bits - 1) - 1);
+    for (size_t i = 0; i < count; ++i) {
+      px_[i] = qx_[i] * unit;
+      py_[i] = qy_[i] * unit;
+      pz_[i] = qz_[i] * unit;
     }
     const FixedTransform& t = TransformFor(view.bits);
     const FixedClipBatch clip{cx_.data(), cy_.data(), cz_.data(), cw_.data()};
@@ -208,6 +236,14 @@ Status Chip::ExecuteVertexBlock(const Packet& packet) {
   work.bus_bytes = stream::kHeaderBytes + packet.payload_bytes;
   work.packets = 1;
   work.stream_bits = uint64_t(packet.payload_bytes) * 8;
+  BatchWork lit_baseline;
+  if (Status s = ShadeVertexBlock(packet, first, count, px_.data(), py_.data(), pz_.data(),
+                                  view.bits == stream::kFloat32Vertices, &work, &lit_baseline);
+      !s.ok()) {
+    output_.Resize(first);
+    return s;
+  }
+  const uint64_t baseline_lighting_issues = lit_baseline.lighting_issues;
   const BatchTiming t = TimeBatch(config_, work);
   for (int s = 0; s < kStageCount; ++s) *stats_.timing.stage_cycles[s] += t.stage_cycles[s];
   ++*stats_.timing.bottleneck_batches[int(t.bottleneck())];
@@ -221,6 +257,8 @@ Status Chip::ExecuteVertexBlock(const Packet& packet) {
   baseline.bits = 0;
   baseline.bus_bytes = Float32VertexBlockBytes(count);
   baseline.stream_bits = (baseline.bus_bytes - stream::kHeaderBytes) * 8;
+  baseline.lit_vertices = work.lit_vertices;
+  baseline.lighting_issues = baseline_lighting_issues;
   stats_.baseline.frame_cycles += TimeBatch(config_, baseline).cycles();
   stats_.baseline.bus_bytes += baseline.bus_bytes;
   FrameWorkItem item;
@@ -453,6 +491,166 @@ void Chip::EndFrame() {
   draw_first_index_ = 0;
   stats_.Reset();
   ++frames_completed_;
+}
+
+Status Chip::ExecuteLighting(const Packet& packet) {
+  ChipLightingSetup setup;
+  if (Status s = DecodeLighting(packet, &setup); !s.ok()) return s;
+  lighting_ = std::move(setup);
+  CountPacket(packet, packet.payload_bytes, stats_.bus.light_state_bytes);
+  AddPacketTiming(packet, 0);
+  return Status::Ok();
+}
+
+Status Chip::ExecuteAttributeBlock(const Packet& packet) {
+  AttributeBlockView view;
+  if (Status s = DecodeAttributeHeader(packet, &view); !s.ok()) return s;
+  const bool normals = packet.opcode == stream::Opcode::kNormalBlock;
+  PendingAttribute& pending = normals ? normals_ : colours_;
+  if (pending.count != 0) {
+    return Status::Error(At(packet, std::string("second ") + ToString(packet.opcode) +
+                                        " before a vertex block (the first at offset " +
+                                        std::to_string(pending.offset) + ")"));
+  }
+  if (view.count == 0) {
+    return Status::Error(At(packet, std::string(ToString(packet.opcode)) + " of 0"));
+  }
+  uint64_t data_bits = 0;
+  if (normals) {
+    for (auto* v : {&pending.x, &pending.y, &pending.z}) v->resize(view.count);
+    if (Status s = UnpackNormals(packet, pending.x.data(), pending.y.data(), pending.z.data());
+        !s.ok()) {
+      return s;
+    }
+    data_bits = 64 + 3 * uint64_t(view.bits == 0 ? 32 : view.bits) * view.count;
+  } else {
+    pending.rgba.resize(4 * size_t(view.count));
+    if (Status s = UnpackColors(packet, pending.rgba.data()); !s.ok()) return s;
+    data_bits = 32 + 4 * uint64_t(view.bits == 0 ? 32 : view.bits) * view.count;
+  }
+  pending.count = view.count;
+  pending.bits = view.bits;
+  pending.offset = packet.offset;
+  CountPacket(packet, CeilDiv(data_bits, 8),
+              normals ? stats_.bus.normal_bytes : stats_.bus.colour_bytes);
+  // The float32 baseline sends the same attributes as floats.
+  BatchWork work;
+  work.bus_bytes = stream::kHeaderBytes + packet.payload_bytes;
+  work.packets = 1;
+  work.stream_bits = uint64_t(packet.payload_bytes) * 8;
+  BatchWork baseline = work;
+  baseline.bus_bytes = stream::kHeaderBytes + (normals ? 8 + 12 * uint64_t(view.count)
+                                                       : 4 + 16 * uint64_t(view.count));
+  baseline.stream_bits = (baseline.bus_bytes - stream::kHeaderBytes) * 8;
+  const BatchTiming t = TimeBatch(config_, work);
+  for (int st = 0; st < kStageCount; ++st) *stats_.timing.stage_cycles[st] += t.stage_cycles[st];
+  stats_.timing.frame_cycles += t.cycles();
+  stats_.baseline.frame_cycles += TimeBatch(config_, baseline).cycles();
+  stats_.baseline.bus_bytes += baseline.bus_bytes;
+  FrameWorkItem item;
+  item.work = work;
+  item.baseline = baseline;
+  work_.push_back(item);
+  return Status::Ok();
+}
+
+Status Chip::ShadeVertexBlock(const Packet& packet, size_t first, size_t count,
+                              const double* px, const double* py, const double* pz,
+                              bool float32, BatchWork* work, BatchWork* baseline) {
+  PendingAttribute normals = std::move(normals_);
+  PendingAttribute colours = std::move(colours_);
+  normals_ = PendingAttribute();
+  colours_ = PendingAttribute();
+  for (const PendingAttribute* p : {&normals, &colours}) {
+    if (p->count != 0 && p->count != 1 && p->count != count) {
+      return Status::Error(At(packet, "vertex block of " + std::to_string(count) +
+                                          " vertices after an attribute block of " +
+                                          std::to_string(p->count) + " (offset " +
+                                          std::to_string(p->offset) + ")"));
+    }
+  }
+  if (count == 0) return Status::Ok();
+  // Vertex colours, RGBA per vertex (a single colour repeats).
+  const double* colour = nullptr;
+  if (colours.count != 0) {
+    vertex_colour_.resize(4 * count);
+    for (size_t i = 0; i < count; ++i) {
+      const size_t from = colours.count == 1 ? 0 : i;
+      for (int k = 0; k < 4; ++k) vertex_colour_[4 * i + k] = colours.rgba[4 * from + k];
+    }
+    colour = vertex_colour_.data();
+  }
+  if (shaded_.size() < 4 * count) shaded_.resize(4 * count);
+  const ChipLightingSetup& L = lighting_;
+  if (!L.enabled) {
+    // No lighting: the vertex colour (white without one), at the colour bits
+    // for fixed point.
+    const double levels = std::ldexp(1.0, L.colour_bits) - 1;
+    for (size_t i = 0; i < count; ++i) {
+      for (int k = 0; k < 4; ++k) {
+        const double c = std::clamp(colour != nullptr ? colour[4 * i + k] : 1.0, 0.0, 1.0);
+        shaded_[4 * i + k] = float32 ? c : std::round(c * levels) / levels;
+      }
+    }
+  } else {
+    if (normals.count == 0) {
+      return Status::Error(At(packet, "vertex block with lighting on and no kNormalBlock"));
+    }
+    for (auto* v : {&ex_, &ey_, &ez_, &enx_, &eny_, &enz_}) {
+      if (v->size() < count) v->resize(count);
+    }
+    const double* m = L.eye_from_vertex;
+    const double* nm = L.normal_matrix;
+    for (size_t i = 0; i < count; ++i) {
+      ex_[i] = m[0] * px[i] + m[4] * py[i] + m[8] * pz[i] + m[12];
+      ey_[i] = m[1] * px[i] + m[5] * py[i] + m[9] * pz[i] + m[13];
+      ez_[i] = m[2] * px[i] + m[6] * py[i] + m[10] * pz[i] + m[14];
+      const size_t j = normals.count == 1 ? 0 : i;
+      const double nx = normals.x[j], ny = normals.y[j], nz = normals.z[j];
+      enx_[i] = nm[0] * nx + nm[3] * ny + nm[6] * nz;
+      eny_[i] = nm[1] * nx + nm[4] * ny + nm[7] * nz;
+      enz_[i] = nm[2] * nx + nm[5] * ny + nm[8] * nz;
+    }
+    const LightingBatch batch{ex_.data(), ey_.data(), ez_.data(), enx_.data(), eny_.data(),
+                              enz_.data(), colour,     count,      shaded_.data()};
+    LightingCounts counts;
+    // Eye position and normal: 9 + 9 multiply-adds per vertex on the
+    // transform's datapath at the lighting unit's widths.
+    if (float32) {
+      LightFloat(config_, L, batch, &counts);
+    } else {
+      LightFixed(config_, L, batch, &counts);
+      const LightingPrecision p = PlanLightingPrecision(L);
+      stats_.lighting.wide_bits_max.SetMax(uint64_t(p.wide));
+      stats_.lighting.narrow_bits_max.SetMax(uint64_t(p.narrow));
+    }
+    counts.packing += PackOperations(config_, float32 ? 32 : PlanLightingPrecision(L).wide_operand_bits(),
+                                     18 * uint64_t(count));
+    counts.baseline_packing += PackOperations(config_, 32, 18 * uint64_t(count));
+    LightingStats& st = stats_.lighting;
+    st.Add(counts.packing);
+    st.lit_vertices += counts.lit_vertices;
+    st.light_evaluations += counts.light_evaluations;
+    st.skipped_lights += uint64_t(kMaxLightsInChip - L.lights.size()) * count;
+    st.skipped_terms += counts.skipped_terms;
+    st.skipped_spot_tests += counts.skipped_spot_tests;
+    st.black_vertices += counts.black_vertices;
+    st.incremental_light_vectors += counts.incremental;
+    st.fallbacks += counts.fallbacks;
+    st.unguaranteed_vertices += counts.unguaranteed_vertices;
+    st.float32_issues += counts.baseline_packing.issues;
+    work->lit_vertices = count;
+    work->lighting_issues = counts.packing.issues;
+    baseline->lit_vertices = count;
+    baseline->lighting_issues = counts.baseline_packing.issues;
+  }
+  for (size_t i = 0; i < count; ++i) {
+    output_.r[first + i] = shaded_[4 * i];
+    output_.g[first + i] = shaded_[4 * i + 1];
+    output_.b[first + i] = shaded_[4 * i + 2];
+    output_.a[first + i] = shaded_[4 * i + 3];
+  }
+  return Status::Ok();
 }
 
 }  // namespace vpsim

@@ -26,6 +26,7 @@
 #include "chip_model/clip_divide_unit.h"
 #include "chip_model/cycle_model.h"
 #include "chip_model/fidelity.h"
+#include "chip_model/lighting_unit.h"
 #include "chip_model/timing_model.h"
 #include "chip_model/transform_unit.h"
 #include "core/stats.h"
@@ -55,6 +56,9 @@ struct FrameOutput {
   std::vector<double> x, y, z, w;  // window x, y (pixels), z (depth), clip w
   std::vector<uint8_t> clipped;    // 1: outside the view volume
   std::vector<uint8_t> bits;       // vertex bits it was sent with, 0 = float32
+  // Colour, RGBA in [0, 1]: lit (lighting_unit.h) or the vertex colour;
+  // fixed-point streams give k / (2^colour_bits - 1), float32 the float.
+  std::vector<double> r, g, b, a;
   std::vector<uint32_t> indices;   // relative to the draw's first vertex
   std::vector<DrawRecord> draws;
   void Clear();
@@ -112,6 +116,13 @@ class Chip {
   Status ExecuteDraw(const Packet& packet);
   Status ExecuteIndexBuffer(const Packet& packet);
   Status ExecuteDrawResident(const Packet& packet);
+  Status ExecuteLighting(const Packet& packet);
+  Status ExecuteAttributeBlock(const Packet& packet);
+  // Lights (or colours) the block's vertices; `values`: the positions as
+  // the vertex block gives them (normalised or object coordinates), SoA.
+  Status ShadeVertexBlock(const Packet& packet, size_t first, size_t count,
+                          const double* px, const double* py, const double* pz,
+                          bool float32, BatchWork* work, BatchWork* baseline);
   Status CloseDraw(const Packet& packet, uint32_t vertex_count,
                    const DrawRecord& record);
   void EndFrame();
@@ -149,6 +160,20 @@ class Chip {
     std::vector<CheckedRange> checked;
   };
   std::map<uint32_t, ResidentBuffer> resident_;
+
+  // Lighting state (kSetLighting) and the attribute blocks waiting for the
+  // next vertex block (count 0: none).
+  ChipLightingSetup lighting_;
+  struct PendingAttribute {
+    uint32_t count = 0;
+    int bits = 0;
+    size_t offset = 0;  // of its packet, for errors
+    std::vector<double> x, y, z;  // normals
+    std::vector<double> rgba;     // colours
+  };
+  PendingAttribute normals_, colours_;
+  std::vector<double> ex_, ey_, ez_, enx_, eny_, enz_, px_, py_, pz_, shaded_;
+  std::vector<double> vertex_colour_;
 
   FrameOutput output_;
   FrameOutput last_output_;

@@ -11,7 +11,8 @@ BusStats::BusStats() {
 
 uint64_t BusStats::total_bytes() const {
   return header_bytes.value() + command_bytes.value() + position_bytes.value() +
-         index_bytes.value() + padding_bytes.value();
+         index_bytes.value() + padding_bytes.value() + normal_bytes.value() +
+         colour_bytes.value() + light_state_bytes.value();
 }
 
 SimdStats::SimdStats(const char* name)
@@ -63,6 +64,13 @@ TransformStats::TransformStats() : SimdStats("transform") {
                                          3.0 * double(vertices.value())); });
 }
 
+LightingStats::LightingStats() : SimdStats("lighting") {
+  group.AddFormula("issue_speedup", Unit::kRatio,
+                   "float32 lighting issues / lighting issues (Figure 8's lighting unit)",
+                   [this] { return Ratio(double(float32_issues.value()),
+                                         double(issues.value())); });
+}
+
 TimingStats::TimingStats() {
   for (int s = 0; s < kStageCount; ++s) {
     const std::string stage = ToString(static_cast<Stage>(s));
@@ -98,6 +106,7 @@ void ChipStats::Reset() {
   const uint64_t resident = local_memory.resident_index_bytes.value();
   local_memory.group.Reset();
   local_memory.resident_index_bytes.Set(resident);
+  lighting.group.Reset();
 }
 
 std::vector<StatValue> ChipStats::Snapshot() const {
@@ -109,6 +118,7 @@ std::vector<StatValue> ChipStats::Snapshot() const {
   timing.group.AppendTo(&rows);
   baseline.group.AppendTo(&rows);
   local_memory.group.AppendTo(&rows);
+  lighting.group.AppendTo(&rows);
   derived.AppendTo(&rows);
   return rows;
 }

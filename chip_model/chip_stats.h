@@ -25,6 +25,12 @@ struct BusStats {
       "index payload, excluding padding");
   Counter& padding_bytes = group.AddCounter("padding_bytes", Unit::kBytes,
       "zero fill to 32-bit packet boundaries");
+  Counter& normal_bytes = group.AddCounter("normal_bytes", Unit::kBytes,
+      "normal payload (kNormalBlock), excluding padding");
+  Counter& colour_bytes = group.AddCounter("colour_bytes", Unit::kBytes,
+      "vertex colour payload (kColorBlock), excluding padding");
+  Counter& light_state_bytes = group.AddCounter("light_state_bytes", Unit::kBytes,
+      "lighting state payload (kSetLighting)");
   Counter& packets = group.AddCounter("packets", Unit::kCount,
       "packets received");
   BusStats();
@@ -85,6 +91,36 @@ struct BaselineStats {
       "frame cycles of the same draws in float32");
 };
 
+// The lighting unit (§6, lighting_unit.h): its SIMD issues, its float32
+// baseline's, and the work it skipped.
+struct LightingStats : SimdStats {
+  LightingStats();
+  Counter& lit_vertices = group.AddCounter("lit_vertices", Unit::kCount,
+      "vertices lit");
+  Counter& light_evaluations = group.AddCounter("light_evaluations", Unit::kCount,
+      "vertex x enabled light evaluations");
+  Counter& skipped_lights = group.AddCounter("skipped_lights", Unit::kCount,
+      "vertex x disabled light: never sent, no cost");
+  Counter& skipped_terms = group.AddCounter("skipped_terms", Unit::kCount,
+      "ambient, diffuse or specular terms with a zero product, not evaluated");
+  Counter& skipped_spot_tests = group.AddCounter("skipped_spot_tests", Unit::kCount,
+      "spot tests of lights with cutoff 180, not evaluated");
+  Counter& black_vertices = group.AddCounter("black_vertices", Unit::kCount,
+      "lit vertices of a black material (all products zero): nothing evaluated");
+  Counter& incremental_light_vectors = group.AddCounter("incremental_light_vectors",
+      Unit::kCount, "light vectors formed incrementally (§6.2) instead of normalised");
+  Counter& fallbacks = group.AddCounter("fallbacks", Unit::kCount,
+      "decisions at a discontinuity redone on the wide fallback path");
+  Counter& unguaranteed_vertices = group.AddCounter("unguaranteed_vertices",
+      Unit::kCount, "vertices lit where the 1-LSB colour bound does not hold");
+  Counter& wide_bits_max = group.AddCounter("wide_bits_max", Unit::kBits,
+      "largest wide-path fraction bits of a batch (specular and spot powers)");
+  Counter& narrow_bits_max = group.AddCounter("narrow_bits_max", Unit::kBits,
+      "largest narrow-path fraction bits of a batch (diffuse, ambient)");
+  Counter& float32_issues = group.AddCounter("float32_issues", Unit::kCount,
+      "SIMD issues of the same lighting on 32-bit lanes (the float32 baseline)");
+};
+
 // What the chip keeps in its own memory between frames.
 struct LocalMemoryStats {
   StatGroup group{"local_memory"};
@@ -107,6 +143,7 @@ struct ChipStats {
   TimingStats timing;
   BaselineStats baseline;
   LocalMemoryStats local_memory;
+  LightingStats lighting;
   StatGroup derived{"frame"};  // cross-group formulas
   void Reset();
   std::vector<StatValue> Snapshot() const;

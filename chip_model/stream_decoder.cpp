@@ -27,6 +27,9 @@ constexpr uint32_t kViewportPayloadBytes = 6 * 8;
 constexpr uint32_t kDrawPayloadBytes = 8;
 constexpr uint32_t kIndexBufferIdBytes = 4;  // kIndexBuffer's u32 buffer_id
 constexpr uint32_t kDrawResidentPayloadBytes = 20;
+constexpr uint32_t kLightingPrefixBytes = 16;  // flags, count, bits, reserved
+constexpr uint32_t kNormalPrefixBytes = 8;     // u32 count, i32 exponent
+constexpr uint32_t kColorPrefixBytes = 4;      // u32 count
 
 Status Fail(uint64_t offset, const std::string& reason) {
   return Status::Error("stream offset " + std::to_string(offset) + ": " +
@@ -49,7 +52,7 @@ double LoadF64(const uint8_t* p) {
 
 bool IsKnownOpcode(uint16_t value) {
   return value >= static_cast<uint16_t>(Opcode::kStreamBegin) &&
-         value <= static_cast<uint16_t>(Opcode::kDrawResident);
+         value <= static_cast<uint16_t>(Opcode::kColorBlock);
 }
 
 std::string Name(const Packet& packet) {
@@ -177,6 +180,85 @@ Status ValidateIndexBlock(const Packet& packet, uint32_t skip = 0) {
   return RequireZeroPadding(packet, field_bits);
 }
 
+Status ValidateLighting(const Packet& packet) {
+  if (Status s = RequireAuxZero(packet); !s.ok()) return s;
+  if (packet.payload_bytes < kLightingPrefixBytes) {
+    return Fail(packet.offset, "kSetLighting payload_bytes " +
+                                   std::to_string(packet.payload_bytes) +
+                                   " has no room for its 4 u32 fields");
+  }
+  const uint64_t at = packet.offset + kHeaderBytes;
+  const uint32_t flags = LoadLittleEndian32(packet.payload);
+  const uint32_t lights = LoadLittleEndian32(packet.payload + 4);
+  const uint32_t colour_bits = LoadLittleEndian32(packet.payload + 8);
+  const uint32_t reserved = LoadLittleEndian32(packet.payload + 12);
+  if ((flags & ~stream::kLightingFlagsMask) != 0) {
+    return Fail(at, "kSetLighting flags " + Hex32(flags) + " set reserved bits");
+  }
+  if (lights > uint32_t(stream::kMaxLightsInStream) || ((flags & 1) == 0 && lights != 0)) {
+    return Fail(at + 4, "kSetLighting light_count " + std::to_string(lights) +
+                            ((flags & 1) == 0 ? " with lighting off (must be 0)"
+                                              : " above 8"));
+  }
+  if (colour_bits < 1 || colour_bits > uint32_t(stream::kMaxColorBits)) {
+    return Fail(at + 8, "kSetLighting colour_bits " + std::to_string(colour_bits) +
+                            " outside 1..16");
+  }
+  if (reserved != 0) {
+    return Fail(at + 12, "kSetLighting reserved u32 is " + std::to_string(reserved) +
+                             ", must be 0");
+  }
+  return RequirePayloadBytes(
+      packet, kLightingPrefixBytes +
+                  8 * uint64_t(stream::kLightingFixedF64s + stream::kLightF64s * lights));
+}
+
+// kNormalBlock (3 signed components, an exponent) and kColorBlock (4
+// unsigned channels).
+Status ValidateAttributeBlock(const Packet& packet) {
+  const bool normals = packet.opcode == Opcode::kNormalBlock;
+  const char* name = normals ? "kNormalBlock" : "kColorBlock";
+  const int bits = packet.aux;
+  const bool is_float = bits == 0;
+  const int max_bits = normals ? stream::kMaxVertexBits : stream::kMaxColorBits;
+  const int min_bits = normals ? stream::kMinVertexBits : 1;
+  if (!is_float && (bits < min_bits || bits > max_bits)) {
+    return Fail(packet.offset, std::string(name) + " bits " + std::to_string(bits) +
+                                   " outside " + std::to_string(min_bits) + ".." +
+                                   std::to_string(max_bits) + " (0 = float32)");
+  }
+  const uint32_t prefix = normals ? kNormalPrefixBytes : kColorPrefixBytes;
+  if (packet.payload_bytes < prefix) {
+    return Fail(packet.offset, std::string(name) + " payload_bytes " +
+                                   std::to_string(packet.payload_bytes) +
+                                   " has no room for its prefix");
+  }
+  const uint64_t count = LoadLittleEndian32(packet.payload);
+  const uint64_t components = normals ? 3 : 4;
+  const uint64_t field_bits = is_float ? 0 : components * count * uint64_t(bits);
+  const uint64_t needed =
+      prefix + (is_float ? 4 * components * count : 4 * CeilDiv(field_bits, 32));
+  if (normals) {
+    const int32_t exponent = int32_t(LoadLittleEndian32(packet.payload + 4));
+    if (is_float ? exponent != 0
+                 : (exponent < -stream::kMaxNormalExponent ||
+                    exponent > stream::kMaxNormalExponent)) {
+      return Fail(packet.offset + kHeaderBytes + 4,
+                  "kNormalBlock exponent " + std::to_string(exponent) +
+                      (is_float ? " (must be 0 for float32)" : " outside -64..64"));
+    }
+  }
+  if (packet.payload_bytes != needed) {
+    return Fail(packet.offset, std::string(name) + " of " + std::to_string(count) +
+                                   " at " +
+                                   (is_float ? std::string("float32")
+                                             : std::to_string(bits) + " bits") +
+                                   " needs payload_bytes " + std::to_string(needed) +
+                                   ", header says " + std::to_string(packet.payload_bytes));
+  }
+  return RequireZeroPadding(packet, field_bits);
+}
+
 // Everything O(1) about a packet whose header and payload are in the span.
 Status ValidatePacket(const Packet& packet) {
   switch (packet.opcode) {
@@ -211,6 +293,11 @@ Status ValidatePacket(const Packet& packet) {
                                        " unknown (1 = triangles)");
       }
       return RequirePayloadBytes(packet, kDrawResidentPayloadBytes);
+    case Opcode::kSetLighting:
+      return ValidateLighting(packet);
+    case Opcode::kNormalBlock:
+    case Opcode::kColorBlock:
+      return ValidateAttributeBlock(packet);
   }
   return Fail(
       packet.offset,
@@ -269,6 +356,12 @@ const char* ToString(stream::Opcode opcode) {
       return "kIndexBuffer";
     case Opcode::kDrawResident:
       return "kDrawResident";
+    case Opcode::kSetLighting:
+      return "kSetLighting";
+    case Opcode::kNormalBlock:
+      return "kNormalBlock";
+    case Opcode::kColorBlock:
+      return "kColorBlock";
   }
   return "unknown opcode";
 }
@@ -457,6 +550,126 @@ Status DecodeDraw(const Packet& packet, uint32_t* vertex_count,
   if (Status s = RequirePacket(packet, Opcode::kDraw); !s.ok()) return s;
   *vertex_count = LoadLittleEndian32(packet.payload);
   *index_count = LoadLittleEndian32(packet.payload + 4);
+  return Status::Ok();
+}
+
+Status DecodeLighting(const Packet& packet, ChipLightingSetup* setup) {
+  VPSIM_CHECK(setup != nullptr);
+  if (Status s = RequirePacket(packet, Opcode::kSetLighting); !s.ok()) return s;
+  const uint8_t* p = packet.payload;
+  const uint64_t at = packet.offset + kHeaderBytes;
+  const uint32_t flags = LoadLittleEndian32(p);
+  const uint32_t lights = LoadLittleEndian32(p + 4);
+  const size_t n = size_t(stream::kLightingFixedF64s + stream::kLightF64s * lights);
+  std::vector<double> f(n);
+  for (size_t i = 0; i < n; ++i) {
+    f[i] = LoadF64(p + kLightingPrefixBytes + 8 * i);
+    if (!std::isfinite(f[i])) {
+      return Fail(at + kLightingPrefixBytes + 8 * i,
+                  "kSetLighting f64 " + std::to_string(i) + " is not finite");
+    }
+  }
+  auto bad = [&](size_t i, const std::string& what) {
+    return Fail(at + kLightingPrefixBytes + 8 * i,
+                "kSetLighting " + what + " " + std::to_string(f[i]) + " out of range");
+  };
+  ChipLightingSetup out;
+  out.enabled = flags & 1;
+  out.local_viewer = flags & 2;
+  out.normalize = flags & 4;
+  out.alpha_from_color = flags & 8;
+  out.color_material = (flags >> 4) & 0xF;
+  out.colour_bits = int(LoadLittleEndian32(p + 8));
+  size_t i = 0;
+  for (double& v : out.eye_from_vertex) v = f[i++];
+  for (double& v : out.normal_matrix) v = f[i++];
+  for (double& v : out.scene_base) v = f[i++];
+  for (double& v : out.scene_factor) v = f[i++];
+  out.alpha = f[i++];
+  if (!(f[i] >= 0 && f[i] <= 128)) return bad(i, "shininess");
+  out.shininess = f[i++];
+  for (uint32_t l = 0; l < lights; ++l) {
+    ChipLight light;
+    for (double& v : light.position) v = f[i++];
+    for (double& v : light.spot_direction) v = f[i++];
+    if (!(f[i] >= 0 && f[i] <= 128)) return bad(i, "spot exponent");
+    light.spot_exponent = f[i++];
+    if (!((f[i] >= 0 && f[i] <= 90) || f[i] == 180)) return bad(i, "spot cutoff");
+    light.spot_cutoff = f[i++];
+    for (double& v : light.attenuation) {
+      if (!(f[i] >= 0)) return bad(i, "attenuation");
+      v = f[i++];
+    }
+    for (double& v : light.ambient) v = f[i++];
+    for (double& v : light.diffuse) v = f[i++];
+    for (double& v : light.specular) v = f[i++];
+    if (!(f[i] >= 0)) return bad(i, "attenuation bound");
+    light.attenuation_bound = f[i++];
+    out.lights.push_back(light);
+  }
+  *setup = std::move(out);
+  return Status::Ok();
+}
+
+Status DecodeAttributeHeader(const Packet& packet, AttributeBlockView* view) {
+  VPSIM_CHECK(view != nullptr);
+  if (packet.opcode != Opcode::kNormalBlock && packet.opcode != Opcode::kColorBlock) {
+    return Fail(packet.offset, "expected kNormalBlock or kColorBlock, got " + Name(packet));
+  }
+  if (Status s = ValidatePacket(packet); !s.ok()) return s;
+  view->bits = packet.aux;
+  view->count = LoadLittleEndian32(packet.payload);
+  view->exponent = packet.opcode == Opcode::kNormalBlock
+                       ? int32_t(LoadLittleEndian32(packet.payload + 4))
+                       : 0;
+  return Status::Ok();
+}
+
+Status UnpackNormals(const Packet& packet, double* x, double* y, double* z) {
+  if (Status s = RequirePacket(packet, Opcode::kNormalBlock); !s.ok()) return s;
+  AttributeBlockView view;
+  if (Status s = DecodeAttributeHeader(packet, &view); !s.ok()) return s;
+  const uint8_t* body = packet.payload + kNormalPrefixBytes;
+  if (view.bits == 0) {
+    for (uint32_t i = 0; i < view.count; ++i, body += 12) {
+      x[i] = std::bit_cast<float>(LoadLittleEndian32(body));
+      y[i] = std::bit_cast<float>(LoadLittleEndian32(body + 4));
+      z[i] = std::bit_cast<float>(LoadLittleEndian32(body + 8));
+    }
+    return Status::Ok();
+  }
+  std::vector<int32_t> raw(3 * size_t(view.count));
+  BitUnpacker unpacker(body, packet.payload_bytes - kNormalPrefixBytes);
+  unpacker.GetSignedInterleaved3(view.bits, view.count, raw.data(),
+                                 raw.data() + view.count, raw.data() + 2 * size_t(view.count));
+  VPSIM_CHECK(!unpacker.overrun());
+  const double scale = std::ldexp(1.0, view.exponent) / (std::ldexp(1.0, view.bits - 1) - 1);
+  for (uint32_t i = 0; i < view.count; ++i) {
+    x[i] = raw[i] * scale;
+    y[i] = raw[view.count + i] * scale;
+    z[i] = raw[2 * size_t(view.count) + i] * scale;
+  }
+  return Status::Ok();
+}
+
+Status UnpackColors(const Packet& packet, double* rgba) {
+  if (Status s = RequirePacket(packet, Opcode::kColorBlock); !s.ok()) return s;
+  AttributeBlockView view;
+  if (Status s = DecodeAttributeHeader(packet, &view); !s.ok()) return s;
+  const uint8_t* body = packet.payload + kColorPrefixBytes;
+  const size_t n = 4 * size_t(view.count);
+  if (view.bits == 0) {
+    for (size_t i = 0; i < n; ++i, body += 4) {
+      rgba[i] = std::bit_cast<float>(LoadLittleEndian32(body));
+    }
+    return Status::Ok();
+  }
+  std::vector<uint32_t> raw(n);
+  BitUnpacker unpacker(body, packet.payload_bytes - kColorPrefixBytes);
+  unpacker.GetUnsignedArray(view.bits, n, raw.data());
+  VPSIM_CHECK(!unpacker.overrun());
+  const double levels = std::ldexp(1.0, view.bits) - 1;
+  for (size_t i = 0; i < n; ++i) rgba[i] = raw[i] / levels;
   return Status::Ok();
 }
 

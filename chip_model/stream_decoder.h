@@ -27,6 +27,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "chip_model/lighting_unit.h"
 #include "chip_model/stream_format.h"
 #include "core/status.h"
 
@@ -107,6 +108,22 @@ struct DrawResidentView {
 Status DecodeDrawResident(const Packet& packet, DrawResidentView* view);
 Status DecodeDraw(const Packet& packet, uint32_t* vertex_count,
                   uint32_t* index_count);
+
+// kSetLighting: the lighting unit's state; rejects non-finite f64s and
+// values outside the format's ranges, naming the byte offset.
+Status DecodeLighting(const Packet& packet, ChipLightingSetup* setup);
+
+// kNormalBlock and kColorBlock.
+struct AttributeBlockView {
+  int bits = 0;      // 0 = float32
+  uint32_t count = 0;
+  int exponent = 0;  // normals only
+};
+Status DecodeAttributeHeader(const Packet& packet, AttributeBlockView* view);
+// Values into caller-owned arrays of view.count (normals, SoA) or
+// 4 * view.count (colours, RGBA interleaved) doubles.
+Status UnpackNormals(const Packet& packet, double* x, double* y, double* z);
+Status UnpackColors(const Packet& packet, double* rgba);
 
 }  // namespace vpsim
 

@@ -50,6 +50,37 @@
 //                  resident indices [first_index, first_index + index_count)
 //                  of buffer_id; index v names the vertex v - vertex_base of
 //                  the vertex blocks since the last draw.
+//   kSetLighting   aux = 0   the lighting unit's state (§6; chip_model/
+//                  lighting_unit.h ChipLightingSetup), replacing the last:
+//                  u32 flags (bit 0 lighting on, 1 local viewer, 2 normalise,
+//                  3 alpha from the vertex colour, 4-7 colour material for
+//                  emission, ambient, diffuse, specular; others 0),
+//                  u32 light_count (0..8; 0 when lighting is off),
+//                  u32 colour_bits (1..16), u32 reserved = 0, then f64s:
+//                  16 eye_from_vertex (column-major), 9 normal matrix
+//                  (column-major), 3 scene_base, 3 scene_factor, alpha,
+//                  shininess ([0, 128]); then per light 22 f64: position (4,
+//                  eye space), spot direction (3, unit), spot exponent
+//                  ([0, 128]), spot cutoff (degrees, [0, 90] or 180),
+//                  attenuation kc, kl, kq (>= 0), ambient, diffuse,
+//                  specular products (3 each), attenuation bound (>= 0).
+//                  Every f64 finite.
+//   kNormalBlock   aux = bits per component: 2..32 fixed, 0 float32.
+//                  u32 count, i32 exponent (-64..64 fixed; 0 float32), then
+//                  count normals x, y, z laid out as in kVertexBlock; a fixed
+//                  component is raw / (2^(bits-1) - 1) * 2^exponent. The
+//                  normals of the next kVertexBlock: count equals its count,
+//                  or is 1 for one normal shared by all its vertices.
+//   kColorBlock    aux = bits per channel: 1..16 fixed, 0 float32.
+//                  u32 count, then count colours R, G, B, A: fixed, each an
+//                  unsigned `bits`-bit field (value raw / (2^bits - 1)),
+//                  packed LSB-first R0 G0 B0 A0 R1 ..., zero filled to a
+//                  32-bit boundary; float32, 4 x f32 per colour. The colours
+//                  of the next kVertexBlock, counted like kNormalBlock's.
+//                  Without one, a vertex block's colour is white.
+// A kVertexBlock with lighting on needs a kNormalBlock before it; pending
+// normal or colour blocks whose count does not fit the vertex block, or a
+// second one of a kind before the vertex block, are errors.
 //
 // Counts are u32 and payload_bytes is a u32, so a block whose payload would
 // exceed 2^32 - 4 bytes cannot be sent in one packet (the encoder
@@ -61,8 +92,9 @@
 // magic or version, a nonzero reserved field or aux where the format says 0,
 // a kDraw primitive other than kPrimitiveTriangles, payload_bytes that does
 // not match what the opcode's counts require, bits outside their range, a
-// nonzero padding bit, an index whose base + field wraps, and a non-finite
-// f64 in kSetTransform or kSetViewport (no fixed-point image exists for it).
+// nonzero padding bit, an index whose base + field wraps, a non-finite
+// f64 in kSetTransform, kSetViewport or kSetLighting (no fixed-point image
+// exists for it), and kSetLighting values outside the ranges above.
 #ifndef VPSIM_CHIP_MODEL_STREAM_FORMAT_H_
 #define VPSIM_CHIP_MODEL_STREAM_FORMAT_H_
 
@@ -84,9 +116,19 @@ enum class Opcode : uint16_t {
   kEndFrame = 7,
   kIndexBuffer = 8,
   kDrawResident = 9,
-  // Reserved while they are built: 10-14 lighting (§6, issue 4), 15-19
-  // spatial and temporal coherence (§5, issue 3).
+  kSetLighting = 10,
+  kNormalBlock = 11,
+  kColorBlock = 12,
+  // 13-14 reserved for lighting (§6, issue 4); 15-19 reserved for spatial
+  // and temporal coherence (§5, issue 3).
 };
+
+inline constexpr int kMaxLightsInStream = 8;
+inline constexpr uint32_t kLightingFlagsMask = 0xFF;
+inline constexpr int kLightingFixedF64s = 16 + 9 + 3 + 3 + 2;
+inline constexpr int kLightF64s = 22;
+inline constexpr int kMaxNormalExponent = 64;
+inline constexpr int kMaxColorBits = 16;
 
 inline constexpr uint16_t kPrimitiveTriangles = 1;
 inline constexpr int kMinVertexBits = 2;

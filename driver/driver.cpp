@@ -7,6 +7,7 @@
 
 #include "core/check.h"
 #include "core/fixed_point.h"
+#include "driver/lighting_setup.h"
 #include "driver/view_planner.h"
 
 namespace vpsim {
@@ -174,6 +175,23 @@ Status Driver::Draw(const DrawCall& call, uint32_t* sent_first,
     }
   }
 
+  // Lighting state and the vertices' normals and colours (§6), checked
+  // before anything is encoded.
+  {
+    double eye_from_vertex[16];
+    if (bits == 0) {
+      std::memcpy(eye_from_vertex, call.modelview, sizeof eye_from_vertex);
+    } else {
+      double object_from_normalized[16];
+      cube.ObjectFromNormalized(object_from_normalized);
+      Multiply(call.modelview, object_from_normalized, eye_from_vertex);
+    }
+    const LightingState off;
+    BuildChipLightingSetup(call.lighting != nullptr ? *call.lighting : off, call.modelview,
+                           eye_from_vertex, &cube, call.colour_bits, &lighting_setup_);
+    if (Status s = PrepareAttributes(call, first, count, order, bits == 0); !s.ok()) return s;
+  }
+
   if (!frame_open_) {
     encoder_.Begin();
     frame_open_ = true;
@@ -193,6 +211,17 @@ Status Driver::Draw(const DrawCall& call, uint32_t* sent_first,
                          vp.depth_far);
     sent_viewport_ = vp;
     viewport_sent_ = true;
+  }
+  {
+    // kSetLighting when the setup changed (the chip starts with lighting off
+    // and 8 colour bits, so that needs no packet).
+    StreamEncoder scratch;
+    scratch.SetLighting(lighting_setup_);
+    const bool is_default = !lighting_setup_.enabled && lighting_setup_.colour_bits == 8;
+    if (sent_lighting_.empty() ? !is_default : scratch.bytes() != sent_lighting_) {
+      encoder_.SetLighting(lighting_setup_);
+      sent_lighting_ = scratch.bytes();
+    }
   }
   EncodeVertices(bits == 0 ? 0 : -1, count);
 
@@ -275,6 +304,7 @@ void Driver::EncodeVertices(int bits, uint32_t count) {
   if (bits == 0) {
     for (uint32_t start = 0; start < count; start += batch) {
       const uint32_t n = std::min(batch, count - start);
+      EncodeAttributes(start, n);
       encoder_.VertexBlockFloat(n, fx_.data() + start, fy_.data() + start,
                                 fz_.data() + start);
     }
@@ -284,8 +314,119 @@ void Driver::EncodeVertices(int bits, uint32_t count) {
     const uint32_t end = range.first + range.count;
     for (uint32_t start = range.first; start < end; start += batch) {
       const uint32_t n = std::min(batch, end - start);
+      EncodeAttributes(start, n);
       encoder_.VertexBlockFixed(range.bits, n, qx_.data() + start,
                                 qy_.data() + start, qz_.data() + start);
+    }
+  }
+}
+
+Status Driver::PrepareAttributes(const DrawCall& call, uint32_t first, uint32_t count,
+                                 const uint32_t* order, bool float32) {
+  const ChipLightingSetup& setup = lighting_setup_;
+  const float* cc = call.current_color;
+  send_normals_ = setup.enabled;
+  send_colors_ = setup.enabled
+                     ? setup.color_material != 0
+                     : (call.colors != nullptr || cc[0] != 1 || cc[1] != 1 || cc[2] != 1 ||
+                        cc[3] != 1);
+  auto source = [&](uint32_t i) { return first + (order != nullptr ? order[i] : i); };
+  if (send_normals_) {
+    constant_normal_ = call.normals == nullptr;
+    const uint32_t n = constant_normal_ ? 1 : count;
+    for (auto* v : {&nx_, &ny_, &nz_}) v->resize(n);
+    for (uint32_t i = 0; i < n; ++i) {
+      const float* p = constant_normal_ ? call.current_normal
+                                        : call.normals + size_t(source(i)) * call.normal_stride_floats;
+      if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) {
+        return Status::Error(constant_normal_ ? std::string("current normal is not finite")
+                                              : "normal array: normal " +
+                                                    std::to_string(source(i)) + " is not finite");
+      }
+      float x = p[0], y = p[1], z = p[2];
+      if (setup.normalize && !float32) {
+        // VP_NORMALIZE: the direction is all that counts, so the host sends
+        // unit normals (no range lost to a short or long one); the chip
+        // normalises again after the normal matrix. Zero stays zero.
+        const double len = std::sqrt(double(x) * x + double(y) * y + double(z) * z);
+        if (len > 0) {
+          x = float(x / len);
+          y = float(y / len);
+          z = float(z / len);
+        }
+      }
+      nx_[i] = x;
+      ny_[i] = y;
+      nz_[i] = z;
+    }
+    const LightingPrecision p = PlanLightingPrecision(setup);
+    normal_bits_ = float32 ? 0 : std::min(stream::kMaxVertexBits, p.wide + 1);
+  }
+  if (send_colors_) {
+    constant_color_ = call.colors == nullptr;
+    const uint32_t n = constant_color_ ? 1 : count;
+    rgba_.resize(4 * size_t(n));
+    for (uint32_t i = 0; i < n; ++i) {
+      const float* p = constant_color_ ? cc
+                                       : call.colors + size_t(source(i)) * call.color_stride_floats;
+      for (int k = 0; k < 4; ++k) {
+        const float v = k == 3 && !constant_color_ && call.color_size == 3 ? 1.0f : p[k];
+        if (!(v >= 0 && v <= 1)) {
+          return Status::Error(constant_color_ ? std::string("current colour outside [0, 1]")
+                                               : "color array: colour of vertex " +
+                                                     std::to_string(source(i)) +
+                                                     " outside [0, 1] or not finite");
+        }
+        rgba_[4 * size_t(i) + k] = v;
+      }
+    }
+    // Lit: the colour multiplies light colours on the narrow path, so it
+    // goes at the format's widest; unlit: exactly the output colour bits.
+    color_bits_ = float32 ? 0 : setup.enabled ? stream::kMaxColorBits : setup.colour_bits;
+  }
+  return Status::Ok();
+}
+
+// The normal and colour blocks of the vertex block [start, start + n) of
+// the draw (sent order).
+void Driver::EncodeAttributes(uint32_t start, uint32_t n) {
+  if (send_normals_) {
+    const uint32_t from = constant_normal_ ? 0 : start;
+    const uint32_t m = constant_normal_ ? 1 : n;
+    if (normal_bits_ == 0) {
+      encoder_.NormalBlockFloat(m, nx_.data() + from, ny_.data() + from, nz_.data() + from);
+    } else {
+      float largest = 0;
+      for (uint32_t i = from; i < from + m; ++i) {
+        largest = std::max({largest, std::fabs(nx_[i]), std::fabs(ny_[i]), std::fabs(nz_[i])});
+      }
+      int exponent = 0;
+      if (largest > 0) {
+        std::frexp(largest, &exponent);  // largest < 2^exponent
+        exponent = std::clamp(exponent, -stream::kMaxNormalExponent, stream::kMaxNormalExponent);
+      }
+      const double scale = std::ldexp(std::ldexp(1.0, normal_bits_ - 1) - 1, -exponent);
+      for (auto* v : {&qnx_, &qny_, &qnz_}) v->resize(m);
+      for (uint32_t i = 0; i < m; ++i) {
+        qnx_[i] = int32_t(RoundHalfAway(nx_[from + i] * scale));
+        qny_[i] = int32_t(RoundHalfAway(ny_[from + i] * scale));
+        qnz_[i] = int32_t(RoundHalfAway(nz_[from + i] * scale));
+      }
+      encoder_.NormalBlockFixed(normal_bits_, exponent, m, qnx_.data(), qny_.data(), qnz_.data());
+    }
+  }
+  if (send_colors_) {
+    const uint32_t from = constant_color_ ? 0 : start;
+    const uint32_t m = constant_color_ ? 1 : n;
+    if (color_bits_ == 0) {
+      encoder_.ColorBlockFloat(m, rgba_.data() + 4 * size_t(from));
+    } else {
+      const double levels = std::ldexp(1.0, color_bits_) - 1;
+      qrgba_.resize(4 * size_t(m));
+      for (size_t i = 0; i < 4 * size_t(m); ++i) {
+        qrgba_[i] = uint32_t(RoundHalfAway(rgba_[4 * size_t(from) + i] * levels));
+      }
+      encoder_.ColorBlockFixed(color_bits_, m, qrgba_.data());
     }
   }
 }

@@ -19,6 +19,7 @@
 
 #include "chip_model/chip.h"
 #include "chip_model/chip_config.h"
+#include "core/lighting_state.h"
 #include "core/stats.h"
 #include "core/status.h"
 #include "driver/bounding_cube.h"
@@ -74,6 +75,18 @@ struct DrawCall {
   // does not send the whole buffer falls back to uniform precision.
   const Octree* octree = nullptr;
   PrecisionPolicy policy;
+  // Lighting (§6): the GL state (null: lighting off, white vertices), the
+  // normals (null: current_normal for every vertex) and colours (null:
+  // current_color) of the same vertices as `positions`.
+  const LightingState* lighting = nullptr;
+  const float* normals = nullptr;
+  size_t normal_stride_floats = 3;
+  float current_normal[3] = {0, 0, 1};
+  const float* colors = nullptr;
+  size_t color_stride_floats = 4;
+  int color_size = 4;  // 3: alpha 1
+  float current_color[4] = {1, 1, 1, 1};
+  int colour_bits = 8;  // output colour bits per channel, 1..16
 };
 
 struct DriverStats {
@@ -135,6 +148,11 @@ class Driver {
 
  private:
   void EncodeVertices(int bits, uint32_t count);
+  // Gathers and checks the draw's normals and colours in sent order (an
+  // error names the vertex); decides which blocks go with the vertices.
+  Status PrepareAttributes(const DrawCall& call, uint32_t first, uint32_t count,
+                           const uint32_t* order, bool float32);
+  void EncodeAttributes(uint32_t start, uint32_t n);
 
   ChipConfig config_;
   std::unique_ptr<Chip> chip_;
@@ -161,6 +179,15 @@ class Driver {
     std::vector<uint32_t> indices;
   };
   std::map<uint32_t, RemappedIndices> remapped_;
+  // Lighting: the setup last sent (kSetLighting), and the draw's attributes.
+  std::vector<uint8_t> sent_lighting_;
+  ChipLightingSetup lighting_setup_;
+  bool send_normals_ = false, send_colors_ = false;
+  bool constant_normal_ = false, constant_color_ = false;
+  int normal_bits_ = 0, color_bits_ = 0;  // 0: float32
+  std::vector<float> nx_, ny_, nz_, rgba_;
+  std::vector<int32_t> qnx_, qny_, qnz_;
+  std::vector<uint32_t> qrgba_;
 };
 
 }  // namespace vpsim

@@ -39,8 +39,10 @@ void BuildChipLightingSetup(const LightingState& s, const double modelview[16],
   c = ChipLightingSetup();
   c.enabled = s.lighting;
   c.colour_bits = colour_bits;
-  std::memcpy(c.eye_from_vertex, eye_from_vertex, sizeof c.eye_from_vertex);
+  // Off, the setup does not depend on the matrices: it is not re-sent when
+  // they change.
   if (!s.lighting) return;
+  std::memcpy(c.eye_from_vertex, eye_from_vertex, sizeof c.eye_from_vertex);
   c.local_viewer = s.local_viewer;
   c.normalize = s.normalize;
   NormalMatrix(modelview, s.rescale_normal && !s.normalize, c.normal_matrix);

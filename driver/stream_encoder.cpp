@@ -202,4 +202,107 @@ void StreamEncoder::Draw(uint32_t vertex_count, uint32_t index_count) {
 
 void StreamEncoder::EndFrame() { PutHeader(stream::Opcode::kEndFrame, 0, 0); }
 
+void StreamEncoder::SetLighting(const ChipLightingSetup& c) {
+  VPSIM_CHECK(c.lights.size() <= size_t(stream::kMaxLightsInStream));
+  VPSIM_CHECK(c.enabled || c.lights.empty());
+  VPSIM_CHECK(c.colour_bits >= 1 && c.colour_bits <= stream::kMaxColorBits);
+  VPSIM_CHECK(c.color_material <= 0xF);
+  const uint64_t payload =
+      16 + 8 * uint64_t(stream::kLightingFixedF64s + stream::kLightF64s * c.lights.size());
+  PutHeader(stream::Opcode::kSetLighting, 0, payload);
+  PutU32((c.enabled ? 1u : 0u) | (c.local_viewer ? 2u : 0u) | (c.normalize ? 4u : 0u) |
+         (c.alpha_from_color ? 8u : 0u) | c.color_material << 4);
+  PutU32(uint32_t(c.lights.size()));
+  PutU32(uint32_t(c.colour_bits));
+  PutU32(0);
+  auto put = [&](double v) {
+    VPSIM_CHECK_MSG(std::isfinite(v), "non-finite lighting value");
+    PutF64(v);
+  };
+  for (double v : c.eye_from_vertex) put(v);
+  for (double v : c.normal_matrix) put(v);
+  for (double v : c.scene_base) put(v);
+  for (double v : c.scene_factor) put(v);
+  put(c.alpha);
+  put(c.shininess);
+  for (const ChipLight& l : c.lights) {
+    for (double v : l.position) put(v);
+    for (double v : l.spot_direction) put(v);
+    put(l.spot_exponent);
+    put(l.spot_cutoff);
+    for (double v : l.attenuation) put(v);
+    for (double v : l.ambient) put(v);
+    for (double v : l.diffuse) put(v);
+    for (double v : l.specular) put(v);
+    put(l.attenuation_bound);
+  }
+  counts_.light_state += payload;
+}
+
+void StreamEncoder::NormalBlockFixed(int bits, int exponent, size_t count,
+                                     const int32_t* x, const int32_t* y,
+                                     const int32_t* z) {
+  VPSIM_CHECK(bits >= stream::kMinVertexBits && bits <= stream::kMaxVertexBits);
+  VPSIM_CHECK(exponent >= -stream::kMaxNormalExponent &&
+              exponent <= stream::kMaxNormalExponent);
+  VPSIM_CHECK(count <= kMaxU32);
+  VPSIM_CHECK(count == 0 || (x != nullptr && y != nullptr && z != nullptr));
+  const uint64_t payload = 8 + 4 * CeilDiv(3 * uint64_t(count) * uint64_t(bits), 32);
+  PutHeader(stream::Opcode::kNormalBlock, uint16_t(bits), payload);
+  PutU32(uint32_t(count));
+  PutU32(uint32_t(int32_t(exponent)));
+  {
+    BitPacker packer(&bytes_);
+    packer.PutSignedInterleaved3(bits, count, x, y, z);
+    packer.Flush();
+  }
+  const uint64_t data = 8 + CeilDiv(3 * uint64_t(count) * uint64_t(bits), 8);
+  counts_.normals += data;
+  counts_.padding += payload - data;
+}
+
+void StreamEncoder::NormalBlockFloat(size_t count, const float* x, const float* y,
+                                     const float* z) {
+  VPSIM_CHECK(count <= kMaxU32);
+  VPSIM_CHECK(count == 0 || (x != nullptr && y != nullptr && z != nullptr));
+  const uint64_t payload = 8 + 12 * uint64_t(count);
+  PutHeader(stream::Opcode::kNormalBlock, 0, payload);
+  PutU32(uint32_t(count));
+  PutU32(0);
+  for (size_t i = 0; i < count; ++i) {
+    PutU32(std::bit_cast<uint32_t>(x[i]));
+    PutU32(std::bit_cast<uint32_t>(y[i]));
+    PutU32(std::bit_cast<uint32_t>(z[i]));
+  }
+  counts_.normals += payload;
+}
+
+void StreamEncoder::ColorBlockFixed(int bits, size_t count, const uint32_t* rgba) {
+  VPSIM_CHECK(bits >= 1 && bits <= stream::kMaxColorBits);
+  VPSIM_CHECK(count <= kMaxU32 / 4);
+  VPSIM_CHECK(count == 0 || rgba != nullptr);
+  const uint64_t fields = 4 * uint64_t(count);
+  const uint64_t payload = 4 + 4 * CeilDiv(fields * uint64_t(bits), 32);
+  PutHeader(stream::Opcode::kColorBlock, uint16_t(bits), payload);
+  PutU32(uint32_t(count));
+  {
+    BitPacker packer(&bytes_);  // CHECKs each raw < 2^bits
+    packer.PutUnsignedDeltas(bits, size_t(fields), rgba, 0);
+    packer.Flush();
+  }
+  const uint64_t data = 4 + CeilDiv(fields * uint64_t(bits), 8);
+  counts_.colours += data;
+  counts_.padding += payload - data;
+}
+
+void StreamEncoder::ColorBlockFloat(size_t count, const float* rgba) {
+  VPSIM_CHECK(count <= kMaxU32 / 4);
+  VPSIM_CHECK(count == 0 || rgba != nullptr);
+  const uint64_t payload = 4 + 16 * uint64_t(count);
+  PutHeader(stream::Opcode::kColorBlock, 0, payload);
+  PutU32(uint32_t(count));
+  for (size_t i = 0; i < 4 * count; ++i) PutU32(std::bit_cast<uint32_t>(rgba[i]));
+  counts_.colours += payload;
+}
+
 }  // namespace vpsim

@@ -21,6 +21,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "chip_model/lighting_unit.h"
 #include "chip_model/stream_format.h"
 
 namespace vpsim {
@@ -33,6 +34,8 @@ namespace vpsim {
 //  - positions: kVertexBlock payloads (the u32 count included) up to the last
 //    byte that holds a coordinate bit.
 //  - indices: kIndexBlock payloads (count and base included), likewise.
+//  - normals, colours: kNormalBlock and kColorBlock payloads, likewise.
+//  - light_state: kSetLighting payloads.
 //  - padding: the whole zero bytes after the last field bit of a block, up to
 //    its 32-bit boundary. Zero bits that share a byte with field bits count
 //    with the field (a byte is the unit here), so padding is at most 3 bytes
@@ -43,8 +46,12 @@ struct StreamByteCounts {
   uint64_t positions = 0;
   uint64_t indices = 0;
   uint64_t padding = 0;
+  uint64_t normals = 0;
+  uint64_t colours = 0;
+  uint64_t light_state = 0;
   uint64_t total() const {
-    return headers + commands + positions + indices + padding;
+    return headers + commands + positions + indices + padding + normals +
+           colours + light_state;
   }
 };
 
@@ -88,6 +95,19 @@ class StreamEncoder {
                     uint32_t vertex_base);
   // kEndFrame.
   void EndFrame();
+  // kSetLighting (stream_format.h); the values must be in the format's
+  // ranges and finite (CHECKed: the API validated them).
+  void SetLighting(const ChipLightingSetup& setup);
+  // kNormalBlock: `bits`-bit raws (component raw / (2^(bits-1) - 1) *
+  // 2^exponent), SoA; or float32.
+  void NormalBlockFixed(int bits, int exponent, size_t count, const int32_t* x,
+                        const int32_t* y, const int32_t* z);
+  void NormalBlockFloat(size_t count, const float* x, const float* y,
+                        const float* z);
+  // kColorBlock: 4 * count unsigned `bits`-bit raws (RGBA interleaved), or
+  // 4 * count floats.
+  void ColorBlockFixed(int bits, size_t count, const uint32_t* rgba);
+  void ColorBlockFloat(size_t count, const float* rgba);
 
   const std::vector<uint8_t>& bytes() const { return bytes_; }
   const StreamByteCounts& counts() const { return counts_; }

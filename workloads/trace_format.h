@@ -39,6 +39,13 @@
 //     largest index]); vpDrawElements also kIndices: the count indices it
 //     read (from client memory, or from the element buffer when the vertices
 //     are in client memory, so that replay can check them against kVertices).
+//     Both also carry kNormals (3 x f32) and kColors (4 x f32, alpha 1 for
+//     a size-3 array) for the same vertices when those arrays are enabled in
+//     client memory.
+//   vpLightfv/iv, vpLightModelfv/iv, vpMaterialfv  kData: the 1, 3 or 4
+//     values the pname reads (none for an unknown pname).
+//   Lighting calls have ids from 100 (kFirstLightingCall); a version-1 trace
+//   without them reads as before.
 //   vpSwapBuffers, vpFinish (the frame markers) carry a u64 frame ordinal
 //     ('q' field): 0 for the first frame the trace ends.
 //
@@ -115,6 +122,30 @@ enum class CallId : uint32_t {
   kGetOutputVertexCount,
   kReadOutputVertices,
   kLastCall = kReadOutputVertices,
+  // Lighting (issue 4): explicit ids from 100, so that calls added elsewhere
+  // cannot renumber them.
+  kEnable = 100,
+  kDisable = 101,
+  kIsEnabled = 102,
+  kLightf = 103,
+  kLightfv = 104,
+  kLighti = 105,
+  kLightiv = 106,
+  kLightModelf = 107,
+  kLightModelfv = 108,
+  kLightModeli = 109,
+  kLightModeliv = 110,
+  kMaterialf = 111,
+  kMaterialfv = 112,
+  kColorMaterial = 113,
+  kShadeModel = 114,
+  kNormal3f = 115,
+  kColor3f = 116,
+  kColor4f = 117,
+  kNormalPointer = 118,
+  kColorPointer = 119,
+  kFirstLightingCall = kEnable,
+  kLastLightingCall = kColorPointer,
 };
 
 enum class PointerKind : uint8_t {
@@ -127,7 +158,10 @@ enum class Section : uint8_t {
   kData = 1,
   kIndices = 2,
   kVertices = 3,
+  kNormals = 4,  // 3 x f32 per vertex
+  kColors = 5,   // 4 x f32 per vertex
 };
+inline constexpr uint8_t kLastSection = 5;
 
 struct CallSignature {
   const char* name;    // "vpDrawElements"
@@ -180,8 +214,8 @@ inline constexpr CallSignature kSignatures[] = {
     {"vpBufferData", "uqpu", 1 << 1},
     {"vpBufferSubData", "uqqp", 1 << 1},
     {"vpIsBuffer", "ur", 0},
-    {"vpDrawArrays", "uii", 1 << 3},
-    {"vpDrawElements", "uiup", (1 << 2) | (1 << 3)},
+    {"vpDrawArrays", "uii", (1 << 3) | (1 << 4) | (1 << 5)},
+    {"vpDrawElements", "uiup", (1 << 2) | (1 << 3) | (1 << 4) | (1 << 5)},
     {"vpHint", "uu", 0},
     {"vpPrecisionf", "uf", 0},
     {"vpPrecisioni", "ui", 0},
@@ -198,12 +232,62 @@ inline constexpr CallSignature kSignatures[] = {
 static_assert(sizeof kSignatures / sizeof kSignatures[0] ==
               size_t(CallId::kLastCall) + 1);
 
+// Ids from kFirstLightingCall: vpLight*v, vpLightModel*v and vpMaterialfv
+// carry kData (the 1, 3 or 4 values their pname reads).
+inline constexpr CallSignature kLightingSignatures[] = {
+    {"vpEnable", "u", 0},
+    {"vpDisable", "u", 0},
+    {"vpIsEnabled", "ur", 0},
+    {"vpLightf", "uuf", 0},
+    {"vpLightfv", "uup", 1 << 1},
+    {"vpLighti", "uui", 0},
+    {"vpLightiv", "uup", 1 << 1},
+    {"vpLightModelf", "uf", 0},
+    {"vpLightModelfv", "up", 1 << 1},
+    {"vpLightModeli", "ui", 0},
+    {"vpLightModeliv", "up", 1 << 1},
+    {"vpMaterialf", "uuf", 0},
+    {"vpMaterialfv", "uup", 1 << 1},
+    {"vpColorMaterial", "uu", 0},
+    {"vpShadeModel", "u", 0},
+    {"vpNormal3f", "fff", 0},
+    {"vpColor3f", "fff", 0},
+    {"vpColor4f", "ffff", 0},
+    {"vpNormalPointer", "uip", 0},
+    {"vpColorPointer", "iuip", 0},
+};
+static_assert(sizeof kLightingSignatures / sizeof kLightingSignatures[0] ==
+              size_t(CallId::kLastLightingCall) - size_t(CallId::kFirstLightingCall) + 1);
+
 // The signature of a call id, or nullptr for kBegin, kEnd and unknown ids.
 inline const CallSignature* Signature(uint32_t id) {
+  if (id >= uint32_t(CallId::kFirstLightingCall) &&
+      id <= uint32_t(CallId::kLastLightingCall)) {
+    return &kLightingSignatures[id - uint32_t(CallId::kFirstLightingCall)];
+  }
   if (id > uint32_t(CallId::kLastCall) || kSignatures[id].name == nullptr) {
     return nullptr;
   }
   return &kSignatures[id];
+}
+
+// How many 4-byte values vpLightfv/iv, vpLightModelfv/iv and vpMaterialfv
+// read for a pname (GL enum values, as in vp.h); 0 for an unknown pname.
+inline constexpr int VectorValues(CallId id, uint32_t pname) {
+  if (id == CallId::kLightModelfv || id == CallId::kLightModeliv) {
+    return pname == 0x0B53 ? 4 : pname == 0x0B51 || pname == 0x0B52 ? 1 : 0;
+  }
+  if (id == CallId::kMaterialfv) {
+    return pname == 0x1601 ? 1 : (pname >= 0x1200 && pname <= 0x1202) || pname == 0x1600 ||
+                                         pname == 0x1602
+                                     ? 4
+                                     : 0;
+  }
+  // vpLightfv, vpLightiv
+  return pname >= 0x1200 && pname <= 0x1203 ? 4
+         : pname == 0x1204                  ? 3
+         : pname >= 0x1205 && pname <= 0x1209 ? 1
+                                              : 0;
 }
 
 // Bytes of a fixed field.

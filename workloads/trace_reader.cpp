@@ -224,17 +224,21 @@ Status Parser::DecodeCall(uint64_t offset, uint32_t type,
                           std::to_string(n) + " bytes beyond the block's " +
                           std::to_string(payload.size() - pos));
     }
-    if (tag < 1 || tag > 3 || (sig->sections & (1u << tag)) == 0) {
+    if (tag < 1 || tag > trace::kLastSection || (sig->sections & (1u << tag)) == 0) {
       return Fail(at, std::string(sig->name) + ": section tag " +
                           std::to_string(tag) + " not taken by the call");
     }
-    bool* has = tag == uint8_t(Section::kData)      ? &call->has_data
-                : tag == uint8_t(Section::kIndices) ? &call->has_indices
-                                                    : &call->has_vertices;
+    bool* has = tag == uint8_t(Section::kData)       ? &call->has_data
+                : tag == uint8_t(Section::kIndices)  ? &call->has_indices
+                : tag == uint8_t(Section::kVertices) ? &call->has_vertices
+                : tag == uint8_t(Section::kNormals)  ? &call->has_normals
+                                                     : &call->has_colors;
     std::span<const uint8_t>* view =
-        tag == uint8_t(Section::kData)      ? &call->data
-        : tag == uint8_t(Section::kIndices) ? &call->indices
-                                            : &call->vertices;
+        tag == uint8_t(Section::kData)       ? &call->data
+        : tag == uint8_t(Section::kIndices)  ? &call->indices
+        : tag == uint8_t(Section::kVertices) ? &call->vertices
+        : tag == uint8_t(Section::kNormals)  ? &call->normals
+                                             : &call->colors;
     if (*has)
       return Fail(at, std::string(sig->name) + ": section tag " +
                           std::to_string(tag) + " twice");
@@ -295,7 +299,24 @@ Status Parser::CheckCall(const TraceCall& c, const char* name) const {
         return fail(std::to_string(c.vertices.size()) +
                     " bytes of vertices for count " + std::to_string(c.I32(2)));
       }
+      if ((c.has_normals && (c.I32(2) < 0 || c.normals.size() != uint64_t(c.I32(2)) * 12)) ||
+          (c.has_colors && (c.I32(2) < 0 || c.colors.size() != uint64_t(c.I32(2)) * 16))) {
+        return fail("normals or colours that do not match count " + std::to_string(c.I32(2)));
+      }
       return Status::Ok();
+    case CallId::kLightfv:
+    case CallId::kLightiv:
+    case CallId::kLightModelfv:
+    case CallId::kLightModeliv:
+    case CallId::kMaterialfv: {
+      const uint32_t pname = c.U32(c.id == CallId::kLightModelfv || c.id == CallId::kLightModeliv ? 0 : 1);
+      const size_t need = 4 * size_t(trace::VectorValues(c.id, pname));
+      if (c.pointer == PointerKind::kOffset) return fail("parameters are never a buffer offset");
+      if (c.has_data != client || (c.has_data && c.data.size() != need)) {
+        return fail("needs " + std::to_string(need) + " bytes of parameters with a pointer");
+      }
+      return Status::Ok();
+    }
     case CallId::kDrawElements: {
       const size_t index_size = IndexSize(c.U32(2));
       if (c.has_indices &&
@@ -305,16 +326,20 @@ Status Parser::CheckCall(const TraceCall& c, const char* name) const {
                     " bytes of indices for count " + std::to_string(c.I32(1)) +
                     " of type " + std::to_string(c.U32(2)));
       }
-      if (c.has_indices && c.pointer != PointerKind::kClient &&
-          !c.has_vertices) {
+      const bool client_arrays = c.has_vertices || c.has_normals || c.has_colors;
+      if (c.has_indices && c.pointer != PointerKind::kClient && !client_arrays) {
         return fail(
-            "indices from a buffer are recorded only with client vertices");
+            "indices from a buffer are recorded only with client arrays");
       }
-      if (!c.has_vertices) return Status::Ok();
-      if (!c.has_indices || c.vertices.size() % 12 != 0) {
-        return fail("client vertices need the indices and whole vertices");
+      if (!client_arrays) return Status::Ok();
+      if (!c.has_indices || c.vertices.size() % 12 != 0 || c.normals.size() % 12 != 0 ||
+          c.colors.size() % 16 != 0) {
+        return fail("client arrays need the indices and whole vertices");
       }
-      const uint64_t vertices = c.vertices.size() / 12;
+      uint64_t vertices = UINT64_MAX;
+      if (c.has_vertices) vertices = c.vertices.size() / 12;
+      if (c.has_normals) vertices = std::min<uint64_t>(vertices, c.normals.size() / 12);
+      if (c.has_colors) vertices = std::min<uint64_t>(vertices, c.colors.size() / 16);
       for (size_t i = 0; i < c.indices.size() / index_size; ++i) {
         uint32_t v = 0;
         std::memcpy(&v, c.indices.data() + i * index_size,

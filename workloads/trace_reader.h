@@ -26,7 +26,8 @@ struct TraceCall {
   trace::PointerKind pointer = trace::PointerKind::kNull;  // the 'p' field
   uint64_t pointer_value = 0;  // its offset for kOffset
   bool has_data = false, has_indices = false, has_vertices = false;
-  std::span<const uint8_t> data, indices, vertices;
+  bool has_normals = false, has_colors = false;
+  std::span<const uint8_t> data, indices, vertices, normals, colors;
 
   uint32_t U32(int i) const { return uint32_t(fields[i]); }
   int32_t I32(int i) const { return int32_t(uint32_t(fields[i])); }

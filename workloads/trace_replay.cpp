@@ -49,6 +49,53 @@ void PointVertices(const void* pointer) {
   if (bound != 0) vpBindBuffer(VP_ARRAY_BUFFER, VPuint(bound));
 }
 
+// Points the normal and colour arrays at a draw's recorded client-memory
+// sections for the draw (shifted back by `first` vertices, which the API
+// adds), and back at null after it; the array buffer binding is kept.
+class ClientAttributes {
+ public:
+  ClientAttributes(const TraceCall& c, size_t first, VPint color_size)
+      : color_size_(color_size) {
+    if (c.has_normals) {
+      normals_ = Copy<float>(c.normals);
+      pointed_normals_ = true;
+      Point([&] {
+        vpNormalPointer(VP_FLOAT, 0, Shift(normals_, first, 3));
+      });
+    }
+    if (c.has_colors) {
+      colors_ = Copy<float>(c.colors);
+      pointed_colors_ = true;
+      Point([&] { vpColorPointer(4, VP_FLOAT, 0, Shift(colors_, first, 4)); });
+    }
+  }
+  ~ClientAttributes() {
+    if (pointed_normals_) Point([] { vpNormalPointer(VP_FLOAT, 0, nullptr); });
+    if (pointed_colors_) {
+      Point([&] { vpColorPointer(color_size_, VP_FLOAT, 0, nullptr); });
+    }
+  }
+  ClientAttributes(const ClientAttributes&) = delete;
+  ClientAttributes& operator=(const ClientAttributes&) = delete;
+
+ private:
+  template <typename F>
+  static void Point(F f) {
+    const VPint bound = Binding(VP_ARRAY_BUFFER_BINDING);
+    if (bound != 0) vpBindBuffer(VP_ARRAY_BUFFER, 0);
+    f();
+    if (bound != 0) vpBindBuffer(VP_ARRAY_BUFFER, VPuint(bound));
+  }
+  static const void* Shift(const std::vector<float>& v, size_t first, size_t floats) {
+    const float* base = v.empty() ? kNothing : v.data();
+    return reinterpret_cast<const void*>(reinterpret_cast<uintptr_t>(base) -
+                                         uintptr_t(first) * floats * 4);
+  }
+  VPint color_size_;
+  std::vector<float> normals_, colors_;
+  bool pointed_normals_ = false, pointed_colors_ = false;
+};
+
 void CollectFrame(uint64_t frame, ReplayResult* result) {
   ReplayFrame f;
   f.frame = frame;
@@ -99,6 +146,7 @@ Status ReplayTrace(const Trace& trace, const ReplayOptions& options,
   VPframestats stats_scratch;
   VPstatinfo stat_scratch;
   std::vector<VPoutputvertex> output_scratch;
+  VPint color_size = 4;  // of the last vpColorPointer, restored after draws
   for (const TraceCall& c : trace.calls) {
     auto fail = [&](const std::string& reason) {
       return Status::Error(trace.name + ": offset " + std::to_string(c.offset) +
@@ -244,6 +292,7 @@ Status ReplayTrace(const Trace& trace, const ReplayOptions& options,
         vpIsBuffer(c.U32(0));
         break;
       case CallId::kDrawArrays: {
+        const ClientAttributes attributes(c, size_t(std::max(c.I32(1), 0)), color_size);
         if (!c.has_vertices) {
           vpDrawArrays(c.U32(0), c.I32(1), c.I32(2));
           break;
@@ -274,12 +323,13 @@ Status ReplayTrace(const Trace& trace, const ReplayOptions& options,
                 ? (c.indices.empty() ? static_cast<const void*>(kNothing)
                                      : c.indices.data())
                 : nullptr;
-        if (!c.has_vertices) {
+        if (!c.has_vertices && !c.has_normals && !c.has_colors) {
           vpDrawElements(c.U32(0), c.I32(1), c.U32(2), indices);
           break;
         }
+        const ClientAttributes attributes(c, 0, color_size);
         const std::vector<float> vertices = Copy<float>(c.vertices);
-        PointVertices(vertices.empty() ? kNothing : vertices.data());
+        if (c.has_vertices) PointVertices(vertices.empty() ? kNothing : vertices.data());
         if (c.pointer == PointerKind::kOffset) {
           // The recorded indices, checked against the recorded vertices, not
           // the element buffer's, which replay cannot check: the draw takes
@@ -293,7 +343,95 @@ Status ReplayTrace(const Trace& trace, const ReplayOptions& options,
         } else {
           vpDrawElements(c.U32(0), c.I32(1), c.U32(2), indices);
         }
-        PointVertices(nullptr);
+        if (c.has_vertices) PointVertices(nullptr);
+        break;
+      }
+      case CallId::kEnable:
+        vpEnable(c.U32(0));
+        break;
+      case CallId::kDisable:
+        vpDisable(c.U32(0));
+        break;
+      case CallId::kIsEnabled:
+        vpIsEnabled(c.U32(0));
+        break;
+      case CallId::kLightf:
+        vpLightf(c.U32(0), c.U32(1), c.F32(2));
+        break;
+      case CallId::kLighti:
+        vpLighti(c.U32(0), c.U32(1), c.I32(2));
+        break;
+      case CallId::kLightModelf:
+        vpLightModelf(c.U32(0), c.F32(1));
+        break;
+      case CallId::kLightModeli:
+        vpLightModeli(c.U32(0), c.I32(1));
+        break;
+      case CallId::kMaterialf:
+        vpMaterialf(c.U32(0), c.U32(1), c.F32(2));
+        break;
+      case CallId::kLightfv:
+      case CallId::kLightiv:
+      case CallId::kLightModelfv:
+      case CallId::kLightModeliv:
+      case CallId::kMaterialfv: {
+        // The reader checked the data against what the pname reads; four
+        // values of room whatever the pname.
+        uint32_t values[4] = {0, 0, 0, 0};
+        if (c.has_data) std::memcpy(values, c.data.data(), std::min<size_t>(c.data.size(), 16));
+        const void* p = null ? nullptr : values;
+        switch (c.id) {
+          case CallId::kLightfv:
+            vpLightfv(c.U32(0), c.U32(1), static_cast<const VPfloat*>(p));
+            break;
+          case CallId::kLightiv:
+            vpLightiv(c.U32(0), c.U32(1), static_cast<const VPint*>(p));
+            break;
+          case CallId::kLightModelfv:
+            vpLightModelfv(c.U32(0), static_cast<const VPfloat*>(p));
+            break;
+          case CallId::kLightModeliv:
+            vpLightModeliv(c.U32(0), static_cast<const VPint*>(p));
+            break;
+          default:
+            vpMaterialfv(c.U32(0), c.U32(1), static_cast<const VPfloat*>(p));
+            break;
+        }
+        break;
+      }
+      case CallId::kColorMaterial:
+        vpColorMaterial(c.U32(0), c.U32(1));
+        break;
+      case CallId::kShadeModel:
+        vpShadeModel(c.U32(0));
+        break;
+      case CallId::kNormal3f:
+        vpNormal3f(c.F32(0), c.F32(1), c.F32(2));
+        break;
+      case CallId::kColor3f:
+        vpColor3f(c.F32(0), c.F32(1), c.F32(2));
+        break;
+      case CallId::kColor4f:
+        vpColor4f(c.F32(0), c.F32(1), c.F32(2), c.F32(3));
+        break;
+      case CallId::kNormalPointer:
+      case CallId::kColorPointer: {
+        const bool bound = Binding(VP_ARRAY_BUFFER_BINDING) != 0;
+        if (c.pointer == PointerKind::kOffset && !bound) {
+          return fail("a buffer offset with no array buffer bound");
+        }
+        if (c.pointer == PointerKind::kClient && bound) {
+          return fail("client memory with an array buffer bound");
+        }
+        const void* p = c.pointer == PointerKind::kOffset
+                            ? reinterpret_cast<const void*>(uintptr_t(c.pointer_value))
+                            : nullptr;
+        if (c.id == CallId::kNormalPointer) {
+          vpNormalPointer(c.U32(0), c.I32(1), p);
+        } else {
+          vpColorPointer(c.I32(0), c.U32(1), c.I32(2), p);
+          if (c.I32(0) == 3 || c.I32(0) == 4) color_size = c.I32(0);
+        }
         break;
       }
       case CallId::kHint: {

@@ -36,8 +36,8 @@ constexpr uint16_t kIndexBeyond[3] = {0, 1, 3};  // the buffer has 3 vertices
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr VPenum kTextureMode = 0x1702;        // GL_TEXTURE
-constexpr VPenum kNormalArray = 0x8075;        // GL_NORMAL_ARRAY
-constexpr VPenum kColorArray = 0x8076;         // GL_COLOR_ARRAY
+constexpr VPenum kIndexArray = 0x8077;         // GL_INDEX_ARRAY
+constexpr VPenum kTexCoordArray = 0x8078;      // GL_TEXTURE_COORD_ARRAY
 constexpr VPenum kPixelPackBuffer = 0x88EB;    // GL_PIXEL_PACK_BUFFER
 constexpr VPenum kStreamRead = 0x88E1;         // GL_STREAM_READ
 constexpr VPenum kPerspectiveHint = 0x0C50;    // GL_PERSPECTIVE_CORRECTION_HINT
@@ -276,12 +276,12 @@ TEST_P(ErrorTest, ReportedOnceNamedStickyAndChangesNothing) {
 const ErrorCase kInvalidEnum[] = {
     {"MatrixMode_Texture", NonDefaultState, [] { vpMatrixMode(kTextureMode); },
      VP_INVALID_ENUM, "vpMatrixMode", "mode 0x1702"},
-    {"EnableClientState_NormalArray", NonDefaultState,
-     [] { vpEnableClientState(kNormalArray); }, VP_INVALID_ENUM,
-     "vpEnableClientState", "array 0x8075"},
-    {"DisableClientState_ColorArray", ClientTriangle,
-     [] { vpDisableClientState(kColorArray); }, VP_INVALID_ENUM,
-     "vpDisableClientState", "array 0x8076"},
+    {"EnableClientState_IndexArray", NonDefaultState,
+     [] { vpEnableClientState(kIndexArray); }, VP_INVALID_ENUM,
+     "vpEnableClientState", "array 0x8077"},
+    {"DisableClientState_TexCoordArray", ClientTriangle,
+     [] { vpDisableClientState(kTexCoordArray); }, VP_INVALID_ENUM,
+     "vpDisableClientState", "array 0x8078"},
     {"DrawArrays_Points", GoodDraw, [] { vpDrawArrays(kPoints, 0, 3); },
      VP_INVALID_ENUM, "vpDrawArrays", "mode 0x0000"},
     {"DrawElements_Lines", GoodDraw,

@@ -489,7 +489,8 @@ TEST(StreamDecoderTruncation, EveryLengthIsAnErrorOrAPacketBoundary) {
 // ------------------------------------------------------------- malformed --
 
 TEST(StreamDecoderMalformed, UnknownOpcode) {
-  for (uint16_t opcode : {uint16_t{0}, uint16_t{10}, uint16_t{0xFFFF}}) {
+  // 13 and 14 are reserved for lighting, 15-19 for coherence: unknown now.
+  for (uint16_t opcode : {uint16_t{0}, uint16_t{13}, uint16_t{20}, uint16_t{0xFFFF}}) {
     std::vector<uint8_t> b = Golden();
     Put16(&b, kViewportOffset, opcode);
     ExpectError(DecodeAll(b), kViewportOffset,

@@ -16,6 +16,16 @@
  *    multiple of 4 bytes.
  *  - Only VP_TRIANGLES are drawn. Every vertex of a draw is transformed; a
  *    trailing incomplete triangle is, as in GL, not assembled.
+ *  - Lighting (GL 2.1 §2.14): front faces only; VP_LIGHT_MODEL_TWO_SIDE set
+ *    to a nonzero value is VP_INVALID_VALUE (not modelled, rather than
+ *    ignored). Non-finite light, material or colour values are
+ *    VP_INVALID_VALUE. Colours (vpColor*, colour arrays) must lie in [0, 1]:
+ *    outside is VP_INVALID_VALUE (for arrays, at the draw) where GL would
+ *    clamp. vpNormalPointer and vpColorPointer take VP_FLOAT only.
+ *  - vpShadeModel(VP_FLAT) is recorded state: the output vertices carry
+ *    their own (smooth) colours; a flat-shaded triangle takes the colour of
+ *    its last vertex (GL's provoking vertex) at triangle setup, which this
+ *    model does not include.
  *
  * Threads: one current context per thread (vpMakeCurrent). Calls with no
  * current context record VP_INVALID_OPERATION in a per-thread slot that
@@ -86,6 +96,51 @@ typedef struct VPcontext VPcontext;
 #define VP_STATIC_DRAW 0x88E4
 #define VP_DYNAMIC_DRAW 0x88E8
 
+/* Capabilities (vpEnable, vpDisable, vpIsEnabled) and lighting (GL values). */
+#define VP_LIGHTING 0x0B50
+#define VP_LIGHT0 0x4000 /* VP_LIGHT0 + i, i < VP_MAX_LIGHTS_COUNT */
+#define VP_LIGHT1 0x4001
+#define VP_LIGHT2 0x4002
+#define VP_LIGHT3 0x4003
+#define VP_LIGHT4 0x4004
+#define VP_LIGHT5 0x4005
+#define VP_LIGHT6 0x4006
+#define VP_LIGHT7 0x4007
+#define VP_NORMALIZE 0x0BA1
+#define VP_RESCALE_NORMAL 0x803A
+#define VP_COLOR_MATERIAL 0x0B57
+#define VP_MAX_LIGHTS 0x0D31
+#define VP_MAX_LIGHTS_COUNT 8
+/* vpLight pnames */
+#define VP_AMBIENT 0x1200
+#define VP_DIFFUSE 0x1201
+#define VP_SPECULAR 0x1202
+#define VP_POSITION 0x1203
+#define VP_SPOT_DIRECTION 0x1204
+#define VP_SPOT_EXPONENT 0x1205
+#define VP_SPOT_CUTOFF 0x1206
+#define VP_CONSTANT_ATTENUATION 0x1207
+#define VP_LINEAR_ATTENUATION 0x1208
+#define VP_QUADRATIC_ATTENUATION 0x1209
+/* vpMaterial pnames and faces */
+#define VP_EMISSION 0x1600
+#define VP_SHININESS 0x1601
+#define VP_AMBIENT_AND_DIFFUSE 0x1602
+#define VP_FRONT 0x0404
+#define VP_BACK 0x0405
+#define VP_FRONT_AND_BACK 0x0408
+/* vpLightModel pnames */
+#define VP_LIGHT_MODEL_LOCAL_VIEWER 0x0B51
+#define VP_LIGHT_MODEL_TWO_SIDE 0x0B52
+#define VP_LIGHT_MODEL_AMBIENT 0x0B53
+/* vpShadeModel */
+#define VP_SHADE_MODEL 0x0B54
+#define VP_FLAT 0x1D00
+#define VP_SMOOTH 0x1D01
+/* Client arrays */
+#define VP_NORMAL_ARRAY 0x8075
+#define VP_COLOR_ARRAY 0x8076
+
 /* Precision (vpsim). */
 #define VP_PRECISION_MODE 0x10001     /* vpHint target, vpGetIntegerv */
 #define VP_FLOAT32 0x10002            /* IEEE single precision baseline */
@@ -93,6 +148,8 @@ typedef struct VPcontext VPcontext;
 #define VP_VIEW_DEPENDENT 0x10004     /* per octree node bits, §4 */
 #define VP_SCREEN_TOLERANCE 0x10005   /* pixels, > 0; default 1 */
 #define VP_VERTEX_BITS 0x10006        /* 2..32 set by the client; 0 = planned */
+/* vpsim lighting enums: 0x10100-0x101FF. */
+#define VP_COLOR_BITS 0x10100         /* vpPrecisioni: output colour bits 1..16, default 8 */
 
 #define VP_MAX_VIEWPORT_DIM 16384
 #define VP_MAX_MODELVIEW_DEPTH 32
@@ -169,6 +226,40 @@ void vpDrawArrays(VPenum mode, VPint first, VPsizei count);
 void vpDrawElements(VPenum mode, VPsizei count, VPenum type,
                     const void* indices);
 
+/* Capabilities. VP_INVALID_ENUM for an unknown cap. */
+void vpEnable(VPenum cap);
+void vpDisable(VPenum cap);
+VPboolean vpIsEnabled(VPenum cap);
+
+/* Lighting (GL 2.1 §2.14, fixed function; paper §6). vpLight's position and
+ * spot direction are transformed by the modelview current at the call, as in
+ * GL. Invalid values give GL's errors: spot exponent outside [0, 128], cutoff
+ * outside [0, 90] and not 180, negative attenuation, shininess outside
+ * [0, 128] are VP_INVALID_VALUE; unknown lights, pnames, faces and modes
+ * VP_INVALID_ENUM. vpLighti/iv and vpLightModeli/iv map integer colours as
+ * GL does ((2c + 1) / (2^32 - 1)). */
+void vpLightf(VPenum light, VPenum pname, VPfloat param);
+void vpLightfv(VPenum light, VPenum pname, const VPfloat* params);
+void vpLighti(VPenum light, VPenum pname, VPint param);
+void vpLightiv(VPenum light, VPenum pname, const VPint* params);
+void vpLightModelf(VPenum pname, VPfloat param);
+void vpLightModelfv(VPenum pname, const VPfloat* params);
+void vpLightModeli(VPenum pname, VPint param);
+void vpLightModeliv(VPenum pname, const VPint* params);
+void vpMaterialf(VPenum face, VPenum pname, VPfloat param);
+void vpMaterialfv(VPenum face, VPenum pname, const VPfloat* params);
+void vpColorMaterial(VPenum face, VPenum mode);
+void vpShadeModel(VPenum mode);
+/* Current normal and colour (used where the arrays are disabled). */
+void vpNormal3f(VPfloat nx, VPfloat ny, VPfloat nz);
+void vpColor3f(VPfloat r, VPfloat g, VPfloat b);
+void vpColor4f(VPfloat r, VPfloat g, VPfloat b, VPfloat a);
+/* Normal and colour arrays: VP_FLOAT; colour size 3 or 4; strides 0 or a
+ * multiple of 4 at least the element size. Pointers are buffer offsets with
+ * a buffer bound to VP_ARRAY_BUFFER, as for vpVertexPointer. */
+void vpNormalPointer(VPenum type, VPsizei stride, const void* pointer);
+void vpColorPointer(VPint size, VPenum type, VPsizei stride, const void* pointer);
+
 /* Precision. */
 void vpHint(VPenum target, VPenum mode);
 void vpPrecisionf(VPenum pname, VPfloat value);
@@ -192,6 +283,9 @@ typedef struct VPframestats {
   VPuint64 bus_bytes;         /* all categories below */
   VPuint64 bus_header_bytes, bus_command_bytes, bus_position_bytes,
       bus_index_bytes, bus_padding_bytes;
+  VPuint64 bus_normal_bytes, bus_colour_bytes, bus_light_state_bytes;
+  VPuint64 lit_vertices;
+  VPuint64 lighting_issues, float32_lighting_issues; /* lighting unit SIMD issues */
   VPuint64 float32_bus_bytes;     /* the same draws as float32 */
   double bus_bytes_ratio;         /* bus_bytes / float32_bus_bytes */
   double lane_occupancy;          /* transform: active / issued lanes */
@@ -229,6 +323,9 @@ typedef struct VPoutputvertex {
   VPuint bits;      /* bits per coordinate it was sent with; 0 = float32 */
   VPuint draw;      /* index of its draw in the frame */
   VPuint vertex;    /* index into that draw's vertex array */
+  /* Colour, RGBA in [0, 1]: lit, or the vertex colour with lighting off.
+   * Fixed-point streams give k / (2^VP_COLOR_BITS - 1); float32 the float. */
+  double r, g, b, a;
 } VPoutputvertex;
 VPuint vpGetOutputVertexCount(void);
 void vpReadOutputVertices(VPuint first, VPuint count, VPoutputvertex* out);
