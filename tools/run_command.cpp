@@ -14,6 +14,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "analysis/lighting_reference.h"
 #include "analysis/reference_pipeline.h"
 #include "chip_model/chip_config.h"
 #include "chip_model/fidelity.h"
@@ -157,6 +158,12 @@ options:
                        default) or cycle (cycle-stepped reference with FIFOs,
                        stalls and bus bursts; also prints the approximate
                        model's cycles and the difference)
+  --lights N           light the mesh with N lights (0..8, default 0: off),
+                       fixed to the camera, spread around the view axis
+  --light-type T       directional (default), point (attenuated) or spot
+  --shininess S        material shininess 0..128 (default 32)
+  --specular K         material specular grey level 0..1 (default 0.5)
+  --colour-bits N      output colour bits per channel 1..16 (default 8)
   --quiet              no per-frame lines
   --help               this text
 )";
@@ -214,6 +221,20 @@ Status ParseRunOptions(int argc, const char* const* argv, RunOptions* options,
       s = ParseDouble(flag, value, 0.01, 1e6, &o.distance_scale);
     } else if (flag == "--out") {
       o.out_dir = value;
+    } else if (flag == "--lights") {
+      s = ParseInt(flag, value, 0, VP_MAX_LIGHTS_COUNT, &o.lights);
+    } else if (flag == "--light-type") {
+      if (value != "directional" && value != "point" && value != "spot") {
+        s = Status::Error("vpsim run: --light-type " + value +
+                          ": expected directional, point or spot");
+      }
+      o.light_type = value;
+    } else if (flag == "--shininess") {
+      s = ParseDouble(flag, value, 0, 128, &o.shininess);
+    } else if (flag == "--specular") {
+      s = ParseDouble(flag, value, 0, 1, &o.specular);
+    } else if (flag == "--colour-bits") {
+      s = ParseInt(flag, value, 1, 16, &o.colour_bits);
     } else if (flag == "--dump-frame") {
       s = ParseInt(flag, value, 0, 1000000, &o.dump_frame);
     } else {
@@ -278,6 +299,7 @@ Status Run(const RunOptions& options, RunResult* result) {
                                                                : VP_UNIFORM_FIXED);
   vpPrecisionf(VP_SCREEN_TOLERANCE, float(options.tolerance_px));
   vpPrecisioni(VP_VERTEX_BITS, options.bits);
+  vpPrecisioni(VP_COLOR_BITS, options.colour_bits);
   if (VPenum e = vpGetError(); e != VP_NO_ERROR) {
     const std::string message = vpGetErrorMessage();
     vpDestroyContext(context);
@@ -295,6 +317,89 @@ Status Run(const RunOptions& options, RunResult* result) {
   const double near_plane = std::max(distance - radius, distance * 1e-3) * 0.5;
   const double far_plane = near_plane * options.far_over_near;
   const double top = near_plane * std::tan(half_fov), right = top * aspect;
+
+  // Lighting: lights in eye space (set with an identity modelview, so they
+  // move with the camera), the mesh's normals from a static buffer.
+  LightingState lighting;
+  if (options.lights > 0) {
+    vpBindBuffer(VP_ARRAY_BUFFER, buffers[0]);
+    // Positions then normals in the one static buffer.
+    std::vector<float> both(mesh.positions);
+    both.insert(both.end(), mesh.normals.begin(), mesh.normals.end());
+    vpBufferData(VP_ARRAY_BUFFER, VPsizeiptr(both.size() * sizeof(float)), both.data(),
+                 VP_STATIC_DRAW);
+    vpVertexPointer(3, VP_FLOAT, 0, nullptr);
+    vpNormalPointer(VP_FLOAT, 0,
+                    reinterpret_cast<const void*>(mesh.positions.size() * sizeof(float)));
+    vpEnableClientState(VP_NORMAL_ARRAY);
+    vpMatrixMode(VP_MODELVIEW);
+    vpLoadIdentity();
+    lighting.lighting = true;
+    lighting.normalize = true;
+    for (int i = 0; i < options.lights; ++i) {
+      LightSourceState& l = lighting.lights[size_t(i)];
+      const double a = 2 * std::numbers::pi * i / options.lights;
+      const double grey = 0.9 / options.lights + 0.1;
+      l.enabled = true;
+      l.diffuse = {grey, grey * 0.95, grey * 0.9, 1};
+      l.specular = {grey, grey, grey, 1};
+      l.ambient = {0.05, 0.05, 0.05, 1};
+      if (options.light_type == "directional") {
+        l.position = {std::cos(a), std::sin(a), 1.5, 0};
+      } else {
+        // Beside the camera, 2 radii off the view axis.
+        l.position = {2 * radius * std::cos(a), 2 * radius * std::sin(a), -distance + 2 * radius, 1};
+        l.linear_attenuation = 0.1 / radius;
+        if (options.light_type == "spot") {
+          double d[3] = {-l.position[0], -l.position[1], -distance - l.position[2]};
+          const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+          l.spot_direction = {d[0] / len, d[1] / len, d[2] / len};
+          l.spot_cutoff = 45;
+          l.spot_exponent = 8;
+        }
+      }
+      const VPenum light = VP_LIGHT0 + VPenum(i);
+      const float pos[4] = {float(l.position[0]), float(l.position[1]), float(l.position[2]),
+                            float(l.position[3])};
+      auto f4 = [](const std::array<double, 4>& v) {
+        return std::array<float, 4>{float(v[0]), float(v[1]), float(v[2]), float(v[3])};
+      };
+      // The reference gets exactly the floats the API got.
+      for (int k = 0; k < 4; ++k) l.position[size_t(k)] = pos[k];
+      const auto dif = f4(l.diffuse), spe = f4(l.specular), amb = f4(l.ambient);
+      for (int k = 0; k < 4; ++k) {
+        l.diffuse[size_t(k)] = dif[size_t(k)];
+        l.specular[size_t(k)] = spe[size_t(k)];
+        l.ambient[size_t(k)] = amb[size_t(k)];
+      }
+      vpLightfv(light, VP_POSITION, pos);
+      vpLightfv(light, VP_DIFFUSE, dif.data());
+      vpLightfv(light, VP_SPECULAR, spe.data());
+      vpLightfv(light, VP_AMBIENT, amb.data());
+      const float dir[3] = {float(l.spot_direction[0]), float(l.spot_direction[1]),
+                            float(l.spot_direction[2])};
+      for (int k = 0; k < 3; ++k) l.spot_direction[size_t(k)] = dir[k];
+      vpLightfv(light, VP_SPOT_DIRECTION, dir);
+      vpLightf(light, VP_SPOT_CUTOFF, float(l.spot_cutoff));
+      vpLightf(light, VP_SPOT_EXPONENT, float(l.spot_exponent));
+      l.linear_attenuation = float(l.linear_attenuation);
+      vpLightf(light, VP_LINEAR_ATTENUATION, float(l.linear_attenuation));
+      vpEnable(light);
+    }
+    const float spec[4] = {float(options.specular), float(options.specular),
+                           float(options.specular), 1};
+    lighting.front.specular = {spec[0], spec[1], spec[2], 1};
+    lighting.front.shininess = float(options.shininess);
+    vpMaterialfv(VP_FRONT, VP_SPECULAR, spec);
+    vpMaterialf(VP_FRONT, VP_SHININESS, float(options.shininess));
+    vpEnable(VP_NORMALIZE);
+    vpEnable(VP_LIGHTING);
+    if (VPenum e = vpGetError(); e != VP_NO_ERROR) {
+      const std::string message = vpGetErrorMessage();
+      vpDestroyContext(context);
+      return Status::Error("vpsim run: setting up the lights failed: " + message);
+    }
+  }
 
   const bool write = !options.out_dir.empty();
   if (write && !MakeDir(options.out_dir)) {
@@ -320,6 +425,7 @@ Status Run(const RunOptions& options, RunResult* result) {
                 "bytes_fix", "ratio", "lanes", "bits", "cycles_f32", "cycles_fix",
                 "speedup", "max_px", "viol");
     if (cycle) std::printf(" %10s %8s %10s", "cyc_approx", "diff_%", "bottleneck");
+    if (options.lights > 0) std::printf(" %10s %10s %7s %8s", "lit_f32", "lit_fix", "lit_x", "col_lsb");
     std::printf("\n");
   }
 
@@ -384,6 +490,31 @@ Status Run(const RunOptions& options, RunResult* result) {
     fr.error = analysis::CompareScreen(ref_out, chip_aligned.data(), chip_aligned.size(),
                                        options.width, options.height, 0.0, 1.0,
                                        options.tolerance_px);
+    if (options.lights > 0) {
+      // Colours against the reference lit at the client's float positions
+      // and normals (eye space through the frame's modelview).
+      double normal_matrix[9];
+      analysis::ReferenceNormalMatrix(view, false, normal_matrix);
+      const double levels = std::ldexp(1.0, options.colour_bits) - 1;
+      const double white[4] = {1, 1, 1, 1};
+      for (const VPoutputvertex& v : chip_out) {
+        const float* p = &mesh.positions[3 * size_t(v.vertex)];
+        const float* nn = &mesh.normals[3 * size_t(v.vertex)];
+        double eye[3], normal[3];
+        for (int r = 0; r < 3; ++r) {
+          eye[r] = view[r] * p[0] + view[4 + r] * p[1] + view[8 + r] * p[2] + view[12 + r];
+          normal[r] = normal_matrix[r] * nn[0] + normal_matrix[3 + r] * nn[1] +
+                      normal_matrix[6 + r] * nn[2];
+        }
+        double ref[4];
+        analysis::LightVertexReference(lighting, eye, normal, white, ref);
+        const double got[4] = {v.r, v.g, v.b, v.a};
+        double worst = 0;
+        for (int k = 0; k < 4; ++k) worst = std::max(worst, std::fabs(got[k] - ref[k]) * levels);
+        fr.max_colour_lsb = std::max(fr.max_colour_lsb, worst);
+        if (worst > 1) ++fr.colour_violations;
+      }
+    }
     const VPframestats& s = fr.stats;
     if (!options.quiet) {
       std::printf("%5d %10llu %10llu %6.3f %6.3f %6.2f %10llu %10llu %7.3f %9.4f %6llu",
@@ -401,6 +532,14 @@ Status Run(const RunOptions& options, RunResult* result) {
         std::printf(" %10llu %+8.3f %10s", (unsigned long long)fr.approximate_frame_cycles,
                     diff,
                     bottleneck >= 0 ? ToString(static_cast<Stage>(bottleneck)) : "-");
+      }
+      if (options.lights > 0) {
+        std::printf(" %10llu %10llu %7.3f %8.3f", (unsigned long long)s.float32_lighting_issues,
+                    (unsigned long long)s.lighting_issues,
+                    s.lighting_issues == 0 ? 0.0
+                                           : double(s.float32_lighting_issues) /
+                                                 double(s.lighting_issues),
+                    fr.max_colour_lsb);
       }
       std::printf("\n");
     }
@@ -468,6 +607,10 @@ Status Run(const RunOptions& options, RunResult* result) {
       json.Field("object_max", fr.error.object_max);
       json.Field("simulator_seconds", fr.simulator_seconds);
       if (cycle) json.Field("approximate_frame_cycles", fr.approximate_frame_cycles);
+      if (options.lights > 0) {
+        json.Field("max_colour_lsb", fr.max_colour_lsb);
+        json.Field("colour_violations", fr.colour_violations);
+      }
       json.Key("stats");
       json.BeginObject();
       for (const auto& [name, value] : fr.all_stats) json.Field(name, value);

@@ -35,6 +35,12 @@ struct RunOptions {
   // reference). In cycle mode the frame's cycle statistics are the cycle
   // model's and each frame also reports the approximate model's cycles.
   std::string fidelity = "approximate";
+  // Lighting (§6): lights fixed to the camera, 0 = lighting off.
+  int lights = 0;                       // 0..8
+  std::string light_type = "directional";  // directional | point | spot
+  double shininess = 32;                // material shininess, 0..128
+  double specular = 0.5;                // material specular grey, 0..1
+  int colour_bits = 8;                  // VP_COLOR_BITS, 1..16
 };
 
 struct FrameResult {
@@ -47,6 +53,10 @@ struct FrameResult {
   // (0 in approximate mode), and the host time the frame took to simulate.
   uint64_t approximate_frame_cycles = 0;
   double simulator_seconds = 0;
+  // Lighting: the largest colour error against the double reference lit at
+  // the client's positions, in LSB of the colour bits, and vertices over 1.
+  double max_colour_lsb = 0;
+  uint64_t colour_violations = 0;
 };
 
 struct RunResult {
