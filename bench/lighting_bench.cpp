@@ -182,13 +182,20 @@ class RatioReporter : public benchmark::ConsoleReporter {
     ConsoleReporter::ReportRuns(runs);
     for (const Run& run : runs) {
       if (run.run_type == Run::RT_Aggregate && run.aggregate_name != "median") continue;
-      auto it = run.counters.find("ns_per_vertex");
-      if (it != run.counters.end()) medians_[run.run_name.str()] = it->second.value * 1e9;
+      // Wall-clock time per iteration (microseconds) over the vertices.
+      if (run.counters.count("ns_per_vertex") != 0) {
+        std::string name = run.run_name.str();
+        if (name.ends_with("/real_time")) name.resize(name.size() - 10);
+        medians_[name] =
+            run.GetAdjustedRealTime() * 1e3 / double(BenchMesh().vertex_count());
+      }
     }
   }
   void Finalize() override {
     ConsoleReporter::Finalize();
-    std::printf("\nns per vertex (median); simulated / Mesa llvmpipe with the same lights:\n");
+    std::printf("\nns per vertex (median wall clock, %zu vertices); simulated / Mesa llvmpipe "
+                "with the same lights:\n",
+                BenchMesh().vertex_count());
     for (const auto& [name, ns] : medians_) {
       const std::string lights = name.substr(name.rfind('/') + 1);
       const auto mesa = medians_.find("BM_MesaLlvmpipeLit/" + lights);
