@@ -13,7 +13,8 @@ BusStats::BusStats() {
 
 uint64_t BusStats::total_bytes() const {
   return header_bytes.value() + command_bytes.value() + position_bytes.value() +
-         index_bytes.value() + padding_bytes.value() + precision_header_bytes.value();
+         index_bytes.value() + padding_bytes.value() + precision_header_bytes.value() +
+         normal_bytes.value() + colour_bytes.value() + light_state_bytes.value();
 }
 
 namespace {
@@ -134,6 +135,13 @@ TransformStats::TransformStats() : SimdStats("transform") {
                                          3.0 * double(vertices.value())); });
 }
 
+LightingStats::LightingStats() : SimdStats("lighting") {
+  group.AddFormula("issue_speedup", Unit::kRatio,
+                   "float32 lighting issues / lighting issues (Figure 8's lighting unit)",
+                   [this] { return Ratio(double(float32_issues.value()),
+                                         double(issues.value())); });
+}
+
 TimingStats::TimingStats() {
   for (int s = 0; s < kStageCount; ++s) {
     const std::string stage = ToString(static_cast<Stage>(s));
@@ -174,6 +182,7 @@ void ChipStats::Reset() {
   local_memory.group.Reset();
   local_memory.resident_index_bytes.Set(resident);
   local_memory.temporal_bytes.Set(temporal);
+  lighting.group.Reset();
 }
 
 std::vector<StatValue> ChipStats::Snapshot() const {
@@ -188,6 +197,7 @@ std::vector<StatValue> ChipStats::Snapshot() const {
   vertex_cache.group.AppendTo(&rows);
   operations.group.AppendTo(&rows);
   coherence.group.AppendTo(&rows);
+  lighting.group.AppendTo(&rows);
   derived.AppendTo(&rows);
   return rows;
 }

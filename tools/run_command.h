@@ -47,6 +47,12 @@ struct RunOptions {
   // Node culling of view-dependent draws: none | frustum | backface | all
   // (backface also enables VP_CULL_FACE, culling back faces, CCW front).
   std::string cull = "none";
+  // Lighting (§6): lights fixed to the camera, 0 = lighting off.
+  int lights = 0;                       // 0..8
+  std::string light_type = "directional";  // directional | point | spot
+  double shininess = 32;                // material shininess, 0..128
+  double specular = 0.5;                // material specular grey, 0..1
+  int colour_bits = 8;                  // VP_COLOR_BITS, 1..16
 };
 
 struct FrameResult {
@@ -64,6 +70,10 @@ struct FrameResult {
   // the vertices inside the view volume.
   double kept_bits = 0;
   double limit_bits = 0;
+  // Lighting: the largest colour error against the double reference lit at
+  // the client's positions, in LSB of the colour bits, and vertices over 1.
+  double max_colour_lsb = 0;
+  uint64_t colour_violations = 0;
 };
 
 struct RunResult {
