@@ -594,6 +594,7 @@ Status Run(const RunOptions& options, RunResult* result) {
         if (worst > 1) ++fr.colour_violations;
       }
     }
+    }
     const VPframestats& s = fr.stats;
     if (!options.quiet) {
       std::printf("%5d %10llu %10llu %6.3f %6.3f %6.2f %10llu %10llu %7.3f %9.4f %6llu",
