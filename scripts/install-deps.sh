@@ -6,7 +6,7 @@ packages=(
   build-essential cmake ninja-build pkg-config
   libglm-dev libopenmesh-dev libeigen3-dev libceres-dev libvtk9-dev
   googletest libgtest-dev libbenchmark-dev liblzma-dev xz-utils
-  libyaml-cpp-dev clang
+  libyaml-cpp-dev clang libclang-rt-14-dev
   xvfb xauth
 )
 
