@@ -94,6 +94,11 @@ TEST(SceneRunE2E, CommandLineFormsAndErrors) {
   bool help = false;
   ASSERT_TRUE(ParseRunOptions(5, ok, &o, &help).ok());
   EXPECT_EQ(o.scene, "scenes/x.yaml");
+  const char* record[] = {"record", "scenes/x.yaml", "-o", "t.vpt"};
+  RecordOptions ro;
+  ASSERT_TRUE(ParseRecordOptions(4, record, &ro, &help).ok());
+  EXPECT_EQ(ro.run.scene, "scenes/x.yaml");
+  EXPECT_EQ(ro.trace_path, "t.vpt");
   const char* two[] = {"run", "a.yaml", "b.yaml"};
   EXPECT_FALSE(ParseRunOptions(3, two, &o, &help).ok());
 
