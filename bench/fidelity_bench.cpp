@@ -7,9 +7,16 @@
 // configuration, both models' frame cycles, their difference and the speed
 // ratio of the medians (CPU time).
 //
-//   fidelity_bench [benchmark flags] [MESH...]
+//   fidelity_bench [benchmark flags] [--lighting-issues-per-vertex=N] [MESH...]
 // MESH defaults to the full Stanford bunny from ../shared/data/meshes, or the
 // bundled data/meshes/stanford_bunny_bun_zipper_res3.ply.xz without it.
+//
+// Lighting-bound frames: until the lighting unit (issue 4) fills
+// BatchWork::lit_vertices and lighting_issues, the first mesh's geforce2
+// frame is also timed with N synthetic lighting issues per vertex (default
+// 8, 0 = none; label ".../geforce2+lit8"), which makes it lighting-bound.
+// Once the recorded frames carry real lighting work (a lit run), the
+// synthetic variant is not added: it never overwrites real lighting work.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -101,6 +108,27 @@ bool Record(const vpsim::Mesh& mesh, const std::string& mesh_name, const char* c
   return true;
 }
 
+// The same frame with `issues_per_vertex` synthetic lighting issues on every
+// transformed vertex, if it has no lighting work of its own.
+bool AddSyntheticLighting(const Recorded& r, uint64_t issues_per_vertex, Recorded* out) {
+  for (const vpsim::FrameWorkItem& item : r.items) {
+    if (item.work.lighting_issues > 0) return false;
+  }
+  *out = r;
+  out->label += "+lit" + std::to_string(issues_per_vertex);
+  for (vpsim::FrameWorkItem& item : out->items) {
+    for (vpsim::BatchWork* w : {&item.work, &item.baseline}) {
+      w->lit_vertices = w->vertices;
+      w->lighting_issues = w->vertices * issues_per_vertex;
+    }
+  }
+  out->approximate_cycles = vpsim::TimeFrameApproximate(out->config, out->items).frame_cycles;
+  const vpsim::CycleTiming t = vpsim::RunCycleModel(out->config, out->items, out->clipped);
+  out->cycle_cycles = t.timing.frame_cycles;
+  out->cycle_bottleneck = t.timing.bottleneck();
+  return true;
+}
+
 void SetCounters(benchmark::State& state, const Recorded& r, uint64_t cycles) {
   state.counters["frame_cycles"] = double(cycles);
   state.counters["ns_per_vertex"] = benchmark::Counter(
@@ -168,11 +196,20 @@ class RatioReporter : public benchmark::ConsoleReporter {
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   std::vector<std::string> meshes;
-  for (int i = 1; i < argc; ++i) meshes.push_back(argv[i]);
+  uint64_t lighting_issues_per_vertex = 8;
+  const std::string lit_flag = "--lighting-issues-per-vertex=";
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg.rfind(lit_flag, 0) == 0) {
+      lighting_issues_per_vertex = std::stoull(arg.substr(lit_flag.size()));
+    } else {
+      meshes.push_back(arg);
+    }
+  }
   if (meshes.empty()) meshes.push_back(vpsim::bench::DefaultBenchMesh());
 
   std::vector<Recorded> recorded;
-  recorded.reserve(meshes.size() * std::size(kConfigs));
+  recorded.reserve(meshes.size() * std::size(kConfigs) + 1);
   for (const std::string& path : meshes) {
     vpsim::Mesh mesh;
     if (vpsim::Status s = vpsim::LoadMesh(path, &mesh); !s.ok()) {
@@ -186,6 +223,11 @@ int main(int argc, char** argv) {
       if (!Record(mesh, name, chip, &r)) return 1;
       recorded.push_back(std::move(r));
     }
+  }
+  Recorded lit;
+  if (lighting_issues_per_vertex > 0 && !recorded.empty() &&
+      AddSyntheticLighting(recorded.front(), lighting_issues_per_vertex, &lit)) {
+    recorded.push_back(std::move(lit));
   }
   for (const Recorded& r : recorded) {
     benchmark::RegisterBenchmark(("BM_Approximate/" + r.label).c_str(), BM_Approximate, &r)

@@ -40,6 +40,11 @@
 //   simd_mac_issues per cycle); clipped vertices pass without cost; result
 //   latency reciprocal + multiply.
 // - Output: output_vertices_per_cycle to triangle setup, which never stalls.
+// - Indexed batches (vertex_fetch = indexed, FrameWorkItem::kIndexedBatch):
+//   no bus transfer and no command decode of their own; they follow their
+//   draw packet through the command processor, and the unpacker re-reads
+//   each missed vertex's packed bits from vertex memory at
+//   unpack_bits_per_cycle. Their first `divided` vertices are divided.
 // - FIFOs of fifo_depth_vertices between fetch, transform, lighting, divide
 //   and output.
 //   A stage reserves its output slot before it starts a vertex, so a slot is

@@ -492,6 +492,7 @@ Status Run(const RunOptions& options, RunResult* result) {
     std::printf("%zu frames, %llu violations, max error %.4f px\n", result->frames.size(),
                 (unsigned long long)result->total_violations(), result->max_error_px());
     double seconds = 0, cycles = 0, worst = 0, sum = 0;
+    std::vector<double> diffs;
     for (const FrameResult& f : result->frames) {
       seconds += f.simulator_seconds;
       cycles += double(f.stats.frame_cycles);
@@ -501,8 +502,10 @@ Status Run(const RunOptions& options, RunResult* result) {
                          double(f.stats.frame_cycles);
         sum += d;
         worst = std::fabs(d) > std::fabs(worst) ? d : worst;
+        diffs.push_back(d);
       }
     }
+    std::sort(diffs.begin(), diffs.end());
     const double frames = double(std::max<size_t>(result->frames.size(), 1));
     std::printf("fidelity %s: mean frame cycles %.0f, simulator %.3f ms per frame (draw to "
                 "swap, arithmetic included)\n",
@@ -510,6 +513,12 @@ Status Run(const RunOptions& options, RunResult* result) {
     if (cycle) {
       std::printf("approximate vs cycle frame cycles: mean %+.3f%%, worst %+.3f%%\n",
                   sum / frames, worst);
+      if (!diffs.empty()) {
+        // The lower median for an even count: a value some frame had.
+        std::printf("approximate vs cycle over %zu frames: min %+.3f%%, median %+.3f%%, "
+                    "max %+.3f%%\n",
+                    diffs.size(), diffs.front(), diffs[(diffs.size() - 1) / 2], diffs.back());
+      }
     }
   }
   return Status::Ok();
