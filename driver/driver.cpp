@@ -312,26 +312,23 @@ bool Driver::CullViewDependent(const DrawCall& call, const BoundingCube& cube,
   } else {
     source.index_count = count;
   }
-  if (!culler_.Cull(*call.octree, source, transform, ranges_, call.culling, &culled_)) {
-    return false;
-  }
-  uint64_t whole = 0, kept = 0;
+  // What the draw costs sent whole: its vertices, and its indices unless
+  // they are resident.
+  uint64_t whole = 0;
   for (const PlannedRange& r : ranges_) whole += VertexBlockBytes(r.bits, r.count);
-  for (const PlannedRange& r : culled_.ranges) kept += VertexBlockBytes(r.bits, r.count);
   if (call.resident == nullptr && call.indices != nullptr) {
     whole += IndexBlockBytes(IndexBits(count - 1), call.index_count);
   }
-  const uint32_t sent = uint32_t(culled_.order.size());
-  if (!culled_.indices.empty()) {
-    kept += IndexBlockBytes(IndexBits(sent - 1), culled_.indices.size());
-  }
-  const uint64_t skipped = count - uint64_t(sent);
-  if (kept >= whole) {
+  const NodeCuller::Outcome outcome =
+      culler_.Cull(*call.octree, source, transform, ranges_, call.culling, whole, &culled_);
+  const CullResult& r = culler_.last_result();
+  stats_.cull_nodes_visited += r.nodes_visited;
+  if (outcome == NodeCuller::Outcome::kNothingDropped) return false;
+  if (outcome == NodeCuller::Outcome::kDeclined) {
     ++stats_.cull_declined_draws;
-    stats_.cull_declined_vertices += skipped;
+    stats_.cull_declined_triangles += r.triangles_frustum + r.triangles_back_face;
     return false;
   }
-  const CullResult& r = culler_.last_result();
   ++stats_.culled_draws;
   stats_.cull_nodes_frustum += r.nodes_frustum;
   stats_.cull_nodes_back_face += r.nodes_back_face;
@@ -340,7 +337,6 @@ bool Driver::CullViewDependent(const DrawCall& call, const BoundingCube& cube,
   stats_.cull_vertices_frustum += culled_.vertices_frustum;
   stats_.cull_vertices_back_face += culled_.vertices_back_face;
   stats_.cull_vertices_unreferenced += culled_.vertices_unreferenced;
-  stats_.cull_nodes_visited += r.nodes_visited;
   return true;
 }
 

@@ -115,8 +115,8 @@ struct DriverStats {
   Counter& cull_declined_draws = group.AddCounter("cull_declined_draws", Unit::kCount,
       "draws sent whole because their per-frame indices would cost more bus "
       "bytes than the culled vertices save");
-  Counter& cull_declined_vertices = group.AddCounter("cull_declined_vertices",
-      Unit::kCount, "vertices the declined draws could have skipped");
+  Counter& cull_declined_triangles = group.AddCounter("cull_declined_triangles",
+      Unit::kCount, "triangles the declined draws could have left out");
   Counter& cull_nodes_frustum = group.AddCounter("cull_nodes_frustum", Unit::kCount,
       "octree nodes skipped: triangle box beyond a clip plane");
   Counter& cull_nodes_back_face = group.AddCounter("cull_nodes_back_face", Unit::kCount,

@@ -5,6 +5,7 @@
 
 #include "chip_model/transform_unit.h"
 #include "core/check.h"
+#include "driver/stream_encoder.h"
 
 namespace vpsim {
 namespace {
@@ -26,6 +27,13 @@ void Cross4(const double a[4], const double b[4], const double c[4], double e[4]
                           c[k[1]], c[k[2]]);
     e[j] = (j % 2 == 0) ? d : -d;
   }
+}
+
+// The fewest bits (1..32) that hold indices 0..largest, as the driver sends them.
+int IndexBits(uint32_t largest) {
+  int bits = 1;
+  while (bits < 32 && (uint64_t{1} << bits) <= largest) ++bits;
+  return bits;
 }
 
 void Row(const double m[16], int r, double out[4]) {
@@ -53,23 +61,13 @@ struct CullWalk {
       result->nodes_back_face += nodes;
       result->triangles_back_face += triangles;
     }
-    const uint32_t* t = mesh.triangles.data() + 3 * size_t(node.triangle_first);
-    for (uint32_t i = node.triangle_first; i < node.triangle_end; ++i, t += 3) {
-      result->dropped_by[t[0]] |= reason;
-      result->dropped_by[t[1]] |= reason;
-      result->dropped_by[t[2]] |= reason;
-    }
+    std::fill(result->verdict.begin() + mesh.leaf_first[index],
+              result->verdict.begin() + mesh.leaf_end[index], reason);
+    result->all_kept = false;
   }
 
   void Keep(const CullingMesh::Node& node) {
     result->triangles_kept += node.triangle_end - node.triangle_first;
-    const uint32_t* t = mesh.triangles.data() + 3 * size_t(node.triangle_first);
-    for (uint32_t i = node.triangle_first; i < node.triangle_end; ++i, t += 3) {
-      result->keep_triangle[mesh.source_triangle[i]] = 1;
-      result->keep_vertex[t[0]] = 1;
-      result->keep_vertex[t[1]] = 1;
-      result->keep_vertex[t[2]] = 1;
-    }
   }
 
   // 1: every point of the box beyond plane k; 2: every point inside; 0: both.
@@ -88,19 +86,27 @@ struct CullWalk {
     return 0;
   }
 
-  // Every triangle of the subtree faces the culled way (see the header).
-  bool AllCulledFaces(const CullingMesh::Node& node) const {
-    if (!node.cone_valid) return false;
-    if (node.has_degenerate && policy.face != CullFaceMode::kBack) return false;
-    double l = 0, u2 = 0, scale = 0;
+  // 1: every triangle of the subtree faces the culled way (see the header);
+  // 2: every one faces the other way, so no descendant needs the test; 0.
+  int FaceSide(const CullingMesh::Node& node) const {
+    if (policy.face == CullFaceMode::kFrontAndBack) return 1;
+    if (!node.cone_valid) return 0;
+    // l: min over the box of -axis . g, h: its max, u: max |g|.
+    double l = 0, h = 0, u2 = 0, scale = 0;
     for (int a = 0; a < 3; ++a) {
       const double g0 = face_sign * (eye[a] - eye[3] * node.lo[a]);
       const double g1 = face_sign * (eye[a] - eye[3] * node.hi[a]);
       l += std::min(-node.axis[a] * g0, -node.axis[a] * g1);
+      h += std::max(-node.axis[a] * g0, -node.axis[a] * g1);
       u2 += std::max(g0 * g0, g1 * g1);
       scale += std::fabs(eye[a]) + std::fabs(eye[3] * node.lo[a]) + std::fabs(eye[3] * node.hi[a]);
     }
-    return l > std::sqrt(u2) * node.sin_half_angle + kCullRelativeMargin * scale;
+    const double spread = std::sqrt(u2) * node.sin_half_angle + kCullRelativeMargin * scale;
+    if (l > spread) {
+      return node.has_degenerate && policy.face != CullFaceMode::kBack ? 0 : 1;
+    }
+    if (-h > spread) return 2;  // axis . g > |g| sin: every normal faces the kept way
+    return 0;
   }
 
   // planes_left: bit k set while plane k may still cut the subtree.
@@ -115,9 +121,9 @@ struct CullWalk {
       if (side == 2) planes_left &= ~(1u << k);
     }
     if (test_faces) {
-      if (policy.face == CullFaceMode::kFrontAndBack || AllCulledFaces(node)) {
-        return Drop(index, kDroppedByBackFace);
-      }
+      const int side = FaceSide(node);
+      if (side == 1) return Drop(index, kDroppedByBackFace);
+      if (side == 2) test_faces = false;
     }
     if (node.subtree_end == index + 1 || (planes_left == 0 && !test_faces)) {
       return Keep(node);
@@ -184,6 +190,74 @@ CullingMesh BuildCullingMesh(const Octree& tree, const float* positions,
       for (int k = 0; k < 3; ++k) mesh.triangles[3 * size_t(slot) + size_t(k)] = p[k];
       mesh.source_triangle[slot] = uint32_t(t);
       mesh.slot_of_source[t] = slot;
+    }
+  }
+  // Leaves in node order, and each node's range of them.
+  mesh.leaf_first.resize(node_count);
+  mesh.leaf_end.resize(node_count);
+  std::vector<uint32_t> leaf_number(node_count, UINT32_MAX);
+  for (size_t i = 0; i < node_count; ++i) {
+    mesh.leaf_first[i] = mesh.leaf_count;
+    if (tree.nodes[i].leaf()) leaf_number[i] = mesh.leaf_count++;
+  }
+  for (size_t i = node_count; i-- > 0;) {
+    uint32_t end = mesh.leaf_first[i] + (tree.nodes[i].leaf() ? 1 : 0);
+    for (int32_t c : tree.nodes[i].children) {
+      if (c >= 0) end = std::max(end, mesh.leaf_end[size_t(c)]);
+    }
+    mesh.leaf_end[i] = end;
+  }
+  mesh.by_source.resize(3 * triangles);
+  mesh.leaf_of_source.resize(triangles);
+  mesh.vertex_leaves_first.assign(vertex_count + 1, 0);
+  for (size_t t = 0; t < triangles; ++t) {
+    const uint32_t slot = mesh.slot_of_source[t];
+    const uint32_t* p = &mesh.triangles[3 * size_t(slot)];
+    mesh.leaf_of_source[t] = leaf_number[leaf_of[std::min({p[0], p[1], p[2]})]];
+    for (int k = 0; k < 3; ++k) {
+      mesh.by_source[3 * t + size_t(k)] = p[k];
+      ++mesh.vertex_leaves_first[p[k] + 1];
+    }
+  }
+  for (size_t p = 0; p < vertex_count; ++p) {
+    mesh.vertex_leaves_first[p + 1] += mesh.vertex_leaves_first[p];
+  }
+  {
+    std::vector<uint32_t> all(3 * triangles);
+    std::vector<uint32_t> cursor(mesh.vertex_leaves_first.begin(),
+                                 mesh.vertex_leaves_first.end() - 1);
+    for (size_t t = 0; t < triangles; ++t) {
+      for (int k = 0; k < 3; ++k) all[cursor[mesh.by_source[3 * t + size_t(k)]]++] = mesh.leaf_of_source[t];
+    }
+    // Sorted and unique per vertex, compacted in place.
+    uint32_t out = 0;
+    for (size_t p = 0; p < vertex_count; ++p) {
+      const uint32_t b = mesh.vertex_leaves_first[p], e = mesh.vertex_leaves_first[p + 1];
+      std::sort(all.begin() + b, all.begin() + e);
+      mesh.vertex_leaves_first[p] = out;
+      for (uint32_t i = b; i < e; ++i) {
+        if (i == b || all[i] != all[i - 1]) all[out++] = all[i];
+      }
+    }
+    mesh.vertex_leaves_first[vertex_count] = out;
+    all.resize(out);
+    mesh.vertex_leaves = std::move(all);
+  }
+  mesh.leaf_node.resize(mesh.leaf_count);
+  mesh.leaf_all_own.assign(mesh.leaf_count, 1);
+  mesh.leaf_closed.assign(mesh.leaf_count, 1);
+  for (size_t i = 0; i < node_count; ++i) {
+    if (leaf_number[i] == UINT32_MAX) continue;
+    const uint32_t l = leaf_number[i];
+    mesh.leaf_node[l] = uint32_t(i);
+    const OctreeNode& node = tree.nodes[i];
+    for (uint32_t p = node.first; p < node.first + node.count; ++p) {
+      bool own = false, foreign = false;
+      for (uint32_t k = mesh.vertex_leaves_first[p]; k < mesh.vertex_leaves_first[p + 1]; ++k) {
+        (mesh.vertex_leaves[k] == l ? own : foreign) = true;
+      }
+      if (!own) mesh.leaf_all_own[l] = 0;
+      if (foreign || !own) mesh.leaf_closed[l] = 0;
     }
   }
   // Per triangle: unit normal from the float positions (differences and
@@ -263,10 +337,9 @@ void ClipErrorBound(const double clip_from_normalized[16], int bits, double erro
 void CullNodes(const CullingMesh& mesh, const Octree& tree,
                const double clip_from_normalized[16], const double clip_error[4],
                const NodeCullingPolicy& policy, CullResult* result) {
-  const size_t vertex_count = tree.order.size();
-  result->keep_triangle.assign(mesh.triangle_count(), 0);
-  result->keep_vertex.assign(vertex_count, 0);
-  result->dropped_by.assign(vertex_count, 0);
+  VPSIM_CHECK(mesh.nodes.size() == tree.nodes.size());
+  result->verdict.assign(mesh.leaf_count, 0);
+  result->all_kept = true;
   result->nodes_frustum = result->nodes_back_face = 0;
   result->triangles_frustum = result->triangles_back_face = 0;
   result->triangles_kept = 0;
@@ -289,6 +362,14 @@ void CullNodes(const CullingMesh& mesh, const Octree& tree,
   const double front_sign = policy.front_is_ccw ? 1.0 : -1.0;
   walk.face_sign = policy.face == CullFaceMode::kFront ? -front_sign : front_sign;
   walk.Visit(0, policy.frustum ? 0x3fu : 0u, policy.back_face);
+  if (result->all_kept) return;
+  result->kept_before.resize(mesh.leaf_count + 1);
+  uint32_t kept = 0;
+  for (uint32_t l = 0; l < mesh.leaf_count; ++l) {
+    result->kept_before[l] = kept;
+    kept += result->verdict[l] == 0 ? 1 : 0;
+  }
+  result->kept_before[mesh.leaf_count] = kept;
 }
 
 double ClipOrientation(const double m[16], const double p0[3], const double p1[3],
@@ -305,11 +386,12 @@ double ClipOrientation(const double m[16], const double p0[3], const double p1[3
   return Det3(c[0][0], c[0][1], c[0][2], c[1][0], c[1][1], c[1][2], c[2][0], c[2][1], c[2][2]);
 }
 
-bool NodeCuller::Cull(const Octree& tree, const CullingSource& source,
-                      const double clip_from_normalized[16],
-                      const std::vector<PlannedRange>& ranges,
-                      const NodeCullingPolicy& policy, CulledDraw* out) {
-  if (!policy.any() || tree.nodes.empty() || ranges.empty()) return false;
+NodeCuller::Outcome NodeCuller::Cull(const Octree& tree, const CullingSource& source,
+                                     const double clip_from_normalized[16],
+                                     const std::vector<PlannedRange>& ranges,
+                                     const NodeCullingPolicy& policy, uint64_t whole_bytes,
+                                     CulledDraw* out) {
+  if (!policy.any() || tree.nodes.empty() || ranges.empty()) return Outcome::kNothingDropped;
   const CullingMesh* mesh = nullptr;
   if (source.indexed && source.buffer_id == 0) {
     scratch_mesh_ = BuildCullingMesh(tree, source.positions, source.stride_floats, *source.cube,
@@ -332,51 +414,110 @@ bool NodeCuller::Cull(const Octree& tree, const CullingSource& source,
   double clip_error[4];
   ClipErrorBound(clip_from_normalized, fewest_bits, clip_error);
   CullNodes(*mesh, tree, clip_from_normalized, clip_error, policy, &result_);
+  if (result_.all_kept) return Outcome::kNothingDropped;
+  const size_t kept_indices = 3 * size_t(result_.triangles_kept);
 
-  // Compact: octree position -> sent position, over the planner's ranges.
-  const size_t vertex_count = tree.order.size();
+  // The lower bound: kept leaves whose every vertex one of their own
+  // triangles uses send all their vertices.
+  {
+    uint64_t surely = 0, bytes = 0;
+    size_t range = 0;
+    uint32_t in_range = 0;
+    for (uint32_t l = 0; l < mesh->leaf_count; ++l) {
+      const OctreeNode& node = tree.nodes[mesh->leaf_node[l]];
+      while (ranges[range].first + ranges[range].count <= node.first) {
+        if (in_range > 0) bytes += VertexBlockBytes(ranges[range].bits, in_range);
+        in_range = 0;
+        ++range;
+      }
+      if (result_.verdict[l] == 0 && mesh->leaf_all_own[l]) {
+        in_range += node.count;
+        surely += node.count;
+      }
+    }
+    if (in_range > 0) bytes += VertexBlockBytes(ranges[range].bits, in_range);
+    if (kept_indices > 0) {
+      bytes += IndexBlockBytes(IndexBits(uint32_t(std::max<uint64_t>(surely, 1) - 1)),
+                               kept_indices);
+    }
+    if (bytes >= whole_bytes) return Outcome::kDeclined;
+  }
+
+  // Compact, leaf by leaf in octree order (every planned range is a union
+  // of whole nodes, so each leaf lies in one).
   out->order.clear();
   out->ranges.clear();
   out->indices.clear();
   out->vertices_frustum = out->vertices_back_face = out->vertices_unreferenced = 0;
-  std::vector<uint32_t>& sent_at = scratch_sent_at_;
-  sent_at.resize(vertex_count);
-  for (const PlannedRange& r : ranges) {
+  out->triangles_kept = result_.triangles_kept;
+  out->order.reserve(tree.order.size());
+  size_t range = 0;
+  for (uint32_t l = 0; l < mesh->leaf_count; ++l) {
+    const OctreeNode& node = tree.nodes[mesh->leaf_node[l]];
+    while (range < ranges.size() && ranges[range].first + ranges[range].count <= node.first) {
+      ++range;
+    }
+    VPSIM_CHECK(range < ranges.size() && ranges[range].first <= node.first &&
+                node.first + node.count <= ranges[range].first + ranges[range].count);
     const uint32_t start = uint32_t(out->order.size());
-    for (uint32_t p = r.first; p < r.first + r.count; ++p) {
-      if (result_.keep_vertex[p]) {
-        sent_at[p] = uint32_t(out->order.size());
-        out->order.push_back(tree.order[p]);
-        continue;
-      }
-      const uint8_t why = result_.dropped_by[p];
-      if (why & kDroppedByFrustum) {
-        ++out->vertices_frustum;
-      } else if (why & kDroppedByBackFace) {
-        ++out->vertices_back_face;
-      } else {
-        ++out->vertices_unreferenced;
+    const uint8_t verdict = result_.verdict[l];
+    if (verdict == 0 && mesh->leaf_all_own[l]) {
+      out->order.insert(out->order.end(), tree.order.begin() + node.first,
+                        tree.order.begin() + node.first + node.count);
+    } else if (verdict != 0 && mesh->leaf_closed[l]) {
+      (verdict == kDroppedByFrustum ? out->vertices_frustum : out->vertices_back_face) +=
+          node.count;
+    } else {
+      for (uint32_t p = node.first; p < node.first + node.count; ++p) {
+        if (result_.KeepsVertex(*mesh, p)) {
+          out->order.push_back(tree.order[p]);
+          continue;
+        }
+        const uint8_t why = result_.VertexReason(*mesh, p);
+        if (why == 0) {
+          ++out->vertices_unreferenced;
+        } else if (why == kDroppedByFrustum) {
+          ++out->vertices_frustum;
+        } else {
+          ++out->vertices_back_face;
+        }
       }
     }
     const uint32_t n = uint32_t(out->order.size()) - start;
     if (n == 0) continue;
-    if (!out->ranges.empty() && out->ranges.back().bits == r.bits) {
+    const int bits = ranges[range].bits;
+    if (!out->ranges.empty() && out->ranges.back().bits == bits) {
       out->ranges.back().count += n;
     } else {
-      out->ranges.push_back({start, n, r.bits});
+      out->ranges.push_back({start, n, bits});
     }
   }
-  if (out->order.size() == vertex_count) return false;
-  // The kept triangles in the draw's order.
-  out->indices.reserve(3 * result_.triangles_kept);
-  for (size_t t = 0; t < mesh->triangle_count(); ++t) {
-    if (!result_.keep_triangle[t]) continue;
-    const uint32_t* tri = &mesh->triangles[3 * size_t(mesh->slot_of_source[t])];
-    out->indices.push_back(sent_at[tri[0]]);
-    out->indices.push_back(sent_at[tri[1]]);
-    out->indices.push_back(sent_at[tri[2]]);
+  uint64_t bytes = 0;
+  for (const PlannedRange& r : out->ranges) bytes += VertexBlockBytes(r.bits, r.count);
+  if (kept_indices > 0) {
+    bytes += IndexBlockBytes(IndexBits(uint32_t(out->order.size() - 1)), kept_indices);
   }
-  return true;
+  if (bytes >= whole_bytes) return Outcome::kDeclined;
+  EmitIndices(*mesh, tree, out);
+  return Outcome::kCulled;
+}
+
+void NodeCuller::EmitIndices(const CullingMesh& mesh, const Octree& tree, CulledDraw* out) {
+  sent_at_.resize(tree.order.size());
+  for (uint32_t i = 0; i < uint32_t(out->order.size()); ++i) {
+    sent_at_[tree.inverse[out->order[i]]] = i;
+  }
+  out->indices.resize(3 * size_t(result_.triangles_kept));
+  uint32_t* next = out->indices.data();
+  const uint32_t* tri = mesh.by_source.data();
+  for (size_t t = 0; t < mesh.triangle_count(); ++t, tri += 3) {
+    if (result_.verdict[mesh.leaf_of_source[t]] != 0) continue;
+    next[0] = sent_at_[tri[0]];
+    next[1] = sent_at_[tri[1]];
+    next[2] = sent_at_[tri[2]];
+    next += 3;
+  }
+  VPSIM_CHECK(next == out->indices.data() + out->indices.size());
 }
 
 }  // namespace vpsim

@@ -88,6 +88,22 @@ struct CullingMesh {
   std::vector<uint32_t> triangles;
   std::vector<uint32_t> source_triangle;
   std::vector<uint32_t> slot_of_source;  // inverse of source_triangle
+  // The same triangles in the draw's order, as octree positions.
+  std::vector<uint32_t> by_source;
+  // Leaves numbered in node order; each node's subtree holds the leaves
+  // [leaf_first, leaf_end) (Node), each triangle belongs to one.
+  uint32_t leaf_count = 0;
+  std::vector<uint32_t> leaf_first, leaf_end;  // per node
+  std::vector<uint32_t> leaf_of_source;        // per source triangle
+  std::vector<uint32_t> leaf_node;             // per leaf, its node
+  // Per leaf, of its own vertices (its node's range of the order): every
+  // one is used by a triangle of this leaf (then a kept leaf sends them
+  // all), and no triangle of another leaf uses any (then a dropped one
+  // skips them all). The per-frame pass handles other leaves per vertex.
+  std::vector<uint8_t> leaf_all_own, leaf_closed;
+  // Per octree position p, the distinct leaves of its triangles, ascending:
+  // vertex_leaves[vertex_leaves_first[p] .. vertex_leaves_first[p + 1]).
+  std::vector<uint32_t> vertex_leaves_first, vertex_leaves;
   size_t triangle_count() const { return source_triangle.size(); }
 };
 
@@ -100,14 +116,42 @@ CullingMesh BuildCullingMesh(const Octree& tree, const float* positions,
 
 // What one frame's walk decided. The vectors keep their storage.
 struct CullResult {
-  std::vector<uint8_t> keep_triangle;  // per source triangle
-  std::vector<uint8_t> keep_vertex;    // per octree position
-  // Bits per octree position of the reasons its dropped triangles had.
-  std::vector<uint8_t> dropped_by;     // 1 frustum, 2 back-face
+  // Per leaf: 0 kept, else the reason its subtree was dropped (the walk
+  // decides per node, so a leaf's triangles share one verdict).
+  std::vector<uint8_t> verdict;
+  // kept_before[l]: kept leaves before leaf l (leaf_count + 1 entries).
+  std::vector<uint32_t> kept_before;
   uint64_t nodes_frustum = 0, nodes_back_face = 0;  // nodes in dropped subtrees
   uint64_t triangles_frustum = 0, triangles_back_face = 0;
   uint64_t triangles_kept = 0;
   uint64_t nodes_visited = 0;
+  bool all_kept = true;
+
+  bool KeepsTriangle(const CullingMesh& mesh, size_t source_triangle) const {
+    return verdict[mesh.leaf_of_source[source_triangle]] == 0;
+  }
+  // Whether the vertex at an octree position is sent: some triangle that
+  // uses it is kept. The range of its leaves answers most vertices (none
+  // kept in it, or the first or last kept); the others look at each leaf.
+  bool KeepsVertex(const CullingMesh& mesh, uint32_t position) const {
+    const uint32_t first = mesh.vertex_leaves_first[position];
+    const uint32_t end = mesh.vertex_leaves_first[position + 1];
+    if (first == end) return false;  // used by no triangle
+    if (all_kept) return true;
+    const uint32_t lo = mesh.vertex_leaves[first], hi = mesh.vertex_leaves[end - 1];
+    if (kept_before[hi + 1] == kept_before[lo]) return false;
+    if (verdict[lo] == 0 || verdict[hi] == 0) return true;
+    for (uint32_t i = first + 1; i + 1 < end; ++i) {
+      if (verdict[mesh.vertex_leaves[i]] == 0) return true;
+    }
+    return false;
+  }
+  // The reason for a skipped vertex: its first leaf's.
+  uint8_t VertexReason(const CullingMesh& mesh, uint32_t position) const {
+    const uint32_t first = mesh.vertex_leaves_first[position];
+    return first == mesh.vertex_leaves_first[position + 1] ? 0
+                                                           : verdict[mesh.vertex_leaves[first]];
+  }
 };
 inline constexpr uint8_t kDroppedByFrustum = 1;
 inline constexpr uint8_t kDroppedByBackFace = 2;
@@ -136,9 +180,10 @@ struct CulledDraw {
   std::vector<uint32_t> order;  // source vertex of each sent vertex
   std::vector<PlannedRange> ranges;
   std::vector<uint32_t> indices;
-  // Skipped vertices by the reasons of their triangles: any frustum-dropped
-  // triangle, else back-face only; unreferenced: used by no triangle at all.
+  // Skipped vertices by the reason the node of their first triangle was
+  // dropped; unreferenced: used by no triangle at all.
   uint64_t vertices_frustum = 0, vertices_back_face = 0, vertices_unreferenced = 0;
+  uint64_t triangles_kept = 0;
 };
 
 // The draw's triangle data, naming what the culling mesh is built from.
@@ -160,11 +205,21 @@ struct CullingSource {
 // Keeps the culling meshes of the draws it has seen and the frame's scratch.
 class NodeCuller {
  public:
-  // Walks the nodes and fills *out. Returns false when nothing was skipped
-  // (*out is then not meaningful).
-  bool Cull(const Octree& tree, const CullingSource& source,
-            const double clip_from_normalized[16], const std::vector<PlannedRange>& ranges,
-            const NodeCullingPolicy& policy, CulledDraw* out);
+  enum class Outcome {
+    kNothingDropped,  // every triangle kept: send the draw as it is
+    kDeclined,        // the culled form would cost whole_bytes or more
+    kCulled,          // *out holds the culled form, indices included
+  };
+  // Walks the nodes; when triangles were dropped, prices the culled form
+  // (kept vertices at their ranges' bits plus the kept triangles' indices,
+  // stream_encoder.h's packet sizes) against whole_bytes, what the draw
+  // costs sent whole, and fills *out only when it is cheaper. A lower bound
+  // of the price (the vertices of kept leaves that are surely sent) is
+  // checked first, so a draw that cannot win is declined without the
+  // per-vertex pass.
+  Outcome Cull(const Octree& tree, const CullingSource& source,
+               const double clip_from_normalized[16], const std::vector<PlannedRange>& ranges,
+               const NodeCullingPolicy& policy, uint64_t whole_bytes, CulledDraw* out);
   const CullResult& last_result() const { return result_; }
 
  private:
@@ -176,7 +231,8 @@ class NodeCuller {
   std::map<std::tuple<uint32_t, uint32_t, size_t, uint64_t>, Kept> meshes_;
   CullingMesh scratch_mesh_;
   CullResult result_;
-  std::vector<uint32_t> scratch_sent_at_;
+  void EmitIndices(const CullingMesh& mesh, const Octree& tree, CulledDraw* out);
+  std::vector<uint32_t> sent_at_;       // octree position -> sent index
 };
 
 }  // namespace vpsim

@@ -139,14 +139,14 @@ void CheckView(const TestMesh& mesh, const Octree& tree, const CullingMesh& cm,
   CullResult r;
   CullNodes(cm, tree, m, no_error, policy, &r);
   const size_t triangles = mesh.indices.size() / 3;
-  ASSERT_EQ(r.keep_triangle.size(), triangles);
+  ASSERT_EQ(r.verdict.size(), size_t(cm.leaf_count));
   std::vector<uint8_t> used(tree.order.size(), 0);
   const double front = policy.front_is_ccw ? 1 : -1;
   for (size_t t = 0; t < triangles; ++t) {
     const uint32_t* v = &mesh.indices[3 * t];
     const float* p[3] = {&mesh.positions[3 * v[0]], &mesh.positions[3 * v[1]],
                          &mesh.positions[3 * v[2]]};
-    if (r.keep_triangle[t]) {
+    if (r.KeepsTriangle(cm, t)) {
       ++checked->kept;
       for (int k = 0; k < 3; ++k) used[tree.inverse[v[k]]] = 1;
       continue;
@@ -167,8 +167,9 @@ void CheckView(const TestMesh& mesh, const Octree& tree, const CullingMesh& cm,
     }
     ++checked->faces;
   }
-  for (size_t p = 0; p < tree.order.size(); ++p) {
-    EXPECT_EQ(r.keep_vertex[p], used[p]) << "position " << p;
+  // A vertex is sent exactly when a kept triangle uses it.
+  for (uint32_t p = 0; p < tree.order.size(); ++p) {
+    EXPECT_EQ(r.KeepsVertex(cm, p), used[p] != 0) << "position " << p;
   }
 }
 
@@ -207,6 +208,7 @@ TEST(NodeCulling, DroppedTrianglesAreOnesGlWouldNotDraw) {
     EXPECT_GT(checked.frustum, 0u) << c.name;
     EXPECT_GT(checked.faces, 0u) << c.name;
     EXPECT_GT(checked.kept, 0u) << c.name;
+
   }
 }
 
@@ -273,21 +275,21 @@ TEST(NodeCulling, NodeStraddlingAPlaneIsKept) {
     CullResult r;
     const double no_error[4] = {0, 0, 0, 0};
     CullNodes(cm, tree, m.m, no_error, policy, &r);
-    EXPECT_EQ(r.keep_triangle[0], 1) << "leaf size " << leaf;
-    for (uint32_t v : {0u, 1u, 2u}) EXPECT_EQ(r.keep_vertex[tree.inverse[v]], 1);
+    EXPECT_TRUE(r.KeepsTriangle(cm, 0)) << "leaf size " << leaf;
+    for (uint32_t v : {0u, 1u, 2u}) EXPECT_TRUE(r.KeepsVertex(cm, tree.inverse[v]));
     if (tree.nodes.size() == 1) {
       // One leaf holds both: it straddles the plane, so both stay.
-      EXPECT_EQ(r.keep_triangle[1], 1) << "leaf size " << leaf;
+      EXPECT_TRUE(r.KeepsTriangle(cm, 1)) << "leaf size " << leaf;
       continue;
     }
-    EXPECT_EQ(r.keep_triangle[1], 0) << "leaf size " << leaf;
-    for (uint32_t v : {3u, 4u, 5u}) EXPECT_EQ(r.keep_vertex[tree.inverse[v]], 0);
+    EXPECT_FALSE(r.KeepsTriangle(cm, 1)) << "leaf size " << leaf;
+    for (uint32_t v : {3u, 4u, 5u}) EXPECT_FALSE(r.KeepsVertex(cm, tree.inverse[v]));
     // The chip's error bound widens the plane: the second triangle is at
     // least x - w = 0.8 / 0.3 - 1 = 1.67 beyond it, kept when the error on
     // x plus that on w is larger.
     const double large_error[4] = {1, 1, 1, 1};
     CullNodes(cm, tree, m.m, large_error, policy, &r);
-    EXPECT_EQ(r.keep_triangle[1], 1) << "leaf size " << leaf;
+    EXPECT_TRUE(r.KeepsTriangle(cm, 1)) << "leaf size " << leaf;
   }
 }
 

@@ -422,7 +422,7 @@ TEST_F(CullingTest, BackViewSkipsBackFacesWhenTheIndicesAreSentAnyway) {
   Compare(projection, LookAt(eye, center_, up), 1024, 1024, setup, &totals);
   EXPECT_EQ(Stat("driver", "cull_declined_draws"), 1);
   EXPECT_EQ(Stat("driver", "culled_draws"), 0);
-  EXPECT_GT(Stat("driver", "cull_declined_vertices"), 0);
+  EXPECT_GT(Stat("driver", "cull_declined_triangles"), 0);
   EXPECT_EQ(Stat("driver", "vertices_sent"), double(mesh_.vertex_count()));
 }
 
