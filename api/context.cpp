@@ -81,6 +81,7 @@ NodeCullingPolicy Context::culling_policy() const {
            : cull_face_mode == VP_FRONT_AND_BACK ? CullFaceMode::kFrontAndBack
                                                  : CullFaceMode::kBack;
   p.front_is_ccw = front_face == VP_CCW;
+  p.even_if_costlier = (node_culling & VP_NODE_CULL_EVEN_IF_COSTLIER) != 0;
   return p;
 }
 

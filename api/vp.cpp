@@ -115,11 +115,13 @@ void SetPrecision(Context* c, const char* call, VPenum pname, double value) {
     return;
   }
   if (pname == VP_NODE_CULLING) {
-    const double all = VP_NODE_CULL_FRUSTUM | VP_NODE_CULL_BACK_FACE;
+    const double all =
+        VP_NODE_CULL_FRUSTUM | VP_NODE_CULL_BACK_FACE | VP_NODE_CULL_EVEN_IF_COSTLIER;
     if (!(value >= 0 && value <= all) || value != std::floor(value)) {
       return Error(c, VP_INVALID_VALUE,
                    std::string(call) + ": VP_NODE_CULLING " + Number(value) +
-                       " (a mask of VP_NODE_CULL_FRUSTUM 0x1 and VP_NODE_CULL_BACK_FACE 0x2)");
+                       " (a mask of VP_NODE_CULL_FRUSTUM 0x1, VP_NODE_CULL_BACK_FACE 0x2 "
+                       "and VP_NODE_CULL_EVEN_IF_COSTLIER 0x4)");
     }
     c->node_culling = VPint(value);
     return;

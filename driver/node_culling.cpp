@@ -440,7 +440,7 @@ NodeCuller::Outcome NodeCuller::Cull(const Octree& tree, const CullingSource& so
       bytes += IndexBlockBytes(IndexBits(uint32_t(std::max<uint64_t>(surely, 1) - 1)),
                                kept_indices);
     }
-    if (bytes >= whole_bytes) return Outcome::kDeclined;
+    if (bytes >= whole_bytes && !policy.even_if_costlier) return Outcome::kDeclined;
   }
 
   // Compact, leaf by leaf in octree order (every planned range is a union
@@ -497,7 +497,7 @@ NodeCuller::Outcome NodeCuller::Cull(const Octree& tree, const CullingSource& so
   if (kept_indices > 0) {
     bytes += IndexBlockBytes(IndexBits(uint32_t(out->order.size() - 1)), kept_indices);
   }
-  if (bytes >= whole_bytes) return Outcome::kDeclined;
+  if (bytes >= whole_bytes && !policy.even_if_costlier) return Outcome::kDeclined;
   EmitIndices(*mesh, tree, out);
   return Outcome::kCulled;
 }

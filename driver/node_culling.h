@@ -64,6 +64,9 @@ struct NodeCullingPolicy {
   bool back_face = false;  // the client enabled face culling (VP_CULL_FACE)
   CullFaceMode face = CullFaceMode::kBack;
   bool front_is_ccw = true;  // vpFrontFace(VP_CCW), GL's default
+  // Skip even when the culled form costs more bus bytes than the whole draw
+  // (for measuring what culling saves in transform work).
+  bool even_if_costlier = false;
   bool any() const { return frustum || back_face; }
 };
 

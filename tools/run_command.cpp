@@ -161,7 +161,12 @@ options:
   --cull C             skip octree nodes GL would not draw (view-dependent
                        mode): none (the default), frustum, backface (also
                        enables VP_CULL_FACE: back faces, CCW front) or all;
-                       the skipped counts are driver.cull_* in frames.json
+                       the skipped counts are driver.cull_* in frames.json;
+                       a draw whose per-frame indices would cost more bus
+                       bytes than culling saves is sent whole (counted in
+                       driver.cull_declined_draws)
+  --cull-even-if-costlier  cull such draws anyway (what culling saves in
+                       transform work, at the cost of bus bytes)
   --quiet              no per-frame lines
   --help               this text
 )";
@@ -179,6 +184,10 @@ Status ParseRunOptions(int argc, const char* const* argv, RunOptions* options,
     }
     if (flag == "--quiet") {
       o.quiet = true;
+      continue;
+    }
+    if (flag == "--cull-even-if-costlier") {
+      o.cull_even_if_costlier = true;
       continue;
     }
     if (i + 1 >= argc) return Status::Error("vpsim run: " + flag + " needs a value");
@@ -292,7 +301,8 @@ Status Run(const RunOptions& options, RunResult* result) {
   const bool cull_frustum = options.cull == "frustum" || options.cull == "all";
   const bool cull_faces = options.cull == "backface" || options.cull == "all";
   vpPrecisioni(VP_NODE_CULLING, (cull_frustum ? VP_NODE_CULL_FRUSTUM : 0) |
-                                    (cull_faces ? VP_NODE_CULL_BACK_FACE : 0));
+                                    (cull_faces ? VP_NODE_CULL_BACK_FACE : 0) |
+                                    (options.cull_even_if_costlier ? VP_NODE_CULL_EVEN_IF_COSTLIER : 0));
   // vpEnable(VP_CULL_FACE) once the API has it; until then the context's
   // own switch (not recorded in traces).
   if (cull_faces) reinterpret_cast<Context*>(context)->SetCullFaceEnabled(true);
@@ -473,6 +483,7 @@ Status Run(const RunOptions& options, RunResult* result) {
     json.Field("tolerance_px", options.tolerance_px);
     json.Field("mode", options.mode);
     json.Field("cull", options.cull);
+    json.Field("cull_even_if_costlier", uint64_t(options.cull_even_if_costlier ? 1 : 0));
     json.Field("fidelity", options.fidelity);
     json.Key("frames");
     json.BeginArray();

@@ -38,6 +38,7 @@ struct RunOptions {
   // Node culling of view-dependent draws: none | frustum | backface | all
   // (backface also enables VP_CULL_FACE, culling back faces, CCW front).
   std::string cull = "none";
+  bool cull_even_if_costlier = false;  // VP_NODE_CULL_EVEN_IF_COSTLIER
 };
 
 struct FrameResult {

@@ -494,9 +494,9 @@ const ErrorCase kInvalidValue[] = {
      [] { vpPrecisioni(VP_VERTEX_BITS, -8); }, VP_INVALID_VALUE, "vpPrecisioni",
      "VP_VERTEX_BITS -8"},
     // Node culling: a mask of the two bits, nothing else.
-    {"Precisioni_NodeCulling4", NonDefaultCulling,
-     [] { vpPrecisioni(VP_NODE_CULLING, 4); }, VP_INVALID_VALUE, "vpPrecisioni",
-     "VP_NODE_CULLING 4"},
+    {"Precisioni_NodeCulling8", NonDefaultCulling,
+     [] { vpPrecisioni(VP_NODE_CULLING, 8); }, VP_INVALID_VALUE, "vpPrecisioni",
+     "VP_NODE_CULLING 8"},
     {"Precisioni_NodeCullingNegative", NonDefaultCulling,
      [] { vpPrecisioni(VP_NODE_CULLING, -1); }, VP_INVALID_VALUE, "vpPrecisioni",
      "VP_NODE_CULLING -1"},

@@ -111,11 +111,15 @@ typedef struct VPcontext VPcontext;
  * (VP_NODE_CULL_FRUSTUM) or, with VP_CULL_FACE enabled, culled faces per
  * vpCullFace / vpFrontFace (VP_NODE_CULL_BACK_FACE). A vertex is skipped only
  * if every triangle that uses it is; every vertex that is output is the same
- * bit for bit as without culling. Default 0 (off). Another value is
- * VP_INVALID_VALUE. */
+ * bit for bit as without culling. A culled draw sends its kept triangles'
+ * indices with the frame; when that costs more bus bytes than sending the
+ * draw whole (resident indices), the draw is sent whole unless
+ * VP_NODE_CULL_EVEN_IF_COSTLIER is set too. Default 0 (off). Another value
+ * is VP_INVALID_VALUE. */
 #define VP_NODE_CULLING 0x10400
 #define VP_NODE_CULL_FRUSTUM 0x1
 #define VP_NODE_CULL_BACK_FACE 0x2
+#define VP_NODE_CULL_EVEN_IF_COSTLIER 0x4
 
 #define VP_MAX_VIEWPORT_DIM 16384
 #define VP_MAX_MODELVIEW_DEPTH 32
