@@ -108,6 +108,35 @@ TEST(RunE2E, ViewDependentHistogramAndBits) {
   }
 }
 
+TEST(RunE2E, CullingACloseUpSendsFewerVerticesWithinTolerance) {
+  RunOptions options;
+  options.frames = 6;
+  options.mode = "view-dependent";
+  options.fov_degrees = 20;
+  options.distance_scale = 0.2;  // most of the bunny beside the view
+  const RunResult whole = RunOrDie(options);
+  options.cull = "all";
+  const RunResult culled = RunOrDie(options);
+  ASSERT_EQ(whole.frames.size(), culled.frames.size());
+  uint64_t sent_whole = 0, sent_culled = 0, bytes_whole = 0, bytes_culled = 0;
+  for (size_t f = 0; f < whole.frames.size(); ++f) {
+    EXPECT_EQ(culled.frames[f].error.over_tolerance, 0u);
+    EXPECT_GT(culled.frames[f].error.compared, 0u);
+    sent_whole += whole.frames[f].stats.vertices;
+    sent_culled += culled.frames[f].stats.vertices;
+    bytes_whole += whole.frames[f].stats.bus_bytes;
+    bytes_culled += culled.frames[f].stats.bus_bytes;
+  }
+  EXPECT_LT(sent_culled, sent_whole);
+  EXPECT_LT(bytes_culled, bytes_whole);
+
+  const char* argv[] = {"run", "--cull", "sideways"};
+  bool help = false;
+  const Status s = ParseRunOptions(3, argv, &options, &help);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("--cull sideways"), std::string::npos) << s.message();
+}
+
 TEST(RunE2E, BadInputsAreErrorsNamingTheInput) {
   RunOptions options;
   options.out_dir = "";
