@@ -44,7 +44,8 @@ std::vector<BenchMeshInfo> Meshes() {
   const std::string shared = VPSIM_SHARED_MESHES;
   return {
       {"bundled_bunny",
-       std::string(VPSIM_SOURCE_DIR) + "/data/meshes/stanford_bunny_bun_zipper_res3.ply.xz"},
+       std::string(VPSIM_SOURCE_DIR) +
+           "/data/meshes/stanford_bunny_bun_zipper_res3.ply.xz"},
       {"full_bunny", shared + "/stanford_bunny_bun_zipper.ply.xz"},
       {"dragon", shared + "/stanford_dragon_vrip_res3.ply.xz"},
       {"blobby_70k", shared + "/dhfr_5dfr_blobby_surface.obj.xz"},
@@ -56,7 +57,8 @@ const vpsim::Mesh* LoadCached(const std::string& path) {
   auto& slot = cache[path];
   if (!slot) {
     auto mesh = std::make_unique<vpsim::Mesh>();
-    if (!std::filesystem::exists(path) || !vpsim::LoadMesh(path, mesh.get()).ok()) {
+    if (!std::filesystem::exists(path) ||
+        !vpsim::LoadMesh(path, mesh.get()).ok()) {
       return nullptr;
     }
     slot = std::move(mesh);
@@ -66,7 +68,8 @@ const vpsim::Mesh* LoadCached(const std::string& path) {
 
 // bench_view.h's view, or the close one: the same frustum shape with the eye
 // at 1.2 r instead of 2 r (near plane 0.1 r).
-void View(const vpsim::Mesh& mesh, bool close, double projection[16], double modelview[16]) {
+void View(const vpsim::Mesh& mesh, bool close, double projection[16],
+          double modelview[16]) {
   vpsim::bench::ViewMatrices(mesh, projection, modelview);
   if (!close) return;
   double lo[3] = {1e30, 1e30, 1e30}, hi[3] = {-1e30, -1e30, -1e30};
@@ -79,7 +82,8 @@ void View(const vpsim::Mesh& mesh, bool close, double projection[16], double mod
   double r = 0;
   for (int a = 0; a < 3; ++a) r += 0.25 * (hi[a] - lo[a]) * (hi[a] - lo[a]);
   r = std::sqrt(r);
-  const double d = 1.2 * r, n = 0.5 * (d - r), f = 100 * n, t = n * std::tan(M_PI / 6);
+  const double d = 1.2 * r, n = 0.5 * (d - r), f = 100 * n,
+               t = n * std::tan(M_PI / 6);
   projection[0] = projection[5] = n / t;
   projection[10] = -(f + n) / (f - n);
   projection[14] = -2 * f * n / (f - n);
@@ -118,7 +122,8 @@ void BM_FloatLoop(benchmark::State& state, std::string path) {
     for (size_t i = 0; i < n; ++i) {
       const float x = v[3 * i], y = v[3 * i + 1], z = v[3 * i + 2];
       for (int row = 0; row < 4; ++row) {
-        out[4 * i + row] = m[row] * x + m[4 + row] * y + m[8 + row] * z + m[12 + row];
+        out[4 * i + row] =
+            m[row] * x + m[4 + row] * y + m[8 + row] * z + m[12 + row];
       }
     }
     benchmark::DoNotOptimize(out.data());
@@ -129,7 +134,8 @@ void BM_FloatLoop(benchmark::State& state, std::string path) {
 
 // A whole view-dependent frame through the API (static buffers, resident
 // indices), node culling off or on (frustum and back faces, VP_CULL_FACE on).
-void BM_Frame(benchmark::State& state, std::string path, bool close, bool cull) {
+void BM_Frame(benchmark::State& state, std::string path, bool close,
+              bool cull) {
   const vpsim::Mesh* mesh = LoadCached(path);
   if (mesh == nullptr) return state.SkipWithError(("no mesh " + path).c_str());
   double p[16], mv[16];
@@ -139,8 +145,8 @@ void BM_Frame(benchmark::State& state, std::string path, bool close, bool cull) 
   VPuint buffers[2];
   vpGenBuffers(2, buffers);
   vpBindBuffer(VP_ARRAY_BUFFER, buffers[0]);
-  vpBufferData(VP_ARRAY_BUFFER, VPsizeiptr(mesh->positions.size() * 4), mesh->positions.data(),
-               VP_STATIC_DRAW);
+  vpBufferData(VP_ARRAY_BUFFER, VPsizeiptr(mesh->positions.size() * 4),
+               mesh->positions.data(), VP_STATIC_DRAW);
   vpBindBuffer(VP_ELEMENT_ARRAY_BUFFER, buffers[1]);
   vpBufferData(VP_ELEMENT_ARRAY_BUFFER, VPsizeiptr(mesh->indices.size() * 4),
                mesh->indices.data(), VP_STATIC_DRAW);
@@ -148,7 +154,8 @@ void BM_Frame(benchmark::State& state, std::string path, bool close, bool cull) 
   vpVertexPointer(3, VP_FLOAT, 0, nullptr);
   vpViewport(0, 0, 1024, 1024);
   vpHint(VP_PRECISION_MODE, VP_VIEW_DEPENDENT);
-  vpPrecisioni(VP_NODE_CULLING, cull ? VP_NODE_CULL_FRUSTUM | VP_NODE_CULL_BACK_FACE : 0);
+  vpPrecisioni(VP_NODE_CULLING,
+               cull ? VP_NODE_CULL_FRUSTUM | VP_NODE_CULL_BACK_FACE : 0);
   reinterpret_cast<vpsim::Context*>(context)->SetCullFaceEnabled(cull);
   vpMatrixMode(VP_PROJECTION);
   vpLoadMatrixd(p);
@@ -156,10 +163,12 @@ void BM_Frame(benchmark::State& state, std::string path, bool close, bool cull) 
   vpLoadMatrixd(mv);
   // One frame outside the timing: the octree and culling mesh are built
   // once per buffer (§4.1), not per frame.
-  vpDrawElements(VP_TRIANGLES, VPsizei(mesh->indices.size()), VP_UNSIGNED_INT, nullptr);
+  vpDrawElements(VP_TRIANGLES, VPsizei(mesh->indices.size()), VP_UNSIGNED_INT,
+                 nullptr);
   vpSwapBuffers();
   for (auto _ : state) {
-    vpDrawElements(VP_TRIANGLES, VPsizei(mesh->indices.size()), VP_UNSIGNED_INT, nullptr);
+    vpDrawElements(VP_TRIANGLES, VPsizei(mesh->indices.size()), VP_UNSIGNED_INT,
+                   nullptr);
     vpSwapBuffers();
   }
   if (vpGetError() != VP_NO_ERROR) state.SkipWithError(vpGetErrorMessage());
@@ -173,13 +182,16 @@ void BM_Frame(benchmark::State& state, std::string path, bool close, bool cull) 
 
 // The planner alone, or the planner and node culling, as the driver runs
 // them for that frame.
-void BM_Planner(benchmark::State& state, std::string path, bool close, bool cull) {
+void BM_Planner(benchmark::State& state, std::string path, bool close,
+                bool cull) {
   const vpsim::Mesh* mesh = LoadCached(path);
   if (mesh == nullptr) return state.SkipWithError(("no mesh " + path).c_str());
   double p[16], mv[16];
   View(*mesh, close, p, mv);
   vpsim::BoundingCube cube;
-  if (!vpsim::ComputeBoundingCube(mesh->positions.data(), 3, mesh->vertex_count(), &cube).ok()) {
+  if (!vpsim::ComputeBoundingCube(mesh->positions.data(), 3,
+                                  mesh->vertex_count(), &cube)
+           .ok()) {
     return state.SkipWithError("bad mesh");
   }
   const vpsim::Octree tree =
@@ -205,21 +217,29 @@ void BM_Planner(benchmark::State& state, std::string path, bool close, bool cull
   // Resident indices: sent whole, the draw costs its vertex blocks.
   auto whole = [&plan] {
     uint64_t bytes = 0;
-    for (const vpsim::PlannedRange& r : plan.ranges) bytes += vpsim::VertexBlockBytes(r.bits, r.count);
+    for (const vpsim::PlannedRange& r : plan.ranges)
+      bytes += vpsim::VertexBlockBytes(r.bits, r.count);
     return bytes;
   };
-  vpsim::NodeCuller::Outcome outcome = vpsim::NodeCuller::Outcome::kNothingDropped;
-  if (cull) culler.Cull(tree, source, m, plan.ranges, policy, whole(), &culled);  // builds the mesh
+  vpsim::NodeCuller::Outcome outcome =
+      vpsim::NodeCuller::Outcome::kNothingDropped;
+  if (cull)
+    culler.Cull(tree, source, m, plan.ranges, policy, whole(),
+                &culled);  // builds the mesh
   for (auto _ : state) {
     vpsim::PlanViewDependent(tree, p, m, viewport, 1.0, &plan);
-    if (cull) outcome = culler.Cull(tree, source, m, plan.ranges, policy, whole(), &culled);
+    if (cull)
+      outcome =
+          culler.Cull(tree, source, m, plan.ranges, policy, whole(), &culled);
     benchmark::DoNotOptimize(plan.ranges.data());
     benchmark::DoNotOptimize(culled.indices.data());
   }
   state.counters["nodes_visited"] = plan.nodes_visited;
   if (cull) {
-    state.counters["culled"] = outcome == vpsim::NodeCuller::Outcome::kCulled ? 1 : 0;
-    state.counters["kept_triangles"] = double(culler.last_result().triangles_kept);
+    state.counters["culled"] =
+        outcome == vpsim::NodeCuller::Outcome::kCulled ? 1 : 0;
+    state.counters["kept_triangles"] =
+        double(culler.last_result().triangles_kept);
   }
   PerVertex(state, mesh->vertex_count());
 }
@@ -230,7 +250,8 @@ class ShareReporter : public benchmark::ConsoleReporter {
   void ReportRuns(const std::vector<Run>& runs) override {
     ConsoleReporter::ReportRuns(runs);
     for (const Run& run : runs) {
-      if (run.run_type == Run::RT_Aggregate && run.aggregate_name != "median") continue;
+      if (run.run_type == Run::RT_Aggregate && run.aggregate_name != "median")
+        continue;
       if (run.error_occurred) continue;
       auto it = run.counters.find("ns_per_vertex");
       if (it == run.counters.end()) continue;
@@ -240,10 +261,11 @@ class ShareReporter : public benchmark::ConsoleReporter {
   }
   void Finalize() override {
     ConsoleReporter::Finalize();
-    std::printf("\nmedian ns per mesh vertex; shares of a whole simulated frame:\n");
-    std::printf("  %-14s %-5s %9s %9s %9s %9s %9s %8s %8s %8s %8s\n", "mesh", "view", "float",
-                "frame", "frame_cul", "planner", "plan+cul", "plan/fr", "p+c/frc", "fr/flt",
-                "frc/flt");
+    std::printf(
+        "\nmedian ns per mesh vertex; shares of a whole simulated frame:\n");
+    std::printf("  %-14s %-5s %9s %9s %9s %9s %9s %8s %8s %8s %8s\n", "mesh",
+                "view", "float", "frame", "frame_cul", "planner", "plan+cul",
+                "plan/fr", "p+c/frc", "fr/flt", "frc/flt");
     for (const BenchMeshInfo& mesh : Meshes()) {
       for (const char* view : {"fill", "close"}) {
         const std::string k = std::string(mesh.name) + "_" + view;
@@ -253,9 +275,12 @@ class ShareReporter : public benchmark::ConsoleReporter {
         const double plan = Get("BM_Planner/" + k + "_nocull");
         const double plan_c = Get("BM_Planner/" + k + "_cull");
         if (flt <= 0 || frame <= 0) continue;
-        std::printf("  %-14s %-5s %9.2f %9.2f %9.2f %9.2f %9.2f %7.1f%% %7.1f%% %7.1fx %7.1fx\n",
-                    mesh.name, view, flt, frame, frame_c, plan, plan_c, 100 * plan / frame,
-                    100 * plan_c / frame_c, frame / flt, frame_c / flt);
+        std::printf(
+            "  %-14s %-5s %9.2f %9.2f %9.2f %9.2f %9.2f %7.1f%% %7.1f%% %7.1fx "
+            "%7.1fx\n",
+            mesh.name, view, flt, frame, frame_c, plan, plan_c,
+            100 * plan / frame, 100 * plan_c / frame_c, frame / flt,
+            frame_c / flt);
       }
     }
   }
@@ -270,17 +295,20 @@ class ShareReporter : public benchmark::ConsoleReporter {
 
 void RegisterAll() {
   for (const BenchMeshInfo& mesh : Meshes()) {
-    benchmark::RegisterBenchmark(("BM_FloatLoop/" + std::string(mesh.name)).c_str(),
-                                 BM_FloatLoop, mesh.path)
+    benchmark::RegisterBenchmark(
+        ("BM_FloatLoop/" + std::string(mesh.name)).c_str(), BM_FloatLoop,
+        mesh.path)
         ->Unit(benchmark::kMicrosecond);
     for (bool close : {false, true}) {
       for (bool cull : {false, true}) {
-        const std::string k = std::string(mesh.name) + (close ? "_close" : "_fill") +
+        const std::string k = std::string(mesh.name) +
+                              (close ? "_close" : "_fill") +
                               (cull ? "_cull" : "_nocull");
-        benchmark::RegisterBenchmark(("BM_Frame/" + k).c_str(), BM_Frame, mesh.path, close, cull)
+        benchmark::RegisterBenchmark(("BM_Frame/" + k).c_str(), BM_Frame,
+                                     mesh.path, close, cull)
             ->Unit(benchmark::kMicrosecond);
-        benchmark::RegisterBenchmark(("BM_Planner/" + k).c_str(), BM_Planner, mesh.path, close,
-                                     cull)
+        benchmark::RegisterBenchmark(("BM_Planner/" + k).c_str(), BM_Planner,
+                                     mesh.path, close, cull)
             ->Unit(benchmark::kMicrosecond);
       }
     }

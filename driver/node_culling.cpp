@@ -10,26 +10,29 @@
 namespace vpsim {
 namespace {
 
-double Det3(double a0, double a1, double a2, double b0, double b1, double b2, double c0,
-            double c1, double c2) {
-  return a0 * (b1 * c2 - b2 * c1) - a1 * (b0 * c2 - b2 * c0) + a2 * (b0 * c1 - b1 * c0);
+double Det3(double a0, double a1, double a2, double b0, double b1, double b2,
+            double c0, double c1, double c2) {
+  return a0 * (b1 * c2 - b2 * c1) - a1 * (b0 * c2 - b2 * c0) +
+         a2 * (b0 * c1 - b1 * c0);
 }
 
 // The generalised cross product of three 4-vectors: e_j = (-1)^j det of the
 // 3x3 left when column j is removed. By Cauchy-Binet, det(R V) for a 3x4 R
 // and 4x3 V is cross4(rows of R) . cross4(columns of V); for columns
 // (p_i, 1), cross4 = (n, -n . p0) with n = (p1 - p0) x (p2 - p0).
-void Cross4(const double a[4], const double b[4], const double c[4], double e[4]) {
+void Cross4(const double a[4], const double b[4], const double c[4],
+            double e[4]) {
   const int keep[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
   for (int j = 0; j < 4; ++j) {
     const int* k = keep[j];
-    const double d = Det3(a[k[0]], a[k[1]], a[k[2]], b[k[0]], b[k[1]], b[k[2]], c[k[0]],
-                          c[k[1]], c[k[2]]);
+    const double d = Det3(a[k[0]], a[k[1]], a[k[2]], b[k[0]], b[k[1]], b[k[2]],
+                          c[k[0]], c[k[1]], c[k[2]]);
     e[j] = (j % 2 == 0) ? d : -d;
   }
 }
 
-// The fewest bits (1..32) that hold indices 0..largest, as the driver sends them.
+// The fewest bits (1..32) that hold indices 0..largest, as the driver sends
+// them.
 int IndexBits(uint32_t largest) {
   int bits = 1;
   while (bits < 32 && (uint64_t{1} << bits) <= largest) ++bits;
@@ -45,10 +48,10 @@ struct CullWalk {
   const double* m;
   const NodeCullingPolicy& policy;
   CullResult* result;
-  double plane[6][4];        // inside: plane . (p, 1) >= 0
-  double plane_margin[6];    // the chip's clip error on that plane function
-  double eye[4];             // E: null vector of the x, y, w rows
-  double face_sign;          // g = face_sign (E_xyz - E_w p); cull if n . g < 0
+  double plane[6][4];      // inside: plane . (p, 1) >= 0
+  double plane_margin[6];  // the chip's clip error on that plane function
+  double eye[4];           // E: null vector of the x, y, w rows
+  double face_sign;        // g = face_sign (E_xyz - E_w p); cull if n . g < 0
 
   void Drop(uint32_t index, uint8_t reason) {
     const CullingMesh::Node& node = mesh.nodes[index];
@@ -99,13 +102,16 @@ struct CullWalk {
       l += std::min(-node.axis[a] * g0, -node.axis[a] * g1);
       h += std::max(-node.axis[a] * g0, -node.axis[a] * g1);
       u2 += std::max(g0 * g0, g1 * g1);
-      scale += std::fabs(eye[a]) + std::fabs(eye[3] * node.lo[a]) + std::fabs(eye[3] * node.hi[a]);
+      scale += std::fabs(eye[a]) + std::fabs(eye[3] * node.lo[a]) +
+               std::fabs(eye[3] * node.hi[a]);
     }
-    const double spread = std::sqrt(u2) * node.sin_half_angle + kCullRelativeMargin * scale;
+    const double spread =
+        std::sqrt(u2) * node.sin_half_angle + kCullRelativeMargin * scale;
     if (l > spread) {
       return node.has_degenerate && policy.face != CullFaceMode::kBack ? 0 : 1;
     }
-    if (-h > spread) return 2;  // axis . g > |g| sin: every normal faces the kept way
+    if (-h > spread)
+      return 2;  // axis . g > |g| sin: every normal faces the kept way
     return 0;
   }
 
@@ -161,11 +167,13 @@ CullingMesh BuildCullingMesh(const Octree& tree, const float* positions,
   for (size_t i = 0; i < node_count; ++i) {
     const OctreeNode& node = tree.nodes[i];
     if (!node.leaf()) continue;
-    for (uint32_t p = node.first; p < node.first + node.count; ++p) leaf_of[p] = uint32_t(i);
+    for (uint32_t p = node.first; p < node.first + node.count; ++p)
+      leaf_of[p] = uint32_t(i);
   }
   const size_t triangles = index_count / 3;
   auto source = [&](size_t t, int k) -> uint32_t {
-    const uint32_t v = indices != nullptr ? indices[3 * t + size_t(k)] : uint32_t(3 * t + size_t(k));
+    const uint32_t v = indices != nullptr ? indices[3 * t + size_t(k)]
+                                          : uint32_t(3 * t + size_t(k));
     VPSIM_CHECK(v < vertex_count);
     return v;
   };
@@ -173,8 +181,9 @@ CullingMesh BuildCullingMesh(const Octree& tree, const float* positions,
   // octree order.
   std::vector<uint32_t> offset(node_count + 1, 0);
   for (size_t t = 0; t < triangles; ++t) {
-    const uint32_t first = std::min({tree.inverse[source(t, 0)], tree.inverse[source(t, 1)],
-                                     tree.inverse[source(t, 2)]});
+    const uint32_t first =
+        std::min({tree.inverse[source(t, 0)], tree.inverse[source(t, 1)],
+                  tree.inverse[source(t, 2)]});
     ++offset[leaf_of[first] + 1];
   }
   for (size_t i = 0; i < node_count; ++i) offset[i + 1] += offset[i];
@@ -184,10 +193,12 @@ CullingMesh BuildCullingMesh(const Octree& tree, const float* positions,
   {
     std::vector<uint32_t> cursor(offset.begin(), offset.end() - 1);
     for (size_t t = 0; t < triangles; ++t) {
-      const uint32_t p[3] = {tree.inverse[source(t, 0)], tree.inverse[source(t, 1)],
+      const uint32_t p[3] = {tree.inverse[source(t, 0)],
+                             tree.inverse[source(t, 1)],
                              tree.inverse[source(t, 2)]};
       const uint32_t slot = cursor[leaf_of[std::min({p[0], p[1], p[2]})]]++;
-      for (int k = 0; k < 3; ++k) mesh.triangles[3 * size_t(slot) + size_t(k)] = p[k];
+      for (int k = 0; k < 3; ++k)
+        mesh.triangles[3 * size_t(slot) + size_t(k)] = p[k];
       mesh.source_triangle[slot] = uint32_t(t);
       mesh.slot_of_source[t] = slot;
     }
@@ -227,12 +238,15 @@ CullingMesh BuildCullingMesh(const Octree& tree, const float* positions,
     std::vector<uint32_t> cursor(mesh.vertex_leaves_first.begin(),
                                  mesh.vertex_leaves_first.end() - 1);
     for (size_t t = 0; t < triangles; ++t) {
-      for (int k = 0; k < 3; ++k) all[cursor[mesh.by_source[3 * t + size_t(k)]]++] = mesh.leaf_of_source[t];
+      for (int k = 0; k < 3; ++k)
+        all[cursor[mesh.by_source[3 * t + size_t(k)]]++] =
+            mesh.leaf_of_source[t];
     }
     // Sorted and unique per vertex, compacted in place.
     uint32_t out = 0;
     for (size_t p = 0; p < vertex_count; ++p) {
-      const uint32_t b = mesh.vertex_leaves_first[p], e = mesh.vertex_leaves_first[p + 1];
+      const uint32_t b = mesh.vertex_leaves_first[p],
+                     e = mesh.vertex_leaves_first[p + 1];
       std::sort(all.begin() + b, all.begin() + e);
       mesh.vertex_leaves_first[p] = out;
       for (uint32_t i = b; i < e; ++i) {
@@ -253,7 +267,8 @@ CullingMesh BuildCullingMesh(const Octree& tree, const float* positions,
     const OctreeNode& node = tree.nodes[i];
     for (uint32_t p = node.first; p < node.first + node.count; ++p) {
       bool own = false, foreign = false;
-      for (uint32_t k = mesh.vertex_leaves_first[p]; k < mesh.vertex_leaves_first[p + 1]; ++k) {
+      for (uint32_t k = mesh.vertex_leaves_first[p];
+           k < mesh.vertex_leaves_first[p + 1]; ++k) {
         (mesh.vertex_leaves[k] == l ? own : foreign) = true;
       }
       if (!own) mesh.leaf_all_own[l] = 0;
@@ -277,13 +292,17 @@ CullingMesh BuildCullingMesh(const Octree& tree, const float* positions,
     const float* q0 = positions + size_t(tree.order[t[0]]) * stride_floats;
     const float* q1 = positions + size_t(tree.order[t[1]]) * stride_floats;
     const float* q2 = positions + size_t(tree.order[t[2]]) * stride_floats;
-    const double d1[3] = {double(q1[0]) - q0[0], double(q1[1]) - q0[1], double(q1[2]) - q0[2]};
-    const double d2[3] = {double(q2[0]) - q0[0], double(q2[1]) - q0[1], double(q2[2]) - q0[2]};
-    const double n[3] = {d1[1] * d2[2] - d1[2] * d2[1], d1[2] * d2[0] - d1[0] * d2[2],
+    const double d1[3] = {double(q1[0]) - q0[0], double(q1[1]) - q0[1],
+                          double(q1[2]) - q0[2]};
+    const double d2[3] = {double(q2[0]) - q0[0], double(q2[1]) - q0[1],
+                          double(q2[2]) - q0[2]};
+    const double n[3] = {d1[1] * d2[2] - d1[2] * d2[1],
+                         d1[2] * d2[0] - d1[0] * d2[2],
                          d1[0] * d2[1] - d1[1] * d2[0]};
     const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
     degenerate[s] = len == 0;
-    for (int a = 0; a < 3; ++a) normal[3 * s + size_t(a)] = len == 0 ? 0 : n[a] / len;
+    for (int a = 0; a < 3; ++a)
+      normal[3 * s + size_t(a)] = len == 0 ? 0 : n[a] / len;
   }
   for (size_t i = 0; i < node_count; ++i) {
     CullingMesh::Node& node = mesh.nodes[i];
@@ -297,7 +316,8 @@ CullingMesh BuildCullingMesh(const Octree& tree, const float* positions,
     size_t with_normal = 0;
     for (uint32_t s = node.triangle_first; s < node.triangle_end; ++s) {
       for (int k = 0; k < 3; ++k) {
-        const double* p = &u[3 * size_t(mesh.triangles[3 * size_t(s) + size_t(k)])];
+        const double* p =
+            &u[3 * size_t(mesh.triangles[3 * size_t(s) + size_t(k)])];
         for (int a = 0; a < 3; ++a) {
           node.lo[a] = std::min(node.lo[a], p[a]);
           node.hi[a] = std::max(node.hi[a], p[a]);
@@ -310,33 +330,39 @@ CullingMesh BuildCullingMesh(const Octree& tree, const float* positions,
       ++with_normal;
       for (int a = 0; a < 3; ++a) sum[a] += normal[3 * size_t(s) + size_t(a)];
     }
-    const double len = std::sqrt(sum[0] * sum[0] + sum[1] * sum[1] + sum[2] * sum[2]);
+    const double len =
+        std::sqrt(sum[0] * sum[0] + sum[1] * sum[1] + sum[2] * sum[2]);
     if (with_normal == 0 || !(len > 1e-6 * double(with_normal))) continue;
     for (int a = 0; a < 3; ++a) node.axis[a] = sum[a] / len;
     double min_cos = 1;
     for (uint32_t s = node.triangle_first; s < node.triangle_end; ++s) {
       if (degenerate[s]) continue;
       const double* n = &normal[3 * size_t(s)];
-      min_cos = std::min(min_cos, n[0] * node.axis[0] + n[1] * node.axis[1] + n[2] * node.axis[2]);
+      min_cos = std::min(min_cos, n[0] * node.axis[0] + n[1] * node.axis[1] +
+                                      n[2] * node.axis[2]);
     }
     // Widened for the rounding of the unit vectors (~1e-16 each).
     min_cos -= kCullRelativeMargin;
-    if (min_cos <= kCullRelativeMargin) continue;  // 90 degrees or more: no cone
-    node.sin_half_angle = std::sqrt(std::max(0.0, 1 - min_cos * min_cos)) + kCullRelativeMargin;
+    if (min_cos <= kCullRelativeMargin)
+      continue;  // 90 degrees or more: no cone
+    node.sin_half_angle =
+        std::sqrt(std::max(0.0, 1 - min_cos * min_cos)) + kCullRelativeMargin;
     node.cone_valid = true;
   }
   return mesh;
 }
 
-void ClipErrorBound(const double clip_from_normalized[16], int bits, double error[4]) {
+void ClipErrorBound(const double clip_from_normalized[16], int bits,
+                    double error[4]) {
   const FixedTransform t = QuantizeTransform(clip_from_normalized, bits);
   const double lsb = kTransformErrorLsb * std::ldexp(1.0, -(bits - 1));
   for (int r = 0; r < 4; ++r) error[r] = std::ldexp(lsb, t.exponent[r]);
 }
 
 void CullNodes(const CullingMesh& mesh, const Octree& tree,
-               const double clip_from_normalized[16], const double clip_error[4],
-               const NodeCullingPolicy& policy, CullResult* result) {
+               const double clip_from_normalized[16],
+               const double clip_error[4], const NodeCullingPolicy& policy,
+               CullResult* result) {
   VPSIM_CHECK(mesh.nodes.size() == tree.nodes.size());
   result->verdict.assign(mesh.leaf_count, 0);
   result->all_kept = true;
@@ -354,13 +380,15 @@ void CullNodes(const CullingMesh& mesh, const Octree& tree,
       walk.plane[2 * a][j] = row[3][j] + row[a][j];      // -w <= x
       walk.plane[2 * a + 1][j] = row[3][j] - row[a][j];  // x <= w
     }
-    walk.plane_margin[2 * a] = walk.plane_margin[2 * a + 1] = clip_error[a] + clip_error[3];
+    walk.plane_margin[2 * a] = walk.plane_margin[2 * a + 1] =
+        clip_error[a] + clip_error[3];
   }
   Cross4(row[0], row[1], row[3], walk.eye);
   // Front faces have det > 0 for CCW (< 0 for CW); culling the back faces
   // drops det * front_sign < 0, culling the front ones det * front_sign > 0.
   const double front_sign = policy.front_is_ccw ? 1.0 : -1.0;
-  walk.face_sign = policy.face == CullFaceMode::kFront ? -front_sign : front_sign;
+  walk.face_sign =
+      policy.face == CullFaceMode::kFront ? -front_sign : front_sign;
   walk.Visit(0, policy.frustum ? 0x3fu : 0u, policy.back_face);
   if (result->all_kept) return;
   result->kept_before.resize(mesh.leaf_count + 1);
@@ -372,45 +400,54 @@ void CullNodes(const CullingMesh& mesh, const Octree& tree,
   result->kept_before[mesh.leaf_count] = kept;
 }
 
-double ClipOrientation(const double m[16], const double p0[3], const double p1[3],
-                       const double p2[3]) {
+double ClipOrientation(const double m[16], const double p0[3],
+                       const double p1[3], const double p2[3]) {
   const double* p[3] = {p0, p1, p2};
   double c[3][3];  // per vertex: x, y, w
   const int rows[3] = {0, 1, 3};
   for (int i = 0; i < 3; ++i) {
     for (int k = 0; k < 3; ++k) {
       const int r = rows[k];
-      c[i][k] = m[r] * p[i][0] + m[4 + r] * p[i][1] + m[8 + r] * p[i][2] + m[12 + r];
+      c[i][k] =
+          m[r] * p[i][0] + m[4 + r] * p[i][1] + m[8 + r] * p[i][2] + m[12 + r];
     }
   }
-  return Det3(c[0][0], c[0][1], c[0][2], c[1][0], c[1][1], c[1][2], c[2][0], c[2][1], c[2][2]);
+  return Det3(c[0][0], c[0][1], c[0][2], c[1][0], c[1][1], c[1][2], c[2][0],
+              c[2][1], c[2][2]);
 }
 
-NodeCuller::Outcome NodeCuller::Cull(const Octree& tree, const CullingSource& source,
+NodeCuller::Outcome NodeCuller::Cull(const Octree& tree,
+                                     const CullingSource& source,
                                      const double clip_from_normalized[16],
                                      const std::vector<PlannedRange>& ranges,
-                                     const NodeCullingPolicy& policy, uint64_t whole_bytes,
-                                     CulledDraw* out) {
-  if (!policy.any() || tree.nodes.empty() || ranges.empty()) return Outcome::kNothingDropped;
+                                     const NodeCullingPolicy& policy,
+                                     uint64_t whole_bytes, CulledDraw* out) {
+  if (!policy.any() || tree.nodes.empty() || ranges.empty())
+    return Outcome::kNothingDropped;
   const CullingMesh* mesh = nullptr;
   if (source.indexed && source.buffer_id == 0) {
-    scratch_mesh_ = BuildCullingMesh(tree, source.positions, source.stride_floats, *source.cube,
-                                     source.indices, source.index_count);
+    scratch_mesh_ =
+        BuildCullingMesh(tree, source.positions, source.stride_floats,
+                         *source.cube, source.indices, source.index_count);
     mesh = &scratch_mesh_;
   } else {
-    const auto key = std::make_tuple(source.buffer_id, source.first_index, source.index_count,
-                                     source.indexed ? 0 : tree.id);
+    const auto key =
+        std::make_tuple(source.buffer_id, source.first_index,
+                        source.index_count, source.indexed ? 0 : tree.id);
     Kept& kept = meshes_[key];
-    if (kept.mesh.nodes.empty() || kept.octree_id != tree.id || kept.version != source.version) {
-      kept.mesh = BuildCullingMesh(tree, source.positions, source.stride_floats, *source.cube,
-                                   source.indexed ? source.indices : nullptr, source.index_count);
+    if (kept.mesh.nodes.empty() || kept.octree_id != tree.id ||
+        kept.version != source.version) {
+      kept.mesh = BuildCullingMesh(
+          tree, source.positions, source.stride_floats, *source.cube,
+          source.indexed ? source.indices : nullptr, source.index_count);
       kept.octree_id = tree.id;
       kept.version = source.version;
     }
     mesh = &kept.mesh;
   }
   int fewest_bits = 32;
-  for (const PlannedRange& r : ranges) fewest_bits = std::min(fewest_bits, r.bits);
+  for (const PlannedRange& r : ranges)
+    fewest_bits = std::min(fewest_bits, r.bits);
   double clip_error[4];
   ClipErrorBound(clip_from_normalized, fewest_bits, clip_error);
   CullNodes(*mesh, tree, clip_from_normalized, clip_error, policy, &result_);
@@ -426,7 +463,8 @@ NodeCuller::Outcome NodeCuller::Cull(const Octree& tree, const CullingSource& so
     for (uint32_t l = 0; l < mesh->leaf_count; ++l) {
       const OctreeNode& node = tree.nodes[mesh->leaf_node[l]];
       while (ranges[range].first + ranges[range].count <= node.first) {
-        if (in_range > 0) bytes += VertexBlockBytes(ranges[range].bits, in_range);
+        if (in_range > 0)
+          bytes += VertexBlockBytes(ranges[range].bits, in_range);
         in_range = 0;
         ++range;
       }
@@ -437,10 +475,11 @@ NodeCuller::Outcome NodeCuller::Cull(const Octree& tree, const CullingSource& so
     }
     if (in_range > 0) bytes += VertexBlockBytes(ranges[range].bits, in_range);
     if (kept_indices > 0) {
-      bytes += IndexBlockBytes(IndexBits(uint32_t(std::max<uint64_t>(surely, 1) - 1)),
-                               kept_indices);
+      bytes += IndexBlockBytes(
+          IndexBits(uint32_t(std::max<uint64_t>(surely, 1) - 1)), kept_indices);
     }
-    if (bytes >= whole_bytes && !policy.even_if_costlier) return Outcome::kDeclined;
+    if (bytes >= whole_bytes && !policy.even_if_costlier)
+      return Outcome::kDeclined;
   }
 
   // Compact, leaf by leaf in octree order (every planned range is a union
@@ -448,25 +487,28 @@ NodeCuller::Outcome NodeCuller::Cull(const Octree& tree, const CullingSource& so
   out->order.clear();
   out->ranges.clear();
   out->indices.clear();
-  out->vertices_frustum = out->vertices_back_face = out->vertices_unreferenced = 0;
+  out->vertices_frustum = out->vertices_back_face = out->vertices_unreferenced =
+      0;
   out->triangles_kept = result_.triangles_kept;
   out->order.reserve(tree.order.size());
   size_t range = 0;
   for (uint32_t l = 0; l < mesh->leaf_count; ++l) {
     const OctreeNode& node = tree.nodes[mesh->leaf_node[l]];
-    while (range < ranges.size() && ranges[range].first + ranges[range].count <= node.first) {
+    while (range < ranges.size() &&
+           ranges[range].first + ranges[range].count <= node.first) {
       ++range;
     }
     VPSIM_CHECK(range < ranges.size() && ranges[range].first <= node.first &&
-                node.first + node.count <= ranges[range].first + ranges[range].count);
+                node.first + node.count <=
+                    ranges[range].first + ranges[range].count);
     const uint32_t start = uint32_t(out->order.size());
     const uint8_t verdict = result_.verdict[l];
     if (verdict == 0 && mesh->leaf_all_own[l]) {
       out->order.insert(out->order.end(), tree.order.begin() + node.first,
                         tree.order.begin() + node.first + node.count);
     } else if (verdict != 0 && mesh->leaf_closed[l]) {
-      (verdict == kDroppedByFrustum ? out->vertices_frustum : out->vertices_back_face) +=
-          node.count;
+      (verdict == kDroppedByFrustum ? out->vertices_frustum
+                                    : out->vertices_back_face) += node.count;
     } else {
       for (uint32_t p = node.first; p < node.first + node.count; ++p) {
         if (result_.KeepsVertex(*mesh, p)) {
@@ -493,16 +535,20 @@ NodeCuller::Outcome NodeCuller::Cull(const Octree& tree, const CullingSource& so
     }
   }
   uint64_t bytes = 0;
-  for (const PlannedRange& r : out->ranges) bytes += VertexBlockBytes(r.bits, r.count);
+  for (const PlannedRange& r : out->ranges)
+    bytes += VertexBlockBytes(r.bits, r.count);
   if (kept_indices > 0) {
-    bytes += IndexBlockBytes(IndexBits(uint32_t(out->order.size() - 1)), kept_indices);
+    bytes += IndexBlockBytes(IndexBits(uint32_t(out->order.size() - 1)),
+                             kept_indices);
   }
-  if (bytes >= whole_bytes && !policy.even_if_costlier) return Outcome::kDeclined;
+  if (bytes >= whole_bytes && !policy.even_if_costlier)
+    return Outcome::kDeclined;
   EmitIndices(*mesh, tree, out);
   return Outcome::kCulled;
 }
 
-void NodeCuller::EmitIndices(const CullingMesh& mesh, const Octree& tree, CulledDraw* out) {
+void NodeCuller::EmitIndices(const CullingMesh& mesh, const Octree& tree,
+                             CulledDraw* out) {
   sent_at_.resize(tree.order.size());
   for (uint32_t i = 0; i < uint32_t(out->order.size()); ++i) {
     sent_at_[tree.inverse[out->order[i]]] = i;

@@ -34,11 +34,18 @@
 // below 1e-14 (a handful of operations on values of one magnitude), and the
 // tests demand a separation of kCullRelativeMargin = 1e-9 of that magnitude.
 //
+// Cost: the triangle lists, boxes and cones are built once (O(T log T));
+// per frame the walk visits nodes only, verdicts are kept per leaf, and the
+// per-vertex pass runs only for draws whose culled form can be cheaper
+// (NodeCuller::Cull); the kept indices are O(kept triangles).
+//
 // Where the model stops: back-face culling is exact with respect to the
-// double-precision geometry, not to the chip's rounded window positions; a
-// triangle so close to edge-on that the chip's sub-tolerance error flips its
-// sign is not covered (the node tests keep such triangles unless a whole
-// node is culled with margin, which is what the e2e tests check).
+// double-precision geometry, not to the chip's rounded window positions. A
+// triangle whose facing the screen tolerance does not decide (its exact
+// doubled window area below 2 tol (|e1| + |e2|) + 4 tol^2 for edges e1, e2:
+// sub-pixel or nearly edge-on) may show the other facing on the chip and be
+// dropped all the same; GL on the exact positions would not draw it. The e2e
+// tests check the facing on the chip's own output for every other triangle.
 #ifndef VPSIM_DRIVER_NODE_CULLING_H_
 #define VPSIM_DRIVER_NODE_CULLING_H_
 
@@ -76,15 +83,15 @@ struct CullingMesh {
   struct Node {
     uint32_t triangle_first = 0;  // [first, end) of `triangles`, whole subtree
     uint32_t triangle_end = 0;
-    uint32_t subtree_end = 0;     // nodes [this, subtree_end) are the subtree
-    double lo[3] = {0, 0, 0};     // box of the subtree triangles' vertices,
-    double hi[3] = {0, 0, 0};     // normalised coordinates
-    double axis[3] = {0, 0, 0};   // normal cone: unit axis and sin of the
-    double sin_half_angle = 1;    // half angle (< 90 degrees when valid)
-    bool cone_valid = false;      // false: no cone, never back-face culled
+    uint32_t subtree_end = 0;    // nodes [this, subtree_end) are the subtree
+    double lo[3] = {0, 0, 0};    // box of the subtree triangles' vertices,
+    double hi[3] = {0, 0, 0};    // normalised coordinates
+    double axis[3] = {0, 0, 0};  // normal cone: unit axis and sin of the
+    double sin_half_angle = 1;   // half angle (< 90 degrees when valid)
+    bool cone_valid = false;     // false: no cone, never back-face culled
     bool has_degenerate = false;
   };
-  std::vector<Node> nodes;           // parallel to Octree::nodes
+  std::vector<Node> nodes;  // parallel to Octree::nodes
   // Three octree positions (Octree::inverse of the source index) per
   // triangle, grouped by leaf in node order; and each one's place in the
   // draw's own triangle order.
@@ -141,7 +148,8 @@ struct CullResult {
     const uint32_t end = mesh.vertex_leaves_first[position + 1];
     if (first == end) return false;  // used by no triangle
     if (all_kept) return true;
-    const uint32_t lo = mesh.vertex_leaves[first], hi = mesh.vertex_leaves[end - 1];
+    const uint32_t lo = mesh.vertex_leaves[first],
+                   hi = mesh.vertex_leaves[end - 1];
     if (kept_before[hi + 1] == kept_before[lo]) return false;
     if (verdict[lo] == 0 || verdict[hi] == 0) return true;
     for (uint32_t i = first + 1; i + 1 < end; ++i) {
@@ -152,8 +160,9 @@ struct CullResult {
   // The reason for a skipped vertex: its first leaf's.
   uint8_t VertexReason(const CullingMesh& mesh, uint32_t position) const {
     const uint32_t first = mesh.vertex_leaves_first[position];
-    return first == mesh.vertex_leaves_first[position + 1] ? 0
-                                                           : verdict[mesh.vertex_leaves[first]];
+    return first == mesh.vertex_leaves_first[position + 1]
+               ? 0
+               : verdict[mesh.vertex_leaves[first]];
   }
 };
 inline constexpr uint8_t kDroppedByFrustum = 1;
@@ -161,19 +170,22 @@ inline constexpr uint8_t kDroppedByBackFace = 2;
 
 // The chip's clip-coordinate error bound per row (x, y, z, w) for vertices
 // of `bits` bits: kTransformErrorLsb LSB scaled by the row's exponent.
-void ClipErrorBound(const double clip_from_normalized[16], int bits, double error[4]);
+void ClipErrorBound(const double clip_from_normalized[16], int bits,
+                    double error[4]);
 
 // The walk. clip_error: ClipErrorBound at the fewest bits any vertex of the
 // draw is sent with (a larger error only keeps more).
 void CullNodes(const CullingMesh& mesh, const Octree& tree,
-               const double clip_from_normalized[16], const double clip_error[4],
-               const NodeCullingPolicy& policy, CullResult* result);
+               const double clip_from_normalized[16],
+               const double clip_error[4], const NodeCullingPolicy& policy,
+               CullResult* result);
 
 // det[x y w] of three clip-space vertices (column-major 4x4 matrix applied
 // to normalised points): > 0 is counter-clockwise in window coordinates when
 // all w > 0. For tests and for the reference of the node test.
-double ClipOrientation(const double clip_from_normalized[16], const double p0[3],
-                       const double p1[3], const double p2[3]);
+double ClipOrientation(const double clip_from_normalized[16],
+                       const double p0[3], const double p1[3],
+                       const double p2[3]);
 
 // A culled draw as it is sent: the kept octree positions in octree order,
 // the planner's ranges restricted to them (same bits), and the kept
@@ -185,7 +197,8 @@ struct CulledDraw {
   std::vector<uint32_t> indices;
   // Skipped vertices by the reason the node of their first triangle was
   // dropped; unreferenced: used by no triangle at all.
-  uint64_t vertices_frustum = 0, vertices_back_face = 0, vertices_unreferenced = 0;
+  uint64_t vertices_frustum = 0, vertices_back_face = 0,
+           vertices_unreferenced = 0;
   uint64_t triangles_kept = 0;
 };
 
@@ -221,8 +234,10 @@ class NodeCuller {
   // checked first, so a draw that cannot win is declined without the
   // per-vertex pass.
   Outcome Cull(const Octree& tree, const CullingSource& source,
-               const double clip_from_normalized[16], const std::vector<PlannedRange>& ranges,
-               const NodeCullingPolicy& policy, uint64_t whole_bytes, CulledDraw* out);
+               const double clip_from_normalized[16],
+               const std::vector<PlannedRange>& ranges,
+               const NodeCullingPolicy& policy, uint64_t whole_bytes,
+               CulledDraw* out);
   const CullResult& last_result() const { return result_; }
 
  private:
@@ -234,8 +249,9 @@ class NodeCuller {
   std::map<std::tuple<uint32_t, uint32_t, size_t, uint64_t>, Kept> meshes_;
   CullingMesh scratch_mesh_;
   CullResult result_;
-  void EmitIndices(const CullingMesh& mesh, const Octree& tree, CulledDraw* out);
-  std::vector<uint32_t> sent_at_;       // octree position -> sent index
+  void EmitIndices(const CullingMesh& mesh, const Octree& tree,
+                   CulledDraw* out);
+  std::vector<uint32_t> sent_at_;  // octree position -> sent index
 };
 
 }  // namespace vpsim

@@ -36,15 +36,19 @@ TestMesh Sphere(double r, int rings, int segments) {
       m.positions.push_back(float(r * std::cos(theta)));
     }
   }
-  auto at = [&](int i, int j) { return uint32_t(i * segments + (j % segments)); };
+  auto at = [&](int i, int j) {
+    return uint32_t(i * segments + (j % segments));
+  };
   for (int i = 0; i < rings; ++i) {
     for (int j = 0; j < segments; ++j) {
       // Outward: theta grows downward from +z, phi counter-clockwise about z.
       if (i > 0) {
-        for (uint32_t v : {at(i, j), at(i + 1, j), at(i, j + 1)}) m.indices.push_back(v);
+        for (uint32_t v : {at(i, j), at(i + 1, j), at(i, j + 1)})
+          m.indices.push_back(v);
       }
       if (i + 1 < rings) {
-        for (uint32_t v : {at(i, j + 1), at(i + 1, j), at(i + 1, j + 1)}) m.indices.push_back(v);
+        for (uint32_t v : {at(i, j + 1), at(i + 1, j), at(i + 1, j + 1)})
+          m.indices.push_back(v);
       }
     }
   }
@@ -58,7 +62,8 @@ TestMesh Soup(std::mt19937_64& rng, int triangles) {
   for (int t = 0; t < triangles; ++t) {
     const double c[3] = {box(rng), box(rng), box(rng)};
     for (int k = 0; k < 3; ++k) {
-      for (int a = 0; a < 3; ++a) m.positions.push_back(float(c[a] + small(rng)));
+      for (int a = 0; a < 3; ++a)
+        m.positions.push_back(float(c[a] + small(rng)));
       m.indices.push_back(uint32_t(3 * t + k));
     }
   }
@@ -95,14 +100,18 @@ Mat RandomView(std::mt19937_64& rng) {
     look.m[4 * c + 2] = -f[c];
   }
   for (int r = 0; r < 3; ++r) {
-    look.m[12 + r] = -(look.m[r] * eye[0] + look.m[4 + r] * eye[1] + look.m[8 + r] * eye[2]);
+    look.m[12 + r] =
+        -(look.m[r] * eye[0] + look.m[4 + r] * eye[1] + look.m[8 + r] * eye[2]);
   }
   const double near_plane = std::max(1e-3, distance * 0.05 * unit(rng));
-  const double far_plane = near_plane * std::exp(unit(rng) * std::log(1e4)) + near_plane;
+  const double far_plane =
+      near_plane * std::exp(unit(rng) * std::log(1e4)) + near_plane;
   const double top = near_plane * std::tan((10 + 100 * unit(rng)) * M_PI / 360);
   const double right = top * (0.5 + unit(rng));
   const double shift = sym(rng) * right;
-  return Frustum(-right + shift, right + shift, -top, top, near_plane, far_plane) * look;
+  return Frustum(-right + shift, right + shift, -top, top, near_plane,
+                 far_plane) *
+         look;
 }
 
 void Clip(const double m[16], const float* p, double c[4]) {
@@ -112,7 +121,8 @@ void Clip(const double m[16], const float* p, double c[4]) {
 }
 
 // GL's frustum rule, exactly: all three vertices beyond the same plane.
-bool BeyondOnePlane(const double m[16], const float* p0, const float* p1, const float* p2) {
+bool BeyondOnePlane(const double m[16], const float* p0, const float* p1,
+                    const float* p2) {
   double c[3][4];
   Clip(m, p0, c[0]);
   Clip(m, p1, c[1]);
@@ -134,7 +144,8 @@ struct Checked {
 
 // The property of the header, for one view.
 void CheckView(const TestMesh& mesh, const Octree& tree, const CullingMesh& cm,
-               const double m[16], const NodeCullingPolicy& policy, Checked* checked) {
+               const double m[16], const NodeCullingPolicy& policy,
+               Checked* checked) {
   const double no_error[4] = {0, 0, 0, 0};
   CullResult r;
   CullNodes(cm, tree, m, no_error, policy, &r);
@@ -155,7 +166,8 @@ void CheckView(const TestMesh& mesh, const Octree& tree, const CullingMesh& cm,
       ++checked->frustum;
       continue;
     }
-    ASSERT_TRUE(policy.back_face) << "triangle " << t << " dropped but inside the frustum";
+    ASSERT_TRUE(policy.back_face)
+        << "triangle " << t << " dropped but inside the frustum";
     const double q[3][3] = {{p[0][0], p[0][1], p[0][2]},
                             {p[1][0], p[1][1], p[1][2]},
                             {p[2][0], p[2][1], p[2][2]}};
@@ -189,8 +201,9 @@ TEST(NodeCulling, DroppedTrianglesAreOnesGlWouldNotDraw) {
   for (const MeshCase& c : meshes) {
     const size_t n = c.mesh.positions.size() / 3;
     const Octree tree = BuildOctree(c.mesh.positions.data(), 3, n, cube, 16);
-    const CullingMesh cm = BuildCullingMesh(tree, c.mesh.positions.data(), 3, cube,
-                                            c.mesh.indices.data(), c.mesh.indices.size());
+    const CullingMesh cm =
+        BuildCullingMesh(tree, c.mesh.positions.data(), 3, cube,
+                         c.mesh.indices.data(), c.mesh.indices.size());
     Checked checked;
     for (int view = 0; view < 300; ++view) {
       const Mat m = RandomView(rng);
@@ -208,16 +221,17 @@ TEST(NodeCulling, DroppedTrianglesAreOnesGlWouldNotDraw) {
     EXPECT_GT(checked.frustum, 0u) << c.name;
     EXPECT_GT(checked.faces, 0u) << c.name;
     EXPECT_GT(checked.kept, 0u) << c.name;
-
   }
 }
 
 TEST(NodeCulling, SphereFromOutsideDropsAboutTheBackHalf) {
   const TestMesh mesh = Sphere(0.9, 40, 60);
   const BoundingCube cube{{0, 0, 0}, 1.0};
-  const Octree tree = BuildOctree(mesh.positions.data(), 3, mesh.positions.size() / 3, cube, 16);
+  const Octree tree = BuildOctree(mesh.positions.data(), 3,
+                                  mesh.positions.size() / 3, cube, 16);
   const CullingMesh cm =
-      BuildCullingMesh(tree, mesh.positions.data(), 3, cube, mesh.indices.data(), mesh.indices.size());
+      BuildCullingMesh(tree, mesh.positions.data(), 3, cube,
+                       mesh.indices.data(), mesh.indices.size());
   // Eye on +x at distance 4 looking at the origin: z up.
   Mat look;
   const double rows[3][3] = {{0, 1, 0}, {0, 0, 1}, {1, 0, 0}};  // s, u, -f
@@ -231,7 +245,8 @@ TEST(NodeCulling, SphereFromOutsideDropsAboutTheBackHalf) {
   CullResult r;
   const double no_error[4] = {0, 0, 0, 0};
   CullNodes(cm, tree, m.m, no_error, policy, &r);
-  const double dropped = double(r.triangles_back_face) / double(cm.triangle_count());
+  const double dropped =
+      double(r.triangles_back_face) / double(cm.triangle_count());
   // From distance d a sphere of radius r shows the cap cos(a) = r / d, the
   // fraction (1 - r / d) / 2 = 0.3875 of its area: 0.6125 faces away. The
   // node cones give up some near the silhouette, and the UV sphere's
@@ -251,20 +266,23 @@ TEST(NodeCulling, SphereFromOutsideDropsAboutTheBackHalf) {
   policy.face = CullFaceMode::kFront;
   CullNodes(cm, tree, m.m, no_error, policy, &r);
   EXPECT_GT(double(r.triangles_back_face) / double(cm.triangle_count()), 0.2);
-  EXPECT_LT(double(r.triangles_back_face) / double(cm.triangle_count()), 0.3875 + 0.03);
+  EXPECT_LT(double(r.triangles_back_face) / double(cm.triangle_count()),
+            0.3875 + 0.03);
   CheckView(mesh, tree, cm, m.m, policy, &checked);
 }
 
 TEST(NodeCulling, NodeStraddlingAPlaneIsKept) {
   // One triangle from inside the view to far beyond its right plane, and
   // one wholly beyond it: only the second may go, whatever the tree.
-  const float positions[] = {0, 0, -0.5f, 0.9f, 0, -0.5f, 0.9f, 0.1f, -0.5f,
-                             0.8f, 0.5f, -0.5f, 0.9f, 0.5f, -0.5f, 0.9f, 0.6f, -0.5f};
+  const float positions[] = {0,    0,    -0.5f, 0.9f, 0,    -0.5f,
+                             0.9f, 0.1f, -0.5f, 0.8f, 0.5f, -0.5f,
+                             0.9f, 0.5f, -0.5f, 0.9f, 0.6f, -0.5f};
   const uint32_t indices[] = {0, 1, 2, 3, 4, 5};
   const BoundingCube cube{{0, 0, 0}, 1.0};
   for (uint32_t leaf : {1u, 2u, 6u}) {
     const Octree tree = BuildOctree(positions, 3, 6, cube, leaf);
-    const CullingMesh cm = BuildCullingMesh(tree, positions, 3, cube, indices, 6);
+    const CullingMesh cm =
+        BuildCullingMesh(tree, positions, 3, cube, indices, 6);
     // Orthographic-like: x in [-0.3, 0.3] is inside (w = 1).
     Mat m;
     m.m[0] = 1 / 0.3;
@@ -276,14 +294,16 @@ TEST(NodeCulling, NodeStraddlingAPlaneIsKept) {
     const double no_error[4] = {0, 0, 0, 0};
     CullNodes(cm, tree, m.m, no_error, policy, &r);
     EXPECT_TRUE(r.KeepsTriangle(cm, 0)) << "leaf size " << leaf;
-    for (uint32_t v : {0u, 1u, 2u}) EXPECT_TRUE(r.KeepsVertex(cm, tree.inverse[v]));
+    for (uint32_t v : {0u, 1u, 2u})
+      EXPECT_TRUE(r.KeepsVertex(cm, tree.inverse[v]));
     if (tree.nodes.size() == 1) {
       // One leaf holds both: it straddles the plane, so both stay.
       EXPECT_TRUE(r.KeepsTriangle(cm, 1)) << "leaf size " << leaf;
       continue;
     }
     EXPECT_FALSE(r.KeepsTriangle(cm, 1)) << "leaf size " << leaf;
-    for (uint32_t v : {3u, 4u, 5u}) EXPECT_FALSE(r.KeepsVertex(cm, tree.inverse[v]));
+    for (uint32_t v : {3u, 4u, 5u})
+      EXPECT_FALSE(r.KeepsVertex(cm, tree.inverse[v]));
     // The chip's error bound widens the plane: the second triangle is at
     // least x - w = 0.8 / 0.3 - 1 = 1.67 beyond it, kept when the error on
     // x plus that on w is larger.
@@ -302,7 +322,8 @@ TEST(NodeCulling, DegenerateTrianglesFollowGlForEachFace) {
   const Octree tree = BuildOctree(positions, 3, 3, cube, 4);
   const CullingMesh cm = BuildCullingMesh(tree, positions, 3, cube, indices, 3);
   ASSERT_TRUE(cm.nodes[0].has_degenerate);
-  const Mat m = Frustum(-1, 1, -1, 1, 1, 10) * testing_matrices::Translate(0, 0, -3);
+  const Mat m =
+      Frustum(-1, 1, -1, 1, 1, 10) * testing_matrices::Translate(0, 0, -3);
   const double no_error[4] = {0, 0, 0, 0};
   NodeCullingPolicy policy;
   policy.back_face = true;
@@ -315,7 +336,8 @@ TEST(NodeCulling, DegenerateTrianglesFollowGlForEachFace) {
 }
 
 TEST(NodeCulling, ClipErrorBoundIsThreeLsbPerRow) {
-  const Mat m = Frustum(-1, 1, -1, 1, 1, 10) * testing_matrices::Translate(0, 0, -3);
+  const Mat m =
+      Frustum(-1, 1, -1, 1, 1, 10) * testing_matrices::Translate(0, 0, -3);
   double e10[4], e20[4];
   ClipErrorBound(m.m, 10, e10);
   ClipErrorBound(m.m, 20, e20);

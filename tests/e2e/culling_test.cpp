@@ -90,7 +90,8 @@ double Stat(const char* group, const char* name) {
   for (VPuint i = 0; i < n; ++i) {
     VPstatinfo info;
     vpGetStat(i, &info);
-    if (std::strcmp(info.group, group) == 0 && std::strcmp(info.name, name) == 0) {
+    if (std::strcmp(info.group, group) == 0 &&
+        std::strcmp(info.name, name) == 0) {
       return info.value;
     }
   }
@@ -101,7 +102,7 @@ double Stat(const char* group, const char* name) {
 struct Frame {
   std::vector<VPoutputvertex> out;
   std::map<uint32_t, size_t> by_source;  // source vertex -> output index
-  std::multiset<Tri> triangles;           // source ids, canonical
+  std::multiset<Tri> triangles;          // source ids, canonical
 };
 
 // The chip's triangles of the last frame, as source vertex ids.
@@ -127,7 +128,8 @@ Frame ReadFrame(VPcontext* context) {
     }
     for (uint32_t t = 0; t + 3 <= d.index_count; t += 3) {
       Tri tri;
-      for (int k = 0; k < 3; ++k) tri[k] = f.out[size_t(int64_t(idx[t + k]) + offset)].vertex;
+      for (int k = 0; k < 3; ++k)
+        tri[k] = f.out[size_t(int64_t(idx[t + k]) + offset)].vertex;
       f.triangles.insert(Canonical(tri));
     }
   }
@@ -154,8 +156,8 @@ class CullingTest : public testing::Test {
     vpGenBuffers(2, buffers);
     element_ = buffers[1];
     vpBindBuffer(VP_ARRAY_BUFFER, buffers[0]);
-    vpBufferData(VP_ARRAY_BUFFER, VPsizeiptr(mesh_.positions.size() * 4), mesh_.positions.data(),
-                 VP_STATIC_DRAW);
+    vpBufferData(VP_ARRAY_BUFFER, VPsizeiptr(mesh_.positions.size() * 4),
+                 mesh_.positions.data(), VP_STATIC_DRAW);
     vpBindBuffer(VP_ELEMENT_ARRAY_BUFFER, element_);
     vpBufferData(VP_ELEMENT_ARRAY_BUFFER, VPsizeiptr(mesh_.indices.size() * 4),
                  mesh_.indices.data(), VP_STATIC_DRAW);
@@ -181,7 +183,8 @@ class CullingTest : public testing::Test {
     vpCullFace(setup.face);
     vpFrontFace(setup.front);
     vpPrecisioni(VP_NODE_CULLING, cull ? setup.mask : 0);
-    reinterpret_cast<Context*>(context_)->SetCullFaceEnabled(setup.face_culling);
+    reinterpret_cast<Context*>(context_)->SetCullFaceEnabled(
+        setup.face_culling);
     vpBindBuffer(VP_ELEMENT_ARRAY_BUFFER, setup.resident ? element_ : 0);
     vpDrawElements(VP_TRIANGLES, VPsizei(mesh_.indices.size()), VP_UNSIGNED_INT,
                    setup.resident ? nullptr : mesh_.indices.data());
@@ -209,10 +212,14 @@ class CullingTest : public testing::Test {
     // Every vertex still sent: the same output, bit for bit.
     for (const VPoutputvertex& v : on.out) {
       const VPoutputvertex& w = off.out[off.by_source.at(v.vertex)];
-      ASSERT_EQ(std::memcmp(&v.x, &w.x, sizeof v.x), 0) << "vertex " << v.vertex;
-      ASSERT_EQ(std::memcmp(&v.y, &w.y, sizeof v.y), 0) << "vertex " << v.vertex;
-      ASSERT_EQ(std::memcmp(&v.z, &w.z, sizeof v.z), 0) << "vertex " << v.vertex;
-      ASSERT_EQ(std::memcmp(&v.w, &w.w, sizeof v.w), 0) << "vertex " << v.vertex;
+      ASSERT_EQ(std::memcmp(&v.x, &w.x, sizeof v.x), 0)
+          << "vertex " << v.vertex;
+      ASSERT_EQ(std::memcmp(&v.y, &w.y, sizeof v.y), 0)
+          << "vertex " << v.vertex;
+      ASSERT_EQ(std::memcmp(&v.z, &w.z, sizeof v.z), 0)
+          << "vertex " << v.vertex;
+      ASSERT_EQ(std::memcmp(&v.w, &w.w, sizeof v.w), 0)
+          << "vertex " << v.vertex;
       ASSERT_EQ(v.clipped, w.clipped);
       ASSERT_EQ(v.bits, w.bits);
     }
@@ -227,7 +234,8 @@ class CullingTest : public testing::Test {
       for (int k = 0; k < 3; ++k) {
         const float* p = &mesh_.positions[3 * size_t(t[k])];
         for (int r = 0; r < 4; ++r) {
-          c[k][r] = clip_from_object[r] * p[0] + clip_from_object[4 + r] * p[1] +
+          c[k][r] = clip_from_object[r] * p[0] +
+                    clip_from_object[4 + r] * p[1] +
                     clip_from_object[8 + r] * p[2] + clip_from_object[12 + r];
         }
       }
@@ -245,8 +253,10 @@ class CullingTest : public testing::Test {
         continue;
       }
       ASSERT_TRUE(setup.face_culling && (setup.mask & VP_NODE_CULL_BACK_FACE))
-          << "triangle " << t[0] << " " << t[1] << " " << t[2] << " dropped inside the frustum";
-      // det[x y w] of the clip coordinates: twice the window area times w0 w1 w2.
+          << "triangle " << t[0] << " " << t[1] << " " << t[2]
+          << " dropped inside the frustum";
+      // det[x y w] of the clip coordinates: twice the window area times w0 w1
+      // w2.
       const double det = c[0][0] * (c[1][1] * c[2][3] - c[1][3] * c[2][1]) -
                          c[0][1] * (c[1][0] * c[2][3] - c[1][3] * c[2][0]) +
                          c[0][3] * (c[1][0] * c[2][1] - c[1][1] * c[2][0]);
@@ -277,7 +287,8 @@ class CullingTest : public testing::Test {
       const double exact_area = e1[0] * e2[1] - e1[1] * e2[0];
       const double tol = 1.0;  // VP_SCREEN_TOLERANCE's default
       if (std::fabs(exact_area) <=
-          2 * tol * (std::hypot(e1[0], e1[1]) + std::hypot(e2[0], e2[1])) + 4 * tol * tol) {
+          2 * tol * (std::hypot(e1[0], e1[1]) + std::hypot(e2[0], e2[1])) +
+              4 * tol * tol) {
         continue;
       }
       const double area = (v[1]->x - v[0]->x) * (v[2]->y - v[0]->y) -
@@ -305,7 +316,9 @@ struct MeshParam {
   std::string path;
 };
 
-std::string MeshName(const testing::TestParamInfo<MeshParam>& info) { return info.param.name; }
+std::string MeshName(const testing::TestParamInfo<MeshParam>& info) {
+  return info.param.name;
+}
 
 class CullingRandomViews : public CullingTest,
                            public testing::WithParamInterface<MeshParam> {};
@@ -320,21 +333,28 @@ TEST_P(CullingRandomViews, SameSurvivorsWithAndWithoutCulling) {
   for (int view = 0; view < kViews; ++view) {
     // From inside the bounding box (0.2 r) to far (50 r), any direction,
     // looking near the centre; off-centre frusta and wide to narrow fields.
-    const double distance = radius_ * std::exp(std::log(0.2) + unit(rng) * std::log(250.0));
-    const double theta = std::acos(2 * unit(rng) - 1), phi = 2 * M_PI * unit(rng);
-    const double eye[3] = {center_[0] + distance * std::sin(theta) * std::cos(phi),
-                           center_[1] + distance * std::sin(theta) * std::sin(phi),
-                           center_[2] + distance * std::cos(theta)};
+    const double distance =
+        radius_ * std::exp(std::log(0.2) + unit(rng) * std::log(250.0));
+    const double theta = std::acos(2 * unit(rng) - 1),
+                 phi = 2 * M_PI * unit(rng);
+    const double eye[3] = {
+        center_[0] + distance * std::sin(theta) * std::cos(phi),
+        center_[1] + distance * std::sin(theta) * std::sin(phi),
+        center_[2] + distance * std::cos(theta)};
     double target[3];
-    for (int a = 0; a < 3; ++a) target[a] = center_[a] + radius_ * (unit(rng) - 0.5);
+    for (int a = 0; a < 3; ++a)
+      target[a] = center_[a] + radius_ * (unit(rng) - 0.5);
     const double up[3] = {0, 1, 0.1};
-    const double near_plane = std::max(distance * 1e-3, (distance - radius_) * unit(rng));
-    const double far_plane = near_plane * (std::exp(unit(rng) * std::log(1e4)) + 1.01);
-    const double top = near_plane * std::tan((10 + 100 * unit(rng)) * M_PI / 360);
+    const double near_plane =
+        std::max(distance * 1e-3, (distance - radius_) * unit(rng));
+    const double far_plane =
+        near_plane * (std::exp(unit(rng) * std::log(1e4)) + 1.01);
+    const double top =
+        near_plane * std::tan((10 + 100 * unit(rng)) * M_PI / 360);
     const double right = top * (0.6 + unit(rng));
     const double shift = (2 * unit(rng) - 1) * right;
-    const M4 projection = FrustumMatrix(-right + shift, right + shift, -top, top, near_plane,
-                                        far_plane);
+    const M4 projection = FrustumMatrix(-right + shift, right + shift, -top,
+                                        top, near_plane, far_plane);
     CullSetup setup;
     setup.mask = VPint(1 + view % 3);  // frustum, back-face, both
     setup.face = view % 11 == 7 ? faces[2] : faces[(view / 3) % 2];
@@ -344,20 +364,26 @@ TEST_P(CullingRandomViews, SameSurvivorsWithAndWithoutCulling) {
     Compare(projection, LookAt(eye, target, up), 1024, 768, setup, &totals);
     if (HasFatalFailure()) FAIL() << "view " << view;
   }
-  std::printf("%s: %llu views, %llu culled draws, %llu declined, %llu vertices skipped, "
-              "%llu triangles dropped by frustum, %llu by face (%llu checked on the chip)\n",
-              GetParam().name.c_str(), (unsigned long long)totals.views,
-              (unsigned long long)totals.culled_draws, (unsigned long long)totals.declined,
-              (unsigned long long)totals.skipped_vertices,
-              (unsigned long long)totals.dropped_frustum,
-              (unsigned long long)totals.dropped_faces, (unsigned long long)totals.chip_checked);
+  std::printf(
+      "%s: %llu views, %llu culled draws, %llu declined, %llu vertices "
+      "skipped, "
+      "%llu triangles dropped by frustum, %llu by face (%llu checked on the "
+      "chip)\n",
+      GetParam().name.c_str(), (unsigned long long)totals.views,
+      (unsigned long long)totals.culled_draws,
+      (unsigned long long)totals.declined,
+      (unsigned long long)totals.skipped_vertices,
+      (unsigned long long)totals.dropped_frustum,
+      (unsigned long long)totals.dropped_faces,
+      (unsigned long long)totals.chip_checked);
   EXPECT_GT(totals.culled_draws, 0u);
   EXPECT_GT(totals.dropped_frustum, 0u);
   EXPECT_GT(totals.dropped_faces, 0u);
 }
 
 const std::string kBundled =
-    std::string(VPSIM_SOURCE_DIR) + "/data/meshes/stanford_bunny_bun_zipper_res3.ply.xz";
+    std::string(VPSIM_SOURCE_DIR) +
+    "/data/meshes/stanford_bunny_bun_zipper_res3.ply.xz";
 const std::string kShared = VPSIM_SHARED_MESHES;
 
 INSTANTIATE_TEST_SUITE_P(
@@ -375,18 +401,21 @@ TEST_F(CullingTest, InsideTheBunnysBoxLookingOutSkipsMostNodes) {
   double target[3] = {center_[0] + 1, center_[1], center_[2]};
   const double up[3] = {0, 1, 0};
   const double n = radius_ * 0.01;
-  const M4 projection = FrustumMatrix(-n * 0.577, n * 0.577, -n * 0.577, n * 0.577, n, n * 100);
+  const M4 projection =
+      FrustumMatrix(-n * 0.577, n * 0.577, -n * 0.577, n * 0.577, n, n * 100);
   CullSetup setup;
   setup.mask = VP_NODE_CULL_FRUSTUM;
   Totals totals;
   Compare(projection, LookAt(center_, target, up), 1024, 1024, setup, &totals);
   EXPECT_EQ(Stat("driver", "culled_draws"), 1);
   EXPECT_GT(Stat("driver", "cull_nodes_frustum"), 0);
-  EXPECT_GT(Stat("driver", "cull_vertices_frustum"), 0.3 * double(mesh_.vertex_count()));
+  EXPECT_GT(Stat("driver", "cull_vertices_frustum"),
+            0.3 * double(mesh_.vertex_count()));
   EXPECT_EQ(Stat("driver", "cull_nodes_back_face"), 0);
   // Skipped vertices are neither sent nor transformed.
   EXPECT_EQ(Stat("transform", "vertices"), Stat("driver", "vertices_sent"));
-  EXPECT_LT(Stat("driver", "vertices_sent"), 0.7 * double(mesh_.vertex_count()));
+  EXPECT_LT(Stat("driver", "vertices_sent"),
+            0.7 * double(mesh_.vertex_count()));
   EXPECT_GT(totals.dropped_frustum, 0u);
 }
 
@@ -396,7 +425,8 @@ TEST_F(CullingTest, BackViewSkipsBackFacesWhenTheIndicesAreSentAnyway) {
   const double eye[3] = {center_[0], center_[1], center_[2] - 3 * radius_};
   const double up[3] = {0, 1, 0};
   const double n = radius_;
-  const M4 projection = FrustumMatrix(-n * 0.4, n * 0.4, -n * 0.4, n * 0.4, n, n * 100);
+  const M4 projection =
+      FrustumMatrix(-n * 0.4, n * 0.4, -n * 0.4, n * 0.4, n, n * 100);
   CullSetup setup;
   setup.mask = VP_NODE_CULL_BACK_FACE;
   setup.resident = false;  // client indices: per-frame indices either way
@@ -406,7 +436,8 @@ TEST_F(CullingTest, BackViewSkipsBackFacesWhenTheIndicesAreSentAnyway) {
   EXPECT_GT(Stat("driver", "cull_nodes_back_face"), 0);
   // Fewer than the half that faces away: a node goes only when its whole
   // normal cone does, and the bundled bunny's nodes are coarse.
-  EXPECT_GT(Stat("driver", "cull_triangles_back_face"), 0.05 * double(mesh_.triangle_count()));
+  EXPECT_GT(Stat("driver", "cull_triangles_back_face"),
+            0.05 * double(mesh_.triangle_count()));
   EXPECT_GT(Stat("driver", "cull_vertices_back_face"), 0);
   EXPECT_EQ(Stat("driver", "cull_triangles_frustum"), 0);
   EXPECT_GT(totals.dropped_faces, 0u);

@@ -16,7 +16,8 @@ double Stat(const char* group, const char* name) {
   for (VPuint i = 0; i < vpGetStatCount(); ++i) {
     VPstatinfo info;
     vpGetStat(i, &info);
-    if (std::strcmp(info.group, group) == 0 && std::strcmp(info.name, name) == 0) {
+    if (std::strcmp(info.group, group) == 0 &&
+        std::strcmp(info.name, name) == 0) {
       return info.value;
     }
   }
@@ -37,7 +38,8 @@ TEST(TraceCulling, CulledFramesReplayBitForBit) {
   }
   for (int y = 0; y + 1 < kGrid; ++y) {
     for (int x = 0; x + 1 < kGrid; ++x) {
-      const uint32_t a = uint32_t(y * kGrid + x), b = a + 1, c = a + kGrid, d = c + 1;
+      const uint32_t a = uint32_t(y * kGrid + x), b = a + 1, c = a + kGrid,
+                     d = c + 1;
       for (uint32_t i : {a, b, d, a, d, c}) indices.push_back(i);
     }
   }
@@ -48,7 +50,8 @@ TEST(TraceCulling, CulledFramesReplayBitForBit) {
   VPuint buffer;
   vpGenBuffers(1, &buffer);
   vpBindBuffer(VP_ARRAY_BUFFER, buffer);
-  vpBufferData(VP_ARRAY_BUFFER, VPsizeiptr(grid.size() * 4), grid.data(), VP_STATIC_DRAW);
+  vpBufferData(VP_ARRAY_BUFFER, VPsizeiptr(grid.size() * 4), grid.data(),
+               VP_STATIC_DRAW);
   vpEnableClientState(VP_VERTEX_ARRAY);
   vpVertexPointer(3, VP_FLOAT, 0, nullptr);
   vpHint(VP_PRECISION_MODE, VP_VIEW_DEPENDENT);
@@ -69,7 +72,8 @@ TEST(TraceCulling, CulledFramesReplayBitForBit) {
     vpLoadIdentity();
     // Most of the grid beside the view: its nodes are culled.
     vpTranslated(0.4 + 0.02 * frame, 0.4, -2);
-    vpDrawElements(VP_TRIANGLES, VPsizei(indices.size()), VP_UNSIGNED_INT, indices.data());
+    vpDrawElements(VP_TRIANGLES, VPsizei(indices.size()), VP_UNSIGNED_INT,
+                   indices.data());
     vpSwapBuffers();
     culled += uint64_t(Stat("driver", "culled_draws"));
     std::vector<double> values;
@@ -94,7 +98,8 @@ TEST(TraceCulling, CulledFramesReplayBitForBit) {
   for (size_t f = 0; f < live.size(); ++f) {
     ASSERT_EQ(result.frames[f].all_stats.size(), live[f].size());
     for (size_t i = 0; i < live[f].size(); ++i) {
-      EXPECT_EQ(std::memcmp(&result.frames[f].all_stats[i].second, &live[f][i], sizeof(double)),
+      EXPECT_EQ(std::memcmp(&result.frames[f].all_stats[i].second, &live[f][i],
+                            sizeof(double)),
                 0)
           << result.frames[f].all_stats[i].first;
     }
