@@ -60,7 +60,7 @@ TEST(TraceCulling, CulledFramesReplayBitForBit) {
   vpFrontFace(VP_CW);
   vpCullFace(VP_CW);  // bad: recorded, and replay must see the error too
   uint64_t errors = vpGetError() != VP_NO_ERROR ? 1 : 0;
-  vpPrecisioni(VP_NODE_CULLING, 7);  // bad
+  vpPrecisioni(VP_NODE_CULLING, 8);  // bad
   errors += vpGetError() != VP_NO_ERROR ? 1 : 0;
   vpViewport(0, 0, 256, 256);
   vpMatrixMode(VP_PROJECTION);
