@@ -5,8 +5,9 @@
 // Meshes: the bundled bunny, the full bunny, the dragon (res3) and the
 // largest shared mesh (the DHFR blobby surface). Views: "fill" (the shared
 // view of bench_view.h: the mesh fills the 1024x1024 window) and "close"
-// (the eye at 1.2 bounding radii from the centre: most of the mesh is
-// beside or behind the view, so frustum culling has work to skip).
+// (the eye at 1.73 bounding radii, a 20 degree field, as vpsim run --fov 20
+// --distance-scale 0.3: most of the mesh is beside the view, so frustum
+// culling has work to skip).
 // At the end the reporter prints, per mesh and view, the medians of:
 //   planner / frame            the §4.4 walk alone over a whole frame
 //   planner+culling / frame    the walk plus node culling (frustum and back
@@ -66,8 +67,8 @@ const vpsim::Mesh* LoadCached(const std::string& path) {
   return slot.get();
 }
 
-// bench_view.h's view, or the close one: the same frustum shape with the eye
-// at 1.2 r instead of 2 r (near plane 0.1 r).
+// bench_view.h's view, or the close one: the eye at 1.73 r instead of 2 r,
+// a 20 degree field instead of 60 (near plane 0.365 r, far/near 100).
 void View(const vpsim::Mesh& mesh, bool close, double projection[16],
           double modelview[16]) {
   vpsim::bench::ViewMatrices(mesh, projection, modelview);
@@ -82,8 +83,8 @@ void View(const vpsim::Mesh& mesh, bool close, double projection[16],
   double r = 0;
   for (int a = 0; a < 3; ++a) r += 0.25 * (hi[a] - lo[a]) * (hi[a] - lo[a]);
   r = std::sqrt(r);
-  const double d = 1.2 * r, n = 0.5 * (d - r), f = 100 * n,
-               t = n * std::tan(M_PI / 6);
+  const double d = 1.73 * r, n = 0.5 * (d - r), f = 100 * n,
+               t = n * std::tan(M_PI / 18);
   projection[0] = projection[5] = n / t;
   projection[10] = -(f + n) / (f - n);
   projection[14] = -2 * f * n / (f - n);
