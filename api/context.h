@@ -117,8 +117,6 @@ class Context {
   VPenum cull_face_mode = VP_BACK;
   VPenum front_face = VP_CCW;
   VPint node_culling = 0;
-  // VP_CULL_FACE for vpEnable / vpDisable (wired there at the merge).
-  void SetCullFaceEnabled(bool enabled) { cull_face_enabled = enabled; }
   // What the driver is asked to skip for a draw.
   NodeCullingPolicy culling_policy() const;
 

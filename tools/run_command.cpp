@@ -177,6 +177,12 @@ options:
   --cull C             skip octree nodes GL would not draw (view-dependent
                        mode): none (the default), frustum, backface (also
                        enables VP_CULL_FACE: back faces, CCW front) or all;
+                       the skipped counts are driver.cull_* in frames.json;
+                       a draw whose per-frame indices would cost more bus
+                       bytes than culling saves is sent whole (counted in
+                       driver.cull_declined_draws)
+  --cull-even-if-costlier  cull such draws anyway (what culling saves in
+                       transform work, at the cost of bus bytes)
                        the skipped counts are driver.cull_* in frames.json
   --lights N           light the mesh with N lights (0..8, default 0: off),
                        fixed to the camera, spread around the view axis
@@ -217,6 +223,10 @@ Status ParseRunOptions(int argc, const char* const* argv, RunOptions* options,
     }
     if (flag == "--spatial") {
       o.spatial = true;
+      continue;
+    }
+    if (flag == "--cull-even-if-costlier") {
+      o.cull_even_if_costlier = true;
       continue;
     }
     if (i + 1 >= argc) return Status::Error("vpsim run: " + flag + " needs a value");
@@ -347,7 +357,8 @@ Status Run(const RunOptions& options, RunResult* result) {
   const bool cull_frustum = options.cull == "frustum" || options.cull == "all";
   const bool cull_faces = options.cull == "backface" || options.cull == "all";
   vpPrecisioni(VP_NODE_CULLING, (cull_frustum ? VP_NODE_CULL_FRUSTUM : 0) |
-                                    (cull_faces ? VP_NODE_CULL_BACK_FACE : 0));
+                                    (cull_faces ? VP_NODE_CULL_BACK_FACE : 0) |
+                                    (options.cull_even_if_costlier ? VP_NODE_CULL_EVEN_IF_COSTLIER : 0));
   if (cull_faces) vpEnable(VP_CULL_FACE);
   vpPrecisioni(VP_COLOR_BITS, options.colour_bits);
   if (VPenum e = vpGetError(); e != VP_NO_ERROR) {
@@ -675,6 +686,7 @@ Status Run(const RunOptions& options, RunResult* result) {
     json.Field("tolerance_px", options.tolerance_px);
     json.Field("mode", options.mode);
     json.Field("cull", options.cull);
+    json.Field("cull_even_if_costlier", uint64_t(options.cull_even_if_costlier ? 1 : 0));
     json.Field("fidelity", options.fidelity);
     json.Field("timing_only", options.timing_only);
     json.Key("frames");

@@ -53,6 +53,7 @@ struct RunOptions {
   double shininess = 32;                // material shininess, 0..128
   double specular = 0.5;                // material specular grey, 0..1
   int colour_bits = 8;                  // VP_COLOR_BITS, 1..16
+  bool cull_even_if_costlier = false;  // VP_NODE_CULL_EVEN_IF_COSTLIER
 };
 
 struct FrameResult {

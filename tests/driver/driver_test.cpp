@@ -428,3 +428,41 @@ TEST(DriverPolicy, UniformFixedSavesBusBytes) {
 
 }  // namespace
 }  // namespace vpsim
+
+namespace vpsim {
+namespace {
+
+// A non-indexed view-dependent draw sends its vertices in octree order, so
+// the chip must be told the client's triangles by index: triangle t of the
+// output is the client's vertices 3t, 3t + 1, 3t + 2 whatever the order.
+TEST(DriverPolicy, ViewDependentDrawArraysKeepsTheClientsTriangles) {
+  const std::vector<float> positions = RandomPositions(900, 7, -0.9f, 0.9f);
+  BoundingCube cube;
+  ASSERT_TRUE(ComputeBoundingCube(positions.data(), 3, 900, &cube).ok());
+  const Octree tree = BuildOctree(positions.data(), 3, 900, cube, 16);
+  bool reordered = false;
+  for (uint32_t i = 0; i < 900; ++i) reordered |= tree.order[i] != i;
+  ASSERT_TRUE(reordered) << "the octree must move vertices for this test to mean anything";
+
+  Driver driver{ChipConfig()};
+  DrawCall call = MakeCall(Frustum(-0.5, 0.5, -0.5, 0.5, 1, 10), Translate(0, 0, -3),
+                           kViewport, positions);
+  call.static_cube = &cube;
+  call.octree = &tree;
+  call.policy.mode = PrecisionMode::kViewDependent;
+  const uint32_t* order = nullptr;
+  ASSERT_TRUE(driver.Draw(call, nullptr, nullptr, &order).ok());
+  ASSERT_EQ(order, tree.order.data());
+  ASSERT_TRUE(driver.EndFrame().ok());
+  const FrameOutput& out = driver.chip().last_frame_output();
+  ASSERT_EQ(out.draws.size(), 1u);
+  const DrawRecord& draw = out.draws[0];
+  ASSERT_EQ(draw.index_count, 900u);
+  for (uint32_t k = 0; k < 900; ++k) {
+    // Output vertex indices[k] is the client's vertex k.
+    EXPECT_EQ(order[out.indices[draw.first_index + k]], k) << "index " << k;
+  }
+}
+
+}  // namespace
+}  // namespace vpsim
