@@ -621,6 +621,27 @@ Status Run(const RunOptions& options, RunResult* result) {
     json.EndObject();
   }
   vpDestroyContext(context);
+  if (options.lights > 0) {
+    // Figure 8's figures over the run. The timing models have no lighting
+    // stage on this branch yet, so the T&L estimate adds the lighting unit's
+    // issues at one per cycle to the frame cycles (a lighting stage that does
+    // not overlap the others: an upper bound on its cost).
+    double f32 = 0, fix = 0, f32_cycles = 0, fix_cycles = 0, worst = 0;
+    uint64_t colour_violations = 0;
+    for (const FrameResult& f : result->frames) {
+      f32 += double(f.stats.float32_lighting_issues);
+      fix += double(f.stats.lighting_issues);
+      f32_cycles += double(f.stats.float32_frame_cycles);
+      fix_cycles += double(f.stats.frame_cycles);
+      worst = std::max(worst, f.max_colour_lsb);
+      colour_violations += f.colour_violations;
+    }
+    std::printf("lighting: %d %s lights, issues float32 %.0f fixed %.0f (x%.3f), T&L with "
+                "lighting at 1 issue/cycle x%.3f, max colour error %.3f LSB, %llu over 1 LSB\n",
+                options.lights, options.light_type.c_str(), f32, fix, fix > 0 ? f32 / fix : 0.0,
+                fix_cycles + fix > 0 ? (f32_cycles + f32) / (fix_cycles + fix) : 0.0, worst,
+                (unsigned long long)colour_violations);
+  }
   if (!options.quiet) {
     std::printf("%zu frames, %llu violations, max error %.4f px\n", result->frames.size(),
                 (unsigned long long)result->total_violations(), result->max_error_px());

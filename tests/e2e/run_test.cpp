@@ -145,3 +145,41 @@ TEST(RunE2E, FullStanfordBunny) {
 
 }  // namespace
 }  // namespace vpsim
+
+namespace vpsim {
+namespace {
+
+// vpsim run with lights: every vertex lit, colours within 1 LSB of the
+// reference (lit at the client's positions), fewer lighting issues than the
+// float32 baseline on the bit-sliced chip, and the options parsed.
+TEST(RunE2E, LitRunMeetsTheColourGuarantee) {
+  for (const char* type : {"directional", "point", "spot"}) {
+    const char* argv[] = {"run", "--lights", "3", "--light-type", type, "--shininess", "100",
+                          "--chip", "bit-sliced", "--frames", "2", "--out", "", "--quiet"};
+    RunOptions options;
+    bool help = false;
+    ASSERT_TRUE(ParseRunOptions(int(std::size(argv)), argv, &options, &help).ok());
+    EXPECT_EQ(options.lights, 3);
+    RunResult result;
+    const Status s = vpsim::Run(options, &result);
+    ASSERT_TRUE(s.ok()) << s.message();
+    for (const FrameResult& f : result.frames) {
+      EXPECT_EQ(f.stats.lit_vertices, result.vertices) << type;
+      EXPECT_EQ(f.colour_violations, 0u) << type;
+      EXPECT_LE(f.max_colour_lsb, 1.0) << type;
+      EXPECT_LT(f.stats.lighting_issues, f.stats.float32_lighting_issues) << type;
+      EXPECT_GT(f.stats.bus_normal_bytes, 0u);
+    }
+  }
+  const char* bad[] = {"run", "--lights", "9"};
+  RunOptions options;
+  bool help = false;
+  EXPECT_FALSE(ParseRunOptions(3, bad, &options, &help).ok());
+  const char* bad_type[] = {"run", "--light-type", "area"};
+  const Status s = ParseRunOptions(3, bad_type, &options, &help);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("--light-type area"), std::string::npos) << s.message();
+}
+
+}  // namespace
+}  // namespace vpsim
