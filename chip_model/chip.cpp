@@ -101,6 +101,13 @@ Status Chip::Execute(const uint8_t* data, size_t size) {
         if (Status s = ExecuteDraw(packet); !s.ok()) return s;
         break;
       case stream::Opcode::kEndFrame:
+        for (const PendingAttribute* p : {&normals_, &colours_}) {
+          if (p->count != 0) {
+            return Status::Error(At(packet, "frame ends with the attribute block at offset " +
+                                                std::to_string(p->offset) +
+                                                " not followed by a vertex block"));
+          }
+        }
         CountPacket(packet, packet.payload_bytes, stats_.bus.command_bytes);
         AddPacketTiming(packet, 0);
         EndFrame();

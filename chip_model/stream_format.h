@@ -80,7 +80,8 @@
 //                  Without one, a vertex block's colour is white.
 // A kVertexBlock with lighting on needs a kNormalBlock before it; pending
 // normal or colour blocks whose count does not fit the vertex block, or a
-// second one of a kind before the vertex block, are errors.
+// second one of a kind before the vertex block, or one still waiting at
+// kEndFrame, are errors (the command processor's, with the offset).
 //
 // Counts are u32 and payload_bytes is a u32, so a block whose payload would
 // exceed 2^32 - 4 bytes cannot be sent in one packet (the encoder

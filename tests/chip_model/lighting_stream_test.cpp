@@ -315,6 +315,18 @@ TEST(LightingChip, AttributeBlockRules) {
     EXPECT_NE(s.message().find("second kNormalBlock"), std::string::npos) << s.message();
   }
   {
+    Chip chip(config);  // a normal block left over at the end of the frame
+    StreamEncoder e;
+    e.Begin();
+    const int32_t q[1] = {1};
+    e.NormalBlockFixed(8, 0, 1, q, q, q);
+    e.EndFrame();
+    const Status s = chip.Execute(e.bytes().data(), e.bytes().size());
+    ASSERT_FALSE(s.ok());
+    EXPECT_NE(s.message().find("not followed by a vertex block"), std::string::npos)
+        << s.message();
+  }
+  {
     Chip chip(config);  // lighting off: normals are allowed and unused
     const auto b = ChipStream(false, 3, 0, 3);
     EXPECT_TRUE(chip.Execute(b.data(), b.size()).ok());
