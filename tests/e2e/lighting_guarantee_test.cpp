@@ -213,3 +213,37 @@ INSTANTIATE_TEST_SUITE_P(
 
 }  // namespace
 }  // namespace vpsim
+
+namespace vpsim {
+namespace {
+
+// Where the bound cannot be met it says so: a light with kc = 0 that may
+// touch the geometry has no attenuation bound, and widths beyond 30 bits are
+// capped; both are counted as unguaranteed, not silently lit as if exact.
+TEST(LightingPrecisionPlan, UnboundedOrTooWideIsUnguaranteed) {
+  ChipLightingSetup s;
+  s.enabled = true;
+  s.shininess = 128;
+  ChipLight l;
+  l.position[3] = 1;
+  l.diffuse[0] = l.specular[0] = 1;
+  s.lights = {l};
+  EXPECT_TRUE(PlanLightingPrecision(s).guaranteed);
+  EXPECT_EQ(PlanLightingPrecision(s).wide, 8 + 5 + 7);  // 128 x S = 2^7
+  EXPECT_EQ(PlanLightingPrecision(s).narrow, 8 + 5 + 1);
+  s.lights[0].attenuation_bound = 0;
+  EXPECT_FALSE(PlanLightingPrecision(s).guaranteed);
+  s.lights[0].attenuation_bound = std::ldexp(1.0, 20);
+  const LightingPrecision p = PlanLightingPrecision(s);
+  EXPECT_FALSE(p.guaranteed);
+  EXPECT_EQ(p.wide, kMaxLightingFractionBits);
+  // Counted per vertex.
+  const double e[1] = {0}, z[1] = {-1}, n[1] = {1};
+  double out[4];
+  LightingCounts counts;
+  LightFixed(ChipConfig(), s, LightingBatch{e, e, z, e, e, n, nullptr, 1, out}, &counts);
+  EXPECT_EQ(counts.unguaranteed_vertices, 1u);
+}
+
+}  // namespace
+}  // namespace vpsim
