@@ -15,6 +15,12 @@
 #include <GL/gl.h>
 #endif
 
+#if VPSIM_HAVE_OSMESA && defined(__SANITIZE_ADDRESS__)
+// Mesa keeps allocations of its own past OSMesaDestroyContext (buffers made
+// by OSMesaMakeCurrent); LeakSanitizer is told about Mesa's, not vpsim's.
+extern "C" const char* __lsan_default_suppressions() { return "leak:libOSMesa.so\n"; }
+#endif
+
 namespace {
 
 constexpr int kWidth = 256, kHeight = 256;
@@ -136,6 +142,7 @@ std::vector<LitVertex> DrawMesa(const std::vector<Vertex>& mesh, const Scene& s,
       out.push_back({f[0], f[1], f[2], {f[3], f[4], f[5], f[6]}});
     }
   }
+  OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);
   OSMesaDestroyContext(ctx);
   return out;
 }
