@@ -122,6 +122,14 @@ void SetPrecision(Context* c, const char* call, VPenum pname, double value) {
     c->precision.spatial_coherence = value == 1;
     return;
   }
+  if (pname == VP_TEMPORAL_COHERENCE) {
+    if (value != 0 && value != 1) {
+      return Error(c, VP_INVALID_VALUE, std::string(call) + ": VP_TEMPORAL_COHERENCE " +
+                                            Number(value) + " (must be 0 or 1)");
+    }
+    c->precision.temporal_coherence = value == 1;
+    return;
+  }
   Error(c, VP_INVALID_ENUM, std::string(call) + ": pname " + Hex(pname));
 }
 
@@ -1100,6 +1108,7 @@ void vpGetIntegerv(VPenum pname, VPint* params) {
       return;
     case VP_VERTEX_BITS: params[0] = c->precision.fixed_bits; return;
     case VP_SPATIAL_COHERENCE: params[0] = c->precision.spatial_coherence ? 1 : 0; return;
+    case VP_TEMPORAL_COHERENCE: params[0] = c->precision.temporal_coherence ? 1 : 0; return;
     default:
       return Error(c, VP_INVALID_ENUM, "vpGetIntegerv: pname " + Hex(pname));
   }

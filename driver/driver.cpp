@@ -128,10 +128,14 @@ Status Driver::Draw(const DrawCall& call, uint32_t* sent_first,
       (call.resident == nullptr || call.resident->max_index < count);
   const uint32_t* order = nullptr;
   ranges_.clear();
-  const bool spatial = view_dependent && call.policy.spatial_coherence;
+  const bool temporal = view_dependent && call.policy.temporal_coherence;
+  const bool spatial = view_dependent && !temporal && call.policy.spatial_coherence;
   if (view_dependent) {
     PlanViewDependent(*call.octree, call.projection, transform, call.viewport,
-                      call.policy.tolerance_px, &view_plan_, spatial);
+                      call.policy.tolerance_px, &view_plan_,
+                      temporal  ? RangeSplit::kLeaves
+                      : spatial ? RangeSplit::kSpatial
+                                : RangeSplit::kMerged);
     ranges_ = view_plan_.ranges;
     order = call.octree->order.data();
   } else {
@@ -195,7 +199,11 @@ Status Driver::Draw(const DrawCall& call, uint32_t* sent_first,
     sent_viewport_ = vp;
     viewport_sent_ = true;
   }
-  EncodeVertices(bits == 0 ? 0 : -1, count, spatial);
+  if (temporal) {
+    EncodeTemporal(transform, call.octree->id);
+  } else {
+    EncodeVertices(bits == 0 ? 0 : -1, count, spatial);
+  }
 
   // In octree order, index v names the vertex at position inverse[v].
   const uint32_t* inverse = view_dependent ? call.octree->inverse.data() : nullptr;
@@ -245,6 +253,7 @@ Status Driver::Draw(const DrawCall& call, uint32_t* sent_first,
     stats_.coordinate_bits_sent += 3 * uint64_t(range.bits == 0 ? 32 : range.bits) * range.count;
   }
   if (spatial) ++stats_.spatial_draws;
+  if (temporal) ++stats_.temporal_draws;
   if (view_dependent) {
     ++stats_.view_dependent_draws;
     stats_.planner_nodes_visited += view_plan_.nodes_visited;
@@ -331,6 +340,47 @@ void Driver::EncodeSpatial(const PlannedRange& range, uint32_t start, uint32_t n
     return;
   }
   encoder_.SpatialBlock(range.bits, delta_bits, centre, n, d[0], d[1], d[2]);
+}
+
+// §5.2: each planned range (one per octree leaf, in batches) is a slot of
+// the chip's local memory. A slot the chip holds at the same bits, count and
+// row exponents (QuantizeTransform is deterministic, so the driver knows the
+// exponents the chip will use) is only named again; any other is uploaded.
+void Driver::EncodeTemporal(const double transform[16], uint64_t octree_id) {
+  if (octree_id != temporal_octree_id_) {
+    temporal_slots_.clear();  // a new octree: the slots mean other vertices
+    temporal_octree_id_ = octree_id;
+  }
+  int exponents[33][4];
+  bool known[33] = {};
+  const uint32_t batch = uint32_t(config_.batch_vertices);
+  for (const PlannedRange& range : ranges_) {
+    const int n = range.bits;
+    if (!known[n]) {
+      const FixedTransform t = QuantizeTransform(transform, n);
+      std::copy(t.exponent, t.exponent + 4, exponents[n]);
+      known[n] = true;
+    }
+    const uint32_t end = range.first + range.count;
+    for (uint32_t start = range.first; start < end; start += batch) {
+      const uint32_t count = std::min(batch, end - start);
+      const uint32_t slot_id = start + 1;
+      TemporalSlot& slot = temporal_slots_[slot_id];
+      const bool held = slot.bits == n && slot.count == count &&
+                        std::equal(slot.exponent, slot.exponent + 4, exponents[n]);
+      if (held) {
+        encoder_.TemporalDraw(n, slot_id, count);
+        stats_.temporal_reused += count;
+        continue;
+      }
+      encoder_.TemporalUpload(n, slot_id, count, qx_.data() + start, qy_.data() + start,
+                              qz_.data() + start);
+      stats_.temporal_uploaded += count;
+      slot.bits = n;
+      slot.count = count;
+      std::copy(exponents[n], exponents[n] + 4, slot.exponent);
+    }
+  }
 }
 
 Status Driver::EndFrame() {

@@ -43,6 +43,12 @@ struct PrecisionPolicy {
   // node's vertices as deltas from a centre (kSpatialBlock); the chip's
   // output is bit for bit the same as without.
   bool spatial_coherence = false;
+  // §5.2: view-dependent draws of static geometry keep each octree leaf's
+  // vertices on the chip (kTemporalUpload) and, while a leaf's bits and the
+  // transform's row exponents stay the same, only ask for them again
+  // (kTemporalDraw, dM applied to the kept sums); bit for bit the same output.
+  // Takes precedence over spatial_coherence for such draws.
+  bool temporal_coherence = false;
 };
 
 // Indices of a static element buffer, widened to 32 bits by the API. The chip
@@ -111,6 +117,13 @@ struct DriverStats {
       Unit::kCount, "octree nodes the §4.4 walk visited");
   Counter& spatial_draws = group.AddCounter("spatial_draws", Unit::kCount,
       "view-dependent draws sent as node centres and deltas (§5.1)");
+  Counter& temporal_draws = group.AddCounter("temporal_draws", Unit::kCount,
+      "view-dependent draws sent with temporal coherence (§5.2)");
+  Counter& temporal_reused = group.AddCounter("temporal_reused", Unit::kCount,
+      "vertices the chip retransformed from local memory (kTemporalDraw)");
+  Counter& temporal_uploaded = group.AddCounter("temporal_uploaded", Unit::kCount,
+      "vertices sent again for temporal coherence: new, or their bits or the "
+      "row exponents changed");
   Counter& spatial_fallback_blocks = group.AddCounter("spatial_fallback_blocks",
       Unit::kCount, "batches of a spatial draw whose deltas did not fit n + 1 bits, "
       "sent as plain vertex blocks");
@@ -144,6 +157,7 @@ class Driver {
 
  private:
   void EncodeVertices(int bits, uint32_t count, bool spatial);
+  void EncodeTemporal(const double transform[16], uint64_t octree_id);
   void EncodeSpatial(const PlannedRange& range, uint32_t start, uint32_t n);
 
   ChipConfig config_;
@@ -172,6 +186,15 @@ class Driver {
     std::vector<uint32_t> indices;
   };
   std::map<uint32_t, RemappedIndices> remapped_;
+  // §5.2: what the chip keeps per slot (slot = 1 + the range's first vertex
+  // in octree order), as the driver sent it.
+  struct TemporalSlot {
+    int bits = 0;
+    uint32_t count = 0;
+    int exponent[4] = {};
+  };
+  std::map<uint32_t, TemporalSlot> temporal_slots_;
+  uint64_t temporal_octree_id_ = 0;
 };
 
 }  // namespace vpsim

@@ -169,6 +169,35 @@ void StreamEncoder::SpatialBlock(int bits, int delta_bits, const int32_t centre[
   counts_.padding += payload - data - 4;
 }
 
+void StreamEncoder::TemporalUpload(int bits, uint32_t slot, size_t count, const int32_t* x,
+                                   const int32_t* y, const int32_t* z) {
+  VPSIM_CHECK(bits >= stream::kMinVertexBits && bits <= stream::kMaxVertexBits);
+  VPSIM_CHECK(slot > 0 && count <= kMaxU32);
+  const uint64_t field_bits = 3 * uint64_t(count) * uint64_t(bits);
+  const uint64_t payload = 8 + 4 * CeilDiv(field_bits, 32);
+  PutHeader(stream::Opcode::kTemporalUpload, uint16_t(bits), payload);
+  PutU32(slot);
+  PutU32(uint32_t(count));
+  {
+    BitPacker packer(&bytes_);
+    packer.PutSignedInterleaved3(bits, count, x, y, z);
+    packer.Flush();
+  }
+  const uint64_t data = CeilDiv(field_bits, 8);
+  counts_.commands += 8;
+  counts_.positions += data;
+  counts_.padding += payload - 8 - data;
+}
+
+void StreamEncoder::TemporalDraw(int bits, uint32_t slot, uint32_t count) {
+  VPSIM_CHECK(bits >= stream::kMinVertexBits && bits <= stream::kMaxVertexBits);
+  VPSIM_CHECK(slot > 0);
+  PutHeader(stream::Opcode::kTemporalDraw, uint16_t(bits), 8);
+  PutU32(slot);
+  PutU32(count);
+  counts_.commands += 8;
+}
+
 void StreamEncoder::VertexBlockFloat(size_t count, const float* x,
                                      const float* y, const float* z) {
   VPSIM_CHECK(count == 0 || (x != nullptr && y != nullptr && z != nullptr));

@@ -77,6 +77,12 @@ class StreamEncoder {
   // `delta_bits`, and centre + delta `bits` (CHECKed).
   void SpatialBlock(int bits, int delta_bits, const int32_t centre[3], size_t count,
                     const int32_t* dx, const int32_t* dy, const int32_t* dz);
+  // kTemporalUpload (§5.2): a kVertexBlock's raws that the chip also keeps
+  // under slot (> 0); kTemporalDraw: the slot's vertices again under the
+  // current transform.
+  void TemporalUpload(int bits, uint32_t slot, size_t count, const int32_t* x,
+                      const int32_t* y, const int32_t* z);
+  void TemporalDraw(int bits, uint32_t slot, uint32_t count);
   // kVertexBlock of IEEE float32 coordinates (aux 0), SoA.
   void VertexBlockFloat(size_t count, const float* x, const float* y,
                         const float* z);

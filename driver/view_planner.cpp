@@ -16,7 +16,7 @@ struct Walk {
   const NodeBound& bound;
   double near_w;
   ViewPlan* plan;
-  bool leaf_ranges;
+  RangeSplit split;
 
   // w is affine, so the box's corners bound it; widened by a float ulp per
   // coordinate because the box was stored in float.
@@ -38,7 +38,8 @@ struct Walk {
       plan->reachable = false;
       bits = 32;
     }
-    if (!leaf_ranges && !plan->ranges.empty() && plan->ranges.back().bits == bits &&
+    if (split == RangeSplit::kMerged && !plan->ranges.empty() &&
+        plan->ranges.back().bits == bits &&
         plan->ranges.back().first + plan->ranges.back().count == first) {
       plan->ranges.back().count += count;
       return;
@@ -80,7 +81,10 @@ struct Walk {
     // V_max from the nearest point, V_min from the farthest (§4.4).
     const int v_max = bound.Bits(box, std::max(w_min, near_w));
     const int v_min = bound.Bits(box, std::max(w_max, near_w));
-    if ((v_max == v_min && (!leaf_ranges || !SplitPays(node, v_max))) || node.leaf()) {
+    const bool settled =
+        v_max == v_min && (split == RangeSplit::kMerged ||
+                           (split == RangeSplit::kSpatial && !SplitPays(node, v_max)));
+    if (settled || node.leaf()) {
       Emit(node.first, node.count, v_max);
       return;
     }
@@ -95,7 +99,7 @@ struct Walk {
 void PlanViewDependent(const Octree& tree, const double projection[16],
                        const double clip_from_normalized[16],
                        const Viewport& viewport, double tolerance_px,
-                       ViewPlan* plan, bool leaf_ranges) {
+                       ViewPlan* plan, RangeSplit split) {
   plan->ranges.clear();
   plan->nodes_visited = 0;
   plan->reachable = true;
@@ -109,7 +113,7 @@ void PlanViewDependent(const Octree& tree, const double projection[16],
     const CubeDepth cube = CubeClipDepth(clip_from_normalized);
     near_w = cube.w_min > 0 ? cube.w_min : std::max(cube.w_max, 1.0) * 1e-6;
   }
-  Walk walk{tree, clip_from_normalized, bound, near_w, plan, leaf_ranges};
+  Walk walk{tree, clip_from_normalized, bound, near_w, plan, split};
   walk.Visit(0);
 }
 

@@ -34,16 +34,25 @@ struct ViewPlan {
   bool reachable = true;  // false: some node needs more than 32 bits
 };
 
-// leaf_ranges: one range per planned node, unmerged (spatial coherence,
-// §5.1: each range is sent as deltas from its node's centre), and a node
-// whose bits are settled is still split where its children's blocks are
-// estimated to take fewer bus bits (smaller deltas against one more block
-// header each). Otherwise the walk stops where a node's bits are settled and
-// merges neighbours of equal bits.
+// How the walk cuts the vertices into ranges.
+enum class RangeSplit {
+  // It stops where a node's bits are settled and merges neighbours of
+  // equal bits (§4.4).
+  kMerged,
+  // One range per planned node, unmerged (spatial coherence, §5.1: each is
+  // sent as deltas from its node's centre), and a node whose bits are
+  // settled is still split where its children's blocks are estimated to take
+  // fewer bus bits (smaller deltas against one more block header each).
+  kSpatial,
+  // One range per leaf (temporal coherence, §5.2: ranges that stay the same
+  // from frame to frame, so the chip's kept vertices can be reused).
+  kLeaves,
+};
+
 void PlanViewDependent(const Octree& tree, const double projection[16],
                        const double clip_from_normalized[16],
                        const Viewport& viewport, double tolerance_px,
-                       ViewPlan* plan, bool leaf_ranges = false);
+                       ViewPlan* plan, RangeSplit split = RangeSplit::kMerged);
 
 }  // namespace vpsim
 

@@ -162,6 +162,9 @@ options:
   --spatial            with --mode view-dependent: spatial coherence (§5.1),
                        each octree node's vertices sent as deltas from its
                        centre (same output vertices, fewer bus bits)
+  --temporal           with --mode view-dependent: temporal coherence (§5.2),
+                       the chip keeps each octree leaf's vertices and applies
+                       the change of the matrix to them (same output vertices)
   --quiet              no per-frame lines
   --help               this text
 )";
@@ -183,6 +186,10 @@ Status ParseRunOptions(int argc, const char* const* argv, RunOptions* options,
     }
     if (flag == "--spatial") {
       o.spatial = true;
+      continue;
+    }
+    if (flag == "--temporal") {
+      o.temporal = true;
       continue;
     }
     if (i + 1 >= argc) return Status::Error("vpsim run: " + flag + " needs a value");
@@ -230,9 +237,9 @@ Status ParseRunOptions(int argc, const char* const* argv, RunOptions* options,
     }
     if (!s.ok()) return s;
   }
-  if (o.spatial && o.mode != "view-dependent") {
-    return Status::Error("vpsim run: --spatial needs --mode view-dependent (mode is " +
-                         o.mode + ")");
+  if ((o.spatial || o.temporal) && o.mode != "view-dependent") {
+    return Status::Error(std::string("vpsim run: ") + (o.spatial ? "--spatial" : "--temporal") +
+                         " needs --mode view-dependent (mode is " + o.mode + ")");
   }
   *options = o;
   return Status::Ok();
@@ -292,6 +299,7 @@ Status Run(const RunOptions& options, RunResult* result) {
   vpPrecisionf(VP_SCREEN_TOLERANCE, float(options.tolerance_px));
   vpPrecisioni(VP_VERTEX_BITS, options.bits);
   vpPrecisioni(VP_SPATIAL_COHERENCE, options.spatial ? 1 : 0);
+  vpPrecisioni(VP_TEMPORAL_COHERENCE, options.temporal ? 1 : 0);
   if (VPenum e = vpGetError(); e != VP_NO_ERROR) {
     const std::string message = vpGetErrorMessage();
     vpDestroyContext(context);

@@ -32,6 +32,7 @@ struct RunOptions {
   int dump_frame = -1;            // >= 0: write that frame's vertices as CSV
   bool quiet = false;
   bool spatial = false;           // §5.1, with mode view-dependent
+  bool temporal = false;          // §5.2, with mode view-dependent
   // approximate (per-batch analytic, the default) or cycle (cycle-stepped
   // reference). In cycle mode the frame's cycle statistics are the cycle
   // model's and each frame also reports the approximate model's cycles.

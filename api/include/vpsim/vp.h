@@ -99,6 +99,11 @@ typedef struct VPcontext VPcontext;
  * (§5.1); the output vertices are bit for bit the same, the bus carries
  * fewer bits. Default 0. */
 #define VP_SPATIAL_COHERENCE 0x10300
+/* VP_TEMPORAL_COHERENCE: view-dependent draws of static buffers keep each
+ * octree leaf's vertices on the chip and, from frame to frame, send only the
+ * new matrix: the chip applies dM to the kept sums (§5.2), bit for bit a
+ * fresh transform. Takes precedence over VP_SPATIAL_COHERENCE. Default 0. */
+#define VP_TEMPORAL_COHERENCE 0x10301
 
 #define VP_MAX_VIEWPORT_DIM 16384
 #define VP_MAX_MODELVIEW_DEPTH 32
