@@ -662,6 +662,55 @@ TEST(PrecisionGuarantee, NodeBoundHoldsForEveryCell) {
   }
 }
 
+// The depth guard of NodeBound::Bits: a node that the near plane cuts must
+// have its depth error within the tolerance in NDC (2 tol / max(W, H)), so
+// the chip's near-plane clip decisions differ from the exact ones only
+// within the tolerance of the plane; the same node well inside the depth
+// range needs only the x, y bound.
+TEST(NodeBound, DepthGuardAtTheNearPlane) {
+  const Viewport vp{0, 0, 1024, 768, 0.0, 1.0};
+  const double near = 1.6, far = 100, tol = 1.0;
+  // The cube at eye z = -2 + 0.5 u_z.
+  // A wide (about 125 degree) view: the x, y rows are small next to z and w,
+  // so x and y need fewer bits than the near-plane decision does.
+  const Mat transform = Frustum(-3, 3, -2.25, 2.25, near, far) * Translate(0, 0, -2) *
+                        Scale(0.5, 0.5, 0.5);
+  const NodeBound bound(transform.m, vp, tol);
+  NormalizedBox cut, inside;
+  for (int a = 0; a < 2; ++a) {
+    cut.lo[a] = inside.lo[a] = -0.2;
+    cut.hi[a] = inside.hi[a] = 0.2;
+  }
+  cut.lo[2] = 0.6;  // eye z -1.7 .. -1.55: across the near plane at -1.6
+  cut.hi[2] = 0.9;
+  inside.lo[2] = -0.9;  // eye z -2.45 .. -2.3
+  inside.hi[2] = -0.6;
+  auto xy_bits = [&](const NormalizedBox& box, double nearest) {
+    int n = 2;
+    while (n <= 32 && !(bound.ErrorPx(box, n, nearest) <= tol)) ++n;
+    return n;
+  };
+  const double eps = 2 * tol / 1024;
+  // Cut by the near plane: charged at the near plane, and guarded.
+  const int cut_bits = bound.Bits(cut, near);
+  ASSERT_LE(cut_bits, 32);
+  // Here the guard costs bits: x, y alone would leave the near-plane
+  // decision up to several times the tolerance off.
+  EXPECT_GT(cut_bits, xy_bits(cut, near));
+  EXPECT_GT(bound.DepthErrorNdc(cut, xy_bits(cut, near), near), eps);
+  EXPECT_LE(bound.DepthErrorNdc(cut, cut_bits, near), eps);
+  if (cut_bits > 2) {
+    // Minimal: one bit less fails the x, y bound or the depth guard.
+    EXPECT_TRUE(bound.ErrorPx(cut, cut_bits - 1, near) > tol ||
+                bound.DepthErrorNdc(cut, cut_bits - 1, near) > eps);
+  }
+  // Well inside: no guard, exactly the x, y bits.
+  const double w_inside = 2.3;
+  EXPECT_EQ(bound.Bits(inside, w_inside), xy_bits(inside, w_inside));
+  std::printf("[ depth    ] near-plane node %d bits (x, y alone %d), inside node %d bits\n",
+              cut_bits, xy_bits(cut, near), bound.Bits(inside, w_inside));
+}
+
 // Why the guard bits: §3.5 assumes the object fills the screen and its x, y
 // rows are no larger than w's. Here a slab extends 90 times beyond a narrow
 // (10 degree) view, flattened in depth by the modelview, just beyond the near
