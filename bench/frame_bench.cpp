@@ -66,8 +66,12 @@ void BM_PlainFloatTransform(benchmark::State& state) {
       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
-// spatial: VP_SPATIAL_COHERENCE (§5.1) with view-dependent precision.
-void BM_SimulatedFrame(benchmark::State& state, VPenum mode, bool spatial = false) {
+// spatial: VP_SPATIAL_COHERENCE (§5.1), temporal: VP_TEMPORAL_COHERENCE
+// (§5.2), with view-dependent precision. The view is the same every frame,
+// so with temporal coherence every frame after the first reuses the kept
+// vertices (dM = 0): the simulator's cost of that path.
+void BM_SimulatedFrame(benchmark::State& state, VPenum mode, bool spatial = false,
+                       bool temporal = false) {
   const vpsim::Mesh& mesh = BenchMesh();
   double p[16], mv[16];
   vpsim::bench::ViewMatrices(mesh, p, mv);
@@ -86,6 +90,7 @@ void BM_SimulatedFrame(benchmark::State& state, VPenum mode, bool spatial = fals
   vpViewport(0, 0, 1024, 1024);
   vpHint(VP_PRECISION_MODE, mode);
   vpPrecisioni(VP_SPATIAL_COHERENCE, spatial ? 1 : 0);
+  vpPrecisioni(VP_TEMPORAL_COHERENCE, temporal ? 1 : 0);
   vpMatrixMode(VP_PROJECTION);
   vpLoadMatrixd(p);
   vpMatrixMode(VP_MODELVIEW);
@@ -111,6 +116,9 @@ BENCHMARK_CAPTURE(BM_SimulatedFrame, float32, VPenum(VP_FLOAT32))->Unit(benchmar
 BENCHMARK_CAPTURE(BM_SimulatedFrame, view_dependent, VPenum(VP_VIEW_DEPENDENT))
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_SimulatedFrame, view_dependent_spatial, VPenum(VP_VIEW_DEPENDENT), true)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_SimulatedFrame, view_dependent_temporal, VPenum(VP_VIEW_DEPENDENT), false,
+                  true)
     ->Unit(benchmark::kMicrosecond);
 
 // The §4.4 planner alone for the same view: its share of a whole frame.
