@@ -6,7 +6,8 @@
 namespace vpsim::analysis {
 
 int RepresentationLimitBits(const double m[16], double half_extent, int width,
-                            int height, double tolerance_px, const float position[3]) {
+                            int height, double tolerance_px,
+                            const float position[3]) {
   const double p[3] = {position[0], position[1], position[2]};
   double clip[4];
   for (int i = 0; i < 4; ++i) {
@@ -22,7 +23,8 @@ int RepresentationLimitBits(const double m[16], double half_extent, int width,
   const double half[2] = {0.5 * width, 0.5 * height};
   for (int i = 0; i < 2; ++i) {
     const double ndc = clip[i] / w;
-    for (int c = 0; c < 3; ++c) j[i][c] = half[i] * (m[4 * c + i] - ndc * m[4 * c + 3]) / w;
+    for (int c = 0; c < 3; ++c)
+      j[i][c] = half[i] * (m[4 * c + i] - ndc * m[4 * c + 3]) / w;
   }
   // The largest |J s| over the sign corners s, times half a step of one
   // normalised unit (h object units): E1 / (2^(n-1) - 1) pixels at n bits.
@@ -41,14 +43,16 @@ int RepresentationLimitBits(const double m[16], double half_extent, int width,
   return 33;
 }
 
-RepresentationLimit MeanRepresentationLimit(const double m[16], double half_extent,
-                                            int width, int height, double tolerance_px,
-                                            const float* positions_xyz, size_t count) {
+RepresentationLimit MeanRepresentationLimit(const double m[16],
+                                            double half_extent, int width,
+                                            int height, double tolerance_px,
+                                            const float* positions_xyz,
+                                            size_t count) {
   RepresentationLimit limit;
   double sum = 0;
   for (size_t i = 0; i < count; ++i) {
-    const int bits = RepresentationLimitBits(m, half_extent, width, height, tolerance_px,
-                                             positions_xyz + 3 * i);
+    const int bits = RepresentationLimitBits(
+        m, half_extent, width, height, tolerance_px, positions_xyz + 3 * i);
     if (bits == 0) continue;
     ++limit.vertices;
     sum += bits;

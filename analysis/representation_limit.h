@@ -24,13 +24,13 @@ namespace vpsim::analysis {
 
 // 0 outside the view volume, else n in [2, 32], or 33 if even 32 bits do not
 // meet the tolerance. clip_from_object column-major.
-int RepresentationLimitBits(const double clip_from_object[16], double half_extent,
-                            int width, int height, double tolerance_px,
-                            const float position[3]);
+int RepresentationLimitBits(const double clip_from_object[16],
+                            double half_extent, int width, int height,
+                            double tolerance_px, const float position[3]);
 
 struct RepresentationLimit {
-  uint64_t vertices = 0;   // inside the view volume
-  double mean_bits = 0;    // mean of RepresentationLimitBits over them
+  uint64_t vertices = 0;  // inside the view volume
+  double mean_bits = 0;   // mean of RepresentationLimitBits over them
 };
 // Over positions_xyz[3 i .. 3 i + 2], i < count.
 RepresentationLimit MeanRepresentationLimit(const double clip_from_object[16],

@@ -29,7 +29,8 @@ TEST(RepresentationLimit, MatchesTheClosedFormOnAnAffineView) {
       int expected = 2;
       while (e1 > tol * (std::ldexp(1.0, expected - 1) - 1)) ++expected;
       EXPECT_EQ(bits, expected) << "s " << s << " tol " << tol;
-      EXPECT_GT(e1 / (std::ldexp(1.0, bits - 2) - 1), tol) << "one bit less fails";
+      EXPECT_GT(e1 / (std::ldexp(1.0, bits - 2) - 1), tol)
+          << "one bit less fails";
     }
   }
 }
@@ -45,9 +46,11 @@ TEST(RepresentationLimit, OutsideTheViewVolumeHasNoLimit) {
   EXPECT_EQ(RepresentationLimitBits(m, 1.0, 64, 64, 1.0, origin), 0);
   const float xyz[6] = {0, 0, 0, 2, 0, 0};
   m[15] = 1;
-  const RepresentationLimit limit = MeanRepresentationLimit(m, 1.0, 64, 64, 1.0, xyz, 2);
+  const RepresentationLimit limit =
+      MeanRepresentationLimit(m, 1.0, 64, 64, 1.0, xyz, 2);
   EXPECT_EQ(limit.vertices, 1u);
-  EXPECT_EQ(limit.mean_bits, double(RepresentationLimitBits(m, 1.0, 64, 64, 1.0, xyz)));
+  EXPECT_EQ(limit.mean_bits,
+            double(RepresentationLimitBits(m, 1.0, 64, 64, 1.0, xyz)));
 }
 
 }  // namespace

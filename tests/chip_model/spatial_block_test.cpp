@@ -36,7 +36,8 @@ double Stat(const std::vector<StatValue>& stats, const std::string& group,
 // A random perspective view of the cube [-1, 1]^3 (column-major).
 void RandomView(std::mt19937_64& rng, double m[16]) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  const double f = 1.0 / std::tan((25.0 + 20 * u(rng)) * std::numbers::pi / 180.0);
+  const double f =
+      1.0 / std::tan((25.0 + 20 * u(rng)) * std::numbers::pi / 180.0);
   const double n = 0.5, fa = 50, distance = 3 + 2 * u(rng);
   const double a = u(rng) * std::numbers::pi, c = std::cos(a), s = std::sin(a);
   const double scale = std::exp(u(rng));
@@ -68,10 +69,17 @@ Block RandomBlock(std::mt19937_64& rng, int n, size_t count) {
   const int64_t lo = MinRaw(n), hi = MaxRaw(n);
   for (int a = 0; a < 3; ++a) {
     const int64_t centre = lo + int64_t(rng() % uint64_t(hi - lo + 1));
-    const int64_t spread = kind == 0 ? 0 : kind == 1 ? hi - lo : int64_t(rng() % 64);
+    const int64_t spread = kind == 0   ? 0
+                           : kind == 1 ? hi - lo
+                                       : int64_t(rng() % 64);
     for (size_t i = 0; i < count; ++i) {
-      int64_t v = kind == 1 ? (i % 2 == 0 ? lo : hi)
-                            : centre + (spread == 0 ? 0 : int64_t(rng() % uint64_t(2 * spread + 1)) - spread);
+      int64_t v =
+          kind == 1
+              ? (i % 2 == 0 ? lo : hi)
+              : centre +
+                    (spread == 0
+                         ? 0
+                         : int64_t(rng() % uint64_t(2 * spread + 1)) - spread);
       v = std::clamp(v, lo, hi);
       b.q[a].push_back(int32_t(v));
     }
@@ -82,7 +90,8 @@ Block RandomBlock(std::mt19937_64& rng, int n, size_t count) {
 // The driver's rule (driver.cpp, EncodeSpatial): centre = midpoint, deltas
 // at the fewest bits that hold them, a plain block where they would need
 // more than the format's min(n + 1, 32).
-void EncodeSpatial(StreamEncoder& enc, int n, const Block& b, int* delta_bits_out) {
+void EncodeSpatial(StreamEncoder& enc, int n, const Block& b,
+                   int* delta_bits_out) {
   int32_t centre[3];
   std::vector<int32_t> d[3];
   int64_t d_lo = 0, d_hi = 0;
@@ -96,16 +105,18 @@ void EncodeSpatial(StreamEncoder& enc, int n, const Block& b, int* delta_bits_ou
   int delta_bits = 0;
   if (d_lo != 0 || d_hi != 0) {
     delta_bits = 1;
-    while (!(FitsSigned(d_lo, delta_bits) && FitsSigned(d_hi, delta_bits))) ++delta_bits;
+    while (!(FitsSigned(d_lo, delta_bits) && FitsSigned(d_hi, delta_bits)))
+      ++delta_bits;
   }
   *delta_bits_out = delta_bits;
   if (delta_bits > std::min(n + 1, 32)) {
     // 33-bit deltas (32-bit vertices spanning their range): a plain block.
-    enc.VertexBlockFixed(n, b.q[0].size(), b.q[0].data(), b.q[1].data(), b.q[2].data());
+    enc.VertexBlockFixed(n, b.q[0].size(), b.q[0].data(), b.q[1].data(),
+                         b.q[2].data());
     return;
   }
-  enc.SpatialBlock(n, delta_bits, centre, b.q[0].size(), d[0].data(), d[1].data(),
-                   d[2].data());
+  enc.SpatialBlock(n, delta_bits, centre, b.q[0].size(), d[0].data(),
+                   d[1].data(), d[2].data());
 }
 
 class SpatialBlockWidth : public ::testing::TestWithParam<int> {};
@@ -127,7 +138,8 @@ TEST_P(SpatialBlockWidth, OutputsEqualThePlainBlockBitForBit) {
     for (int block = 0; block < 6; ++block) {
       const size_t count = 1 + rng() % 80;
       const Block b = RandomBlock(rng, n, count);
-      plain.VertexBlockFixed(n, count, b.q[0].data(), b.q[1].data(), b.q[2].data());
+      plain.VertexBlockFixed(n, count, b.q[0].data(), b.q[1].data(),
+                             b.q[2].data());
       int delta_bits = 0;
       EncodeSpatial(spatial, n, b, &delta_bits);
       widths_seen_max = std::max(widths_seen_max, delta_bits);
@@ -147,7 +159,8 @@ TEST_P(SpatialBlockWidth, OutputsEqualThePlainBlockBitForBit) {
     ASSERT_EQ(x.vertex_count(), vertices);
     ASSERT_EQ(y.vertex_count(), vertices);
     for (size_t i = 0; i < vertices; ++i) {
-      ASSERT_EQ(x.clipped[i], y.clipped[i]) << "trial " << trial << " vertex " << i;
+      ASSERT_EQ(x.clipped[i], y.clipped[i])
+          << "trial " << trial << " vertex " << i;
       ASSERT_EQ(x.x[i], y.x[i]) << "trial " << trial << " vertex " << i;
       ASSERT_EQ(x.y[i], y.y[i]) << "trial " << trial << " vertex " << i;
       ASSERT_EQ(x.z[i], y.z[i]) << "trial " << trial << " vertex " << i;
@@ -157,10 +170,12 @@ TEST_P(SpatialBlockWidth, OutputsEqualThePlainBlockBitForBit) {
     // The categories add up to the stream, and agree with the encoder.
     const std::vector<StatValue>& st = b.last_frame_stats();
     EXPECT_EQ(uint64_t(Stat(st, "bus", "total_bytes")), spatial.bytes().size());
-    EXPECT_EQ(uint64_t(Stat(st, "bus", "position_bytes")), spatial.counts().positions);
+    EXPECT_EQ(uint64_t(Stat(st, "bus", "position_bytes")),
+              spatial.counts().positions);
     EXPECT_EQ(uint64_t(Stat(st, "bus", "precision_header_bytes")),
               spatial.counts().precision_headers);
-    EXPECT_EQ(uint64_t(Stat(st, "bus", "padding_bytes")), spatial.counts().padding);
+    EXPECT_EQ(uint64_t(Stat(st, "bus", "padding_bytes")),
+              spatial.counts().padding);
     EXPECT_LE(uint64_t(Stat(st, "coherence", "spatial_blocks")), 6u);
   }
   // The trials reached the widest deltas and the LIMIT form.
@@ -200,13 +215,15 @@ TEST(TransformFixedFromCentre, EqualsTransformFixedForAnyCentre) {
       c1[r].resize(kCount);
       c2[r].resize(kCount);
     }
-    const int64_t l1 = TransformFixed(t, kCount, q[0].data(), q[1].data(), q[2].data(),
-                                      {c1[0].data(), c1[1].data(), c1[2].data(), c1[3].data()});
+    const int64_t l1 = TransformFixed(
+        t, kCount, q[0].data(), q[1].data(), q[2].data(),
+        {c1[0].data(), c1[1].data(), c1[2].data(), c1[3].data()});
     const int64_t l2 = TransformFixedFromCentre(
         t, centre, kCount, d[0].data(), d[1].data(), d[2].data(),
         {c2[0].data(), c2[1].data(), c2[2].data(), c2[3].data()});
     EXPECT_EQ(l1, l2);
-    for (int r = 0; r < 4; ++r) EXPECT_EQ(c1[r], c2[r]) << "n " << n << " row " << r;
+    for (int r = 0; r < 4; ++r)
+      EXPECT_EQ(c1[r], c2[r]) << "n " << n << " row " << r;
   }
 }
 
@@ -228,7 +245,8 @@ TEST(ChipSpatialBlock, CentrePlusDeltaBeyondTheVertexBitsIsAnError) {
   Chip chip{ChipConfig()};
   const Status s = chip.Execute(bytes.data(), bytes.size());
   ASSERT_FALSE(s.ok());
-  const std::string expected = "stream offset " + std::to_string(at + 8 + 20 + 1) +
+  const std::string expected = "stream offset " +
+                               std::to_string(at + 8 + 20 + 1) +
                                ": kSpatialBlock vertex 1 coordinate 0";
   EXPECT_EQ(s.message().rfind(expected, 0), 0u) << s.message();
 }

@@ -36,7 +36,8 @@ double Stat(const std::vector<StatValue>& stats, const std::string& group,
 
 // A perspective view of the cube turned by `angle` about y.
 void View(double angle, double m[16]) {
-  const double f = 1.0 / std::tan(30.0 * std::numbers::pi / 180.0), n = 0.5, fa = 50;
+  const double f = 1.0 / std::tan(30.0 * std::numbers::pi / 180.0), n = 0.5,
+               fa = 50;
   const double c = std::cos(angle), s = std::sin(angle), distance = 4;
   const double r[3][3] = {{c, 0, s}, {0, 1, 0}, {-s, 0, c}};
   for (int i = 0; i < 16; ++i) m[i] = 0;
@@ -62,7 +63,8 @@ void ExpectSameOutput(const Chip& a, const Chip& b, int frame) {
   const FrameOutput& y = b.last_frame_output();
   ASSERT_EQ(x.vertex_count(), y.vertex_count());
   for (size_t i = 0; i < x.vertex_count(); ++i) {
-    ASSERT_EQ(x.clipped[i], y.clipped[i]) << "frame " << frame << " vertex " << i;
+    ASSERT_EQ(x.clipped[i], y.clipped[i])
+        << "frame " << frame << " vertex " << i;
     ASSERT_EQ(x.x[i], y.x[i]) << "frame " << frame << " vertex " << i;
     ASSERT_EQ(x.y[i], y.y[i]) << "frame " << frame << " vertex " << i;
     ASSERT_EQ(x.z[i], y.z[i]) << "frame " << frame << " vertex " << i;
@@ -79,7 +81,8 @@ TEST_P(TemporalWidth, KeptVerticesEqualAFreshTransformEveryFrame) {
   std::vector<int32_t> q[3];
   for (auto& a : q) {
     for (uint32_t i = 0; i < kCount; ++i) {
-      a.push_back(int32_t(MinRaw(n) + int64_t(rng() % uint64_t(MaxRaw(n) - MinRaw(n) + 1))));
+      a.push_back(int32_t(
+          MinRaw(n) + int64_t(rng() % uint64_t(MaxRaw(n) - MinRaw(n) + 1))));
     }
   }
   Chip temporal{ChipConfig()}, plain{ChipConfig()};
@@ -115,13 +118,15 @@ TEST_P(TemporalWidth, KeptVerticesEqualAFreshTransformEveryFrame) {
     // Raws, row sums, matrix (chip_stats.h).
     const uint64_t bits = uint64_t(n);
     EXPECT_EQ(uint64_t(Stat(st, "local_memory", "temporal_bytes")),
-              (3 * bits * kCount + 7) / 8 + (4 * (2 * bits + 1) * kCount + 7) / 8 +
+              (3 * bits * kCount + 7) / 8 +
+                  (4 * (2 * bits + 1) * kCount + 7) / 8 +
                   (12 * bits + 64 + 7) / 8);
   }
   EXPECT_GT(draws, 10 * uploads) << "the exponents should rarely change";
 }
 
-INSTANTIATE_TEST_SUITE_P(Bits, TemporalWidth, ::testing::Values(2, 5, 10, 16, 24, 31, 32),
+INSTANTIATE_TEST_SUITE_P(Bits, TemporalWidth,
+                         ::testing::Values(2, 5, 10, 16, 24, 31, 32),
                          [](const ::testing::TestParamInfo<int>& info) {
                            return "bits" + std::to_string(info.param);
                          });
@@ -142,9 +147,10 @@ TEST(ChipTemporal, BadDrawsAreErrorsNamingTheOffset) {
   };
   auto [unknown, at1] = run([&] { e.TemporalDraw(12, 3, 2); });
   ASSERT_FALSE(unknown.ok());
-  EXPECT_EQ(unknown.message().rfind("stream offset " + std::to_string(at1) +
-                                        ": kTemporalDraw of slot 3, which the chip does not hold",
-                                    0),
+  EXPECT_EQ(unknown.message().rfind(
+                "stream offset " + std::to_string(at1) +
+                    ": kTemporalDraw of slot 3, which the chip does not hold",
+                0),
             0u)
       << unknown.message();
   auto [ok, at2] = run([&] {
@@ -154,17 +160,20 @@ TEST(ChipTemporal, BadDrawsAreErrorsNamingTheOffset) {
   ASSERT_TRUE(ok.ok()) << ok.message();
   auto [wrong_count, at3] = run([&] { e.TemporalDraw(12, 3, 5); });
   ASSERT_FALSE(wrong_count.ok());
-  EXPECT_NE(wrong_count.message().find("5 vertices at 12 bits, but it holds 2 at 12"),
-            std::string::npos)
+  EXPECT_NE(
+      wrong_count.message().find("5 vertices at 12 bits, but it holds 2 at 12"),
+      std::string::npos)
       << wrong_count.message();
   // A quarter turn changes the x row's exponent: dM would be meaningless.
   View(std::numbers::pi / 4, m);
   auto [rescaled, at4] = run([&] { e.TemporalDraw(12, 3, 2); });
   ASSERT_FALSE(rescaled.ok());
-  EXPECT_NE(rescaled.message().find("exponent changed since its sums were made"),
-            std::string::npos)
+  EXPECT_NE(
+      rescaled.message().find("exponent changed since its sums were made"),
+      std::string::npos)
       << rescaled.message();
-  EXPECT_EQ(rescaled.message().rfind("stream offset " + std::to_string(at4), 0), 0u);
+  EXPECT_EQ(rescaled.message().rfind("stream offset " + std::to_string(at4), 0),
+            0u);
 }
 
 TEST(StreamDecoderTemporal, MalformedPacketsNameTheOffset) {
@@ -173,14 +182,17 @@ TEST(StreamDecoderTemporal, MalformedPacketsNameTheOffset) {
   const int32_t q[2] = {1, -1};
   e.TemporalUpload(8, 1, 2, q, q, q);  // at 16: 8 payload + 48 bits
   std::vector<uint8_t> good = e.bytes();
-  auto expect = [](std::vector<uint8_t> b, size_t offset, const std::string& reason) {
+  auto expect = [](std::vector<uint8_t> b, size_t offset,
+                   const std::string& reason) {
     StreamDecoder decoder(b.data(), b.size());
     Packet p{};
     Status s = decoder.Next(&p);
     ASSERT_TRUE(s.ok()) << s.message();
     s = decoder.Next(&p);
     ASSERT_FALSE(s.ok()) << reason;
-    EXPECT_EQ(s.message().rfind("stream offset " + std::to_string(offset) + ": ", 0), 0u)
+    EXPECT_EQ(
+        s.message().rfind("stream offset " + std::to_string(offset) + ": ", 0),
+        0u)
         << s.message();
     EXPECT_NE(s.message().find(reason), std::string::npos) << s.message();
   };

@@ -7,8 +7,8 @@
 // quantised matrices, each quantised from its own frame's full-precision
 // matrix (§7.2), so there is nothing to build up; the test checks it.
 //
-// Under AddressSanitizer (-DVPSIM_SANITIZE=ON) the path is 1,000 frames (the normal build runs the
-// 10,000 the issue asks for; the arithmetic is the same).
+// Under AddressSanitizer (-DVPSIM_SANITIZE=ON) the path is 1,000 frames (the
+// normal build runs the 10,000 the issue asks for; the arithmetic is the same).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -77,10 +77,12 @@ void View(const Scene& s, int frame, double projection[16], double look[16]) {
                         side[2], u[2], -f[2], 0, 0,       0,    0,     1};
   std::memcpy(look, m, sizeof m);
   for (int r = 0; r < 3; ++r) {
-    look[12 + r] = -(look[r] * pose.eye[0] + look[4 + r] * pose.eye[1] + look[8 + r] * pose.eye[2]);
+    look[12 + r] = -(look[r] * pose.eye[0] + look[4 + r] * pose.eye[1] +
+                     look[8 + r] * pose.eye[2]);
   }
   // glFrustum(-t, t, -t, t, n, f): 60 degrees, far / near = 100.
-  const double n = distance - s.radius, fa = 100 * n, t = n * std::tan(M_PI / 6);
+  const double n = distance - s.radius, fa = 100 * n,
+               t = n * std::tan(M_PI / 6);
   for (int i = 0; i < 16; ++i) projection[i] = 0;
   projection[0] = n / t;
   projection[5] = n / t;
@@ -89,12 +91,14 @@ void View(const Scene& s, int frame, double projection[16], double look[16]) {
   projection[14] = -2 * fa * n / (fa - n);
 }
 
-std::vector<VPoutputvertex> DrawFrame(const Scene& s, const double p[16], const double look[16]) {
+std::vector<VPoutputvertex> DrawFrame(const Scene& s, const double p[16],
+                                      const double look[16]) {
   vpMatrixMode(VP_PROJECTION);
   vpLoadMatrixd(p);
   vpMatrixMode(VP_MODELVIEW);
   vpLoadMatrixd(look);
-  vpDrawElements(VP_TRIANGLES, VPsizei(s.mesh.indices.size()), VP_UNSIGNED_INT, nullptr);
+  vpDrawElements(VP_TRIANGLES, VPsizei(s.mesh.indices.size()), VP_UNSIGNED_INT,
+                 nullptr);
   vpSwapBuffers();
   std::vector<VPoutputvertex> out(vpGetOutputVertexCount());
   vpReadOutputVertices(0, VPuint(out.size()), out.data());
@@ -105,7 +109,8 @@ double StatValue(const char* group, const char* name) {
   for (VPuint i = 0; i < vpGetStatCount(); ++i) {
     VPstatinfo info;
     vpGetStat(i, &info);
-    if (std::string(info.group) == group && std::string(info.name) == name) return info.value;
+    if (std::string(info.group) == group && std::string(info.name) == name)
+      return info.value;
   }
   ADD_FAILURE() << "no statistic " << group << "." << name;
   return 0;
@@ -113,9 +118,10 @@ double StatValue(const char* group, const char* name) {
 
 TEST(TemporalDrift, TenThousandFramesStayWithinTheTolerance) {
   Scene s;
-  const Status loaded = LoadMesh(
-      std::string(VPSIM_SOURCE_DIR) + "/data/meshes/stanford_bunny_bun_zipper_res3.ply.xz",
-      &s.mesh);
+  const Status loaded =
+      LoadMesh(std::string(VPSIM_SOURCE_DIR) +
+                   "/data/meshes/stanford_bunny_bun_zipper_res3.ply.xz",
+               &s.mesh);
   ASSERT_TRUE(loaded.ok()) << loaded.message();
   s.radius = BoundingRadius(s.mesh, s.center);
   VPcontext* context = MakeContext(s);
@@ -135,7 +141,8 @@ TEST(TemporalDrift, TenThousandFramesStayWithinTheTolerance) {
   for (int frame = 0; frame < kFrames; ++frame) {
     View(s, frame, p, look);
     last = DrawFrame(s, p, look);
-    ASSERT_EQ(vpGetError(), VP_NO_ERROR) << "frame " << frame << ": " << vpGetErrorMessage();
+    ASSERT_EQ(vpGetError(), VP_NO_ERROR)
+        << "frame " << frame << ": " << vpGetErrorMessage();
     const double r = StatValue("driver", "temporal_reused");
     reused += r;
     uploaded += StatValue("driver", "temporal_uploaded");
@@ -144,15 +151,19 @@ TEST(TemporalDrift, TenThousandFramesStayWithinTheTolerance) {
     reference.LoadMatrix(p);
     reference.MatrixMode(analysis::MatrixStack::kModelview);
     reference.LoadMatrix(look);
-    reference.Transform(s.mesh.positions.data(), s.mesh.vertex_count(), &ref_out);
-    aligned.assign(s.mesh.vertex_count(), analysis::ChipVertex{0, 0, 0, 0, true});
-    for (const VPoutputvertex& v : last) aligned[v.vertex] = {v.x, v.y, v.z, v.w, v.clipped != 0};
-    const analysis::ScreenError e = analysis::CompareScreen(ref_out, aligned.data(),
-                                                            aligned.size(), 1024, 1024, 0, 1, 1.0);
+    reference.Transform(s.mesh.positions.data(), s.mesh.vertex_count(),
+                        &ref_out);
+    aligned.assign(s.mesh.vertex_count(),
+                   analysis::ChipVertex{0, 0, 0, 0, true});
+    for (const VPoutputvertex& v : last)
+      aligned[v.vertex] = {v.x, v.y, v.z, v.w, v.clipped != 0};
+    const analysis::ScreenError e = analysis::CompareScreen(
+        ref_out, aligned.data(), aligned.size(), 1024, 1024, 0, 1, 1.0);
     compared += e.compared;
     violations += e.over_tolerance;
     worst = std::max(worst, e.max_px);
-    ASSERT_EQ(e.over_tolerance, 0u) << "frame " << frame << ": max " << e.max_px << " px";
+    ASSERT_EQ(e.over_tolerance, 0u)
+        << "frame " << frame << ": max " << e.max_px << " px";
   }
   vpDestroyContext(context);
   EXPECT_EQ(violations, 0u);
@@ -177,9 +188,11 @@ TEST(TemporalDrift, TenThousandFramesStayWithinTheTolerance) {
     ASSERT_EQ(last[i].z, direct[i].z) << i;
     ASSERT_EQ(last[i].w, direct[i].w) << i;
   }
-  std::printf("temporal drift: %d frames, %llu vertices compared, 0 violations, worst %.3f px; "
-              "reused %.0f vertices, uploaded %.0f\n",
-              kFrames, (unsigned long long)compared, worst, reused, uploaded);
+  std::printf(
+      "temporal drift: %d frames, %llu vertices compared, 0 violations, worst "
+      "%.3f px; "
+      "reused %.0f vertices, uploaded %.0f\n",
+      kFrames, (unsigned long long)compared, worst, reused, uploaded);
 }
 
 }  // namespace
