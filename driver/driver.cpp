@@ -325,7 +325,6 @@ void Driver::EncodeSpatial(const PlannedRange& range, uint32_t start, uint32_t n
       hi = std::max<int64_t>(hi, q[a][i]);
     }
     centre[a] = int32_t((lo + hi) >> 1);  // floor: within [lo, hi], so n bits
-    for (uint32_t i = 0; i < n; ++i) d[a][i] = q[a][i] - centre[a];
     d_lo = std::min(d_lo, lo - centre[a]);
     d_hi = std::max(d_hi, hi - centre[a]);
   }
@@ -335,9 +334,14 @@ void Driver::EncodeSpatial(const PlannedRange& range, uint32_t start, uint32_t n
     while (!(FitsSigned(d_lo, delta_bits) && FitsSigned(d_hi, delta_bits))) ++delta_bits;
   }
   if (delta_bits > std::min(range.bits + 1, 32)) {
+    // 32-bit vertices spanning their whole range: deltas would need 33 bits.
     ++stats_.spatial_fallback_blocks;
     encoder_.VertexBlockFixed(range.bits, n, q[0], q[1], q[2]);
     return;
+  }
+  // Every delta fits delta_bits <= 32 bits, so int32 holds it.
+  for (int a = 0; a < 3; ++a) {
+    for (uint32_t i = 0; i < n; ++i) d[a][i] = int32_t(int64_t(q[a][i]) - centre[a]);
   }
   encoder_.SpatialBlock(range.bits, delta_bits, centre, n, d[0], d[1], d[2]);
 }

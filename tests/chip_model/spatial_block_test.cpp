@@ -98,7 +98,8 @@ void EncodeSpatial(StreamEncoder& enc, int n, const Block& b,
   for (int a = 0; a < 3; ++a) {
     const auto [lo, hi] = std::minmax_element(b.q[a].begin(), b.q[a].end());
     centre[a] = int32_t((int64_t(*lo) + int64_t(*hi)) >> 1);
-    for (int32_t v : b.q[a]) d[a].push_back(v - centre[a]);
+    // In 64 bits: a 33-bit delta (the fallback below) would overflow int32.
+    for (int32_t v : b.q[a]) d[a].push_back(int32_t(int64_t(v) - centre[a]));
     d_lo = std::min<int64_t>(d_lo, int64_t(*lo) - centre[a]);
     d_hi = std::max<int64_t>(d_hi, int64_t(*hi) - centre[a]);
   }
