@@ -25,10 +25,13 @@
 namespace vpsim {
 namespace {
 
+// The camera path is the same in both builds (one orbit per 10,000
+// frames); the sanitizer build runs its first 1,000.
+constexpr int kPathFrames = 10000;
 #if defined(__SANITIZE_ADDRESS__)
 constexpr int kFrames = 1000;
 #else
-constexpr int kFrames = 10000;
+constexpr int kFrames = kPathFrames;
 #endif
 
 struct Scene {
@@ -60,7 +63,7 @@ VPcontext* MakeContext(const Scene& s) {
 // frames), with a slight dolly so that the distance changes too.
 void View(const Scene& s, int frame, double projection[16], double look[16]) {
   const double distance = s.radius * (3.0 + 0.5 * std::sin(frame * 1e-3));
-  const CameraPose pose = OrbitPose(s.center, distance, 0.3, frame, kFrames);
+  const CameraPose pose = OrbitPose(s.center, distance, 0.3, frame, kPathFrames);
   double f[3], side[3], u[3];
   for (int i = 0; i < 3; ++i) f[i] = pose.target[i] - pose.eye[i];
   const double fl = std::hypot(f[0], f[1], f[2]);
