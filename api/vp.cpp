@@ -142,6 +142,14 @@ void SetPrecision(Context* c, const char* call, VPenum pname, double value) {
     c->colour_bits = int(value);
     return;
   }
+  if (pname == VP_TEMPORAL_COHERENCE) {
+    if (value != 0 && value != 1) {
+      return Error(c, VP_INVALID_VALUE, std::string(call) + ": VP_TEMPORAL_COHERENCE " +
+                                            Number(value) + " (must be 0 or 1)");
+    }
+    c->precision.temporal_coherence = value == 1;
+    return;
+  }
   Error(c, VP_INVALID_ENUM, std::string(call) + ": pname " + Hex(pname));
 }
 
@@ -1269,6 +1277,7 @@ void vpGetIntegerv(VPenum pname, VPint* params) {
     case VP_COLOR_BITS: params[0] = c->colour_bits; return;
     case VP_MAX_LIGHTS: params[0] = VP_MAX_LIGHTS_COUNT; return;
     case VP_SHADE_MODEL: params[0] = VPint(c->lighting.flat_shading ? VP_FLAT : VP_SMOOTH); return;
+    case VP_TEMPORAL_COHERENCE: params[0] = c->precision.temporal_coherence ? 1 : 0; return;
     default:
       return Error(c, VP_INVALID_ENUM, "vpGetIntegerv: pname " + Hex(pname));
   }

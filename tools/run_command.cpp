@@ -183,13 +183,15 @@ options:
                        driver.cull_declined_draws)
   --cull-even-if-costlier  cull such draws anyway (what culling saves in
                        transform work, at the cost of bus bytes)
-                       the skipped counts are driver.cull_* in frames.json
   --lights N           light the mesh with N lights (0..8, default 0: off),
                        fixed to the camera, spread around the view axis
   --light-type T       directional (default), point (attenuated) or spot
   --shininess S        material shininess 0..128 (default 32)
   --specular K         material specular grey level 0..1 (default 0.5)
   --colour-bits N      output colour bits per channel 1..16 (default 8)
+  --temporal           with --mode view-dependent: temporal coherence (§5.2),
+                       the chip keeps each octree leaf's vertices and applies
+                       the change of the matrix to them (same output vertices)
   --quiet              no per-frame lines
   --help               this text
 )";
@@ -227,6 +229,10 @@ Status ParseRunOptions(int argc, const char* const* argv, RunOptions* options,
     }
     if (flag == "--cull-even-if-costlier") {
       o.cull_even_if_costlier = true;
+      continue;
+    }
+    if (flag == "--temporal") {
+      o.temporal = true;
       continue;
     }
     if (i + 1 >= argc) return Status::Error("vpsim run: " + flag + " needs a value");
@@ -294,9 +300,9 @@ Status ParseRunOptions(int argc, const char* const* argv, RunOptions* options,
     }
     if (!s.ok()) return s;
   }
-  if (o.spatial && o.mode != "view-dependent") {
-    return Status::Error("vpsim run: --spatial needs --mode view-dependent (mode is " +
-                         o.mode + ")");
+  if ((o.spatial || o.temporal) && o.mode != "view-dependent") {
+    return Status::Error(std::string("vpsim run: ") + (o.spatial ? "--spatial" : "--temporal") +
+                         " needs --mode view-dependent (mode is " + o.mode + ")");
   }
   *options = o;
   return Status::Ok();
@@ -361,6 +367,7 @@ Status Run(const RunOptions& options, RunResult* result) {
                                     (options.cull_even_if_costlier ? VP_NODE_CULL_EVEN_IF_COSTLIER : 0));
   if (cull_faces) vpEnable(VP_CULL_FACE);
   vpPrecisioni(VP_COLOR_BITS, options.colour_bits);
+  vpPrecisioni(VP_TEMPORAL_COHERENCE, options.temporal ? 1 : 0);
   if (VPenum e = vpGetError(); e != VP_NO_ERROR) {
     const std::string message = vpGetErrorMessage();
     vpDestroyContext(context);
