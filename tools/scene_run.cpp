@@ -11,9 +11,11 @@
 #include <fstream>
 #include <numbers>
 
+#include "analysis/lighting_reference.h"
 #include "analysis/reference_pipeline.h"
 #include "chip_model/chip_config.h"
 #include "chip_model/fidelity.h"
+#include "core/lighting_state.h"
 #include "tools/json_writer.h"
 #include "workloads/scene.h"
 
@@ -66,6 +68,74 @@ std::string ConfigPath(const std::string& chip) {
   const bool is_path =
       chip.find('/') != std::string::npos || chip.ends_with(".cfg");
   return is_path ? chip : ConfigsDir() + "/" + chip + ".cfg";
+}
+
+// What the API got: every lighting value is sent as a float, so the
+// reference lights with the same floats widened to double.
+std::array<double, 4> AsSent(const std::array<double, 4>& v) {
+  return {double(float(v[0])), double(float(v[1])), double(float(v[2])),
+          double(float(v[3]))};
+}
+
+void SendMaterial(const SceneMaterial& m) {
+  const auto send = [](VPenum pname, const std::array<double, 4>& v) {
+    const float f[4] = {float(v[0]), float(v[1]), float(v[2]), float(v[3])};
+    vpMaterialfv(VP_FRONT, pname, f);
+  };
+  send(VP_AMBIENT, m.ambient);
+  send(VP_DIFFUSE, m.diffuse);
+  send(VP_SPECULAR, m.specular);
+  send(VP_EMISSION, m.emission);
+  vpMaterialf(VP_FRONT, VP_SHININESS, float(m.shininess));
+}
+
+MaterialState ReferenceMaterial(const SceneMaterial& m) {
+  MaterialState r;
+  r.ambient = AsSent(m.ambient);
+  r.diffuse = AsSent(m.diffuse);
+  r.specular = AsSent(m.specular);
+  r.emission = AsSent(m.emission);
+  r.shininess = double(float(m.shininess));
+  return r;
+}
+
+// The chip's colours of one draw's output vertices against the double
+// reference lit at the client's float positions and normals (eye space
+// through the draw's modelview and its normal matrix). The contract is 1 LSB
+// of the colour bits, the lighting unit's guarantee
+// (chip_model/lighting_unit.h, PlanLightingPrecision): its lit value is
+// within 1/2 LSB before the final rounding, which adds at most 1/2 LSB; the
+// reference is exact to double rounding. Counts into fr: the worst error in
+// LSB and the vertices over 1.
+void CheckColours(const LightingState& lighting, const Matrix& modelview,
+                  const Mesh& mesh, const VPoutputvertex* out, size_t count,
+                  int colour_bits, FrameResult* fr) {
+  double normal_matrix[9];
+  analysis::ReferenceNormalMatrix(modelview.data(), lighting.rescale_normal,
+                                  normal_matrix);
+  const double levels = std::ldexp(1.0, colour_bits) - 1;
+  const double white[4] = {1, 1, 1, 1};  // no colour array: GL's current
+  for (size_t i = 0; i < count; ++i) {
+    const VPoutputvertex& v = out[i];
+    const float* p = &mesh.positions[3 * size_t(v.vertex)];
+    const float* nn = &mesh.normals[3 * size_t(v.vertex)];
+    double eye[3], normal[3];
+    for (int r = 0; r < 3; ++r) {
+      eye[r] = modelview[size_t(r)] * p[0] + modelview[size_t(4 + r)] * p[1] +
+               modelview[size_t(8 + r)] * p[2] + modelview[size_t(12 + r)];
+      normal[r] = normal_matrix[r] * nn[0] + normal_matrix[3 + r] * nn[1] +
+                  normal_matrix[6 + r] * nn[2];
+    }
+    double ref[4];
+    analysis::LightVertexReference(lighting, eye, normal, white, ref);
+    const double got[4] = {v.r, v.g, v.b, v.a};
+    double worst = 0;
+    for (int k = 0; k < 4; ++k) {
+      worst = std::max(worst, std::fabs(got[k] - ref[k]) * levels);
+    }
+    fr->max_colour_lsb = std::max(fr->max_colour_lsb, worst);
+    if (worst > 1) ++fr->colour_violations;
+  }
 }
 
 // Destroys the context on every return path.
@@ -130,15 +200,27 @@ Status RunScene(const RunOptions& options, RunResult* result) {
   result->triangles = geometry.drawn_triangles;
   result->frames.clear();
 
+  // A scene with lights is lit (§6); one without is transform-only, with
+  // exactly the calls it made before lighting existed (the golden trace).
+  const bool lit = !scene.lights.empty();
+
   // Static geometry: every mesh uploaded once, drawn once per instance.
   std::vector<VPuint> buffers(2 * geometry.meshes.size());
   vpGenBuffers(VPsizei(buffers.size()), buffers.data());
   for (size_t m = 0; m < geometry.meshes.size(); ++m) {
     const Mesh& mesh = geometry.meshes[m];
     vpBindBuffer(VP_ARRAY_BUFFER, buffers[2 * m]);
-    vpBufferData(VP_ARRAY_BUFFER,
-                 VPsizeiptr(mesh.positions.size() * sizeof(float)),
-                 mesh.positions.data(), VP_STATIC_DRAW);
+    if (lit) {
+      // Positions then normals in the one static buffer.
+      std::vector<float> both(mesh.positions);
+      both.insert(both.end(), mesh.normals.begin(), mesh.normals.end());
+      vpBufferData(VP_ARRAY_BUFFER, VPsizeiptr(both.size() * sizeof(float)),
+                   both.data(), VP_STATIC_DRAW);
+    } else {
+      vpBufferData(VP_ARRAY_BUFFER,
+                   VPsizeiptr(mesh.positions.size() * sizeof(float)),
+                   mesh.positions.data(), VP_STATIC_DRAW);
+    }
     vpBindBuffer(VP_ELEMENT_ARRAY_BUFFER, buffers[2 * m + 1]);
     vpBufferData(VP_ELEMENT_ARRAY_BUFFER,
                  VPsizeiptr(mesh.indices.size() * sizeof(uint32_t)),
@@ -152,11 +234,53 @@ Status RunScene(const RunOptions& options, RunResult* result) {
                                 : VP_UNIFORM_FIXED);
   vpPrecisionf(VP_SCREEN_TOLERANCE, float(scene.tolerance_px));
   vpPrecisioni(VP_VERTEX_BITS, scene.bits);
-  // TODO(lighting): apply scene.lights (vpLight* for VP_LIGHT0 + i, with the
-  // view matrix loaded, so positions are in world coordinates) and each
-  // draw's scene.materials[draw.material] (vpMaterial*), and send normals
-  // (Mesh::normals), once the lighting API is in vp.h. Until then the scene
-  // reader validates them and the run is transform-only.
+  // Lighting: what does not depend on the camera is set once; positions and
+  // spot directions per frame (below). `lighting` is the reference's copy,
+  // holding exactly the floats the API gets.
+  LightingState lighting;
+  int colour_bits = 8;
+  if (lit) {
+    vpEnableClientState(VP_NORMAL_ARRAY);
+    vpEnable(VP_LIGHTING);
+    // Object transforms may scale (fit, scale): GL's normal matrix then
+    // changes normal lengths, so they are renormalised.
+    vpEnable(VP_NORMALIZE);
+    lighting.lighting = true;
+    lighting.normalize = true;
+    for (size_t i = 0; i < scene.lights.size(); ++i) {
+      const SceneLight& from = scene.lights[i];
+      LightSourceState& l = lighting.lights[i];
+      const VPenum light = VP_LIGHT0 + VPenum(i);
+      l.enabled = true;
+      l.ambient = AsSent(from.ambient);
+      l.diffuse = AsSent(from.diffuse);
+      l.specular = AsSent(from.specular);
+      l.constant_attenuation = double(float(from.constant_attenuation));
+      l.linear_attenuation = double(float(from.linear_attenuation));
+      l.quadratic_attenuation = double(float(from.quadratic_attenuation));
+      l.spot_exponent = double(float(from.spot_exponent));
+      l.spot_cutoff = double(float(from.spot_cutoff_degrees));
+      const auto send = [&](VPenum pname, const std::array<double, 4>& v) {
+        const float f[4] = {float(v[0]), float(v[1]), float(v[2]),
+                            float(v[3])};
+        vpLightfv(light, pname, f);
+      };
+      send(VP_AMBIENT, from.ambient);
+      send(VP_DIFFUSE, from.diffuse);
+      send(VP_SPECULAR, from.specular);
+      vpLightf(light, VP_CONSTANT_ATTENUATION,
+               float(from.constant_attenuation));
+      vpLightf(light, VP_LINEAR_ATTENUATION, float(from.linear_attenuation));
+      vpLightf(light, VP_QUADRATIC_ATTENUATION,
+               float(from.quadratic_attenuation));
+      vpLightf(light, VP_SPOT_EXPONENT, float(from.spot_exponent));
+      vpLightf(light, VP_SPOT_CUTOFF, float(from.spot_cutoff_degrees));
+      vpEnable(light);
+    }
+    VPint bits = 0;
+    vpGetIntegerv(VP_COLOR_BITS, &bits);
+    colour_bits = bits;
+  }
   if (vpGetError() != VP_NO_ERROR) {
     return Status::Error(
         "vpsim run: " + scene.path +
@@ -184,7 +308,8 @@ Status RunScene(const RunOptions& options, RunResult* result) {
            "bus_bytes_ratio,lane_occupancy,bit_utilisation,bits_per_coordinate,"
            "frame_cycles,float32_frame_cycles,speedup,max_error_px,rms_error_"
            "px,"
-           "violations,object_rms,object_max,max_depth_error\n";
+           "violations,object_rms,object_max,max_depth_error";
+    csv << (lit ? ",max_colour_lsb,colour_violations\n" : "\n");
   }
   if (!options.quiet) {
     std::printf(
@@ -197,9 +322,11 @@ Status RunScene(const RunOptions& options, RunResult* result) {
         (unsigned long long)geometry.drawn_triangles, config.name.c_str(),
         scene.width, scene.height, scene.mode.c_str(), scene.tolerance_px,
         ToString(fidelity));
-    std::printf("%5s %10s %10s %6s %6s %6s %10s %10s %7s %9s %6s\n", "frame",
+    std::printf("%5s %10s %10s %6s %6s %6s %10s %10s %7s %9s %6s", "frame",
                 "bytes_f32", "bytes_fix", "ratio", "lanes", "bits",
                 "cycles_f32", "cycles_fix", "speedup", "max_px", "viol");
+    if (lit) std::printf(" %8s %8s", "col_lsb", "col_viol");
+    std::printf("\n");
   }
 
   std::vector<analysis::WindowVertex> ref_out;
@@ -212,6 +339,37 @@ Status RunScene(const RunOptions& options, RunResult* result) {
     vpLoadIdentity();
     vpFrustum(-right, right, -top, top, near_plane, far_plane);
     vpMatrixMode(VP_MODELVIEW);
+    if (lit) {
+      // With the view loaded, as GL transforms a light by the modelview of
+      // its vpLight call: the scene's world coordinates become eye
+      // coordinates, and the lights stay put while the camera moves.
+      vpLoadMatrixd(view.data());
+      for (size_t i = 0; i < scene.lights.size(); ++i) {
+        const SceneLight& from = scene.lights[i];
+        LightSourceState& l = lighting.lights[i];
+        const VPenum light = VP_LIGHT0 + VPenum(i);
+        const float p[4] = {float(from.position[0]), float(from.position[1]),
+                            float(from.position[2]), float(from.position[3])};
+        const float d[3] = {float(from.spot_direction[0]),
+                            float(from.spot_direction[1]),
+                            float(from.spot_direction[2])};
+        vpLightfv(light, VP_POSITION, p);
+        for (int r = 0; r < 4; ++r) {
+          l.position[size_t(r)] = view[size_t(r)] * p[0] +
+                                  view[size_t(4 + r)] * p[1] +
+                                  view[size_t(8 + r)] * p[2] +
+                                  view[size_t(12 + r)] * p[3];
+        }
+        // Only a spot uses its direction (cutoff 180 skips the test).
+        if (from.type != SceneLight::Type::kSpot) continue;
+        vpLightfv(light, VP_SPOT_DIRECTION, d);
+        for (int r = 0; r < 3; ++r) {
+          l.spot_direction[size_t(r)] = view[size_t(r)] * d[0] +
+                                        view[size_t(4 + r)] * d[1] +
+                                        view[size_t(8 + r)] * d[2];
+        }
+      }
+    }
     reference.MatrixMode(analysis::MatrixStack::kProjection);
     reference.LoadIdentity();
     reference.Frustum(-right, right, -top, top, near_plane, far_plane);
@@ -219,6 +377,7 @@ Status RunScene(const RunOptions& options, RunResult* result) {
 
     const auto start = std::chrono::steady_clock::now();
     uint32_t bound = UINT32_MAX;
+    int material = -2;  // none sent yet this frame (-1 is GL's default)
     for (const SceneDraw& draw : geometry.draws) {
       const Matrix modelview = Multiply(view, draw.model);
       vpLoadMatrixd(modelview.data());
@@ -226,7 +385,18 @@ Status RunScene(const RunOptions& options, RunResult* result) {
         bound = draw.mesh;
         vpBindBuffer(VP_ARRAY_BUFFER, buffers[2 * bound]);
         vpVertexPointer(3, VP_FLOAT, 0, nullptr);
+        if (lit) {
+          const size_t offset =
+              geometry.meshes[bound].positions.size() * sizeof(float);
+          vpNormalPointer(VP_FLOAT, 0, reinterpret_cast<const void*>(offset));
+        }
         vpBindBuffer(VP_ELEMENT_ARRAY_BUFFER, buffers[2 * bound + 1]);
+      }
+      if (lit && draw.material != material) {
+        // An object without a material gets GL's default one.
+        material = draw.material;
+        SendMaterial(material < 0 ? SceneMaterial{}
+                                  : scene.materials[size_t(material)]);
       }
       vpDrawElements(VP_TRIANGLES,
                      VPsizei(geometry.meshes[draw.mesh].indices.size()),
@@ -272,6 +442,7 @@ Status RunScene(const RunOptions& options, RunResult* result) {
       // Vertices the draw did not send stay flagged clipped.
       aligned.assign(mesh.vertex_count(),
                      analysis::ChipVertex{0, 0, 0, 0, true});
+      const size_t first = next;
       for (; next < chip_out.size() && chip_out[next].draw == d; ++next) {
         const VPoutputvertex& v = chip_out[next];
         if (v.vertex < aligned.size()) {
@@ -280,18 +451,30 @@ Status RunScene(const RunOptions& options, RunResult* result) {
       }
       errors.Add(ref_out, aligned.data(), aligned.size(), scene.width,
                  scene.height, 0.0, 1.0, scene.tolerance_px);
+      if (lit) {
+        lighting.front = ReferenceMaterial(
+            draw.material < 0 ? SceneMaterial{}
+                              : scene.materials[size_t(draw.material)]);
+        CheckColours(lighting, modelview, mesh, chip_out.data() + first,
+                     next - first, colour_bits, &fr);
+      }
     }
     fr.error = errors.Result();
     const VPframestats& s = fr.stats;
     if (!options.quiet) {
       std::printf(
           "%5d %10llu %10llu %6.3f %6.3f %6.2f %10llu %10llu %7.3f %9.4f "
-          "%6llu\n",
+          "%6llu",
           frame, (unsigned long long)s.float32_bus_bytes,
           (unsigned long long)s.bus_bytes, s.bus_bytes_ratio, s.lane_occupancy,
           s.bits_per_coordinate, (unsigned long long)s.float32_frame_cycles,
           (unsigned long long)s.frame_cycles, s.speedup, fr.error.max_px,
           (unsigned long long)fr.error.over_tolerance);
+      if (lit) {
+        std::printf(" %8.3f %8llu", fr.max_colour_lsb,
+                    (unsigned long long)fr.colour_violations);
+      }
+      std::printf("\n");
     }
     if (write) {
       csv << frame << ',' << s.draws << ',' << s.vertices << ','
@@ -302,7 +485,9 @@ Status RunScene(const RunOptions& options, RunResult* result) {
           << s.float32_frame_cycles << ',' << s.speedup << ','
           << fr.error.max_px << ',' << fr.error.rms_px << ','
           << fr.error.over_tolerance << ',' << fr.error.object_rms << ','
-          << fr.error.object_max << ',' << fr.error.max_depth_error << '\n';
+          << fr.error.object_max << ',' << fr.error.max_depth_error;
+      if (lit) csv << ',' << fr.max_colour_lsb << ',' << fr.colour_violations;
+      csv << '\n';
     }
     result->frames.push_back(std::move(fr));
   }
@@ -323,6 +508,8 @@ Status RunScene(const RunOptions& options, RunResult* result) {
     json.Field("tolerance_px", scene.tolerance_px);
     json.Field("mode", scene.mode);
     json.Field("fidelity", options.fidelity);
+    json.Field("lights", uint64_t(scene.lights.size()));
+    if (lit) json.Field("colour_bits", uint64_t(colour_bits));
     json.Key("frames");
     json.BeginArray();
     for (const FrameResult& fr : result->frames) {
@@ -344,6 +531,10 @@ Status RunScene(const RunOptions& options, RunResult* result) {
       json.Field("object_rms", fr.error.object_rms);
       json.Field("object_max", fr.error.object_max);
       json.Field("simulator_seconds", fr.simulator_seconds);
+      if (lit) {
+        json.Field("max_colour_lsb", fr.max_colour_lsb);
+        json.Field("colour_violations", fr.colour_violations);
+      }
       if (fidelity == Fidelity::kCycle) {
         json.Field("approximate_frame_cycles", fr.approximate_frame_cycles);
       }
@@ -367,6 +558,18 @@ Status RunScene(const RunOptions& options, RunResult* result) {
                 result->frames.size(),
                 (unsigned long long)result->total_violations(),
                 result->max_error_px());
+    if (lit) {
+      double worst = 0;
+      uint64_t over = 0;
+      for (const FrameResult& f : result->frames) {
+        worst = std::max(worst, f.max_colour_lsb);
+        over += f.colour_violations;
+      }
+      std::printf("lit by %zu lights, %d colour bits: %llu colour violations "
+                  "(over 1 LSB), max colour error %.3f LSB\n",
+                  scene.lights.size(), colour_bits, (unsigned long long)over,
+                  worst);
+    }
     std::printf(
         "fidelity %s: mean frame cycles %.0f, simulator %.3f ms per frame "
         "(draws to swap, arithmetic included)\n",

@@ -52,8 +52,7 @@
 // which reads no other file.
 //
 // Lights and materials are parsed and validated into the structs below;
-// they are not applied yet (see the TODO in tools/scene_run.cpp) because the
-// driver API has no lighting calls yet.
+// tools/scene_run.h applies them (a scene with lights is lit).
 #ifndef VPSIM_WORKLOADS_SCENE_H_
 #define VPSIM_WORKLOADS_SCENE_H_
 

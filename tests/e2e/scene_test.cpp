@@ -1,5 +1,6 @@
 // End to end with scene files: `vpsim run SCENE` meets the accuracy
-// contract on every shipped scene; a scene recorded to a trace replays with
+// contract on every shipped scene (screen error, and for a lit scene every
+// colour within 1 LSB of the double lighting reference); a scene recorded to a trace replays with
 // the same statistics bit for bit; a golden trace's replay statistics stay
 // bit-identical across changes.
 #include <gtest/gtest.h>
@@ -50,6 +51,21 @@ void ExpectContract(const RunResult& result, uint64_t draws) {
     EXPECT_EQ(f.error.clip_mismatches, 0u);
     EXPECT_GT(f.error.compared, 0u);
     EXPECT_LT(f.stats.bus_bytes, f.stats.float32_bus_bytes);
+    // Lit scenes: the lighting unit's 1-LSB guarantee; unlit ones check no
+    // colours and count none.
+    EXPECT_EQ(f.colour_violations, 0u) << "max " << f.max_colour_lsb << " LSB";
+  }
+}
+
+// The scene is lit: the lighting unit issued work and colours were compared
+// (an exact match of every channel with the unrounded reference is not
+// possible at 8 colour bits, so an unchecked run would show 0).
+void ExpectLit(const RunResult& result) {
+  for (const FrameResult& f : result.frames) {
+    SCOPED_TRACE("frame " + std::to_string(f.frame));
+    EXPECT_GT(f.stats.lighting_issues, 0u);
+    EXPECT_GT(f.max_colour_lsb, 0.0);
+    EXPECT_LE(f.max_colour_lsb, 1.0);
   }
 }
 
@@ -61,6 +77,30 @@ TEST(SceneRunE2E, BundledBunnyScene) {
   EXPECT_EQ(result.frames.size(), 3u);
   EXPECT_EQ(result.triangles, 2u * 3851);
   ExpectContract(result, 2);
+  ExpectLit(result);
+}
+
+// Directional, point and spot lights, three materials and GL's default one,
+// over a whole orbit (the lights stay in the world as the camera moves).
+TEST(SceneRunE2E, LitSceneMeetsTheColourContract) {
+  for (const char* mode : {"uniform", "view-dependent", "float32"}) {
+    SCOPED_TRACE(mode);
+    RunOptions o = SceneOptions(Source("scenes/lit_small.yaml"), 0);
+    o.mode = mode;
+    o.flags_given.push_back("--mode");
+    RunResult result;
+    const Status s = vpsim::Run(o, &result);
+    ASSERT_TRUE(s.ok()) << s.message();
+    EXPECT_EQ(result.frames.size(), 12u);
+    if (std::string(mode) == "float32") {
+      for (const FrameResult& f : result.frames) {
+        EXPECT_EQ(f.colour_violations, 0u) << "frame " << f.frame;
+      }
+    } else {
+      ExpectContract(result, 1 + 8 + 6 + 6);
+    }
+    ExpectLit(result);
+  }
 }
 
 TEST(SceneRunE2E, ProceduralScenesMeetTheContract) {
@@ -71,6 +111,7 @@ TEST(SceneRunE2E, ProceduralScenesMeetTheContract) {
         SceneOptions(Source(std::string("scenes/") + name), 1), &result);
     ASSERT_TRUE(s.ok()) << s.message();
     ExpectContract(result, result.frames[0].stats.draws);
+    ExpectLit(result);
     EXPECT_GT(result.triangles, 10000u);
   }
 }
@@ -167,6 +208,42 @@ TEST(SceneRunE2E, RecordThenReplayGivesIdenticalStatistics) {
     ASSERT_TRUE(r.ok()) << r.message();
     EXPECT_EQ(result.error_mismatches, 0u) << result.first_mismatch;
     ExpectSameStatistics(recorded.run, result);
+  }
+}
+
+// A lit scene's trace carries the lighting calls, normals and materials:
+// its replay gives the same statistics, lighting counters included.
+TEST(SceneRunE2E, LitSceneRecordsAndReplaysIdentically) {
+  for (const char* mode : {"uniform", "view-dependent"}) {
+    SCOPED_TRACE(mode);
+    RecordOptions record;
+    record.run = SceneOptions(Source("scenes/lit_small.yaml"), 3);
+    record.run.mode = mode;
+    record.run.flags_given.push_back("--mode");
+    record.trace_path = Temp("lit_round_trip.vpt");
+    RecordResult recorded;
+    const Status s = Record(record, &recorded);
+    ASSERT_TRUE(s.ok()) << s.message();
+    ExpectContract(recorded.run, 1 + 8 + 6 + 6);
+    ExpectLit(recorded.run);
+
+    Trace trace;
+    ASSERT_TRUE(ReadTrace(record.trace_path, &trace).ok());
+    std::remove(record.trace_path.c_str());
+    ReplayOptions replay;
+    replay.chip_config_path = Source("configs/geforce2.cfg");
+    ReplayResult result;
+    const Status r = ReplayTrace(trace, replay, &result);
+    ASSERT_TRUE(r.ok()) << r.message();
+    EXPECT_EQ(result.error_mismatches, 0u) << result.first_mismatch;
+    ExpectSameStatistics(recorded.run, result);
+    bool lighting_counted = false;
+    for (const auto& [name, value] : result.frames[0].all_stats) {
+      if (name.find("light") != std::string::npos && value > 0) {
+        lighting_counted = true;
+      }
+    }
+    EXPECT_TRUE(lighting_counted);
   }
 }
 
