@@ -103,6 +103,9 @@ TEST(SceneRunE2E, LitSceneMeetsTheColourContract) {
   }
 }
 
+// Frame 0 only (test time). molecule.yaml's light is exactly perpendicular
+// to its spheres' equator normals and fails the colour contract in frames
+// 8-16 (scenes/README.md, "Known").
 TEST(SceneRunE2E, ProceduralScenesMeetTheContract) {
   for (const char* name : {"terrain.yaml", "assembly.json", "molecule.yaml"}) {
     SCOPED_TRACE(name);
