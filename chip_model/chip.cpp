@@ -276,6 +276,8 @@ Status Chip::ExecuteVertexBlock(const Packet& packet) {
     return s;
   }
   const uint64_t baseline_lighting_issues = lit_baseline.lighting_issues;
+  BatchWork attribute_baseline;
+  FoldAttributeTiming(&work, &attribute_baseline);
   const BatchTiming t = TimeBatch(config_, work);
   for (int s = 0; s < kStageCount; ++s) *stats_.timing.stage_cycles[s] += t.stage_cycles[s];
   if (count > 0) ++*stats_.timing.bottleneck_batches[int(t.bottleneck())];
@@ -289,6 +291,8 @@ Status Chip::ExecuteVertexBlock(const Packet& packet) {
   baseline.bits = 0;
   baseline.bus_bytes = Float32VertexBlockBytes(count);
   baseline.stream_bits = (baseline.bus_bytes - stream::kHeaderBytes) * 8;
+  baseline.bus_bytes += attribute_baseline.bus_bytes;
+  baseline.stream_bits += attribute_baseline.stream_bits;
   baseline.lit_vertices = work.lit_vertices;
   baseline.lighting_issues = baseline_lighting_issues;
   stats_.baseline.frame_cycles += TimeBatch(config_, baseline).cycles();
@@ -394,6 +398,8 @@ Status Chip::ExecuteSpatialBlock(const Packet& packet) {
     output_.Resize(first);
     return s;
   }
+  BatchWork attribute_baseline;
+  FoldAttributeTiming(&work, &attribute_baseline);
   const BatchTiming timing = TimeBatch(config_, work);
   for (int s = 0; s < kStageCount; ++s) *stats_.timing.stage_cycles[s] += timing.stage_cycles[s];
   ++*stats_.timing.bottleneck_batches[int(timing.bottleneck())];
@@ -406,8 +412,9 @@ Status Chip::ExecuteSpatialBlock(const Packet& packet) {
   baseline.bits = 0;
   baseline.extra_transforms = 0;
   baseline.lighting_issues = lit_baseline.lighting_issues;
-  baseline.bus_bytes = Float32VertexBlockBytes(count);
-  baseline.stream_bits = (baseline.bus_bytes - stream::kHeaderBytes) * 8;
+  baseline.bus_bytes = Float32VertexBlockBytes(count) + attribute_baseline.bus_bytes;
+  baseline.stream_bits =
+      (Float32VertexBlockBytes(count) - stream::kHeaderBytes) * 8 + attribute_baseline.stream_bits;
   stats_.baseline.frame_cycles += TimeBatch(config_, baseline).cycles();
   stats_.baseline.bus_bytes += baseline.bus_bytes;
   FrameWorkItem item;
@@ -915,6 +922,7 @@ void Chip::ApplyCycleModel() {
 }
 
 void Chip::EndFrame() {
+  FlushAttributeTiming();
   if (indexed_draws_ > 0) RetimeFrameApproximate();
   if (fidelity_ == Fidelity::kCycle) {
     ApplyCycleModel();
@@ -985,16 +993,42 @@ Status Chip::ExecuteAttributeBlock(const Packet& packet) {
   baseline.bus_bytes = stream::kHeaderBytes + (normals ? 8 + 12 * uint64_t(view.count)
                                                        : 4 + 16 * uint64_t(view.count));
   baseline.stream_bits = (baseline.bus_bytes - stream::kHeaderBytes) * 8;
-  const BatchTiming t = TimeBatch(config_, work);
+  // Timed with the vertex block it belongs to (FoldAttributeTiming): its
+  // bus transfer overlaps the arithmetic of that batch as the vertices' own
+  // bytes do, instead of being a batch of its own charged in full.
+  for (auto [into, from] : {std::pair{&attribute_work_, &work},
+                            std::pair{&attribute_baseline_, &baseline}}) {
+    into->bus_bytes += from->bus_bytes;
+    into->packets += from->packets;
+    into->stream_bits += from->stream_bits;
+  }
+  return Status::Ok();
+}
+
+void Chip::FoldAttributeTiming(BatchWork* work, BatchWork* baseline) {
+  work->bus_bytes += attribute_work_.bus_bytes;
+  work->packets += attribute_work_.packets;
+  work->stream_bits += attribute_work_.stream_bits;
+  baseline->bus_bytes += attribute_baseline_.bus_bytes;
+  baseline->packets = work->packets;
+  baseline->stream_bits += attribute_baseline_.stream_bits;
+  attribute_work_ = BatchWork();
+  attribute_baseline_ = BatchWork();
+}
+
+void Chip::FlushAttributeTiming() {
+  if (attribute_work_.packets == 0) return;
+  const BatchTiming t = TimeBatch(config_, attribute_work_);
   for (int st = 0; st < kStageCount; ++st) *stats_.timing.stage_cycles[st] += t.stage_cycles[st];
   stats_.timing.frame_cycles += t.cycles();
-  stats_.baseline.frame_cycles += TimeBatch(config_, baseline).cycles();
-  stats_.baseline.bus_bytes += baseline.bus_bytes;
+  stats_.baseline.frame_cycles += TimeBatch(config_, attribute_baseline_).cycles();
+  stats_.baseline.bus_bytes += attribute_baseline_.bus_bytes;
   FrameWorkItem item;
-  item.work = work;
-  item.baseline = baseline;
+  item.work = attribute_work_;
+  item.baseline = attribute_baseline_;
   work_.push_back(item);
-  return Status::Ok();
+  attribute_work_ = BatchWork();
+  attribute_baseline_ = BatchWork();
 }
 
 Status Chip::ShadeVertexBlock(const Packet& packet, size_t first, size_t count,

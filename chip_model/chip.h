@@ -153,6 +153,13 @@ class Chip {
   Status CloseDraw(const Packet& packet, uint32_t vertex_count,
                    const DrawRecord& record);
   void EndFrame();
+  // Attribute blocks (kNormalBlock, kColorBlock) are timed as part of the
+  // vertex block they precede: Fold adds their bus, command and unpack work
+  // to that block's (*baseline receives the float32 baseline's attribute
+  // work, to add after the baseline's vertex bytes are set); Flush times
+  // any left at the end of the frame as a batch of their own.
+  void FoldAttributeTiming(BatchWork* work, BatchWork* baseline);
+  void FlushAttributeTiming();
   const FixedTransform& TransformFor(int bits);
   void CountPacket(const Packet& packet, uint64_t data_bytes,
                    Counter& category);
@@ -214,6 +221,8 @@ class Chip {
     std::vector<double> rgba;     // colours
   };
   PendingAttribute normals_, colours_;
+  // Their timing work, until the vertex block (FoldAttributeTiming).
+  BatchWork attribute_work_, attribute_baseline_;
   std::vector<double> ex_, ey_, ez_, enx_, eny_, enz_, px_, py_, pz_, shaded_;
   std::vector<double> vertex_colour_;
 

@@ -237,7 +237,10 @@ void Simulator::StartBusPacket(size_t item) {
   bus_item_ = item;
   // An item that is not a packet (an indexed batch) costs the bus nothing.
   const bool packet = item < items_.size() && items_[item].packets > 0;
-  bus_overhead_left_ = packet ? uint64_t(config_.bus_transaction_overhead_cycles) : 0;
+  // One transaction per packet of the item (a vertex block carries the
+  // attribute blocks before it, Chip::FoldAttributeTiming).
+  bus_overhead_left_ =
+      packet ? items_[item].packets * uint64_t(config_.bus_transaction_overhead_cycles) : 0;
   bus_transfer_cycle_ = 0;
   bus_burst_ = 0;
   bus_reserved_ = false;

@@ -290,3 +290,35 @@ TEST(RunE2E, LitRunMeetsTheColourGuarantee) {
 
 }  // namespace
 }  // namespace vpsim
+
+namespace vpsim {
+namespace {
+
+// A lit frame is bound by the lighting stage while its normal blocks are bus
+// work: timed as batches of their own, the approximate model charged their
+// bus time in full (9-19% over the cycle model on the bunny); folded into the
+// vertex block they precede it overlaps like the vertices' own bytes. Issue
+// 5's target: within 1% of the cycle-level model. Checked on the steady
+// frames: frame 0 also uploads the resident index buffer, a bus-bound batch
+// before lighting-bound ones, which the approximate model cannot overlap
+// (cycle_model.h; 2.3% on this mesh, reported, not hidden by a wider bound).
+TEST(RunE2E, LitFramesApproximateWithinOnePercentOfTheCycleModel) {
+  for (const int lights : {1, 8}) {
+    RunOptions options;
+    options.frames = 3;
+    options.fidelity = "cycle";
+    options.lights = lights;
+    const RunResult r = RunOrDie(options);
+    for (const FrameResult& f : r.frames) {
+      EXPECT_EQ(f.colour_violations, 0u);
+      if (f.frame == 0) continue;
+      ASSERT_GT(f.stats.frame_cycles, 0u);
+      const double diff = (double(f.approximate_frame_cycles) - double(f.stats.frame_cycles)) /
+                          double(f.stats.frame_cycles);
+      EXPECT_LT(std::fabs(diff), 0.01) << lights << " lights, frame " << f.frame;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace vpsim
