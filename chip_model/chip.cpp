@@ -278,9 +278,18 @@ Status Chip::ExecuteVertexBlock(const Packet& packet) {
   const uint64_t baseline_lighting_issues = lit_baseline.lighting_issues;
   BatchWork attribute_baseline;
   FoldAttributeTiming(&work, &attribute_baseline);
+  RecordVertexBatch(work, attribute_baseline, baseline_lighting_issues, first);
+  return Status::Ok();
+}
+
+// Times a batch of output vertices [first, first + work.vertices) and its
+// float32 baseline (the same vertices as a float32 kVertexBlock, with the
+// attribute blocks' float32 work and lighting issues), and records both.
+void Chip::RecordVertexBatch(const BatchWork& work, const BatchWork& attribute_baseline,
+                             uint64_t baseline_lighting_issues, size_t first) {
   const BatchTiming t = TimeBatch(config_, work);
   for (int s = 0; s < kStageCount; ++s) *stats_.timing.stage_cycles[s] += t.stage_cycles[s];
-  if (count > 0) ++*stats_.timing.bottleneck_batches[int(t.bottleneck())];
+  if (work.vertices > 0) ++*stats_.timing.bottleneck_batches[int(t.bottleneck())];
   stats_.timing.frame_cycles += t.cycles();
   ++stats_.timing.batches;
   stats_.transform.Add(t.transform);
@@ -289,11 +298,10 @@ Status Chip::ExecuteVertexBlock(const Packet& packet) {
   // The same batch as float32, timed without computing it.
   BatchWork baseline = work;
   baseline.bits = 0;
-  baseline.bus_bytes = Float32VertexBlockBytes(count);
-  baseline.stream_bits = (baseline.bus_bytes - stream::kHeaderBytes) * 8;
-  baseline.bus_bytes += attribute_baseline.bus_bytes;
-  baseline.stream_bits += attribute_baseline.stream_bits;
-  baseline.lit_vertices = work.lit_vertices;
+  baseline.extra_transforms = 0;
+  baseline.bus_bytes = Float32VertexBlockBytes(work.vertices) + attribute_baseline.bus_bytes;
+  baseline.stream_bits = (Float32VertexBlockBytes(work.vertices) - stream::kHeaderBytes) * 8 +
+                         attribute_baseline.stream_bits;
   baseline.lighting_issues = baseline_lighting_issues;
   stats_.baseline.frame_cycles += TimeBatch(config_, baseline).cycles();
   stats_.baseline.bus_bytes += baseline.bus_bytes;
@@ -303,7 +311,6 @@ Status Chip::ExecuteVertexBlock(const Packet& packet) {
   item.baseline = baseline;
   item.first_vertex = first;
   work_.push_back(item);
-  return Status::Ok();
 }
 
 // §5.1: a node's vertices as its centre plus deltas. The arithmetic is the
@@ -400,29 +407,7 @@ Status Chip::ExecuteSpatialBlock(const Packet& packet) {
   }
   BatchWork attribute_baseline;
   FoldAttributeTiming(&work, &attribute_baseline);
-  const BatchTiming timing = TimeBatch(config_, work);
-  for (int s = 0; s < kStageCount; ++s) *stats_.timing.stage_cycles[s] += timing.stage_cycles[s];
-  ++*stats_.timing.bottleneck_batches[int(timing.bottleneck())];
-  stats_.timing.frame_cycles += timing.cycles();
-  ++stats_.timing.batches;
-  stats_.transform.Add(timing.transform);
-  stats_.divide.Add(timing.divide);
-
-  BatchWork baseline = work;
-  baseline.bits = 0;
-  baseline.extra_transforms = 0;
-  baseline.lighting_issues = lit_baseline.lighting_issues;
-  baseline.bus_bytes = Float32VertexBlockBytes(count) + attribute_baseline.bus_bytes;
-  baseline.stream_bits =
-      (Float32VertexBlockBytes(count) - stream::kHeaderBytes) * 8 + attribute_baseline.stream_bits;
-  stats_.baseline.frame_cycles += TimeBatch(config_, baseline).cycles();
-  stats_.baseline.bus_bytes += baseline.bus_bytes;
-  FrameWorkItem item;
-  item.kind = FrameWorkItem::Kind::kVertexBlock;
-  item.work = work;
-  item.baseline = baseline;
-  item.first_vertex = first;
-  work_.push_back(item);
+  RecordVertexBatch(work, attribute_baseline, lit_baseline.lighting_issues, first);
   return Status::Ok();
 }
 
@@ -553,26 +538,7 @@ Status Chip::ExecuteTemporal(const Packet& packet) {
   work.bus_bytes = stream::kHeaderBytes + packet.payload_bytes;
   work.packets = 1;
   work.stream_bits = uint64_t(packet.payload_bytes) * 8;
-  const BatchTiming timing = TimeBatch(config_, work);
-  for (int s = 0; s < kStageCount; ++s) *stats_.timing.stage_cycles[s] += timing.stage_cycles[s];
-  ++*stats_.timing.bottleneck_batches[int(timing.bottleneck())];
-  stats_.timing.frame_cycles += timing.cycles();
-  ++stats_.timing.batches;
-  stats_.transform.Add(timing.transform);
-  stats_.divide.Add(timing.divide);
-
-  BatchWork baseline = work;
-  baseline.bits = 0;
-  baseline.bus_bytes = Float32VertexBlockBytes(count);
-  baseline.stream_bits = (baseline.bus_bytes - stream::kHeaderBytes) * 8;
-  stats_.baseline.frame_cycles += TimeBatch(config_, baseline).cycles();
-  stats_.baseline.bus_bytes += baseline.bus_bytes;
-  FrameWorkItem item;
-  item.kind = FrameWorkItem::Kind::kVertexBlock;
-  item.work = work;
-  item.baseline = baseline;
-  item.first_vertex = first;
-  work_.push_back(item);
+  RecordVertexBatch(work, BatchWork(), 0, first);
   return Status::Ok();
 }
 

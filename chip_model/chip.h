@@ -159,6 +159,8 @@ class Chip {
   // work, to add after the baseline's vertex bytes are set); Flush times
   // any left at the end of the frame as a batch of their own.
   void FoldAttributeTiming(BatchWork* work, BatchWork* baseline);
+  void RecordVertexBatch(const BatchWork& work, const BatchWork& attribute_baseline,
+                         uint64_t baseline_lighting_issues, size_t first);
   void FlushAttributeTiming();
   const FixedTransform& TransformFor(int bits);
   void CountPacket(const Packet& packet, uint64_t data_bytes,
