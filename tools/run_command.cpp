@@ -62,30 +62,6 @@ Status ParseDouble(const std::string& flag, const std::string& value, double lo,
   return Status::Ok();
 }
 
-// gluLookAt, column-major.
-void LookAt(const CameraPose& pose, double m[16]) {
-  double f[3], s[3], u[3];
-  for (int i = 0; i < 3; ++i) f[i] = pose.target[i] - pose.eye[i];
-  const double fl = std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
-  for (double& v : f) v /= fl;
-  s[0] = f[1] * pose.up[2] - f[2] * pose.up[1];
-  s[1] = f[2] * pose.up[0] - f[0] * pose.up[2];
-  s[2] = f[0] * pose.up[1] - f[1] * pose.up[0];
-  const double sl = std::sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);
-  for (double& v : s) v /= sl;
-  u[0] = s[1] * f[2] - s[2] * f[1];
-  u[1] = s[2] * f[0] - s[0] * f[2];
-  u[2] = s[0] * f[1] - s[1] * f[0];
-  const double rows[3][3] = {{s[0], s[1], s[2]}, {u[0], u[1], u[2]}, {-f[0], -f[1], -f[2]}};
-  for (int i = 0; i < 16; ++i) m[i] = 0;
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) m[c * 4 + r] = rows[r][c];
-    m[12 + r] = -(rows[r][0] * pose.eye[0] + rows[r][1] * pose.eye[1] +
-                  rows[r][2] * pose.eye[2]);
-  }
-  m[15] = 1;
-}
-
 bool MakeDir(const std::string& path) {
   if (mkdir(path.c_str(), 0755) == 0 || errno == EEXIST) return true;
   return false;

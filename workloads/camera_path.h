@@ -52,6 +52,9 @@ CameraPose FlyThroughPose(std::span<const CameraKey> keys,
 // angle above 1e-6), all finite: gluLookAt's basis is defined.
 bool ValidLookAt(const CameraPose& pose);
 
+// gluLookAt's view matrix of a valid pose, column-major.
+void LookAt(const CameraPose& pose, double m[16]);
+
 // Writes the centre of the mesh's bounding box to `center` and returns the
 // radius of the box's bounding sphere (half its diagonal), so an orbit at a
 // larger radius keeps the whole mesh in front of the eye. 0 and the origin
