@@ -26,6 +26,15 @@ endif()
 find_package(glm REQUIRED)
 find_package(OpenMesh REQUIRED)
 find_package(LibLZMA REQUIRED)
+# Analysis and reports (issue 7): MPI spreads sweep points over ranks, Ceres
+# fits throughput models, VTK writes .vtp files, pictures and charts. Debian's
+# VTK needs MPI's C component found before it.
+find_package(MPI REQUIRED COMPONENTS C CXX)
+find_package(Ceres REQUIRED)
+find_package(VTK REQUIRED COMPONENTS
+  CommonCore CommonDataModel IOXML IOImage RenderingCore RenderingOpenGL2
+  RenderingAnnotation RenderingFreeType InteractionStyle ChartsCore
+  ViewsContext2D RenderingContextOpenGL2)
 
 add_subdirectory(core)
 add_subdirectory(chip_model)

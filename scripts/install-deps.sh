@@ -8,6 +8,7 @@ packages=(
   googletest libgtest-dev libbenchmark-dev liblzma-dev xz-utils
   libyaml-cpp-dev clang libclang-rt-14-dev
   xvfb xauth libosmesa6-dev
+  libopenmpi-dev openmpi-bin
 )
 
 missing=()
