@@ -4,6 +4,7 @@
 #include <string>
 
 #include "tools/run_command.h"
+#include "tools/sweep_command.h"
 #include "tools/trace_commands.h"
 
 namespace {
@@ -19,6 +20,9 @@ commands:
            trace file (vpsim record --help)
   replay   play a trace back through any chip configuration and report the
            same statistics per frame (vpsim replay --help)
+  sweep    run a grid of workloads x chips x precision settings into one
+           results table, resumable, over MPI ranks under mpirun
+           (vpsim sweep --help, sweep/README.md)
 )";
 
 }  // namespace
@@ -47,6 +51,7 @@ int main(int argc, char** argv) {
     }
     return 0;
   }
+  if (command == "sweep") return vpsim::SweepCommand(argc - 1, argv + 1);
   if (command == "record" || command == "replay") {
     bool help = false;
     vpsim::Status s;
