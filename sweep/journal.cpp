@@ -7,6 +7,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 
@@ -17,13 +18,15 @@ namespace {
 
 constexpr const char* kSpecFile = "/sweep-spec.txt";
 
+// Creates the folder and any missing parents (mkdir -p).
 Status MakeDir(const std::string& path) {
-  if (mkdir(path.c_str(), 0755) == 0 || errno == EEXIST) {
-    struct stat st;
-    if (stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) return Status::Ok();
+  std::error_code error;
+  std::filesystem::create_directories(path, error);
+  if (error) return Status::Error("cannot create folder " + path + ": " + error.message());
+  if (!std::filesystem::is_directory(path, error)) {
     return Status::Error(path + ": exists and is not a folder");
   }
-  return Status::Error("cannot create folder " + path + ": " + std::strerror(errno));
+  return Status::Ok();
 }
 
 Status Remove(const std::string& path) {

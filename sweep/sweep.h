@@ -6,7 +6,7 @@
 //   SweepOptions o;  o.out_dir = "out";
 //   SweepResult r;  RunSweep(spec, o, &r);               // r.table
 //   ResultsTable t;  ReadResultsCsv("out/results.csv", &t);
-//   t.Value(row, "frame.frame_cycles");                  // sweep/results_table.h
+//   t.Value(row, "timing.frame_cycles");                  // sweep/results_table.h
 //
 // The results table has one row per (point, frame), in point index order
 // then frame order, and these columns:

@@ -40,6 +40,7 @@ target_compile_options(api_c_client PRIVATE -Wshadow -Wconversion)
 add_test(NAME api_c_client COMMAND api_c_client)
 vpsim_test_suite(workloads vpsim_workloads)
 vpsim_test_suite(analysis vpsim_analysis)
+vpsim_test_suite(sweep vpsim_sweep)
 # End-to-end suites need several modules.
 file(GLOB e2e_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/e2e/*_test.cpp)
 if(e2e_sources)

@@ -701,7 +701,7 @@ Status Run(const RunOptions& options, RunResult* result) {
     json.EndObject();
   }
   vpDestroyContext(context);
-  if (options.lights > 0) {
+  if (options.lights > 0 && !options.quiet) {
     // Figure 8's figures over the run. The timing models have no lighting
     // stage on this branch yet, so the T&L estimate adds the lighting unit's
     // issues at one per cycle to the frame cycles (a lighting stage that does
