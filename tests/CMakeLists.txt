@@ -73,3 +73,22 @@ else()
 endif()
 vpsim_target_defaults(oracle_tests)
 gtest_discover_tests(oracle_tests DISCOVERY_TIMEOUT 60)
+# `vpsim sweep` on the CI spec: 2 MPI ranks against one process byte for
+# byte, and resuming after the --stop-after test hook (with and without MPI).
+if(TARGET vpsim AND MPIEXEC_EXECUTABLE)
+  add_test(NAME sweep_mpi_and_resume
+    COMMAND ${CMAKE_COMMAND} -DVPSIM=$<TARGET_FILE:vpsim>
+      -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DSPEC=${PROJECT_SOURCE_DIR}/sweeps/ci.yaml
+      -DWORK=${CMAKE_CURRENT_BINARY_DIR}/sweep_mpi_and_resume
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/sweep/mpi_sweep_test.cmake)
+  # CI runs as root, which OpenMPI refuses without these.
+  set(sweep_mpi_env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1)
+  if(VPSIM_SANITIZE)
+    # OpenMPI's own start-up allocations (in libopen-pal and its plugins)
+    # are never freed and LeakSanitizer reports them at exit; vpsim's own
+    # leaks are caught by the in-process sweep_tests, which do not start MPI.
+    list(APPEND sweep_mpi_env ASAN_OPTIONS=detect_leaks=0)
+  endif()
+  set_tests_properties(sweep_mpi_and_resume PROPERTIES ENVIRONMENT "${sweep_mpi_env}"
+    TIMEOUT 300)
+endif()
