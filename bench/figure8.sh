@@ -10,6 +10,6 @@ mesh_opt=()
 full="$(dirname "$0")/../../shared/data/meshes/stanford_bunny_bun_zipper.ply.xz"
 if [ -f "$full" ]; then mesh_opt=(--mesh "$full"); fi
 for n in 1 2 3 4 5 6 7 8; do
-  "$build/tools/vpsim" run "${mesh_opt[@]}" --lights "$n" --frames 4 --out "" --quiet "$@" |
+  "$build/tools/vpsim" run "${mesh_opt[@]}" --lights "$n" --frames 4 --out "" "$@" |
     grep '^lighting:'
 done

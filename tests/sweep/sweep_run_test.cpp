@@ -192,5 +192,23 @@ TEST_F(SweepRun, AStatisticAPointLacksIsAnEmptyCell) {
             std::string::npos);
 }
 
+TEST_F(SweepRun, AScenePointRunsWithItsOwnLights) {
+  // lit_small lights itself; the spec's lights axis does not apply to it.
+  const Spec spec = ParseOrDie(
+      "workloads: ../scenes/lit_small.yaml\nmodes: [uniform, float32]\nlights: [0, 3]\n"
+      "frames: 1\n");
+  const SweepResult r = RunOrDie(spec, SweepOptions());
+  EXPECT_EQ(r.grid.skipped_total(), 2);
+  ASSERT_EQ(r.table.row_count(), 2u);
+  for (size_t row = 0; row < 2; ++row) {
+    EXPECT_EQ(r.table.Text(row, "lights"), "");
+    EXPECT_EQ(r.table.Text(row, "workload"), "../scenes/lit_small.yaml");
+    EXPECT_EQ(r.table.Value(row, "colour_violations"), 0);
+    EXPECT_EQ(r.table.Value(row, "violations"), 0);
+    EXPECT_GT(r.table.Value(row, "lighting.lit_vertices"), 0);
+  }
+  EXPECT_EQ(r.table.Text(1, "mode"), "float32");
+}
+
 }  // namespace
 }  // namespace vpsim::sweep
