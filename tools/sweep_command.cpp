@@ -166,14 +166,16 @@ int SweepCommand(int argc, const char* const* argv) {
     std::fputs(SweepUsage().c_str(), stdout);
     return 0;
   }
+  // Under mpirun every rank reads and expands the spec; only rank 0 speaks
+  // (the others' errors reach it with their results).
+  const sweep::MpiSession mpi;
+  const bool root = mpi.rank() == 0;
   sweep::Spec spec;
-  if (Status s = sweep::ReadSpec(o.spec, &spec); !s.ok()) {
-    std::fprintf(stderr, "vpsim sweep: %s\n", s.message().c_str());
-    return 1;
-  }
   sweep::Grid grid;
-  if (Status s = sweep::ExpandGrid(spec, &grid); !s.ok()) {
-    std::fprintf(stderr, "vpsim sweep: %s\n", s.message().c_str());
+  Status s = sweep::ReadSpec(o.spec, &spec);
+  if (s.ok()) s = sweep::ExpandGrid(spec, &grid);
+  if (!s.ok()) {
+    if (root) std::fprintf(stderr, "vpsim sweep: %s\n", s.message().c_str());
     return 1;
   }
   std::string skips;
@@ -181,15 +183,13 @@ int SweepCommand(int argc, const char* const* argv) {
     skips += (skips.empty() ? "" : ", ") + std::to_string(n) + " " + reason;
   }
   if (o.list) {
+    if (!root) return 0;
     std::printf("%zu points of %lld combinations (%lld skipped%s%s)\n", grid.points.size(),
                 (long long)grid.combinations, (long long)grid.skipped_total(),
                 skips.empty() ? "" : ": ", skips.c_str());
     for (const sweep::Point& p : grid.points) std::printf("%6d %s\n", p.index, p.key.c_str());
     return 0;
   }
-
-  const sweep::MpiSession mpi;
-  const bool root = mpi.rank() == 0;
   if (root && !o.quiet) {
     std::fprintf(stderr, "vpsim sweep: %s: %zu points of %lld combinations (%lld skipped%s%s)%s\n",
                  o.spec.c_str(), grid.points.size(), (long long)grid.combinations,
@@ -205,12 +205,12 @@ int SweepCommand(int argc, const char* const* argv) {
   options.on_point = [&](const sweep::PointEvent& e) { progress.Point(e); };
   const auto start = std::chrono::steady_clock::now();
   sweep::SweepResult result;
-  const Status s = sweep::RunSweep(spec, options, &result);
+  s = sweep::RunSweep(spec, options, &result);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   progress.Finish();
   if (!s.ok()) {
-    std::fprintf(stderr, "vpsim sweep: %s\n", s.message().c_str());
+    if (root) std::fprintf(stderr, "vpsim sweep: %s\n", s.message().c_str());
     return 1;
   }
   if (!root) return result.stopped ? 3 : 0;
