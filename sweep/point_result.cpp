@@ -21,6 +21,11 @@ bool Field(std::istream& in, const std::string& name, std::string* value) {
 
 }  // namespace
 
+const std::vector<std::string>& WorkloadColumns() {
+  static const std::vector<std::string> columns = {"workload_vertices", "workload_triangles"};
+  return columns;
+}
+
 const std::vector<std::string>& ErrorColumns() {
   static const std::vector<std::string> columns = {
       "max_error_px", "rms_error_px",   "violations",        "object_rms", "object_max",
@@ -44,14 +49,16 @@ Status RunPoint(const Point& point, int rank, PointResult* result) {
   r.rank = rank;
   r.wall_seconds = wall;
   r.columns = {"frame"};
+  r.columns.insert(r.columns.end(), WorkloadColumns().begin(), WorkloadColumns().end());
   r.columns.insert(r.columns.end(), ErrorColumns().begin(), ErrorColumns().end());
+  const size_t fixed = r.columns.size();
   if (!run.frames.empty()) {
     for (const auto& [name, value] : run.frames.front().all_stats) r.columns.push_back(name);
   }
   for (const FrameResult& f : run.frames) {
     r.simulator_seconds += f.simulator_seconds;
     // Every frame of one run lists the same statistics in the same order.
-    if (f.all_stats.size() + 1 + ErrorColumns().size() != r.columns.size()) {
+    if (fixed + f.all_stats.size() != r.columns.size()) {
       return Status::Error("point " + std::to_string(point.index) + " (" + point.key +
                            "): frame " + std::to_string(f.frame) + " has " +
                            std::to_string(f.all_stats.size()) +
@@ -59,6 +66,8 @@ Status RunPoint(const Point& point, int rank, PointResult* result) {
     }
     std::vector<std::string> row = {
         FormatNumber(f.frame),
+        FormatNumber(double(run.vertices)),
+        FormatNumber(double(run.triangles)),
         FormatNumber(f.error.max_px),
         FormatNumber(f.error.rms_px),
         FormatNumber(double(f.error.over_tolerance)),

@@ -1,5 +1,5 @@
 // One sweep point's results: a row per frame of its own columns (frame, the
-// error fields, every FrameResult::all_stats "group.name" in the order the
+// workload's size, the error fields, every FrameResult::all_stats "group.name" in the order the
 // chip lists them), as text cells in FormatNumber form, and the host time it
 // took. The text form (SerializePoint) is the journal file of a finished
 // point and what MPI ranks send to rank 0, so a point read back from either
@@ -15,7 +15,13 @@
 
 namespace vpsim::sweep {
 
-// The per-frame error fields, after "frame" and before the statistics:
+// The workload's size, after "frame": workload_vertices and
+// workload_triangles (RunResult: a mesh's counts, or what a scene draws per
+// frame, instances included).
+const std::vector<std::string>& WorkloadColumns();
+
+// The per-frame error fields, after WorkloadColumns() and before the
+// statistics:
 // max_error_px, rms_error_px, violations (vertices over the tolerance),
 // object_rms, object_max (Table 1's object-space error), max_colour_lsb,
 // colour_violations (lit points; 0 otherwise), kept_bits, limit_bits (mean
@@ -26,7 +32,8 @@ const std::vector<std::string>& ErrorColumns();
 struct PointResult {
   int index = 0;
   std::string key;
-  std::vector<std::string> columns;  // "frame", ErrorColumns(), statistics
+  // "frame", WorkloadColumns(), ErrorColumns(), statistics.
+  std::vector<std::string> columns;
   std::vector<std::vector<std::string>> rows;  // one per frame
   // Host time, not deterministic (timings.csv only): the simulator's draw to
   // swap summed over the frames (FrameResult::simulator_seconds), and the

@@ -13,12 +13,13 @@
 //   point, key               the point's index and key (sweep/grid.h)
 //   AxisColumns()            workload ... distance_scale, "" where an axis
 //                            does not apply to the point
-//   frame, ErrorColumns()    sweep/point_result.h
+//   frame, WorkloadColumns(), ErrorColumns()   sweep/point_result.h
 //   statistics               every FrameResult::all_stats "group.name": the
 //                            union over the points, in the order they first
 //                            appear (point index order, then the chip's
 //                            order); a point without one has an empty cell
 //                            (null in JSON)
+// timings.csv and any other CSV read back with ReadResultsCsv.
 // The table is deterministic: the same spec gives the same bytes, from one
 // process or many ranks, in one go or resumed. Host times are not, and go to
 // timings.csv (point, key, rank, frames, simulator_seconds, wall_seconds,

@@ -98,7 +98,10 @@ TEST_F(SweepRun, SameSpecSameBytesInMemoryAndOnDisk) {
     EXPECT_GT(t.Value(row, "float32_baseline.frame_cycles"), t.Value(row, "timing.frame_cycles"));
   }
   // One statistic per "group.name", as all_stats lists them (168 at least).
-  EXPECT_GT(t.columns().size(), 2 + AxisColumns().size() + 1 + ErrorColumns().size() + 150);
+  EXPECT_GT(t.columns().size(), 2 + AxisColumns().size() + 1 + WorkloadColumns().size() +
+                                    ErrorColumns().size() + 150);
+  EXPECT_EQ(t.Value(0, "workload_vertices"), 1889);  // data/meshes/README.md
+  EXPECT_EQ(t.Value(0, "workload_triangles"), 3851);
   EXPECT_EQ(Slurp(Dir("a") + "/timings.csv").substr(0, 61),
             "point,key,rank,frames,simulator_seconds,wall_seconds,reused\n0");
 }
