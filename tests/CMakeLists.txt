@@ -84,9 +84,10 @@ if(TARGET vpsim AND MPIEXEC_EXECUTABLE)
   # CI runs as root, which OpenMPI refuses without these.
   set(sweep_mpi_env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1)
   if(VPSIM_SANITIZE)
-    # OpenMPI's own start-up allocations (in libopen-pal and its plugins)
-    # are never freed and LeakSanitizer reports them at exit; vpsim's own
-    # leaks are caught by the in-process sweep_tests, which do not start MPI.
+    # OpenMPI never frees some of what MPI_Init allocates (libmpi's
+    # ompi_op_base_op_select and its plugins), so LeakSanitizer fails every
+    # rank at exit; vpsim's own leaks are caught by sweep_tests, which run
+    # the same sweeps in process without MPI.
     list(APPEND sweep_mpi_env ASAN_OPTIONS=detect_leaks=0)
   endif()
   set_tests_properties(sweep_mpi_and_resume PROPERTIES ENVIRONMENT "${sweep_mpi_env}"
