@@ -28,7 +28,8 @@ std::string g_spec_path = std::string(VPSIM_SOURCE_DIR) + "/sweeps/ci.yaml";
 const vpsim::sweep::Spec& BenchSpec() {
   static const vpsim::sweep::Spec spec = [] {
     vpsim::sweep::Spec s;
-    if (const vpsim::Status st = vpsim::sweep::ReadSpec(g_spec_path, &s); !st.ok()) {
+    if (const vpsim::Status st = vpsim::sweep::ReadSpec(g_spec_path, &s);
+        !st.ok()) {
       std::fprintf(stderr, "%s\n", st.message().c_str());
       std::abort();
     }
@@ -45,7 +46,8 @@ std::string BenchDir(const char* name) {
 
 vpsim::sweep::SweepResult RunOrDie(const vpsim::sweep::SweepOptions& options) {
   vpsim::sweep::SweepResult r;
-  if (const vpsim::Status s = vpsim::sweep::RunSweep(BenchSpec(), options, &r); !s.ok()) {
+  if (const vpsim::Status s = vpsim::sweep::RunSweep(BenchSpec(), options, &r);
+      !s.ok()) {
     std::fprintf(stderr, "%s\n", s.message().c_str());
     std::abort();
   }
@@ -54,7 +56,8 @@ vpsim::sweep::SweepResult RunOrDie(const vpsim::sweep::SweepOptions& options) {
 
 void BM_SweepInMemory(benchmark::State& state) {
   size_t rows = 0;
-  for (auto _ : state) rows += RunOrDie(vpsim::sweep::SweepOptions()).table.row_count();
+  for (auto _ : state)
+    rows += RunOrDie(vpsim::sweep::SweepOptions()).table.row_count();
   state.SetItemsProcessed(int64_t(rows));
 }
 

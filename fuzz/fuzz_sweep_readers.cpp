@@ -29,7 +29,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     }
     case 1: {
       vpsim::sweep::ResultsTable table;
-      if (!vpsim::sweep::ParseResultsCsv(text, "fuzz.csv", &table).ok()) return 0;
+      if (!vpsim::sweep::ParseResultsCsv(text, "fuzz.csv", &table).ok())
+        return 0;
       const std::string csv = table.ToCsv();
       vpsim::sweep::ResultsTable again;
       if (!vpsim::sweep::ParseResultsCsv(csv, "again.csv", &again).ok() ||
@@ -45,7 +46,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       const size_t at = text.find("\nspec ");
       if (at != std::string::npos) {
         const size_t end = text.find('\n', at + 6);
-        hash = text.substr(at + 6, end == std::string::npos ? std::string::npos : end - at - 6);
+        hash = text.substr(at + 6, end == std::string::npos ? std::string::npos
+                                                            : end - at - 6);
       }
       vpsim::sweep::PointResult point;
       (void)vpsim::sweep::ParsePoint(text, "fuzz.point", hash, &point);

@@ -36,8 +36,9 @@ void CountSkip(Grid* grid, const std::string& reason) {
 
 const std::vector<std::string>& AxisColumns() {
   static const std::vector<std::string> columns = {
-      "workload", "chip", "mode", "coherence", "cull", "lights", "colour_bits",
-      "tolerance_px", "fidelity", "width", "height", "distance_scale"};
+      "workload", "chip",   "mode",        "coherence",
+      "cull",     "lights", "colour_bits", "tolerance_px",
+      "fidelity", "width",  "height",      "distance_scale"};
   return columns;
 }
 
@@ -49,10 +50,12 @@ int64_t Grid::skipped_total() const {
 
 Status ExpandGrid(const Spec& spec, Grid* grid) {
   const std::array<size_t, kAxisCount> sizes = {
-      spec.workloads.size(), spec.chips.size(),        spec.modes.size(),
-      spec.coherence.size(), spec.cull.size(),         spec.lights.size(),
-      spec.colour_bits.size(), spec.tolerances_px.size(), spec.fidelity.size(),
-      spec.width.size(),     spec.height.size(),       spec.distance_scale.size()};
+      spec.workloads.size(),   spec.chips.size(),
+      spec.modes.size(),       spec.coherence.size(),
+      spec.cull.size(),        spec.lights.size(),
+      spec.colour_bits.size(), spec.tolerances_px.size(),
+      spec.fidelity.size(),    spec.width.size(),
+      spec.height.size(),      spec.distance_scale.size()};
   // The product, checked against the limit as it grows (no overflow).
   int64_t combinations = 1;
   std::string shape;
@@ -63,11 +66,12 @@ Status ExpandGrid(const Spec& spec, Grid* grid) {
   for (size_t s : sizes) {
     combinations *= int64_t(s);
     if (combinations > spec.max_points) {
-      return Status::Error(spec.path + ": the grid (" + shape + ") has more than " +
-                           std::to_string(spec.max_points) +
-                           " combinations (max_points); shrink an axis or raise "
-                           "max_points (at most " +
-                           std::to_string(kMaxPointsLimit) + ")");
+      return Status::Error(
+          spec.path + ": the grid (" + shape + ") has more than " +
+          std::to_string(spec.max_points) +
+          " combinations (max_points); shrink an axis or raise "
+          "max_points (at most " +
+          std::to_string(kMaxPointsLimit) + ")");
     }
   }
   Grid out;
@@ -105,23 +109,25 @@ Status ExpandGrid(const Spec& spec, Grid* grid) {
     cells[kFidelity] = spec.fidelity[at[kFidelity]];
     cells[kWidth] = FormatNumber(spec.width[at[kWidth]]);
     cells[kHeight] = FormatNumber(spec.height[at[kHeight]]);
-    cells[kDistanceScale] = FormatNumber(spec.distance_scale[at[kDistanceScale]]);
+    cells[kDistanceScale] =
+        FormatNumber(spec.distance_scale[at[kDistanceScale]]);
     if (workload.scene) {
-      for (int a : {kCoherence, kCull, kLights, kColourBits, kTolerance, kWidth, kHeight,
-                    kDistanceScale}) {
+      for (int a : {kCoherence, kCull, kLights, kColourBits, kTolerance, kWidth,
+                    kHeight, kDistanceScale}) {
         if (at[size_t(a)] != 0 && reason.empty()) {
           reason = "a scene sets its own " + AxisColumns()[size_t(a)];
         }
         cells[size_t(a)].clear();
       }
     }
-    auto part = [&](int a) { return cells[size_t(a)].empty() ? "-" : cells[size_t(a)]; };
-    const std::string key = workload.label + "/" + chip.text + "/" + mode + "/" +
-                            part(kCoherence) + "/cull-" + part(kCull) + "/l" +
-                            part(kLights) + "/c" + part(kColourBits) + "/t" +
-                            part(kTolerance) + "/" + cells[kFidelity] + "/" +
-                            part(kWidth) + "x" + part(kHeight) + "/d" +
-                            part(kDistanceScale);
+    auto part = [&](int a) {
+      return cells[size_t(a)].empty() ? "-" : cells[size_t(a)];
+    };
+    const std::string key =
+        workload.label + "/" + chip.text + "/" + mode + "/" + part(kCoherence) +
+        "/cull-" + part(kCull) + "/l" + part(kLights) + "/c" +
+        part(kColourBits) + "/t" + part(kTolerance) + "/" + cells[kFidelity] +
+        "/" + part(kWidth) + "x" + part(kHeight) + "/d" + part(kDistanceScale);
     if (!seen.insert(key).second) {
       CountSkip(&out, reason.empty() ? "duplicate" : reason);
       continue;

@@ -22,7 +22,9 @@ constexpr const char* kSpecFile = "/sweep-spec.txt";
 Status MakeDir(const std::string& path) {
   std::error_code error;
   std::filesystem::create_directories(path, error);
-  if (error) return Status::Error("cannot create folder " + path + ": " + error.message());
+  if (error)
+    return Status::Error("cannot create folder " + path + ": " +
+                         error.message());
   if (!std::filesystem::is_directory(path, error)) {
     return Status::Error(path + ": exists and is not a folder");
   }
@@ -37,14 +39,17 @@ Status Remove(const std::string& path) {
 // Deletes the journal's own files: *.point and their temporaries.
 Status ClearPoints(const std::string& points_dir) {
   DIR* d = opendir(points_dir.c_str());
-  if (d == nullptr) return errno == ENOENT ? Status::Ok()
-                                           : Status::Error("cannot list " + points_dir + ": " +
-                                                           std::strerror(errno));
+  if (d == nullptr)
+    return errno == ENOENT ? Status::Ok()
+                           : Status::Error("cannot list " + points_dir + ": " +
+                                           std::strerror(errno));
   Status result;
   while (const dirent* e = readdir(d)) {
     const std::string name = e->d_name;
-    if (name.ends_with(".point") || name.find(".point.tmp.") != std::string::npos) {
-      if (Status s = Remove(points_dir + "/" + name); !s.ok() && result.ok()) result = s;
+    if (name.ends_with(".point") ||
+        name.find(".point.tmp.") != std::string::npos) {
+      if (Status s = Remove(points_dir + "/" + name); !s.ok() && result.ok())
+        result = s;
     }
   }
   closedir(d);
@@ -67,18 +72,21 @@ Status WriteFileAtomically(const std::string& path, const std::string& text) {
     out.close();
     if (!out) {
       std::remove(temp.c_str());
-      return Status::Error("cannot write " + temp + ": " + std::strerror(errno));
+      return Status::Error("cannot write " + temp + ": " +
+                           std::strerror(errno));
     }
   }
   if (std::rename(temp.c_str(), path.c_str()) != 0) {
     const std::string reason = std::strerror(errno);
     std::remove(temp.c_str());
-    return Status::Error("cannot rename " + temp + " to " + path + ": " + reason);
+    return Status::Error("cannot rename " + temp + " to " + path + ": " +
+                         reason);
   }
   return Status::Ok();
 }
 
-Status ReadFileIfExists(const std::string& path, std::string* text, bool* exists) {
+Status ReadFileIfExists(const std::string& path, std::string* text,
+                        bool* exists) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     *exists = false;
@@ -97,7 +105,8 @@ Status PrepareJournal(const std::string& dir, const std::string& canonical_text,
   const std::string spec_file = dir + kSpecFile;
   const std::string hash = CanonicalHash(canonical_text);
   if (restart) {
-    for (const char* f : {"/results.csv", "/results.json", "/timings.csv", kSpecFile}) {
+    for (const char* f :
+         {"/results.csv", "/results.json", "/timings.csv", kSpecFile}) {
       if (Status s = Remove(dir + f); !s.ok()) return s;
     }
     if (Status s = ClearPoints(points); !s.ok()) return s;
@@ -110,12 +119,14 @@ Status PrepareJournal(const std::string& dir, const std::string& canonical_text,
   if (!exists) return WriteFileAtomically(spec_file, mine);
   if (text == mine) return Status::Ok();
   const size_t newline = text.find('\n');
-  const std::string was = newline == std::string::npos ? "" : text.substr(newline + 1);
+  const std::string was =
+      newline == std::string::npos ? "" : text.substr(newline + 1);
   std::string what = DescribeDifference(was, canonical_text);
   if (what.empty()) what = "the journal's spec file does not parse";
-  return Status::Error(dir + " holds a sweep of another spec (" + what +
-                       "): give another --out, or --restart to delete its results and "
-                       "run this spec");
+  return Status::Error(
+      dir + " holds a sweep of another spec (" + what +
+      "): give another --out, or --restart to delete its results and "
+      "run this spec");
 }
 
 }  // namespace vpsim::sweep

@@ -28,7 +28,8 @@ std::string PointJournalPath(const std::string& dir, int index);
 // Writes `text` to path.tmp.PID and renames it to path.
 Status WriteFileAtomically(const std::string& path, const std::string& text);
 // False when the file does not exist; an error when it cannot be read.
-Status ReadFileIfExists(const std::string& path, std::string* text, bool* exists);
+Status ReadFileIfExists(const std::string& path, std::string* text,
+                        bool* exists);
 
 }  // namespace vpsim::sweep
 

@@ -41,7 +41,8 @@ std::string MpiSession::Broadcast(const std::string& text) const {
 
 std::vector<std::string> MpiSession::Gather(const std::string& text) const {
   if (!active_) return {text};
-  VPSIM_CHECK_MSG(text.size() < size_t(INT_MAX), "a rank's sweep results over 2 GB");
+  VPSIM_CHECK_MSG(text.size() < size_t(INT_MAX),
+                  "a rank's sweep results over 2 GB");
   const int n = int(text.size());
   std::vector<int> sizes(rank_ == 0 ? size_t(size_) : 0);
   MPI_Gather(&n, 1, MPI_INT, sizes.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
@@ -53,8 +54,8 @@ std::vector<std::string> MpiSession::Gather(const std::string& text) const {
     VPSIM_CHECK_MSG(total < INT_MAX, "the gathered sweep results over 2 GB");
   }
   std::string all(size_t(total), '\0');
-  MPI_Gatherv(text.data(), n, MPI_CHAR, all.data(), sizes.data(), offsets.data(), MPI_CHAR,
-              0, MPI_COMM_WORLD);
+  MPI_Gatherv(text.data(), n, MPI_CHAR, all.data(), sizes.data(),
+              offsets.data(), MPI_CHAR, 0, MPI_COMM_WORLD);
   std::vector<std::string> out;
   for (size_t r = 0; r < sizes.size(); ++r) {
     out.push_back(all.substr(size_t(offsets[r]), size_t(sizes[r])));

@@ -22,14 +22,16 @@ bool Field(std::istream& in, const std::string& name, std::string* value) {
 }  // namespace
 
 const std::vector<std::string>& WorkloadColumns() {
-  static const std::vector<std::string> columns = {"workload_vertices", "workload_triangles"};
+  static const std::vector<std::string> columns = {"workload_vertices",
+                                                   "workload_triangles"};
   return columns;
 }
 
 const std::vector<std::string>& ErrorColumns() {
   static const std::vector<std::string> columns = {
-      "max_error_px", "rms_error_px",   "violations",        "object_rms", "object_max",
-      "max_colour_lsb", "colour_violations", "kept_bits",  "limit_bits"};
+      "max_error_px",      "rms_error_px", "violations",
+      "object_rms",        "object_max",   "max_colour_lsb",
+      "colour_violations", "kept_bits",    "limit_bits"};
   return columns;
 }
 
@@ -38,10 +40,11 @@ Status RunPoint(const Point& point, int rank, PointResult* result) {
   const auto start = std::chrono::steady_clock::now();
   const Status s = Run(point.options, &run);
   const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+          .count();
   if (!s.ok()) {
-    return Status::Error("point " + std::to_string(point.index) + " (" + point.key +
-                         "): " + s.message());
+    return Status::Error("point " + std::to_string(point.index) + " (" +
+                         point.key + "): " + s.message());
   }
   PointResult r;
   r.index = point.index;
@@ -49,20 +52,24 @@ Status RunPoint(const Point& point, int rank, PointResult* result) {
   r.rank = rank;
   r.wall_seconds = wall;
   r.columns = {"frame"};
-  r.columns.insert(r.columns.end(), WorkloadColumns().begin(), WorkloadColumns().end());
-  r.columns.insert(r.columns.end(), ErrorColumns().begin(), ErrorColumns().end());
+  r.columns.insert(r.columns.end(), WorkloadColumns().begin(),
+                   WorkloadColumns().end());
+  r.columns.insert(r.columns.end(), ErrorColumns().begin(),
+                   ErrorColumns().end());
   const size_t fixed = r.columns.size();
   if (!run.frames.empty()) {
-    for (const auto& [name, value] : run.frames.front().all_stats) r.columns.push_back(name);
+    for (const auto& [name, value] : run.frames.front().all_stats)
+      r.columns.push_back(name);
   }
   for (const FrameResult& f : run.frames) {
     r.simulator_seconds += f.simulator_seconds;
     // Every frame of one run lists the same statistics in the same order.
     if (fixed + f.all_stats.size() != r.columns.size()) {
-      return Status::Error("point " + std::to_string(point.index) + " (" + point.key +
-                           "): frame " + std::to_string(f.frame) + " has " +
-                           std::to_string(f.all_stats.size()) +
-                           " statistics, the first frame had a different count");
+      return Status::Error(
+          "point " + std::to_string(point.index) + " (" + point.key +
+          "): frame " + std::to_string(f.frame) + " has " +
+          std::to_string(f.all_stats.size()) +
+          " statistics, the first frame had a different count");
     }
     std::vector<std::string> row = {
         FormatNumber(f.frame),
@@ -77,14 +84,16 @@ Status RunPoint(const Point& point, int rank, PointResult* result) {
         FormatNumber(double(f.colour_violations)),
         FormatNumber(f.kept_bits),
         FormatNumber(f.limit_bits)};
-    for (const auto& [name, value] : f.all_stats) row.push_back(FormatNumber(value));
+    for (const auto& [name, value] : f.all_stats)
+      row.push_back(FormatNumber(value));
     r.rows.push_back(std::move(row));
   }
   *result = std::move(r);
   return Status::Ok();
 }
 
-std::string SerializePoint(const PointResult& result, const std::string& spec_hash) {
+std::string SerializePoint(const PointResult& result,
+                           const std::string& spec_hash) {
   std::string out = std::string(kMagic) + "\n";
   out += "index " + std::to_string(result.index) + "\n";
   out += "key " + result.key + "\n";
@@ -107,20 +116,23 @@ Status ParsePoint(const std::string& text, const std::string& where,
     return Status::Error(where + ": not a sweep point journal (expected '" +
                          std::string(kMagic) + "' first)");
   }
-  if (!Field(in, "index", &index) || !Field(in, "key", &key) || !Field(in, "spec", &hash) ||
-      !Field(in, "rank", &rank) || !Field(in, "simulator_seconds", &sim) ||
+  if (!Field(in, "index", &index) || !Field(in, "key", &key) ||
+      !Field(in, "spec", &hash) || !Field(in, "rank", &rank) ||
+      !Field(in, "simulator_seconds", &sim) ||
       !Field(in, "wall_seconds", &wall) || !Field(in, "rows", &rows)) {
     return Status::Error(where + ": a malformed point journal header");
   }
   if (hash != spec_hash) {
-    return Status::Error(where + ": journalled for spec " + hash + ", this spec is " +
-                         spec_hash);
+    return Status::Error(where + ": journalled for spec " + hash +
+                         ", this spec is " + spec_hash);
   }
   if (!text.ends_with("\nend\n")) {
-    return Status::Error(where + ": incomplete point journal (no closing 'end' line)");
+    return Status::Error(where +
+                         ": incomplete point journal (no closing 'end' line)");
   }
   const size_t table_start = size_t(in.tellg());
-  const std::string table = text.substr(table_start, text.size() - 4 - table_start);
+  const std::string table =
+      text.substr(table_start, text.size() - 4 - table_start);
   ResultsTable t;
   if (Status s = ParseResultsCsv(table, where, &t); !s.ok()) return s;
   char* end = nullptr;

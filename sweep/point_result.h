@@ -1,9 +1,9 @@
 // One sweep point's results: a row per frame of its own columns (frame, the
-// workload's size, the error fields, every FrameResult::all_stats "group.name" in the order the
-// chip lists them), as text cells in FormatNumber form, and the host time it
-// took. The text form (SerializePoint) is the journal file of a finished
-// point and what MPI ranks send to rank 0, so a point read back from either
-// gives the table the same bytes as the run that made it.
+// workload's size, the error fields, every FrameResult::all_stats "group.name"
+// in the order the chip lists them), as text cells in FormatNumber form, and
+// the host time it took. The text form (SerializePoint) is the journal file of
+// a finished point and what MPI ranks send to rank 0, so a point read back from
+// either gives the table the same bytes as the run that made it.
 #ifndef VPSIM_SWEEP_POINT_RESULT_H_
 #define VPSIM_SWEEP_POINT_RESULT_H_
 
@@ -52,7 +52,8 @@ Status RunPoint(const Point& point, int rank, PointResult* result);
 // The journal text of a point: a header naming the point and the spec hash,
 // the timings, the columns and the rows as CSV, and a closing "end" line (a
 // file without it is incomplete).
-std::string SerializePoint(const PointResult& result, const std::string& spec_hash);
+std::string SerializePoint(const PointResult& result,
+                           const std::string& spec_hash);
 // Parses SerializePoint's text; `where` names the file (or rank) for errors.
 // A different spec hash is an error.
 Status ParsePoint(const std::string& text, const std::string& where,

@@ -48,7 +48,8 @@ std::string ResultsTable::Text(size_t row, const std::string& column) const {
   return c < 0 ? std::string() : rows_[row][size_t(c)];
 }
 
-bool ResultsTable::Number(size_t row, const std::string& column, double* value) const {
+bool ResultsTable::Number(size_t row, const std::string& column,
+                          double* value) const {
   const int c = Column(column);
   if (c < 0) return false;
   return ParseNumber(rows_[row][size_t(c)], value);
@@ -85,11 +86,12 @@ std::string ResultsTable::ToCsv() const {
   return out;
 }
 
-std::string ResultsTable::ToJson(const std::vector<std::string>& text_columns) const {
+std::string ResultsTable::ToJson(
+    const std::vector<std::string>& text_columns) const {
   std::vector<bool> is_text(columns_.size());
   for (size_t c = 0; c < columns_.size(); ++c) {
-    is_text[c] = std::find(text_columns.begin(), text_columns.end(), columns_[c]) !=
-                 text_columns.end();
+    is_text[c] = std::find(text_columns.begin(), text_columns.end(),
+                           columns_[c]) != text_columns.end();
   }
   std::ostringstream out;
   {
@@ -171,19 +173,22 @@ Status ParseResultsCsv(const std::string& text, const std::string& path,
     }
   }
   if (quoted) {
-    return Status::Error(path + ":" + std::to_string(start_line) + ": unterminated quoted cell");
+    return Status::Error(path + ":" + std::to_string(start_line) +
+                         ": unterminated quoted cell");
   }
   if (in_cell || !cell.empty()) {
     cells.push_back(std::move(cell));
     lines.push_back(std::move(cells));
     line_numbers.push_back(start_line);
   }
-  if (lines.empty()) return Status::Error(path + ": empty results table (no header line)");
+  if (lines.empty())
+    return Status::Error(path + ": empty results table (no header line)");
   ResultsTable t(lines[0]);
   for (size_t i = 1; i < lines.size(); ++i) {
     if (lines[i].size() != lines[0].size()) {
       return Status::Error(path + ":" + std::to_string(line_numbers[i]) + ": " +
-                           std::to_string(lines[i].size()) + " cells, the header has " +
+                           std::to_string(lines[i].size()) +
+                           " cells, the header has " +
                            std::to_string(lines[0].size()));
     }
     t.AddRow(std::move(lines[i]));
@@ -194,7 +199,9 @@ Status ParseResultsCsv(const std::string& text, const std::string& path,
 
 Status ReadResultsCsv(const std::string& path, ResultsTable* table) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) return Status::Error(path + ": cannot read results table: " + std::strerror(errno));
+  if (!in)
+    return Status::Error(
+        path + ": cannot read results table: " + std::strerror(errno));
   const std::string text((std::istreambuf_iterator<char>(in)), {});
   return ParseResultsCsv(text, path, table);
 }

@@ -96,7 +96,8 @@ class Reader {
     const YAML::Node node = root[key];
     std::vector<T> values;
     if (node.IsSequence()) {
-      if (node.size() == 0) Fail(node, key, "an empty list (give at least one value)");
+      if (node.size() == 0)
+        Fail(node, key, "an empty list (give at least one value)");
       for (size_t i = 0; i < node.size(); ++i) {
         const std::string k = std::string(key) + "[" + std::to_string(i) + "]";
         T v = one(node[i], k);
@@ -131,7 +132,8 @@ class Reader {
  private:
   static std::string Got(const YAML::Node& node) {
     if (node.IsScalar()) return ", got '" + node.Scalar() + "'";
-    if (node.IsSequence()) return ", got a list of " + std::to_string(node.size());
+    if (node.IsSequence())
+      return ", got a list of " + std::to_string(node.size());
     if (node.IsMap()) return ", got a map";
     return ", got nothing";
   }
@@ -164,22 +166,24 @@ std::string Stem(const std::string& path) {
 }
 
 const char* const kKeys[] = {
-    "workloads", "chips", "modes", "coherence", "cull", "lights",
-    "colour_bits", "tolerances_px", "fidelity", "width", "height",
-    "distance_scale", "frames", "max_points"};
+    "workloads", "chips",          "modes",         "coherence", "cull",
+    "lights",    "colour_bits",    "tolerances_px", "fidelity",  "width",
+    "height",    "distance_scale", "frames",        "max_points"};
 
 void ParseDocument(const Reader& r, const YAML::Node& root,
                    const std::string& path, Spec* spec) {
   if (!root.IsMap()) r.Fail(root, "", "expected a map of sweep keys");
   std::vector<std::string> seen;
   for (const auto& entry : root) {
-    if (!entry.first.IsScalar()) r.Fail(entry.first, "", "a key must be a plain name");
+    if (!entry.first.IsScalar())
+      r.Fail(entry.first, "", "a key must be a plain name");
     const std::string name = entry.first.Scalar();
     bool known = false;
     for (const char* k : kKeys) known = known || name == k;
     if (!known) {
       std::string list;
-      for (const char* k : kKeys) list += std::string(list.empty() ? "" : ", ") + k;
+      for (const char* k : kKeys)
+        list += std::string(list.empty() ? "" : ", ") + k;
       r.Fail(entry.first, name, "unknown key (expected one of: " + list + ")");
     }
     if (std::find(seen.begin(), seen.end(), name) != seen.end()) {
@@ -200,9 +204,10 @@ void ParseDocument(const Reader& r, const YAML::Node& root,
         struct stat st;
         errno = 0;
         if (stat(resolved.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) {
-          r.Fail(n, k, "cannot read " + resolved + ": " +
-                           (errno != 0 ? std::strerror(errno)
-                                       : "not a regular file"));
+          r.Fail(
+              n, k,
+              "cannot read " + resolved + ": " +
+                  (errno != 0 ? std::strerror(errno) : "not a regular file"));
         }
         if (IsSceneFile(resolved)) {
           Scene scene;
@@ -224,8 +229,10 @@ void ParseDocument(const Reader& r, const YAML::Node& root,
   // Two workloads with the same stem get their position in the list too.
   for (size_t i = 0; i < spec->workloads.size(); ++i) {
     for (size_t j = 0; j < spec->workloads.size(); ++j) {
-      if (i != j && Stem(spec->workloads[i].text) == Stem(spec->workloads[j].text)) {
-        spec->workloads[i].label = Stem(spec->workloads[i].text) + "~" + std::to_string(i);
+      if (i != j &&
+          Stem(spec->workloads[i].text) == Stem(spec->workloads[j].text)) {
+        spec->workloads[i].label =
+            Stem(spec->workloads[i].text) + "~" + std::to_string(i);
       }
     }
   }
@@ -238,39 +245,51 @@ void ParseDocument(const Reader& r, const YAML::Node& root,
     spec->chips.clear();
     size_t i = 0;
     for (const std::string& text : chips) {
-      const bool is_path = text.find('/') != std::string::npos || text.ends_with(".cfg");
+      const bool is_path =
+          text.find('/') != std::string::npos || text.ends_with(".cfg");
       Chip c{text, is_path ? Resolve(folder, text) : text};
       ChipConfig config;
-      if (Status s = ResolveChipConfig(c.name_or_path, ConfigsDir(), &config); !s.ok()) {
-        const YAML::Node n = root["chips"].IsSequence() ? root["chips"][i] : root["chips"];
-        r.Fail(n, root["chips"].IsSequence() ? "chips[" + std::to_string(i) + "]" : "chips",
+      if (Status s = ResolveChipConfig(c.name_or_path, ConfigsDir(), &config);
+          !s.ok()) {
+        const YAML::Node n =
+            root["chips"].IsSequence() ? root["chips"][i] : root["chips"];
+        r.Fail(n,
+               root["chips"].IsSequence() ? "chips[" + std::to_string(i) + "]"
+                                          : "chips",
                s.message());
       }
       spec->chips.push_back(c);
       ++i;
     }
   }
-  auto choices = [&](const char* key, std::initializer_list<const char*> allowed,
+  auto choices = [&](const char* key,
+                     std::initializer_list<const char*> allowed,
                      std::vector<std::string>* out) {
     if (!root[key]) return;
-    *out = r.Axis<std::string>(root, key, [&](const YAML::Node& n, const std::string& k) {
-      return r.Choice(n, k, allowed);
-    });
+    *out = r.Axis<std::string>(root, key,
+                               [&](const YAML::Node& n, const std::string& k) {
+                                 return r.Choice(n, k, allowed);
+                               });
   };
-  auto integers = [&](const char* key, int64_t lo, int64_t hi, std::vector<int>* out) {
+  auto integers = [&](const char* key, int64_t lo, int64_t hi,
+                      std::vector<int>* out) {
     if (!root[key]) return;
-    *out = r.Axis<int>(root, key, [&](const YAML::Node& n, const std::string& k) {
-      return int(r.Integer(n, k, lo, hi));
-    });
+    *out =
+        r.Axis<int>(root, key, [&](const YAML::Node& n, const std::string& k) {
+          return int(r.Integer(n, k, lo, hi));
+        });
   };
-  auto numbers = [&](const char* key, double lo, double hi, std::vector<double>* out) {
+  auto numbers = [&](const char* key, double lo, double hi,
+                     std::vector<double>* out) {
     if (!root[key]) return;
-    *out = r.Axis<double>(root, key, [&](const YAML::Node& n, const std::string& k) {
-      return r.Number(n, k, lo, hi);
-    });
+    *out = r.Axis<double>(root, key,
+                          [&](const YAML::Node& n, const std::string& k) {
+                            return r.Number(n, k, lo, hi);
+                          });
   };
   choices("modes", {"uniform", "view-dependent", "float32"}, &spec->modes);
-  choices("coherence", {"none", "spatial", "temporal", "spatial+temporal"}, &spec->coherence);
+  choices("coherence", {"none", "spatial", "temporal", "spatial+temporal"},
+          &spec->coherence);
   choices("cull", {"none", "frustum", "backface", "all"}, &spec->cull);
   integers("lights", 0, VP_MAX_LIGHTS_COUNT, &spec->lights);
   integers("colour_bits", 1, 16, &spec->colour_bits);
@@ -285,13 +304,16 @@ void ParseDocument(const Reader& r, const YAML::Node& root,
     spec->frames_given = true;
   }
   if (root["max_points"]) {
-    spec->max_points = r.Integer(root["max_points"], "max_points", 1, kMaxPointsLimit);
+    spec->max_points =
+        r.Integer(root["max_points"], "max_points", 1, kMaxPointsLimit);
   }
 }
 
-void Line(std::ostringstream& out, const char* key, const std::vector<std::string>& values) {
+void Line(std::ostringstream& out, const char* key,
+          const std::vector<std::string>& values) {
   out << key << ':';
-  for (size_t i = 0; i < values.size(); ++i) out << (i == 0 ? " " : "; ") << values[i];
+  for (size_t i = 0; i < values.size(); ++i)
+    out << (i == 0 ? " " : "; ") << values[i];
   out << '\n';
 }
 
@@ -343,7 +365,8 @@ Status ParseSpec(const std::string& text, const std::string& path, Spec* spec) {
   } catch (const SpecError& e) {
     return Status::Error(e.message);
   } catch (const YAML::Exception& e) {
-    const std::string where = e.mark.line >= 0 ? ":" + std::to_string(e.mark.line + 1) : "";
+    const std::string where =
+        e.mark.line >= 0 ? ":" + std::to_string(e.mark.line + 1) : "";
     return Status::Error(path + where + ": " + e.msg);
   }
   *spec = std::move(parsed);
@@ -353,7 +376,8 @@ Status ParseSpec(const std::string& text, const std::string& path, Spec* spec) {
 Status ReadSpec(const std::string& path, Spec* spec) {
   struct stat st;
   if (stat(path.c_str(), &st) != 0) {
-    return Status::Error(path + ": cannot read sweep spec: " + std::strerror(errno));
+    return Status::Error(path +
+                         ": cannot read sweep spec: " + std::strerror(errno));
   }
   if (!S_ISREG(st.st_mode)) return Status::Error(path + ": not a regular file");
   if (uint64_t(st.st_size) > kMaxSpecFileBytes) {
@@ -362,7 +386,9 @@ Status ReadSpec(const std::string& path, Spec* spec) {
                          std::to_string(kMaxSpecFileBytes));
   }
   std::ifstream in(path, std::ios::binary);
-  if (!in) return Status::Error(path + ": cannot read sweep spec: " + std::strerror(errno));
+  if (!in)
+    return Status::Error(path +
+                         ": cannot read sweep spec: " + std::strerror(errno));
   const std::string text((std::istreambuf_iterator<char>(in)), {});
   return ParseSpec(text, path, spec);
 }
@@ -385,7 +411,8 @@ std::string CanonicalText(const Spec& spec) {
   Line(out, "width", Texts(spec.width));
   Line(out, "height", Texts(spec.height));
   Line(out, "distance_scale", Texts(spec.distance_scale));
-  out << "frames: " << (spec.frames_given ? std::to_string(spec.frames) : "default") << '\n';
+  out << "frames: "
+      << (spec.frames_given ? std::to_string(spec.frames) : "default") << '\n';
   return out.str();
 }
 
@@ -408,9 +435,12 @@ std::string DescribeDifference(const std::string& was, const std::string& now) {
     std::string line;
     while (std::getline(in, line)) {
       const size_t colon = line.find(':');
-      const std::string key = colon == std::string::npos ? line : line.substr(0, colon);
+      const std::string key =
+          colon == std::string::npos ? line : line.substr(0, colon);
       const std::string value =
-          colon == std::string::npos ? "" : line.substr(std::min(line.size(), colon + 2));
+          colon == std::string::npos
+              ? ""
+              : line.substr(std::min(line.size(), colon + 2));
       lines[key] = value;
     }
     return lines;
@@ -422,11 +452,13 @@ std::string DescribeDifference(const std::string& was, const std::string& now) {
     if (it == a.end()) {
       out += (out.empty() ? "" : "; ") + key + ": new, '" + value + "'";
     } else if (it->second != value) {
-      out += (out.empty() ? "" : "; ") + key + ": was '" + it->second + "', now '" + value + "'";
+      out += (out.empty() ? "" : "; ") + key + ": was '" + it->second +
+             "', now '" + value + "'";
     }
   }
   for (const auto& [key, value] : a) {
-    if (b.find(key) == b.end()) out += (out.empty() ? "" : "; ") + key + ": gone";
+    if (b.find(key) == b.end())
+      out += (out.empty() ? "" : "; ") + key + ": gone";
   }
   return out;
 }

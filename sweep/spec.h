@@ -24,7 +24,8 @@
 //                   this is refused before anything runs
 // An unknown key, a wrong type, a value out of range or a repeated value is
 // an error naming the file, the line and the key, e.g.
-//   sweeps/x.yaml:4: tolerances_px[1]: expected a number in [1.52588e-05, 1e+06], got 'fine'
+//   sweeps/x.yaml:4: tolerances_px[1]: expected a number in [1.52588e-05,
+//   1e+06], got 'fine'
 #ifndef VPSIM_SWEEP_SPEC_H_
 #define VPSIM_SWEEP_SPEC_H_
 
@@ -37,14 +38,14 @@
 namespace vpsim::sweep {
 
 struct Workload {
-  std::string text;   // as written in the spec (the table's workload column)
-  std::string path;   // resolved against the spec's folder; "" for bundled
+  std::string text;    // as written in the spec (the table's workload column)
+  std::string path;    // resolved against the spec's folder; "" for bundled
   bool scene = false;  // a scene file: it sets its own lights, viewport, ...
-  std::string label;  // short name for point keys: the file's stem
+  std::string label;   // short name for point keys: the file's stem
 };
 
 struct Chip {
-  std::string text;  // as written
+  std::string text;          // as written
   std::string name_or_path;  // a shipped name, or the resolved .cfg path
 };
 

@@ -6,7 +6,8 @@
 //   SweepOptions o;  o.out_dir = "out";
 //   SweepResult r;  RunSweep(spec, o, &r);               // r.table
 //   ResultsTable t;  ReadResultsCsv("out/results.csv", &t);
-//   t.Value(row, "timing.frame_cycles");                  // sweep/results_table.h
+//   t.Value(row, "timing.frame_cycles");                  //
+//   sweep/results_table.h
 //
 // The results table has one row per (point, frame), in point index order
 // then frame order, and these columns:
@@ -82,10 +83,12 @@ struct SweepResult {
   std::vector<PointResult> points;
 };
 
-Status RunSweep(const Spec& spec, const SweepOptions& options, SweepResult* result);
+Status RunSweep(const Spec& spec, const SweepOptions& options,
+                SweepResult* result);
 
 // The results table of the given points (any subset, in index order).
-ResultsTable AssembleTable(const Grid& grid, const std::vector<PointResult>& points);
+ResultsTable AssembleTable(const Grid& grid,
+                           const std::vector<PointResult>& points);
 // The columns written as JSON strings in results.json; the others are
 // numbers.
 const std::vector<std::string>& TextColumns();

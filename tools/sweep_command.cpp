@@ -25,7 +25,10 @@ struct SweepCommandOptions {
 class Progress {
  public:
   Progress(bool quiet, int rank, bool mpi)
-      : quiet_(quiet), bar_(!quiet && rank == 0 && isatty(2) != 0), rank_(rank), mpi_(mpi) {}
+      : quiet_(quiet),
+        bar_(!quiet && rank == 0 && isatty(2) != 0),
+        rank_(rank),
+        mpi_(mpi) {}
   ~Progress() { Finish(); }
   // Ends the bar's line, so messages after it start on their own.
   void Finish() {
@@ -39,19 +42,20 @@ class Progress {
       const int filled = e.total > 0 ? kWidth * e.done / e.total : kWidth;
       std::string bar(size_t(filled), '#');
       bar.resize(kWidth, '.');
-      std::fprintf(stderr, "\r\033[K[%s] %d/%d %s%s", bar.c_str(), e.done, e.total,
-                   e.point.key.c_str(), e.reused ? " (reused)" : "");
+      std::fprintf(stderr, "\r\033[K[%s] %d/%d %s%s", bar.c_str(), e.done,
+                   e.total, e.point.key.c_str(), e.reused ? " (reused)" : "");
       std::fflush(stderr);
       drawn_ = true;
       return;
     }
     std::string who = mpi_ ? " [rank " + std::to_string(rank_) + "]" : "";
-    std::fprintf(stderr, "vpsim sweep%s: %d/%d point %d %s: %s\n", who.c_str(), e.done,
-                 e.total, e.point.index, e.point.key.c_str(),
-                 e.reused ? "reused from the journal"
-                          : (std::to_string(e.result.rows.size()) + " frames, " +
-                             std::to_string(e.result.wall_seconds) + " s")
-                                .c_str());
+    std::fprintf(stderr, "vpsim sweep%s: %d/%d point %d %s: %s\n", who.c_str(),
+                 e.done, e.total, e.point.index, e.point.key.c_str(),
+                 e.reused
+                     ? "reused from the journal"
+                     : (std::to_string(e.result.rows.size()) + " frames, " +
+                        std::to_string(e.result.wall_seconds) + " s")
+                           .c_str());
   }
 
  private:
@@ -61,7 +65,8 @@ class Progress {
   bool drawn_ = false;
 };
 
-int Parse(int argc, const char* const* argv, SweepCommandOptions* o, bool* help) {
+int Parse(int argc, const char* const* argv, SweepCommandOptions* o,
+          bool* help) {
   for (int i = 1; i < argc; ++i) {
     const std::string flag = argv[i];
     if (flag == "--help" || flag == "-h") {
@@ -88,30 +93,37 @@ int Parse(int argc, const char* const* argv, SweepCommandOptions* o, bool* help)
         char* end = nullptr;
         errno = 0;
         const long n = std::strtol(value.c_str(), &end, 10);
-        if (value.empty() || *end != '\0' || errno != 0 || n < 1 || n > 1000000) {
-          std::fprintf(stderr, "vpsim sweep: --stop-after %s: expected an integer in [1, 1000000]\n",
+        if (value.empty() || *end != '\0' || errno != 0 || n < 1 ||
+            n > 1000000) {
+          std::fprintf(stderr,
+                       "vpsim sweep: --stop-after %s: expected an integer in "
+                       "[1, 1000000]\n",
                        value.c_str());
           return 2;
         }
         o->stop_after = int(n);
       }
     } else if (flag.starts_with("-")) {
-      std::fprintf(stderr, "vpsim sweep: unknown option %s (see vpsim sweep --help)\n",
+      std::fprintf(stderr,
+                   "vpsim sweep: unknown option %s (see vpsim sweep --help)\n",
                    flag.c_str());
       return 2;
     } else if (!o->spec.empty()) {
-      std::fprintf(stderr, "vpsim sweep: a second spec %s (one at a time)\n", flag.c_str());
+      std::fprintf(stderr, "vpsim sweep: a second spec %s (one at a time)\n",
+                   flag.c_str());
       return 2;
     } else {
       o->spec = flag;
     }
   }
   if (o->spec.empty()) {
-    std::fprintf(stderr, "vpsim sweep: no spec file (see vpsim sweep --help)\n");
+    std::fprintf(stderr,
+                 "vpsim sweep: no spec file (see vpsim sweep --help)\n");
     return 2;
   }
   if (o->out_dir.empty()) {
-    std::fprintf(stderr, "vpsim sweep: --out \"\": a sweep needs an output folder\n");
+    std::fprintf(stderr,
+                 "vpsim sweep: --out \"\": a sweep needs an output folder\n");
     return 2;
   }
   return 0;
@@ -184,17 +196,25 @@ int SweepCommand(int argc, const char* const* argv) {
   }
   if (o.list) {
     if (!root) return 0;
-    std::printf("%zu points of %lld combinations (%lld skipped%s%s)\n", grid.points.size(),
-                (long long)grid.combinations, (long long)grid.skipped_total(),
-                skips.empty() ? "" : ": ", skips.c_str());
-    for (const sweep::Point& p : grid.points) std::printf("%6d %s\n", p.index, p.key.c_str());
+    std::printf("%zu points of %lld combinations (%lld skipped%s%s)\n",
+                grid.points.size(), (long long)grid.combinations,
+                (long long)grid.skipped_total(), skips.empty() ? "" : ": ",
+                skips.c_str());
+    for (const sweep::Point& p : grid.points)
+      std::printf("%6d %s\n", p.index, p.key.c_str());
     return 0;
   }
   if (root && !o.quiet) {
-    std::fprintf(stderr, "vpsim sweep: %s: %zu points of %lld combinations (%lld skipped%s%s)%s\n",
-                 o.spec.c_str(), grid.points.size(), (long long)grid.combinations,
-                 (long long)grid.skipped_total(), skips.empty() ? "" : ": ", skips.c_str(),
-                 mpi.active() ? (" over " + std::to_string(mpi.size()) + " ranks").c_str() : "");
+    std::fprintf(
+        stderr,
+        "vpsim sweep: %s: %zu points of %lld combinations (%lld "
+        "skipped%s%s)%s\n",
+        o.spec.c_str(), grid.points.size(), (long long)grid.combinations,
+        (long long)grid.skipped_total(), skips.empty() ? "" : ": ",
+        skips.c_str(),
+        mpi.active()
+            ? (" over " + std::to_string(mpi.size()) + " ranks").c_str()
+            : "");
   }
   Progress progress(o.quiet, mpi.rank(), mpi.active());
   sweep::SweepOptions options;
@@ -207,7 +227,8 @@ int SweepCommand(int argc, const char* const* argv) {
   sweep::SweepResult result;
   s = sweep::RunSweep(spec, options, &result);
   const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+          .count();
   progress.Finish();
   if (!s.ok()) {
     if (root) std::fprintf(stderr, "vpsim sweep: %s\n", s.message().c_str());
@@ -215,17 +236,19 @@ int SweepCommand(int argc, const char* const* argv) {
   }
   if (!root) return result.stopped ? 3 : 0;
   if (result.stopped) {
-    std::fprintf(stderr,
-                 "vpsim sweep: stopped by --stop-after after %d points run (%d reused); "
-                 "run again to resume\n",
-                 result.points_run, result.points_reused);
+    std::fprintf(
+        stderr,
+        "vpsim sweep: stopped by --stop-after after %d points run (%d reused); "
+        "run again to resume\n",
+        result.points_run, result.points_reused);
     return 3;
   }
   // Always printed (also with --quiet): what the resume did.
-  std::printf("vpsim sweep: %zu points: %d run, %d reused from %s/points; %zu rows in "
-              "%s/results.csv (%.2f s)\n",
-              grid.points.size(), result.points_run, result.points_reused, o.out_dir.c_str(),
-              result.table.row_count(), o.out_dir.c_str(), seconds);
+  std::printf(
+      "vpsim sweep: %zu points: %d run, %d reused from %s/points; %zu rows in "
+      "%s/results.csv (%.2f s)\n",
+      grid.points.size(), result.points_run, result.points_reused,
+      o.out_dir.c_str(), result.table.row_count(), o.out_dir.c_str(), seconds);
   return 0;
 }
 

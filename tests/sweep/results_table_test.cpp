@@ -10,7 +10,8 @@ namespace vpsim::sweep {
 namespace {
 
 TEST(ResultsTable, CsvRoundTripsQuotedCellsByteForByte) {
-  ResultsTable t({"point", "workload", "frame.frame_cycles", "cycle_model.bus_bursts"});
+  ResultsTable t(
+      {"point", "workload", "frame.frame_cycles", "cycle_model.bus_bursts"});
   t.AddRow({"0", "a,b \"c\".ply", "5961", ""});
   t.AddRow({"1", "plain", "1e+20", "7"});
   const std::string csv = t.ToCsv();
@@ -24,7 +25,8 @@ TEST(ResultsTable, CsvRoundTripsQuotedCellsByteForByte) {
   EXPECT_EQ(back.Text(0, "workload"), "a,b \"c\".ply");
   EXPECT_EQ(back.Value(1, "frame.frame_cycles"), 1e20);
   double v = -1;
-  EXPECT_FALSE(back.Number(0, "cycle_model.bus_bursts", &v));  // empty: no value
+  EXPECT_FALSE(
+      back.Number(0, "cycle_model.bus_bursts", &v));  // empty: no value
   EXPECT_EQ(v, -1);
   EXPECT_FALSE(back.Number(0, "no.such_column", &v));
   EXPECT_TRUE(std::isnan(back.Value(0, "cycle_model.bus_bursts")));
@@ -37,7 +39,8 @@ TEST(ResultsTable, JsonWritesTextColumnsAsStringsAndEmptyAsNull) {
   t.AddRow({"a/b", "2", ""});
   t.AddRow({"c", "", "nan"});
   EXPECT_EQ(t.ToJson({"key"}),
-            "{\"columns\":[\"key\",\"lights\",\"x\"],\"rows\":[{\"key\":\"a/b\",\"lights\":2,"
+            "{\"columns\":[\"key\",\"lights\",\"x\"],\"rows\":[{\"key\":\"a/"
+            "b\",\"lights\":2,"
             "\"x\":null},{\"key\":\"c\",\"lights\":null,\"x\":null}]}\n");
 }
 
@@ -53,7 +56,8 @@ TEST(ResultsTable, MalformedCsvNamesTheLine) {
   EXPECT_FALSE(s.ok());
   s = ReadResultsCsv("/nonexistent/results.csv", &t);
   ASSERT_FALSE(s.ok());
-  EXPECT_NE(s.message().find("/nonexistent/results.csv: cannot read"), std::string::npos);
+  EXPECT_NE(s.message().find("/nonexistent/results.csv: cannot read"),
+            std::string::npos);
 }
 
 }  // namespace

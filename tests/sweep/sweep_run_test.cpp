@@ -3,8 +3,6 @@
 // hook) resumes without re-running its finished points and writes the same
 // bytes; a changed spec is refused unless restarted; a damaged journal is an
 // error naming its file. Tiny: the bundled bunny, 1-2 frames, 128x128.
-#include "sweep/sweep.h"
-
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -13,6 +11,7 @@
 #include <iterator>
 
 #include "sweep/journal.h"
+#include "sweep/sweep.h"
 
 namespace vpsim::sweep {
 namespace {
@@ -23,7 +22,8 @@ const std::string kPath = std::string(VPSIM_SOURCE_DIR) + "/sweeps/test.yaml";
 
 // 2 modes x 2 tolerances, with view-dependent spatial coherence: 6 points.
 constexpr const char* kSpec =
-    "workloads: bundled\nmodes: [uniform, view-dependent]\ncoherence: [none, spatial]\n"
+    "workloads: bundled\nmodes: [uniform, view-dependent]\ncoherence: [none, "
+    "spatial]\n"
     "tolerances_px: [0.5, 1]\nframes: 2\nwidth: 128\nheight: 128\n";
 
 Spec ParseOrDie(const std::string& text) {
@@ -47,7 +47,9 @@ class SweepRun : public ::testing::Test {
     fs::remove_all(dir_);
   }
   void TearDown() override { fs::remove_all(dir_); }
-  std::string Dir(const std::string& name) const { return (dir_ / name).string(); }
+  std::string Dir(const std::string& name) const {
+    return (dir_ / name).string();
+  }
   fs::path dir_;
 };
 
@@ -80,7 +82,8 @@ TEST_F(SweepRun, SameSpecSameBytesInMemoryAndOnDisk) {
   const std::string csv = Slurp(Dir("a") + "/results.csv");
   EXPECT_EQ(csv, ra.table.ToCsv());
   EXPECT_EQ(csv, Slurp(Dir("b") + "/results.csv"));
-  EXPECT_EQ(Slurp(Dir("a") + "/results.json"), Slurp(Dir("b") + "/results.json"));
+  EXPECT_EQ(Slurp(Dir("a") + "/results.json"),
+            Slurp(Dir("b") + "/results.json"));
   EXPECT_EQ(rm.table.ToCsv(), csv);
   EXPECT_FALSE(fs::exists(Dir("memory")));
 
@@ -95,10 +98,12 @@ TEST_F(SweepRun, SameSpecSameBytesInMemoryAndOnDisk) {
   for (size_t row = 0; row < t.row_count(); ++row) {
     EXPECT_GT(t.Value(row, "timing.frame_cycles"), 0);
     EXPECT_EQ(t.Value(row, "violations"), 0);
-    EXPECT_GT(t.Value(row, "float32_baseline.frame_cycles"), t.Value(row, "timing.frame_cycles"));
+    EXPECT_GT(t.Value(row, "float32_baseline.frame_cycles"),
+              t.Value(row, "timing.frame_cycles"));
   }
   // One statistic per "group.name", as all_stats lists them (168 at least).
-  EXPECT_GT(t.columns().size(), 2 + AxisColumns().size() + 1 + WorkloadColumns().size() +
+  EXPECT_GT(t.columns().size(), 2 + AxisColumns().size() + 1 +
+                                    WorkloadColumns().size() +
                                     ErrorColumns().size() + 150);
   EXPECT_EQ(t.Value(0, "workload_vertices"), 1889);  // data/meshes/README.md
   EXPECT_EQ(t.Value(0, "workload_triangles"), 3851);
@@ -120,18 +125,23 @@ TEST_F(SweepRun, InterruptedSweepResumesWithTheSameBytes) {
   EXPECT_EQ(stopped.points_run, 4);
   EXPECT_FALSE(fs::exists(Dir("part") + "/results.csv"));
   // A temporary left by a kill mid-write is not a finished point.
-  std::ofstream(PointJournalPath(Dir("part"), 4) + ".tmp.1") << "vpsim-sweep-point 1\nind";
+  std::ofstream(PointJournalPath(Dir("part"), 4) + ".tmp.1")
+      << "vpsim-sweep-point 1\nind";
 
   part.stop_after = 0;
   int reused_events = 0;
-  part.on_point = [&](const PointEvent& e) { reused_events += e.reused ? 1 : 0; };
+  part.on_point = [&](const PointEvent& e) {
+    reused_events += e.reused ? 1 : 0;
+  };
   const SweepResult resumed = RunOrDie(spec, part);
   EXPECT_FALSE(resumed.stopped);
   EXPECT_EQ(resumed.points_reused, 4);
   EXPECT_EQ(resumed.points_run, 2);
   EXPECT_EQ(reused_events, 4);
-  EXPECT_EQ(Slurp(Dir("part") + "/results.csv"), Slurp(Dir("whole") + "/results.csv"));
-  EXPECT_EQ(Slurp(Dir("part") + "/results.json"), Slurp(Dir("whole") + "/results.json"));
+  EXPECT_EQ(Slurp(Dir("part") + "/results.csv"),
+            Slurp(Dir("whole") + "/results.csv"));
+  EXPECT_EQ(Slurp(Dir("part") + "/results.json"),
+            Slurp(Dir("whole") + "/results.json"));
   // timings.csv says which times are an earlier run's.
   const std::string timings = Slurp(Dir("part") + "/timings.csv");
   EXPECT_NE(timings.find(",1\n4,"), std::string::npos) << timings;
@@ -152,7 +162,8 @@ TEST_F(SweepRun, ChangedSpecIsRefusedNamingTheDifferenceUnlessRestarted) {
   SweepResult r;
   const Status s = RunSweep(changed, o, &r);
   ASSERT_FALSE(s.ok());
-  EXPECT_NE(s.message().find("holds a sweep of another spec (lights: was '0', now '2')"),
+  EXPECT_NE(s.message().find(
+                "holds a sweep of another spec (lights: was '0', now '2')"),
             std::string::npos)
       << s.message();
   o.restart = true;
@@ -162,9 +173,9 @@ TEST_F(SweepRun, ChangedSpecIsRefusedNamingTheDifferenceUnlessRestarted) {
 }
 
 TEST_F(SweepRun, DamagedJournalIsAnErrorNamingTheFile) {
-  const Spec spec =
-      ParseOrDie("workloads: bundled\ntolerances_px: [0.5, 1]\nframes: 1\nwidth: 128\n"
-                 "height: 128\n");
+  const Spec spec = ParseOrDie(
+      "workloads: bundled\ntolerances_px: [0.5, 1]\nframes: 1\nwidth: 128\n"
+      "height: 128\n");
   SweepOptions o;
   o.out_dir = Dir("out");
   o.stop_after = 1;
@@ -177,28 +188,32 @@ TEST_F(SweepRun, DamagedJournalIsAnErrorNamingTheFile) {
   SweepResult r;
   const Status s = RunSweep(spec, o, &r);
   ASSERT_FALSE(s.ok());
-  EXPECT_EQ(s.message(), journal +
-                             ": incomplete point journal (no closing 'end' line) (--restart "
-                             "runs the sweep afresh)");
+  EXPECT_EQ(s.message(),
+            journal +
+                ": incomplete point journal (no closing 'end' line) (--restart "
+                "runs the sweep afresh)");
 }
 
 TEST_F(SweepRun, AStatisticAPointLacksIsAnEmptyCell) {
   // The cycle model's statistics exist only at fidelity cycle.
   const Spec spec = ParseOrDie(
-      "workloads: bundled\nfidelity: [approximate, cycle]\nframes: 1\nwidth: 128\n"
+      "workloads: bundled\nfidelity: [approximate, cycle]\nframes: 1\nwidth: "
+      "128\n"
       "height: 128\n");
   const SweepResult r = RunOrDie(spec, SweepOptions());
   ASSERT_EQ(r.table.row_count(), 2u);
   EXPECT_EQ(r.table.Text(0, "cycle_model.bus_bursts"), "");
   EXPECT_GT(r.table.Value(1, "cycle_model.bus_bursts"), 0);
-  EXPECT_NE(r.table.ToJson(TextColumns()).find("\"cycle_model.bus_bursts\":null"),
-            std::string::npos);
+  EXPECT_NE(
+      r.table.ToJson(TextColumns()).find("\"cycle_model.bus_bursts\":null"),
+      std::string::npos);
 }
 
 TEST_F(SweepRun, AScenePointRunsWithItsOwnLights) {
   // lit_small lights itself; the spec's lights axis does not apply to it.
   const Spec spec = ParseOrDie(
-      "workloads: ../scenes/lit_small.yaml\nmodes: [uniform, float32]\nlights: [0, 3]\n"
+      "workloads: ../scenes/lit_small.yaml\nmodes: [uniform, float32]\nlights: "
+      "[0, 3]\n"
       "frames: 1\n");
   const SweepResult r = RunOrDie(spec, SweepOptions());
   EXPECT_EQ(r.grid.skipped_total(), 2);
