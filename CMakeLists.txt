@@ -42,6 +42,7 @@ add_subdirectory(driver)
 add_subdirectory(api)
 add_subdirectory(workloads)
 add_subdirectory(analysis)
+add_subdirectory(fit)
 add_subdirectory(tools)
 
 if(VPSIM_BUILD_TESTS)

@@ -8,6 +8,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "api/matrix_stack.h"
@@ -130,6 +131,11 @@ class Context {
   // frame the next EndFrame ends.
   void SetFidelity(Fidelity fidelity) { driver_.mutable_chip().set_fidelity(fidelity); }
   void SetTimingOnly(bool timing_only) { driver_.mutable_chip().set_timing_only(timing_only); }
+  // The fitted fidelity level in the chip's place (Driver::set_frame_predictor):
+  // before the first frame. Not in vp.h: it needs a fitted model (fit/).
+  void SetFramePredictor(Driver::FramePredictor predictor) {
+    driver_.set_frame_predictor(std::move(predictor));
+  }
   const std::vector<FrameDraw>& last_frame_draws() const { return last_draws_; }
   VPframestats last_frame_stats() const;
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 #include <string>
+#include <utility>
 
 #include "core/check.h"
 #include "core/fixed_point.h"
@@ -620,6 +621,18 @@ Status Driver::EndFrame() {
   encoder_.EndFrame();
   frame_open_ = false;
   const std::vector<uint8_t>& bytes = encoder_.bytes();
+  ++frames_ended_;
+  if (predictor_) {
+    last_stats_.clear();
+    stats_.group.AppendTo(&last_stats_);
+    std::vector<StatValue> driver_stats = last_stats_;
+    Status s = predictor_(std::span<const uint8_t>(bytes.data(), bytes.size()), driver_stats,
+                          &last_stats_);
+    encoder_.Clear();
+    stats_.group.Reset();
+    if (!s.ok()) return Status::Error("the fitted level rejected the frame: " + s.message());
+    return Status::Ok();
+  }
   Status s = chip_->Execute(bytes.data(), bytes.size());
   encoder_.Clear();
   last_stats_.clear();
@@ -629,6 +642,11 @@ Status Driver::EndFrame() {
   stats_.group.Reset();
   if (!s.ok()) return Status::Error("chip rejected the driver's stream: " + s.message());
   return Status::Ok();
+}
+
+void Driver::set_frame_predictor(FramePredictor predictor) {
+  VPSIM_CHECK_MSG(frames_ended_ == 0, "the frame predictor is set before the first frame");
+  predictor_ = std::move(predictor);
 }
 
 }  // namespace vpsim

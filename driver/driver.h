@@ -13,8 +13,10 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "chip_model/chip.h"
@@ -200,6 +202,17 @@ class Driver {
   Chip& mutable_chip() { return *chip_; }
   // Driver and chip statistics of the last completed frame.
   const std::vector<StatValue>& last_frame_stats() const { return last_stats_; }
+
+  // The fitted fidelity level (fit/fitted_level.h) in the chip's place: at
+  // EndFrame the frame's stream and the driver's statistics go to the
+  // predictor, whose statistics follow the driver's instead of the chip's,
+  // and the chip executes nothing. Set it before the first frame (CHECKed)
+  // and keep it: a chip that missed frames would lack their resident state.
+  using FramePredictor = std::function<Status(std::span<const uint8_t> stream,
+                                              const std::vector<StatValue>& driver_stats,
+                                              std::vector<StatValue>* stats)>;
+  void set_frame_predictor(FramePredictor predictor);
+  bool has_frame_predictor() const { return bool(predictor_); }
   // The planner's answer for the last draw.
   const UniformPlan& last_plan() const { return last_plan_; }
 
@@ -219,6 +232,8 @@ class Driver {
 
   ChipConfig config_;
   std::unique_ptr<Chip> chip_;
+  FramePredictor predictor_;
+  uint64_t frames_ended_ = 0;
   StreamEncoder encoder_;
   DriverStats stats_;
   std::vector<StatValue> last_stats_;

@@ -3,6 +3,7 @@
 #include <cstring>
 #include <string>
 
+#include "tools/fit_command.h"
 #include "tools/run_command.h"
 #include "tools/trace_commands.h"
 
@@ -19,6 +20,9 @@ commands:
            trace file (vpsim record --help)
   replay   play a trace back through any chip configuration and report the
            same statistics per frame (vpsim replay --help)
+  fit      fit a throughput model of frame cycles (Ceres) to a sweep's
+           results table or to runs it makes itself; parameters with
+           errors, held-out error, fit.json (vpsim fit --help)
 )";
 
 }  // namespace
@@ -69,6 +73,22 @@ int main(int argc, char** argv) {
       vpsim::ReplayResult result;
       if (s.ok()) s = vpsim::ReplayCommand(options, &result);
     }
+    if (!s.ok()) {
+      std::fprintf(stderr, "%s\n", s.message().c_str());
+      return 1;
+    }
+    return 0;
+  }
+  if (command == "fit") {
+    vpsim::FitCommandOptions options;
+    bool help = false;
+    vpsim::Status s = vpsim::ParseFitOptions(argc - 1, argv + 1, &options, &help);
+    if (help) {
+      std::fputs(vpsim::FitUsage().c_str(), stdout);
+      return 0;
+    }
+    vpsim::fit::FitResult result;
+    if (s.ok()) s = vpsim::FitCommand(options, &result);
     if (!s.ok()) {
       std::fprintf(stderr, "%s\n", s.message().c_str());
       return 1;

@@ -1,0 +1,79 @@
+// The workload features the throughput model (throughput_model.h) reads: one
+// frame's work in the chip's own units, from the statistics the driver and
+// the bus know before the chip computes anything (vertices per width, bits
+// sent, bus bytes, packets, draws) and the chip configuration (lane widths,
+// bus width, issue rates). Nothing here comes from the chip's timing.
+//
+// Where the features stop being exact: the divide stage's work is taken as
+// every vertex sent (the clip test is the chip's: frames with many vertices
+// outside the view volume over-count it); lighting work is estimated from
+// the lights and the colour bits (§6: the wide path needs about colour_bits
+// + 10 bits), not from the lighting unit's own width plan; vertex_fetch =
+// indexed (cache misses) is not modelled.
+#ifndef VPSIM_FIT_FRAME_FEATURES_H_
+#define VPSIM_FIT_FRAME_FEATURES_H_
+
+#include <cstddef>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "chip_model/chip_config.h"
+#include "core/stats.h"
+#include "core/status.h"
+#include "fit/results_table.h"
+
+namespace vpsim::fit {
+
+struct FrameFeatures {
+  double draws = 0;               // driver.draws
+  double packets = 0;             // bus.packets
+  // Ideal bus cycles (bytes / ChipConfig::bus_bytes_per_cycle(): no bursts,
+  // no transaction overhead) of everything but indices, and of the indices
+  // (bus.index_bytes: index packets cross the bus in items of their own).
+  double bus_cycles = 0;
+  double index_bus_cycles = 0;
+  // Ideal unpack cycles: driver.coordinate_bits_sent / unpack_bits_per_cycle.
+  double fetch_cycles = 0;
+  // Transform SIMD issues, lane-packed: sum over n of
+  // driver.vertices_at_n_bits * 12 MACs / (simd_width / LaneWidthFor(n)),
+  // divided by simd_mac_issues_per_cycle (float32 vertices are counted at 32).
+  double transform_issues = 0;
+  // Divide and output: driver.vertices_sent * the larger of the divide unit's
+  // issues per vertex (one reciprocal and three MACs on 32-bit lanes) and
+  // 1 / output_vertices_per_cycle.
+  double vertex_issues = 0;
+  // Lighting (lights > 0): lit vertices (every vertex sent) and light
+  // evaluations (lights x lit vertices), each divided by the lanes per issue
+  // at LaneWidthFor(min(32, colour_bits + 10)) and by
+  // lighting_issues_per_cycle.
+  double lit_vertex_issues = 0;
+  double light_issues = 0;
+};
+
+// The statistics FeaturesFrom* read ("group.name"), besides
+// driver.vertices_at_N_bits for N in 2..32.
+const std::vector<std::string>& FeatureStatistics();
+// The axis columns they read from a results table.
+inline constexpr const char* kLightsColumn = "lights";
+inline constexpr const char* kColourBitsColumn = "colour_bits";
+
+// A statistic by "group.name"; false when there is none.
+using StatLookup = std::function<bool(const std::string& name, double* value)>;
+
+// From any source of statistics; a missing one is an error naming it and
+// `where` ("results.csv:12", "frame 3").
+Status FeaturesFromStats(const StatLookup& stat, const ChipConfig& config, double lights,
+                         double colour_bits, const std::string& where,
+                         FrameFeatures* features);
+// From a row of a results table (lights and colour_bits from their columns);
+// errors name the file, line and column.
+Status FeaturesFromRow(const ResultsTable& table, size_t row, const ChipConfig& config,
+                       FrameFeatures* features);
+// From a frame's statistics as the driver returns them.
+Status FeaturesFromStatValues(const std::vector<StatValue>& stats, const ChipConfig& config,
+                              int lights, int colour_bits, FrameFeatures* features);
+
+}  // namespace vpsim::fit
+
+#endif  // VPSIM_FIT_FRAME_FEATURES_H_

@@ -1,0 +1,71 @@
+// `vpsim fit`: fits the throughput model of fit/throughput_model.h to a sweep
+// results table (vpsim sweep's results.csv) or to measured data it generates
+// itself (--generate: vpsim::Run over meshes x chips x settings, one row per
+// frame in the same CSV shape), prints the parameters with their standard
+// errors and the held-out MAPE per split, and writes fit.json (and, when it
+// generated them, results.csv) into --out.
+#ifndef VPSIM_TOOLS_FIT_COMMAND_H_
+#define VPSIM_TOOLS_FIT_COMMAND_H_
+
+#include <string>
+#include <vector>
+
+#include "core/status.h"
+#include "fit/results_table.h"
+#include "fit/throughput_model.h"
+
+namespace vpsim {
+
+// One setting of the generator's grid: `vpsim run` options besides mesh,
+// chip and frames.
+struct FitSetting {
+  std::string mode = "uniform";   // uniform | view-dependent | float32
+  double tolerance_px = 1.0;
+  int lights = 0;
+  int colour_bits = 8;
+  std::string coherence = "none";  // none | spatial | temporal
+  std::string cull = "none";
+  double distance_scale = 1.0;
+};
+// The default grid: uniform at 1, 0.25 and 4 px, view-dependent (near and
+// far, spatial, culled, temporal), float32, and 1 and 3 lights.
+std::vector<FitSetting> DefaultFitSettings();
+
+struct FitDataOptions {
+  std::vector<std::string> meshes;  // empty: the bundled bunny
+  std::vector<std::string> chips = {"geforce2", "pci-bus-starved", "wide-simd", "bit-sliced"};
+  std::vector<FitSetting> settings = DefaultFitSettings();
+  int frames = 6;                   // of a full orbit each
+  std::string fidelity = "cycle";   // the timing the table records
+  bool progress = false;            // a line per run on stderr
+};
+
+// Runs every mesh x chip x setting through vpsim::Run (writing nothing) and
+// fills *table: the axis columns (point, workload = the mesh file's stem,
+// chip, mode, tolerance_px, colour_bits, coherence, lights, cull, fidelity,
+// frame, distance_scale), then every statistic of FrameResult::all_stats,
+// doubles in shortest round-trip text. Deterministic: the same options give
+// the same table byte for byte.
+Status GenerateFitTable(const FitDataOptions& options, fit::ResultsTable* table);
+
+struct FitCommandOptions {
+  std::string results;             // a results CSV (positional), or
+  bool generate = false;           // generate one
+  FitDataOptions data;
+  bool shared_meshes = false;      // --shared-meshes: the default shared set
+  std::string out_dir = "vpsim-fit";
+  fit::FitOptions fit;
+  bool quiet = false;
+  std::string command_line;
+};
+// The shared meshes the generator uses with --shared-meshes (those present).
+std::vector<std::string> SharedFitMeshes(const std::string& shared_dir);
+
+Status ParseFitOptions(int argc, const char* const* argv, FitCommandOptions* options,
+                       bool* help);
+std::string FitUsage();
+Status FitCommand(const FitCommandOptions& options, fit::FitResult* result);
+
+}  // namespace vpsim
+
+#endif  // VPSIM_TOOLS_FIT_COMMAND_H_
