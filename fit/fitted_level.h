@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "chip_model/chip_config.h"
+#include "chip_model/lighting_unit.h"
 #include "core/stats.h"
 #include "core/status.h"
 #include "fit/frame_features.h"
@@ -26,22 +27,26 @@
 namespace vpsim::fit {
 
 // What the fitted level reads off a frame's stream: header and payload sizes
-// and the index fields' counts, O(packets). The chip counts the same
+// and the index fields' counts, O(packets), and the lighting state of its
+// kSetLighting packet if it has one. The chip counts the same
 // (bus.total_bytes, bus.packets, bus.index_bytes).
 struct StreamCounts {
   uint64_t bytes = 0;
   uint64_t packets = 0;
   uint64_t index_bytes = 0;  // index fields and their count/base words
+  bool has_lighting = false;
+  ChipLightingSetup lighting;  // the last kSetLighting's, when has_lighting
 };
 // A malformed stream is an error naming the byte offset (StreamDecoder).
 Status CountStream(std::span<const uint8_t> stream, StreamCounts* counts);
 
 class FittedLevel {
  public:
-  // lights (0..8) and colour_bits (1..16): the run's lighting, which the
-  // lighting features need (frame_features.h).
-  FittedLevel(const ThroughputModel& model, const ChipConfig& config, int lights,
-              int colour_bits);
+  // Lighting: the driver sends its state (kSetLighting) when it changes, so
+  // the level keeps the last one and plans its widths as the chip's lighting
+  // unit does (PlanLightingPrecision); every vertex sent while it is enabled
+  // is lit, by each enabled light.
+  FittedLevel(const ThroughputModel& model, const ChipConfig& config);
   FittedLevel(const FittedLevel&) = delete;
   FittedLevel& operator=(const FittedLevel&) = delete;
 
@@ -56,8 +61,7 @@ class FittedLevel {
  private:
   ThroughputModel model_;
   ChipConfig config_;
-  int lights_;
-  int colour_bits_;
+  ChipLightingSetup lighting_;
   FrameFeatures features_;
   std::vector<StatValue> scratch_;
   StatGroup group_{"fitted"};

@@ -8,10 +8,8 @@
 namespace vpsim::fit {
 namespace {
 
-// §6: the lighting unit's wide path (specular and spot powers) needs about
-// n + 8..12 bits for n colour bits (lighting_unit.h's PlanLightingPrecision:
-// n + 9 for 8 bits and one light, n + 10 for four); the estimate takes n + 10.
-constexpr int kLightingGuardBits = 10;
+// Multiply-adds per lit vertex for its eye-space position and normal (chip.cpp).
+constexpr int kLightingMacsPerVertex = 18;
 
 std::string VertexHistogramName(int bits) {
   return "driver.vertices_at_" + std::to_string(bits) + "_bits";
@@ -25,34 +23,23 @@ double LanesPerIssue(const ChipConfig& config, int operand_bits) {
 
 const std::vector<std::string>& FeatureStatistics() {
   static const std::vector<std::string> names = {
-      "driver.draws",         "driver.vertices_sent", "driver.coordinate_bits_sent",
-      "bus.packets",          "bus.total_bytes",      "bus.index_bytes"};
+      "driver.draws",          "driver.vertices_sent",         "driver.coordinate_bits_sent",
+      "bus.packets",           "bus.total_bytes",              "bus.index_bytes",
+      "lighting.lit_vertices", "lighting.light_evaluations",   "lighting.wide_bits_max",
+      "lighting.narrow_bits_max"};
   return names;
 }
 
-Status FeaturesFromStats(const StatLookup& stat, const ChipConfig& config, double lights,
-                         double colour_bits, const std::string& where,
-                         FrameFeatures* features) {
-  auto get = [&](const std::string& name, double* value) {
-    return stat(name, value) ? Status::Ok()
-                             : Status::Error(where + ": no statistic " + name);
-  };
-  double draws, vertices, coordinate_bits, packets, bytes, index_bytes;
-  for (auto [name, value] : {std::pair{"driver.draws", &draws},
-                             {"driver.vertices_sent", &vertices},
-                             {"driver.coordinate_bits_sent", &coordinate_bits},
-                             {"bus.packets", &packets},
-                             {"bus.total_bytes", &bytes},
-                             {"bus.index_bytes", &index_bytes}}) {
-    if (Status s = get(name, value); !s.ok()) return s;
+Status FeaturesFromStats(const StatLookup& stat, const ChipConfig& config,
+                         const std::string& where, FrameFeatures* features) {
+  const std::vector<std::string>& names = FeatureStatistics();
+  double v[10];
+  for (size_t i = 0; i < names.size(); ++i) {
+    if (!stat(names[i], &v[i])) return Status::Error(where + ": no statistic " + names[i]);
   }
-  if (lights < 0 || lights > 8) {
-    return Status::Error(where + ": lights " + std::to_string(lights) + ": expected 0..8");
-  }
-  if (colour_bits < 1 || colour_bits > 16) {
-    return Status::Error(where + ": colour_bits " + std::to_string(colour_bits) +
-                         ": expected 1..16");
-  }
+  const double draws = v[0], vertices = v[1], coordinate_bits = v[2], packets = v[3],
+               bytes = v[4], index_bytes = v[5], lit = v[6], evaluations = v[7],
+               wide_bits = v[8], narrow_bits = v[9];
   FrameFeatures f;
   f.draws = draws;
   f.packets = packets;
@@ -61,7 +48,8 @@ Status FeaturesFromStats(const StatLookup& stat, const ChipConfig& config, doubl
   f.fetch_cycles = coordinate_bits / config.unpack_bits_per_cycle;
   for (int n = 2; n <= 32; ++n) {
     double count = 0;
-    if (Status s = get(VertexHistogramName(n), &count); !s.ok()) return s;
+    const std::string name = VertexHistogramName(n);
+    if (!stat(name, &count)) return Status::Error(where + ": no statistic " + name);
     f.transform_issues += count * kTransformMacsPerVertex / LanesPerIssue(config, n);
   }
   f.transform_issues /= config.simd_mac_issues_per_cycle;
@@ -72,11 +60,17 @@ Status FeaturesFromStats(const StatLookup& stat, const ChipConfig& config, doubl
       divide_lanes;
   f.vertex_issues =
       vertices * std::max(divide_per_vertex, 1.0 / config.output_vertices_per_cycle);
-  if (lights > 0) {
-    const int wide = std::min(32, int(colour_bits) + kLightingGuardBits);
-    const double per_issue = LanesPerIssue(config, wide) * config.lighting_issues_per_cycle;
-    f.lit_vertex_issues = vertices / per_issue;
-    f.light_issues = lights * vertices / per_issue;
+  if (lit > 0) {
+    // Fraction bits + sign + integer bit (LightingPrecision); 0: float32.
+    auto operand = [](double fraction_bits) {
+      return fraction_bits <= 0 ? 32 : std::min(32, int(fraction_bits) + 2);
+    };
+    const double rate = config.lighting_issues_per_cycle;
+    const double wide_lanes = LanesPerIssue(config, operand(wide_bits));
+    const double narrow_lanes = LanesPerIssue(config, operand(narrow_bits));
+    f.lit_vertex_issues = lit * kLightingMacsPerVertex / wide_lanes / rate;
+    f.wide_light_issues = evaluations / wide_lanes / rate;
+    f.narrow_light_issues = evaluations / narrow_lanes / rate;
   }
   *features = f;
   return Status::Ok();
@@ -84,9 +78,6 @@ Status FeaturesFromStats(const StatLookup& stat, const ChipConfig& config, doubl
 
 Status FeaturesFromRow(const ResultsTable& table, size_t row, const ChipConfig& config,
                        FrameFeatures* features) {
-  double lights = 0, colour_bits = 0;
-  if (Status s = table.Number(row, kLightsColumn, &lights); !s.ok()) return s;
-  if (Status s = table.Number(row, kColourBitsColumn, &colour_bits); !s.ok()) return s;
   Status bad;
   auto stat = [&](const std::string& name, double* value) {
     if (!table.HasColumn(name)) return false;
@@ -97,19 +88,18 @@ Status FeaturesFromRow(const ResultsTable& table, size_t row, const ChipConfig& 
     return true;
   };
   const std::string where = table.source() + ":" + std::to_string(table.Line(row));
-  Status s = FeaturesFromStats(stat, config, lights, colour_bits, where, features);
+  Status s = FeaturesFromStats(stat, config, where, features);
   if (!bad.ok()) return bad;
   // A missing statistic is a missing column of the table.
   const std::string missing = where + ": no statistic ";
   if (!s.ok() && s.message().starts_with(missing)) {
-    return Status::Error(table.source() + ": no column " +
-                         s.message().substr(missing.size()));
+    return Status::Error(table.source() + ": no column " + s.message().substr(missing.size()));
   }
   return s;
 }
 
 Status FeaturesFromStatValues(const std::vector<StatValue>& stats, const ChipConfig& config,
-                              int lights, int colour_bits, FrameFeatures* features) {
+                              FrameFeatures* features) {
   std::unordered_map<std::string, double> by_name;
   for (const StatValue& v : stats) by_name[v.group + "." + v.name] = v.value;
   auto stat = [&](const std::string& name, double* value) {
@@ -118,7 +108,7 @@ Status FeaturesFromStatValues(const std::vector<StatValue>& stats, const ChipCon
     *value = it->second;
     return true;
   };
-  return FeaturesFromStats(stat, config, lights, colour_bits, "frame statistics", features);
+  return FeaturesFromStats(stat, config, "frame statistics", features);
 }
 
 }  // namespace vpsim::fit

@@ -6,10 +6,11 @@
 //
 // Where the features stop being exact: the divide stage's work is taken as
 // every vertex sent (the clip test is the chip's: frames with many vertices
-// outside the view volume over-count it); lighting work is estimated from
-// the lights and the colour bits (§6: the wide path needs about colour_bits
-// + 10 bits), not from the lighting unit's own width plan; vertex_fetch =
-// indexed (cache misses) is not modelled.
+// outside the view volume over-count it); lighting is counted per lit vertex
+// and per light evaluation at the lighting unit's planned widths (§6,
+// PlanLightingPrecision), not per term (skipped terms, spot tests and
+// fallbacks are not seen); vertex_fetch = indexed (cache misses) is not
+// modelled.
 #ifndef VPSIM_FIT_FRAME_FEATURES_H_
 #define VPSIM_FIT_FRAME_FEATURES_H_
 
@@ -43,36 +44,34 @@ struct FrameFeatures {
   // issues per vertex (one reciprocal and three MACs on 32-bit lanes) and
   // 1 / output_vertices_per_cycle.
   double vertex_issues = 0;
-  // Lighting (lights > 0): lit vertices (every vertex sent) and light
-  // evaluations (lights x lit vertices), each divided by the lanes per issue
-  // at LaneWidthFor(min(32, colour_bits + 10)) and by
-  // lighting_issues_per_cycle.
+  // Lighting (§6): the eye-space position and normal of each lit vertex
+  // (18 MACs at the wide width, lighting.lit_vertices), and the light
+  // evaluations (lighting.light_evaluations) once at the wide and once at
+  // the narrow width (lighting.wide_bits_max / narrow_bits_max fraction bits
+  // + sign and integer bit; 32 for float32), each as lane-packed issues
+  // divided by lighting_issues_per_cycle.
   double lit_vertex_issues = 0;
-  double light_issues = 0;
+  double wide_light_issues = 0;
+  double narrow_light_issues = 0;
 };
 
 // The statistics FeaturesFrom* read ("group.name"), besides
 // driver.vertices_at_N_bits for N in 2..32.
 const std::vector<std::string>& FeatureStatistics();
-// The axis columns they read from a results table.
-inline constexpr const char* kLightsColumn = "lights";
-inline constexpr const char* kColourBitsColumn = "colour_bits";
 
 // A statistic by "group.name"; false when there is none.
 using StatLookup = std::function<bool(const std::string& name, double* value)>;
 
 // From any source of statistics; a missing one is an error naming it and
-// `where` ("results.csv:12", "frame 3").
-Status FeaturesFromStats(const StatLookup& stat, const ChipConfig& config, double lights,
-                         double colour_bits, const std::string& where,
-                         FrameFeatures* features);
-// From a row of a results table (lights and colour_bits from their columns);
-// errors name the file, line and column.
+// `where` ("results.csv:12", "frame statistics").
+Status FeaturesFromStats(const StatLookup& stat, const ChipConfig& config,
+                         const std::string& where, FrameFeatures* features);
+// From a row of a results table; errors name the file, line and column.
 Status FeaturesFromRow(const ResultsTable& table, size_t row, const ChipConfig& config,
                        FrameFeatures* features);
 // From a frame's statistics as the driver returns them.
 Status FeaturesFromStatValues(const std::vector<StatValue>& stats, const ChipConfig& config,
-                              int lights, int colour_bits, FrameFeatures* features);
+                              FrameFeatures* features);
 
 }  // namespace vpsim::fit
 

@@ -65,9 +65,14 @@ const char* kFeatures[][2] = {
      "driver.vertices_sent * max((1/reciprocal_issues_per_cycle + 3/simd_mac_issues_per_cycle) "
      "/ (simd_width_bits / 32), 1/output_vertices_per_cycle)"},
     {"lit_vertex_issues",
-     "lights > 0: driver.vertices_sent / (simd_width_bits / LaneWidthFor(min(32, colour_bits + "
-     "10))) / lighting_issues_per_cycle"},
-    {"light_issues", "lights * lit_vertex_issues"},
+     "lighting.lit_vertices * 18 / (simd_width_bits / LaneWidthFor(wide)) / "
+     "lighting_issues_per_cycle; wide = lighting.wide_bits_max + 2 (32 for float32)"},
+    {"wide_light_issues",
+     "lighting.light_evaluations / (simd_width_bits / LaneWidthFor(wide)) / "
+     "lighting_issues_per_cycle"},
+    {"narrow_light_issues",
+     "lighting.light_evaluations / (simd_width_bits / LaneWidthFor(narrow)) / "
+     "lighting_issues_per_cycle; narrow = lighting.narrow_bits_max + 2"},
 };
 
 }  // namespace

@@ -30,9 +30,13 @@ const ParameterInfo kParameters[kParameterCount] = {
      "divide/output cycles per vertex issue (reciprocal + 3 MACs on 32-bit lanes, or output)",
      1.0, 1e-6},
     {"cycles_per_lit_vertex_issue", "cycles/issue",
-     "lighting cycles per lit vertex, per lane-packed issue (normalisation, sums)", 20.0, 0.0},
-    {"cycles_per_light_issue", "cycles/issue",
-     "lighting cycles per light evaluation, per lane-packed issue", 30.0, 0.0},
+     "lighting cycles per issue of a lit vertex's eye-space position and normal", 1.0, 0.0},
+    {"cycles_per_wide_light_issue", "cycles/issue",
+     "lighting cycles per light evaluation per wide-lane issue (specular, spot powers)", 4.0,
+     0.0},
+    {"cycles_per_narrow_light_issue", "cycles/issue",
+     "lighting cycles per light evaluation per narrow-lane issue (diffuse, ambient)", 4.0,
+     0.0},
     {"index_cycles_per_ideal_cycle", "cycles/cycle",
      "cycles per ideal bus cycle of index packets (timed on their own)", 1.0, 0.0},
     {"cycles_per_draw", "cycles/draw", "per-draw overhead: the pipeline's fill", 60.0, 0.0},
@@ -49,7 +53,8 @@ T Predict(const T* a, const FrameFeatures& f) {
       a[kCyclesPerTransformIssue] * f.transform_issues,
       a[kCyclesPerVertexIssue] * f.vertex_issues,
       a[kCyclesPerLitVertexIssue] * f.lit_vertex_issues +
-          a[kCyclesPerLightIssue] * f.light_issues};
+          a[kCyclesPerWideLightIssue] * f.wide_light_issues +
+          a[kCyclesPerNarrowLightIssue] * f.narrow_light_issues};
   // Scaled by the largest term: (t/m)^p stays in [0, 1] for any p.
   T largest = T(0);
   for (const T& t : terms) {

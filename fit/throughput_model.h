@@ -7,7 +7,8 @@
 //     fetch     = a_fetch * fetch_cycles
 //     transform = c_transform * transform_issues
 //     vertex    = c_vertex * vertex_issues
-//     lighting  = c_lit * lit_vertex_issues + c_light * light_issues
+//     lighting  = c_lit * lit_vertex_issues + c_wide * wide_light_issues
+//                 + c_narrow * narrow_light_issues
 //     index     = a_index * index_bus_cycles
 //     draw      = c_draw * draws
 //
@@ -51,7 +52,8 @@ enum Parameter : int {
   kCyclesPerTransformIssue,
   kCyclesPerVertexIssue,
   kCyclesPerLitVertexIssue,
-  kCyclesPerLightIssue,
+  kCyclesPerWideLightIssue,
+  kCyclesPerNarrowLightIssue,
   kIndexCyclesPerIdealCycle,
   kCyclesPerDraw,
   kSharpness,

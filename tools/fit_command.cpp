@@ -57,7 +57,8 @@ std::vector<FitSetting> DefaultFitSettings() {
   s.push_back({.mode = "view-dependent", .coherence = "temporal"});
   s.push_back({.mode = "float32"});
   s.push_back({.lights = 1});
-  s.push_back({.lights = 3, .colour_bits = 6});
+  s.push_back({.lights = 3});
+  s.push_back({.lights = 2, .colour_bits = 5});
   return s;
 }
 
@@ -169,7 +170,7 @@ options:
   --generate           measure the data in-process: vpsim run (timing only,
                        statistics unchanged) over meshes x chips x settings
                        (uniform at 1, 0.25, 4 px; view-dependent near, far,
-                       spatial, culled, temporal; float32; 1 and 3 lights),
+                       spatial, culled, temporal; float32; 1, 3 lights and 2 at 5 colour bits),
                        and write it to OUT/results.csv
   --meshes A,B,...     meshes for --generate (default: the bundled bunny)
   --shared-meshes      --generate on the shared meshes in ../shared/data/meshes

@@ -28,7 +28,8 @@ struct FitSetting {
   double distance_scale = 1.0;
 };
 // The default grid: uniform at 1, 0.25 and 4 px, view-dependent (near and
-// far, spatial, culled, temporal), float32, and 1 and 3 lights.
+// far, spatial, culled, temporal), float32, 1 and 3 lights at 8 colour bits
+// and 2 lights at 5.
 std::vector<FitSetting> DefaultFitSettings();
 
 struct FitDataOptions {
