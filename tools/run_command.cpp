@@ -11,7 +11,9 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <memory>
 #include <numbers>
+#include <span>
 #include <sstream>
 
 #include "analysis/lighting_reference.h"
@@ -22,6 +24,8 @@
 #include "chip_model/fidelity.h"
 #include "chip_model/timing_model.h"
 #include "driver/bounding_cube.h"
+#include "fit/fitted_level.h"
+#include "fit/model_file.h"
 #include "tools/json_writer.h"
 #include "tools/scene_run.h"
 #include "workloads/camera_path.h"
@@ -140,9 +144,14 @@ options:
                        window x y z, reference window x y z, error in pixels)
                        and its matrices and viewport as JSON
   --fidelity F         timing model: approximate (per-batch analytic, the
-                       default) or cycle (cycle-stepped reference with FIFOs,
+                       default), cycle (cycle-stepped reference with FIFOs,
                        stalls and bus bursts; also prints the approximate
-                       model's cycles and the difference)
+                       model's cycles and the difference) or fitted (the
+                       throughput model of --model predicts each frame's
+                       cycles from the driver's statistics and the stream;
+                       the chip is not simulated: no output vertices, no
+                       screen error, no float32 baseline)
+  --model FILE         fit.json of vpsim fit, for --fidelity fitted
   --timing-only        only cycles and bytes: the chip clip-tests exactly but
                        skips divide, viewport and output storage, and the run
                        skips the reference comparison (max_px and viol are 0);
@@ -234,11 +243,13 @@ Status ParseRunOptions(int argc, const char* const* argv, RunOptions* options,
       o.mode = value;
     } else if (flag == "--fidelity") {
       Fidelity f;
-      if (!ParseFidelity(value, &f).ok()) {
+      if (value != "fitted" && !ParseFidelity(value, &f).ok()) {
         s = Status::Error("vpsim run: --fidelity " + value +
-                          ": expected approximate or cycle");
+                          ": expected approximate, cycle or fitted");
       }
       o.fidelity = value;
+    } else if (flag == "--model") {
+      o.model = value;
     } else if (flag == "--cull") {
       if (value != "none" && value != "frustum" && value != "backface" && value != "all") {
         s = Status::Error("vpsim run: --cull " + value +
@@ -280,11 +291,19 @@ Status ParseRunOptions(int argc, const char* const* argv, RunOptions* options,
     return Status::Error(std::string("vpsim run: ") + (o.spatial ? "--spatial" : "--temporal") +
                          " needs --mode view-dependent (mode is " + o.mode + ")");
   }
+  if ((o.fidelity == "fitted") != !o.model.empty()) {
+    return Status::Error(o.model.empty() ? "vpsim run: --fidelity fitted needs --model FILE"
+                                         : "vpsim run: --model needs --fidelity fitted");
+  }
   *options = o;
   return Status::Ok();
 }
 
 Status Run(const RunOptions& options, RunResult* result) {
+  const bool fitted = options.fidelity == "fitted";
+  if (fitted && !options.scene.empty()) {
+    return Status::Error("vpsim run: --fidelity fitted runs a mesh, not a scene file");
+  }
   if (!options.scene.empty()) return RunScene(options, result);
   const std::string mesh_path =
       options.mesh.empty() ? DataDir() + "/" + kDefaultMesh : options.mesh;
@@ -302,14 +321,32 @@ Status Run(const RunOptions& options, RunResult* result) {
   const std::string config_path =
       is_path ? options.chip : ConfigsDir() + "/" + options.chip + ".cfg";
   Fidelity fidelity = Fidelity::kApproximate;
-  if (Status s = ParseFidelity(options.fidelity, &fidelity); !s.ok()) {
+  if (fitted) {
+    if (options.model.empty()) return Status::Error("vpsim run: --fidelity fitted needs --model");
+  } else if (Status s = ParseFidelity(options.fidelity, &fidelity); !s.ok()) {
     return Status::Error("vpsim run: --" + s.message());
   }
+  fit::ThroughputModel model;
+  if (fitted) {
+    if (Status s = fit::ReadModelFile(options.model, &model); !s.ok()) {
+      return Status::Error("vpsim run: --model: " + s.message());
+    }
+  }
   const bool cycle = fidelity == Fidelity::kCycle;
+  const char* fidelity_name = fitted ? "fitted" : ToString(fidelity);
   char error[1024] = "";
   VPcontext* context = vpCreateContextFromConfig(config_path.c_str(), error, sizeof error);
   if (context == nullptr) return Status::Error(error);
   vpMakeCurrent(context);
+  if (fitted) {
+    // vp.h's VPcontext is the API's Context (api/vp.cpp).
+    auto level = std::make_shared<fit::FittedLevel>(model, config);
+    reinterpret_cast<Context*>(context)->SetFramePredictor(
+        [level](std::span<const uint8_t> stream, const std::vector<StatValue>& driver_stats,
+                std::vector<StatValue>* stats) {
+          return level->PredictFrame(stream, driver_stats, stats);
+        });
+  }
   vpHint(VP_FIDELITY_HINT, cycle ? VP_CYCLE_FIDELITY : VP_APPROXIMATE_FIDELITY);
   vpHint(VP_OUTPUT_HINT, options.timing_only ? VP_TIMING_ONLY : VP_FULL_OUTPUT);
 
@@ -471,7 +508,7 @@ Status Run(const RunOptions& options, RunResult* result) {
                 "fidelity %s\n",
                 mesh_path.c_str(), mesh.vertex_count(), mesh.triangle_count(),
                 config.name.c_str(), options.width, options.height, options.tolerance_px,
-                ToString(fidelity));
+                fidelity_name);
     std::printf("%5s %10s %10s %6s %6s %6s %10s %10s %7s %9s %6s", "frame", "bytes_f32",
                 "bytes_fix", "ratio", "lanes", "bits", "cycles_f32", "cycles_fix",
                 "speedup", "max_px", "viol");
@@ -528,7 +565,16 @@ Status Run(const RunOptions& options, RunResult* result) {
         }
       }
     }
-    if (options.timing_only) {
+    if (fitted) {
+      // No chip statistics: the frame's figures are the fitted level's.
+      for (const auto& [name, value] : fr.all_stats) {
+        if (name == "fitted.frame_cycles") fr.stats.frame_cycles = VPuint64(value);
+        if (name == "fitted.bus_bytes") fr.stats.bus_bytes = VPuint64(value);
+        if (name == "driver.average_bits_per_coordinate") fr.stats.bits_per_coordinate = value;
+        if (name == "driver.vertices_sent") fr.stats.vertices = VPuint64(value);
+      }
+    }
+    if (options.timing_only || fitted) {
       fr.error = analysis::ScreenError();
     } else {
     reference.Transform(mesh.positions.data(), mesh.vertex_count(), &ref_out);
@@ -627,7 +673,7 @@ Status Run(const RunOptions& options, RunResult* result) {
           << fr.error.object_max << ',' << fr.error.max_depth_error << ',' << fr.kept_bits
           << ',' << fr.limit_bits << '\n';
     }
-    if (write && frame == options.dump_frame && !options.timing_only) {
+    if (write && frame == options.dump_frame && !options.timing_only && !fitted) {
       std::ofstream vertices(options.out_dir + "/frame_" + std::to_string(frame) +
                              "_vertices.csv");
       vertices << "index,chip_x,chip_y,chip_z,ref_x,ref_y,ref_z,error_px,clipped\n";
@@ -745,7 +791,7 @@ Status Run(const RunOptions& options, RunResult* result) {
     const double frames = double(std::max<size_t>(result->frames.size(), 1));
     std::printf("fidelity %s: mean frame cycles %.0f, simulator %.3f ms per frame (draw to "
                 "swap, arithmetic included)\n",
-                ToString(fidelity), cycles / frames, 1e3 * seconds / frames);
+                fidelity_name, cycles / frames, 1e3 * seconds / frames);
     std::printf("bits per coordinate of the kept vertices: sent %.2f, representation-only "
                 "limit %.2f (mean over frames)\n",
                 kept_bits / frames, limit_bits / frames);

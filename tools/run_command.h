@@ -36,7 +36,11 @@ struct RunOptions {
   // approximate (per-batch analytic, the default) or cycle (cycle-stepped
   // reference). In cycle mode the frame's cycle statistics are the cycle
   // model's and each frame also reports the approximate model's cycles.
+  // ... or fitted: the driver plans and encodes, the chip is not run, and
+  // the frame's cycles come from the throughput model in `model` (a fit.json
+  // of vpsim fit; fit/fitted_level.h); no output vertices, no screen error.
   std::string fidelity = "approximate";
+  std::string model;
   // A scene file (YAML or JSON, workloads/scene.h), given as the positional
   // argument: it sets the workload; see RunScene (tools/scene_run.h).
   std::string scene;
