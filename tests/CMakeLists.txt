@@ -72,3 +72,9 @@ else()
 endif()
 vpsim_target_defaults(oracle_tests)
 gtest_discover_tests(oracle_tests DISCOVERY_TIMEOUT 60)
+# The throughput-model fits (fit/): the bunny fit measures its data with the
+# tools' vpsim::Run.
+vpsim_test_suite(fit vpsim_fit)
+if(TARGET fit_tests)
+  target_link_libraries(fit_tests PRIVATE vpsim_tool_lib)
+endif()
