@@ -43,6 +43,7 @@ Status FeaturesFromStats(const StatLookup& stat, const ChipConfig& config,
   FrameFeatures f;
   f.draws = draws;
   f.packets = packets;
+  f.packet_burst_cycles = packets * config.bus_burst_bytes / config.bus_bytes_per_cycle();
   f.bus_cycles = std::max(0.0, bytes - index_bytes) / config.bus_bytes_per_cycle();
   f.index_bus_cycles = index_bytes / config.bus_bytes_per_cycle();
   f.fetch_cycles = coordinate_bits / config.unpack_bits_per_cycle;

@@ -29,6 +29,11 @@ namespace vpsim::fit {
 struct FrameFeatures {
   double draws = 0;               // driver.draws
   double packets = 0;             // bus.packets
+  // A whole burst per packet in bus cycles: packets * bus_burst_bytes /
+  // bus_bytes_per_cycle. Transfers are whole bursts, so each packet (each
+  // vertex block with its attributes) loses part of one to rounding, about
+  // half on average; small packets (a kTemporalDraw's 16 bytes) lose more.
+  double packet_burst_cycles = 0;
   // Ideal bus cycles (bytes / ChipConfig::bus_bytes_per_cycle(): no bursts,
   // no transaction overhead) of everything but indices, and of the indices
   // (bus.index_bytes: index packets cross the bus in items of their own).

@@ -47,7 +47,7 @@ std::string List(const std::vector<std::string>& items) {
 const char* kModelFormula =
     "cycles = (sum_k t_k^p)^(1/p) + index_cycles_per_ideal_cycle * index_bus_cycles + "
     "cycles_per_draw * draws; t = {bus_cycles_per_ideal_cycle * bus_cycles + "
-    "cycles_per_packet * packets, fetch_cycles_per_ideal_cycle * fetch_cycles, "
+    "bursts_per_packet * packet_burst_cycles + cycles_per_packet * packets, fetch_cycles_per_ideal_cycle * fetch_cycles, "
     "cycles_per_transform_issue * transform_issues, cycles_per_vertex_issue * "
     "vertex_issues, cycles_per_lit_vertex_issue * lit_vertex_issues + "
     "cycles_per_light_issue * light_issues}; p = sharpness";
@@ -55,6 +55,7 @@ const char* kModelFormula =
 const char* kFeatures[][2] = {
     {"draws", "driver.draws"},
     {"packets", "bus.packets"},
+    {"packet_burst_cycles", "bus.packets * bus_burst_bytes / bus_bytes_per_cycle"},
     {"bus_cycles", "(bus.total_bytes - bus.index_bytes) / bus_bytes_per_cycle"},
     {"index_bus_cycles", "bus.index_bytes / bus_bytes_per_cycle"},
     {"fetch_cycles", "driver.coordinate_bits_sent / unpack_bits_per_cycle"},

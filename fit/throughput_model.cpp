@@ -18,8 +18,9 @@ namespace {
 
 const ParameterInfo kParameters[kParameterCount] = {
     {"bus_cycles_per_ideal_cycle", "cycles/cycle",
-     "bus cycles per ideal bus cycle (bytes / bus_bytes_per_cycle): burst rounding", 1.0,
-     1e-6},
+     "bus cycles per ideal bus cycle (bytes / bus_bytes_per_cycle)", 1.0, 1e-6},
+    {"bursts_per_packet", "bursts/packet",
+     "bus bursts lost to rounding per packet (transfers are whole bursts)", 0.5, 0.0},
     {"cycles_per_packet", "cycles/packet",
      "bus transaction overhead per packet, added to the bus term", 2.0, 0.0},
     {"fetch_cycles_per_ideal_cycle", "cycles/cycle",
@@ -48,7 +49,8 @@ template <typename T>
 T Predict(const T* a, const FrameFeatures& f) {
   using std::pow;
   const T terms[5] = {
-      a[kBusCyclesPerIdealCycle] * f.bus_cycles + a[kCyclesPerPacket] * f.packets,
+      a[kBusCyclesPerIdealCycle] * f.bus_cycles + a[kBurstsPerPacket] * f.packet_burst_cycles +
+          a[kCyclesPerPacket] * f.packets,
       a[kFetchCyclesPerIdealCycle] * f.fetch_cycles,
       a[kCyclesPerTransformIssue] * f.transform_issues,
       a[kCyclesPerVertexIssue] * f.vertex_issues,

@@ -3,7 +3,8 @@
 // bus and compute terms plus what does not overlap with them,
 //
 //   cycles = || bus, fetch, transform, vertex, lighting ||_p + index + draw
-//     bus       = a_bus * bus_cycles + c_packet * packets
+//     bus       = a_bus * bus_cycles + b_burst * packet_burst_cycles
+//                 + c_packet * packets
 //     fetch     = a_fetch * fetch_cycles
 //     transform = c_transform * transform_issues
 //     vertex    = c_vertex * vertex_issues
@@ -19,8 +20,8 @@
 // stages are pipelined (the chip overlaps them), hence the maximum; index
 // packets and a draw's pipeline fill are timed on their own, hence the sums.
 //
-// Parameters are per-unit costs: cycles per ideal bus cycle (burst rounding
-// and arbitration), cycles per packet, cycles per SIMD issue, cycles per
+// Parameters are per-unit costs: cycles per ideal bus cycle, bursts lost to
+// rounding per packet, cycles per packet (arbitration), cycles per SIMD issue, cycles per
 // draw. The fit minimises squared relative errors (pred - y) / y, the
 // quantity MAPE averages. Standard errors come from ceres::Covariance over
 // the Jacobian of those residuals at the optimum (J^T J)^-1, scaled by the
@@ -47,6 +48,7 @@ namespace vpsim::fit {
 
 enum Parameter : int {
   kBusCyclesPerIdealCycle,
+  kBurstsPerPacket,
   kCyclesPerPacket,
   kFetchCyclesPerIdealCycle,
   kCyclesPerTransformIssue,

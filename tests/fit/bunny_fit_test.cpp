@@ -166,7 +166,7 @@ TEST(ModelFileTest, BadModelFilesNameFileAndKey) {
   WriteFile(dir + "/m3.json", text);
   s = fit::ReadModelFile(dir + "/m3.json", &m);
   ASSERT_FALSE(s.ok());
-  EXPECT_EQ(s.message(), dir + "/m3.json: parameters[10]: unknown parameter sharpnes");
+  EXPECT_EQ(s.message(), dir + "/m3.json: parameters[11]: unknown parameter sharpnes");
 
   text = good;
   const size_t at = text.find("\"value\": ", text.find("\"cycles_per_draw\""));
@@ -175,7 +175,7 @@ TEST(ModelFileTest, BadModelFilesNameFileAndKey) {
   s = fit::ReadModelFile(dir + "/m4.json", &m);
   ASSERT_FALSE(s.ok());
   EXPECT_EQ(s.message(),
-            dir + "/m4.json: parameters[9]: key value of cycles_per_draw: not a finite number");
+            dir + "/m4.json: parameters[10]: key value of cycles_per_draw: not a finite number");
 
   s = fit::ReadModelFile(dir + "/none.json", &m);
   ASSERT_FALSE(s.ok());

@@ -14,6 +14,7 @@ namespace {
 ThroughputModel TrueModel() {
   ThroughputModel m;
   m.values[kBusCyclesPerIdealCycle] = 1.04;
+  m.values[kBurstsPerPacket] = 0.6;
   m.values[kCyclesPerPacket] = 5.0;
   m.values[kFetchCyclesPerIdealCycle] = 0.9;
   m.values[kCyclesPerTransformIssue] = 1.03;
@@ -38,6 +39,8 @@ std::vector<FrameFeatures> SyntheticFrames(size_t n, std::mt19937_64* rng) {
     auto around = [&] { return scale * (0.2 + 1.3 * u(*rng)); };
     f.bus_cycles = around();
     f.packets = std::floor(10 + 200 * u(*rng));
+    // Bursts of 32 bytes at 0.6 to 6 bytes per cycle.
+    f.packet_burst_cycles = f.packets * 32 / (0.6 + 5.4 * u(*rng));
     f.fetch_cycles = around();
     f.transform_issues = around();
     f.vertex_issues = around();
@@ -75,7 +78,7 @@ TEST(ThroughputModelTest, RecoversKnownParametersWithinFourSigma) {
     const double se = result.model.standard_errors[size_t(k)];
     ASSERT_TRUE(std::isfinite(se) && se > 0) << "standard error " << se;
     // 4 sigma: if the covariance is right, each estimate misses by more with
-    // probability 6e-5, any of the 11 with 7e-4 (and the seed is fixed).
+    // probability 6e-5, any of the 12 with 8e-4 (and the seed is fixed).
     EXPECT_LE(std::fabs(result.model.values[size_t(k)] - truth.values[size_t(k)]), 4 * se)
         << "estimate " << result.model.values[size_t(k)] << " +- " << se << ", true "
         << truth.values[size_t(k)];
@@ -117,7 +120,7 @@ TEST(ThroughputModelTest, TooFewRowsOrBadTargetsAreErrors) {
   FitResult result;
   Status s = FitFeatures(frames, cycles, FitOptions(), &result);
   ASSERT_FALSE(s.ok());
-  EXPECT_NE(s.message().find("at least 12"), std::string::npos) << s.message();
+  EXPECT_NE(s.message().find("at least 13"), std::string::npos) << s.message();
   std::mt19937_64 rng(1);
   frames = SyntheticFrames(30, &rng);
   cycles.assign(30, 100.0);
