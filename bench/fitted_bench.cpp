@@ -69,9 +69,11 @@ void BM_Frame(benchmark::State& state, Case k) {
   vpMakeCurrent(context);
   std::shared_ptr<vpsim::fit::FittedLevel> level;
   if (k.level == Level::kFitted) {
-    level = std::make_shared<vpsim::fit::FittedLevel>(g_model, vpsim::ChipConfig());
+    level =
+        std::make_shared<vpsim::fit::FittedLevel>(g_model, vpsim::ChipConfig());
     reinterpret_cast<vpsim::Context*>(context)->SetFramePredictor(
-        [level](std::span<const uint8_t> stream, const std::vector<vpsim::StatValue>& driver,
+        [level](std::span<const uint8_t> stream,
+                const std::vector<vpsim::StatValue>& driver,
                 std::vector<vpsim::StatValue>* stats) {
           return level->PredictFrame(stream, driver, stats);
         });
@@ -79,8 +81,8 @@ void BM_Frame(benchmark::State& state, Case k) {
   VPuint buffers[2];
   vpGenBuffers(2, buffers);
   vpBindBuffer(VP_ARRAY_BUFFER, buffers[0]);
-  vpBufferData(VP_ARRAY_BUFFER, VPsizeiptr(mesh.positions.size() * 4), mesh.positions.data(),
-               VP_STATIC_DRAW);
+  vpBufferData(VP_ARRAY_BUFFER, VPsizeiptr(mesh.positions.size() * 4),
+               mesh.positions.data(), VP_STATIC_DRAW);
   vpBindBuffer(VP_ELEMENT_ARRAY_BUFFER, buffers[1]);
   vpBufferData(VP_ELEMENT_ARRAY_BUFFER, VPsizeiptr(mesh.indices.size() * 4),
                mesh.indices.data(), VP_STATIC_DRAW);
@@ -88,14 +90,15 @@ void BM_Frame(benchmark::State& state, Case k) {
   vpVertexPointer(3, VP_FLOAT, 0, nullptr);
   vpViewport(0, 0, 1024, 1024);
   vpHint(VP_PRECISION_MODE, k.mode);
-  vpHint(VP_FIDELITY_HINT,
-         k.level == Level::kCycle ? VP_CYCLE_FIDELITY : VP_APPROXIMATE_FIDELITY);
+  vpHint(VP_FIDELITY_HINT, k.level == Level::kCycle ? VP_CYCLE_FIDELITY
+                                                    : VP_APPROXIMATE_FIDELITY);
   vpMatrixMode(VP_PROJECTION);
   vpLoadMatrixd(p);
   vpMatrixMode(VP_MODELVIEW);
   vpLoadMatrixd(mv);
   for (auto _ : state) {
-    vpDrawElements(VP_TRIANGLES, VPsizei(mesh.indices.size()), VP_UNSIGNED_INT, nullptr);
+    vpDrawElements(VP_TRIANGLES, VPsizei(mesh.indices.size()), VP_UNSIGNED_INT,
+                   nullptr);
     vpSwapBuffers();
   }
   if (vpGetError() != VP_NO_ERROR) state.SkipWithError(vpGetErrorMessage());
@@ -119,10 +122,12 @@ void BM_Frame(benchmark::State& state, Case k) {
 // Over an orbit: the cycle level's frames, the approximate model's cycles of
 // the same frames (cycle_model group), and the fitted level's.
 struct OrbitError {
-  double fitted_mape = 0, fitted_max = 0, approximate_mape = 0, approximate_max = 0;
+  double fitted_mape = 0, fitted_max = 0, approximate_mape = 0,
+         approximate_max = 0;
 };
 
-OrbitError MeasureOrbit(const std::string& mode, const std::string& model_path) {
+OrbitError MeasureOrbit(const std::string& mode,
+                        const std::string& model_path) {
   vpsim::RunOptions o;
   o.mesh = g_mesh_path;
   o.mode = mode;
@@ -145,9 +150,12 @@ OrbitError MeasureOrbit(const std::string& mode, const std::string& model_path) 
   OrbitError e;
   for (size_t f = 0; f < cycle.frames.size(); ++f) {
     const double ref = double(cycle.frames[f].stats.frame_cycles);
-    const double fit = 100 * std::fabs(double(fitted.frames[f].stats.frame_cycles) - ref) / ref;
+    const double fit =
+        100 * std::fabs(double(fitted.frames[f].stats.frame_cycles) - ref) /
+        ref;
     const double approx =
-        100 * std::fabs(double(cycle.frames[f].approximate_frame_cycles) - ref) / ref;
+        100 *
+        std::fabs(double(cycle.frames[f].approximate_frame_cycles) - ref) / ref;
     e.fitted_mape += fit / double(cycle.frames.size());
     e.approximate_mape += approx / double(cycle.frames.size());
     e.fitted_max = std::max(e.fitted_max, fit);
@@ -163,18 +171,22 @@ class RatioReporter : public benchmark::ConsoleReporter {
   void ReportRuns(const std::vector<Run>& runs) override {
     ConsoleReporter::ReportRuns(runs);
     for (const Run& run : runs) {
-      if (run.run_type == Run::RT_Aggregate && run.aggregate_name != "median") continue;
+      if (run.run_type == Run::RT_Aggregate && run.aggregate_name != "median")
+        continue;
       seconds_[run.run_name.function_name] =
-          run.GetAdjustedCPUTime() / benchmark::GetTimeUnitMultiplier(run.time_unit);
+          run.GetAdjustedCPUTime() /
+          benchmark::GetTimeUnitMultiplier(run.time_unit);
     }
   }
   void Finalize() override {
     ConsoleReporter::Finalize();
-    std::printf("\nCPU time per frame (medians), ratio to the fitted level; frame cycles of "
-                "the bench view; error vs the cycle level over a 36-frame orbit\n");
-    std::printf("%-15s %11s %11s %11s %9s %9s %22s %22s\n", "mode", "approx_us", "cycle_us",
-                "fitted_us", "approx/f", "cycle/f", "fitted MAPE (max) %",
-                "approx MAPE (max) %");
+    std::printf(
+        "\nCPU time per frame (medians), ratio to the fitted level; frame "
+        "cycles of "
+        "the bench view; error vs the cycle level over a 36-frame orbit\n");
+    std::printf("%-15s %11s %11s %11s %9s %9s %22s %22s\n", "mode", "approx_us",
+                "cycle_us", "fitted_us", "approx/f", "cycle/f",
+                "fitted MAPE (max) %", "approx MAPE (max) %");
     for (const char* mode : {"uniform", "view-dependent"}) {
       const std::string m = mode;
       const double a = seconds_["BM_Frame/approximate_" + m];
@@ -182,13 +194,16 @@ class RatioReporter : public benchmark::ConsoleReporter {
       const double f = seconds_["BM_Frame/fitted_" + m];
       if (f <= 0) continue;
       const OrbitError& e = g_orbit[m];
-      std::printf("%-15s %11.1f %11.1f %11.1f %8.1fx %8.1fx %12.3f (%6.2f) %12.3f (%6.2f)\n",
-                  mode, a * 1e6, c * 1e6, f * 1e6, a / f, c / f, e.fitted_mape, e.fitted_max,
-                  e.approximate_mape, e.approximate_max);
-      std::printf("%-15s frame cycles: approximate %llu, cycle %llu, fitted %llu\n", "",
-                  (unsigned long long)g_frame_cycles["approximate_" + m],
-                  (unsigned long long)g_frame_cycles["cycle_" + m],
-                  (unsigned long long)g_frame_cycles["fitted_" + m]);
+      std::printf(
+          "%-15s %11.1f %11.1f %11.1f %8.1fx %8.1fx %12.3f (%6.2f) %12.3f "
+          "(%6.2f)\n",
+          mode, a * 1e6, c * 1e6, f * 1e6, a / f, c / f, e.fitted_mape,
+          e.fitted_max, e.approximate_mape, e.approximate_max);
+      std::printf(
+          "%-15s frame cycles: approximate %llu, cycle %llu, fitted %llu\n", "",
+          (unsigned long long)g_frame_cycles["approximate_" + m],
+          (unsigned long long)g_frame_cycles["cycle_" + m],
+          (unsigned long long)g_frame_cycles["fitted_" + m]);
     }
   }
 
@@ -216,14 +231,17 @@ int main(int argc, char** argv) {
       return 1;
     }
     model_path = fit.out_dir + "/fit.json";
-    std::printf("model fitted on the bundled bunny over the shipped chips: %s\n",
-                model_path.c_str());
+    std::printf(
+        "model fitted on the bundled bunny over the shipped chips: %s\n",
+        model_path.c_str());
   }
-  if (vpsim::Status s = vpsim::fit::ReadModelFile(model_path, &g_model); !s.ok()) {
+  if (vpsim::Status s = vpsim::fit::ReadModelFile(model_path, &g_model);
+      !s.ok()) {
     std::fprintf(stderr, "%s\n", s.message().c_str());
     return 1;
   }
-  for (const char* mode : {"uniform", "view-dependent"}) g_orbit[mode] = MeasureOrbit(mode, model_path);
+  for (const char* mode : {"uniform", "view-dependent"})
+    g_orbit[mode] = MeasureOrbit(mode, model_path);
   static const Case kCases[] = {
       {"approximate_uniform", VP_UNIFORM_FIXED, Level::kApproximate},
       {"cycle_uniform", VP_UNIFORM_FIXED, Level::kCycle},
@@ -233,7 +251,8 @@ int main(int argc, char** argv) {
       {"fitted_view-dependent", VP_VIEW_DEPENDENT, Level::kFitted},
   };
   for (const Case& k : kCases) {
-    benchmark::RegisterBenchmark((std::string("BM_Frame/") + k.name).c_str(), BM_Frame, k)
+    benchmark::RegisterBenchmark((std::string("BM_Frame/") + k.name).c_str(),
+                                 BM_Frame, k)
         ->Unit(benchmark::kMicrosecond);
   }
   RatioReporter reporter;

@@ -31,7 +31,8 @@ Status CountStream(std::span<const uint8_t> stream, StreamCounts* counts) {
       const uint64_t bits = 64 + uint64_t(packet.aux) * ReadU32(packet.payload);
       c.index_bytes += (bits + 7) / 8;
     } else if (packet.opcode == stream::Opcode::kIndexBuffer) {
-      const uint64_t bits = 96 + uint64_t(packet.aux) * ReadU32(packet.payload + 4);
+      const uint64_t bits =
+          96 + uint64_t(packet.aux) * ReadU32(packet.payload + 4);
       c.index_bytes += (bits + 7) / 8;
     } else if (packet.opcode == stream::Opcode::kSetLighting) {
       if (Status s = DecodeLighting(packet, &c.lighting); !s.ok()) return s;
@@ -74,9 +75,11 @@ Status FittedLevel::PredictFrame(std::span<const uint8_t> stream,
   add("lighting", "light_evaluations", evaluations);
   add("lighting", "wide_bits_max", wide);
   add("lighting", "narrow_bits_max", narrow);
-  if (Status s = FeaturesFromStatValues(scratch_, config_, &features_); !s.ok()) return s;
+  if (Status s = FeaturesFromStatValues(scratch_, config_, &features_); !s.ok())
+    return s;
   group_.Reset();
-  frame_cycles_.Set(uint64_t(std::llround(std::max(0.0, model_.PredictCycles(features_)))));
+  frame_cycles_.Set(
+      uint64_t(std::llround(std::max(0.0, model_.PredictCycles(features_)))));
   bus_bytes_.Set(counts.bytes);
   packets_.Set(counts.packets);
   index_bytes_.Set(counts.index_bytes);

@@ -53,7 +53,8 @@ class FittedLevel {
   // One frame: the stream the driver would send and the driver's statistics
   // of it; appends group "fitted" to *stats. Errors: a malformed stream, or
   // driver statistics without what the features read.
-  Status PredictFrame(std::span<const uint8_t> stream, const std::vector<StatValue>& driver_stats,
+  Status PredictFrame(std::span<const uint8_t> stream,
+                      const std::vector<StatValue>& driver_stats,
                       std::vector<StatValue>* stats);
   // The last frame's features (after PredictFrame).
   const FrameFeatures& last_features() const { return features_; }
@@ -65,13 +66,19 @@ class FittedLevel {
   FrameFeatures features_;
   std::vector<StatValue> scratch_;
   StatGroup group_{"fitted"};
-  Counter& frame_cycles_ = group_.AddCounter("frame_cycles", Unit::kCycles,
+  Counter& frame_cycles_ = group_.AddCounter(
+      "frame_cycles", Unit::kCycles,
       "the fitted model's frame cycles (rounded to the nearest cycle)");
-  Counter& bus_bytes_ = group_.AddCounter("bus_bytes", Unit::kBytes,
-      "bytes of the frame's stream (headers and payloads), as the chip counts them");
-  Counter& packets_ = group_.AddCounter("packets", Unit::kCount, "packets in the stream");
-  Counter& index_bytes_ = group_.AddCounter("index_bytes", Unit::kBytes,
-      "index payload of kIndexBlock and kIndexBuffer packets, excluding padding");
+  Counter& bus_bytes_ =
+      group_.AddCounter("bus_bytes", Unit::kBytes,
+                        "bytes of the frame's stream (headers and payloads), "
+                        "as the chip counts them");
+  Counter& packets_ =
+      group_.AddCounter("packets", Unit::kCount, "packets in the stream");
+  Counter& index_bytes_ =
+      group_.AddCounter("index_bytes", Unit::kBytes,
+                        "index payload of kIndexBlock and kIndexBuffer "
+                        "packets, excluding padding");
 };
 
 }  // namespace vpsim::fit

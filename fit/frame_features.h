@@ -27,8 +27,8 @@
 namespace vpsim::fit {
 
 struct FrameFeatures {
-  double draws = 0;               // driver.draws
-  double packets = 0;             // bus.packets
+  double draws = 0;    // driver.draws
+  double packets = 0;  // bus.packets
   // A whole burst per packet in bus cycles: packets * bus_burst_bytes /
   // bus_bytes_per_cycle. Transfers are whole bursts, so each packet (each
   // vertex block with its attributes) loses part of one to rounding, about
@@ -72,10 +72,11 @@ using StatLookup = std::function<bool(const std::string& name, double* value)>;
 Status FeaturesFromStats(const StatLookup& stat, const ChipConfig& config,
                          const std::string& where, FrameFeatures* features);
 // From a row of a results table; errors name the file, line and column.
-Status FeaturesFromRow(const ResultsTable& table, size_t row, const ChipConfig& config,
-                       FrameFeatures* features);
+Status FeaturesFromRow(const ResultsTable& table, size_t row,
+                       const ChipConfig& config, FrameFeatures* features);
 // From a frame's statistics as the driver returns them.
-Status FeaturesFromStatValues(const std::vector<StatValue>& stats, const ChipConfig& config,
+Status FeaturesFromStatValues(const std::vector<StatValue>& stats,
+                              const ChipConfig& config,
                               FrameFeatures* features);
 
 }  // namespace vpsim::fit

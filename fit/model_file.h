@@ -20,14 +20,15 @@
 namespace vpsim::fit {
 
 struct FitProvenance {
-  std::string source;                  // the results table, or how it was generated
-  std::string command;                 // the command line that fitted it
+  std::string source;   // the results table, or how it was generated
+  std::string command;  // the command line that fitted it
   std::string target = "timing.frame_cycles";
   std::vector<std::string> workloads;  // distinct values of the workload column
   std::vector<std::string> chips;
 };
 
-std::string FitJsonText(const FitResult& result, const FitProvenance& provenance);
+std::string FitJsonText(const FitResult& result,
+                        const FitProvenance& provenance);
 Status WriteFitJson(const FitResult& result, const FitProvenance& provenance,
                     const std::string& path);
 // Reads the parameters (the rest is for people and reports). Errors name the

@@ -14,8 +14,9 @@ namespace {
 
 // Splits one record starting at text[*pos]; advances past its line end.
 // *lines_used counts the newlines consumed (a quoted cell may hold some).
-bool SplitRecord(const std::string& text, size_t* pos, std::vector<std::string>* cells,
-                 size_t* lines_used, std::string* error) {
+bool SplitRecord(const std::string& text, size_t* pos,
+                 std::vector<std::string>* cells, size_t* lines_used,
+                 std::string* error) {
   cells->clear();
   *lines_used = 1;
   std::string cell;
@@ -105,18 +106,22 @@ ResultsTable ResultsTable::Select(const std::vector<size_t>& rows) const {
   return out;
 }
 
-Status ResultsTable::Number(size_t row, const std::string& column, double* value) const {
+Status ResultsTable::Number(size_t row, const std::string& column,
+                            double* value) const {
   const int c = ColumnIndex(column);
   if (c < 0) return Status::Error(source_ + ": no column " + column);
   if (!ParseDouble(rows_[row][size_t(c)], value)) {
-    return Status::Error(source_ + ":" + std::to_string(lines_[row]) + ": column " + column +
-                         ": '" + rows_[row][size_t(c)] + "' is not a number");
+    return Status::Error(source_ + ":" + std::to_string(lines_[row]) +
+                         ": column " + column + ": '" + rows_[row][size_t(c)] +
+                         "' is not a number");
   }
   return Status::Ok();
 }
 
-Status ResultsTable::Numbers(const std::string& column, std::vector<double>* values) const {
-  if (!HasColumn(column)) return Status::Error(source_ + ": no column " + column);
+Status ResultsTable::Numbers(const std::string& column,
+                             std::vector<double>* values) const {
+  if (!HasColumn(column))
+    return Status::Error(source_ + ": no column " + column);
   values->assign(rows_.size(), 0.0);
   for (size_t r = 0; r < rows_.size(); ++r) {
     if (Status s = Number(r, column, &(*values)[r]); !s.ok()) return s;
@@ -124,7 +129,8 @@ Status ResultsTable::Numbers(const std::string& column, std::vector<double>* val
   return Status::Ok();
 }
 
-Status ResultsTable::Texts(const std::string& column, std::vector<std::string>* values) const {
+Status ResultsTable::Texts(const std::string& column,
+                           std::vector<std::string>* values) const {
   const int c = ColumnIndex(column);
   if (c < 0) return Status::Error(source_ + ": no column " + column);
   values->clear();
@@ -143,7 +149,8 @@ Status ParseResultsCsv(const std::string& text, const std::string& source,
     if (text[pos] == '\n') ++line;
     ++pos;
   }
-  if (pos >= text.size()) return Status::Error(source + ": empty file, expected a header line");
+  if (pos >= text.size())
+    return Status::Error(source + ": empty file, expected a header line");
   if (!SplitRecord(text, &pos, &cells, &used, &error)) {
     return Status::Error(source + ":" + std::to_string(line) + ": " + error);
   }
@@ -154,8 +161,8 @@ Status ParseResultsCsv(const std::string& text, const std::string& source,
                            std::to_string(i + 1) + " has no name");
     }
     if (!seen.insert(cells[i]).second) {
-      return Status::Error(source + ":" + std::to_string(line) + ": duplicate column " +
-                           cells[i]);
+      return Status::Error(source + ":" + std::to_string(line) +
+                           ": duplicate column " + cells[i]);
     }
   }
   ResultsTable out(cells, source);
@@ -168,12 +175,14 @@ Status ParseResultsCsv(const std::string& text, const std::string& source,
       continue;
     }
     if (!SplitRecord(text, &pos, &cells, &used, &error)) {
-      return Status::Error(source + ":" + std::to_string(start_line) + ": " + error);
+      return Status::Error(source + ":" + std::to_string(start_line) + ": " +
+                           error);
     }
     line += used;
     if (cells.size() != out.columns().size()) {
       return Status::Error(source + ":" + std::to_string(start_line) + ": " +
-                           std::to_string(cells.size()) + " cells, the header has " +
+                           std::to_string(cells.size()) +
+                           " cells, the header has " +
                            std::to_string(out.columns().size()));
     }
     out.AddRow(cells, start_line);

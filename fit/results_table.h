@@ -32,8 +32,12 @@ class ResultsTable {
   size_t row_count() const { return rows_.size(); }
   // -1 when there is no such column.
   int ColumnIndex(const std::string& name) const;
-  bool HasColumn(const std::string& name) const { return ColumnIndex(name) >= 0; }
-  const std::string& Cell(size_t row, int column) const { return rows_[row][size_t(column)]; }
+  bool HasColumn(const std::string& name) const {
+    return ColumnIndex(name) >= 0;
+  }
+  const std::string& Cell(size_t row, int column) const {
+    return rows_[row][size_t(column)];
+  }
   // Line of the row in the source (1 is the header), for errors.
   size_t Line(size_t row) const { return lines_[row]; }
 
@@ -46,7 +50,8 @@ class ResultsTable {
   // NAME"; a bad cell: "FILE:LINE: column NAME: 'x' is not a number".
   Status Numbers(const std::string& column, std::vector<double>* values) const;
   // The column's cells as text ("FILE: no column NAME" when missing).
-  Status Texts(const std::string& column, std::vector<std::string>* values) const;
+  Status Texts(const std::string& column,
+               std::vector<std::string>* values) const;
   // One cell as a finite double, same errors as Numbers.
   Status Number(size_t row, const std::string& column, double* value) const;
 

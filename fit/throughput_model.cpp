@@ -20,36 +20,48 @@ const ParameterInfo kParameters[kParameterCount] = {
     {"bus_cycles_per_ideal_cycle", "cycles/cycle",
      "bus cycles per ideal bus cycle (bytes / bus_bytes_per_cycle)", 1.0, 1e-6},
     {"bursts_per_packet", "bursts/packet",
-     "bus bursts lost to rounding per packet (transfers are whole bursts)", 0.5, 0.0},
+     "bus bursts lost to rounding per packet (transfers are whole bursts)", 0.5,
+     0.0},
     {"cycles_per_packet", "cycles/packet",
      "bus transaction overhead per packet, added to the bus term", 2.0, 0.0},
     {"fetch_cycles_per_ideal_cycle", "cycles/cycle",
-     "unpacker cycles per ideal unpack cycle (bits / unpack_bits_per_cycle)", 1.0, 1e-6},
+     "unpacker cycles per ideal unpack cycle (bits / unpack_bits_per_cycle)",
+     1.0, 1e-6},
     {"cycles_per_transform_issue", "cycles/issue",
-     "transform cycles per lane-packed SIMD multiply-accumulate issue", 1.0, 1e-6},
+     "transform cycles per lane-packed SIMD multiply-accumulate issue", 1.0,
+     1e-6},
     {"cycles_per_vertex_issue", "cycles/issue",
-     "divide/output cycles per vertex issue (reciprocal + 3 MACs on 32-bit lanes, or output)",
+     "divide/output cycles per vertex issue (reciprocal + 3 MACs on 32-bit "
+     "lanes, or output)",
      1.0, 1e-6},
     {"cycles_per_lit_vertex_issue", "cycles/issue",
-     "lighting cycles per issue of a lit vertex's eye-space position and normal", 1.0, 0.0},
+     "lighting cycles per issue of a lit vertex's eye-space position and "
+     "normal",
+     1.0, 0.0},
     {"cycles_per_wide_light_issue", "cycles/issue",
-     "lighting cycles per light evaluation per wide-lane issue (specular, spot powers)", 4.0,
-     0.0},
+     "lighting cycles per light evaluation per wide-lane issue (specular, spot "
+     "powers)",
+     4.0, 0.0},
     {"cycles_per_narrow_light_issue", "cycles/issue",
-     "lighting cycles per light evaluation per narrow-lane issue (diffuse, ambient)", 4.0,
-     0.0},
+     "lighting cycles per light evaluation per narrow-lane issue (diffuse, "
+     "ambient)",
+     4.0, 0.0},
     {"index_cycles_per_ideal_cycle", "cycles/cycle",
-     "cycles per ideal bus cycle of index packets (timed on their own)", 1.0, 0.0},
-    {"cycles_per_draw", "cycles/draw", "per-draw overhead: the pipeline's fill", 60.0, 0.0},
-    {"sharpness", "-", "p of the smooth maximum (sum t^p)^(1/p) over the pipelined terms",
-     8.0, 1.0},
+     "cycles per ideal bus cycle of index packets (timed on their own)", 1.0,
+     0.0},
+    {"cycles_per_draw", "cycles/draw", "per-draw overhead: the pipeline's fill",
+     60.0, 0.0},
+    {"sharpness", "-",
+     "p of the smooth maximum (sum t^p)^(1/p) over the pipelined terms", 8.0,
+     1.0},
 };
 
 template <typename T>
 T Predict(const T* a, const FrameFeatures& f) {
   using std::pow;
   const T terms[5] = {
-      a[kBusCyclesPerIdealCycle] * f.bus_cycles + a[kBurstsPerPacket] * f.packet_burst_cycles +
+      a[kBusCyclesPerIdealCycle] * f.bus_cycles +
+          a[kBurstsPerPacket] * f.packet_burst_cycles +
           a[kCyclesPerPacket] * f.packets,
       a[kFetchCyclesPerIdealCycle] * f.fetch_cycles,
       a[kCyclesPerTransformIssue] * f.transform_issues,
@@ -100,31 +112,37 @@ struct Solved {
   std::string report;
 };
 
-Status Solve(const std::vector<FrameFeatures>& features, const std::vector<double>& cycles,
-             const FitOptions& options, bool covariance, Solved* out) {
+Status Solve(const std::vector<FrameFeatures>& features,
+             const std::vector<double>& cycles, const FitOptions& options,
+             bool covariance, Solved* out) {
   if (features.size() != cycles.size()) {
-    return Status::Error("fit: " + std::to_string(features.size()) + " feature rows but " +
-                         std::to_string(cycles.size()) + " targets");
+    return Status::Error("fit: " + std::to_string(features.size()) +
+                         " feature rows but " + std::to_string(cycles.size()) +
+                         " targets");
   }
   if (features.size() < size_t(kParameterCount) + 1) {
-    return Status::Error("fit: " + std::to_string(features.size()) + " rows; at least " +
+    return Status::Error("fit: " + std::to_string(features.size()) +
+                         " rows; at least " +
                          std::to_string(kParameterCount + 1) + " needed for " +
                          std::to_string(kParameterCount) + " parameters");
   }
   for (size_t i = 0; i < cycles.size(); ++i) {
     if (!(cycles[i] > 0) || !std::isfinite(cycles[i])) {
       return Status::Error("fit: row " + std::to_string(i) + ": target " +
-                           std::to_string(cycles[i]) + " is not a positive number of cycles");
+                           std::to_string(cycles[i]) +
+                           " is not a positive number of cycles");
     }
   }
   ThroughputModel model = ThroughputModel::Initial();
   double* a = model.values.data();
   ceres::Problem problem;
   for (size_t i = 0; i < features.size(); ++i) {
-    auto* cost = new ceres::AutoDiffCostFunction<RelativeError, 1, kParameterCount>(
-        new RelativeError(features[i], cycles[i]));
-    ceres::LossFunction* loss =
-        options.robust_loss ? new ceres::HuberLoss(options.huber_scale) : nullptr;
+    auto* cost =
+        new ceres::AutoDiffCostFunction<RelativeError, 1, kParameterCount>(
+            new RelativeError(features[i], cycles[i]));
+    ceres::LossFunction* loss = options.robust_loss
+                                    ? new ceres::HuberLoss(options.huber_scale)
+                                    : nullptr;
     problem.AddResidualBlock(cost, loss, a);
   }
   for (int k = 0; k < kParameterCount; ++k) {
@@ -139,7 +157,8 @@ Status Solve(const std::vector<FrameFeatures>& features, const std::vector<doubl
   ceres::Solver::Summary summary;
   ceres::Solve(solver, &problem, &summary);
   if (!summary.IsSolutionUsable()) {
-    return Status::Error("fit: Ceres found no usable solution: " + summary.BriefReport());
+    return Status::Error("fit: Ceres found no usable solution: " +
+                         summary.BriefReport());
   }
   out->report = summary.BriefReport();
 
@@ -148,7 +167,8 @@ Status Solve(const std::vector<FrameFeatures>& features, const std::vector<doubl
   std::vector<double> residuals;
   ceres::CRSMatrix jacobian;
   double cost = 0;
-  problem.Evaluate(eval, &cost, &residuals, nullptr, covariance ? &jacobian : nullptr);
+  problem.Evaluate(eval, &cost, &residuals, nullptr,
+                   covariance ? &jacobian : nullptr);
   double sum_sq = 0;
   for (size_t i = 0; i < features.size(); ++i) {
     const double r = (Predict(a, features[i]) - cycles[i]) / cycles[i];
@@ -162,7 +182,8 @@ Status Solve(const std::vector<FrameFeatures>& features, const std::vector<doubl
   }
   std::array<double, kParameterCount> column_norm{};
   for (int row = 0; row < jacobian.num_rows; ++row) {
-    for (int j = jacobian.rows[size_t(row)]; j < jacobian.rows[size_t(row) + 1]; ++j) {
+    for (int j = jacobian.rows[size_t(row)]; j < jacobian.rows[size_t(row) + 1];
+         ++j) {
       const double v = jacobian.values[size_t(j)];
       column_norm[size_t(jacobian.cols[size_t(j)])] += v * v;
     }
@@ -170,7 +191,8 @@ Status Solve(const std::vector<FrameFeatures>& features, const std::vector<doubl
   double largest = 0;
   std::array<double, kParameterCount> sensitivity{};
   for (int k = 0; k < kParameterCount; ++k) {
-    sensitivity[size_t(k)] = std::sqrt(column_norm[size_t(k)]) * std::max(std::fabs(a[k]), 1e-3);
+    sensitivity[size_t(k)] =
+        std::sqrt(column_norm[size_t(k)]) * std::max(std::fabs(a[k]), 1e-3);
     largest = std::max(largest, sensitivity[size_t(k)]);
   }
   std::vector<int> fixed;
@@ -178,7 +200,8 @@ Status Solve(const std::vector<FrameFeatures>& features, const std::vector<doubl
   for (int k = 0; k < kParameterCount; ++k) {
     // A parameter held at its lower bound has no Gaussian error to speak of.
     const bool at_bound =
-        a[k] <= kParameters[k].lower + 1e-9 * std::max(1e-3, kParameters[k].lower);
+        a[k] <=
+        kParameters[k].lower + 1e-9 * std::max(1e-3, kParameters[k].lower);
     if (sensitivity[size_t(k)] <= kUnidentifiable * largest || at_bound) {
       fixed.push_back(k);
       note += std::string(note.empty() ? "" : ", ") + kParameters[k].name +
@@ -186,7 +209,8 @@ Status Solve(const std::vector<FrameFeatures>& features, const std::vector<doubl
     }
   }
   const int free = kParameterCount - int(fixed.size());
-  out->sigma = std::sqrt(sum_sq / double(std::max<size_t>(1, features.size() - size_t(free))));
+  out->sigma = std::sqrt(
+      sum_sq / double(std::max<size_t>(1, features.size() - size_t(free))));
   if (free == 0) {
     out->covariance_note = "no free parameter: " + note;
     out->model.standard_errors.fill(std::numeric_limits<double>::quiet_NaN());
@@ -202,9 +226,10 @@ Status Solve(const std::vector<FrameFeatures>& features, const std::vector<doubl
   const std::vector<std::pair<const double*, const double*>> blocks = {{a, a}};
   if (!cov.Compute(blocks, &problem)) {
     out->covariance_ok = false;
-    out->covariance_note = "ceres::Covariance failed (Jacobian rank-deficient beyond the "
-                           "parameters held fixed" +
-                           (note.empty() ? std::string(")") : "; held fixed: " + note + ")");
+    out->covariance_note =
+        "ceres::Covariance failed (Jacobian rank-deficient beyond the "
+        "parameters held fixed" +
+        (note.empty() ? std::string(")") : "; held fixed: " + note + ")");
     out->model.standard_errors.fill(std::numeric_limits<double>::quiet_NaN());
     return Status::Ok();
   }
@@ -217,11 +242,13 @@ Status Solve(const std::vector<FrameFeatures>& features, const std::vector<doubl
         std::sqrt(std::max(0.0, c[size_t(k * kParameterCount + k)]) * s2);
   }
   for (int k : fixed) {
-    out->model.standard_errors[size_t(k)] = std::numeric_limits<double>::quiet_NaN();
+    out->model.standard_errors[size_t(k)] =
+        std::numeric_limits<double>::quiet_NaN();
   }
   out->covariance_ok = true;
-  out->covariance_note = std::to_string(free) + " of " + std::to_string(kParameterCount) +
-                         " parameters free" + (note.empty() ? "" : "; held fixed: " + note);
+  out->covariance_note = std::to_string(free) + " of " +
+                         std::to_string(kParameterCount) + " parameters free" +
+                         (note.empty() ? "" : "; held fixed: " + note);
   return Status::Ok();
 }
 
@@ -254,7 +281,8 @@ const ParameterInfo& DescribeParameter(int parameter) {
 
 ThroughputModel ThroughputModel::Initial() {
   ThroughputModel m;
-  for (int k = 0; k < kParameterCount; ++k) m.values[size_t(k)] = kParameters[k].initial;
+  for (int k = 0; k < kParameterCount; ++k)
+    m.values[size_t(k)] = kParameters[k].initial;
   return m;
 }
 
@@ -262,12 +290,15 @@ double ThroughputModel::PredictCycles(const FrameFeatures& features) const {
   return Predict(values.data(), features);
 }
 
-void PercentageErrors(const ThroughputModel& model, const std::vector<FrameFeatures>& features,
+void PercentageErrors(const ThroughputModel& model,
+                      const std::vector<FrameFeatures>& features,
                       const std::vector<double>& cycles, double* mape_percent,
                       double* max_ape_percent) {
   double sum = 0, worst = 0;
   for (size_t i = 0; i < features.size(); ++i) {
-    const double ape = 100.0 * std::fabs(model.PredictCycles(features[i]) - cycles[i]) / cycles[i];
+    const double ape = 100.0 *
+                       std::fabs(model.PredictCycles(features[i]) - cycles[i]) /
+                       cycles[i];
     sum += ape;
     worst = std::max(worst, ape);
   }
@@ -275,10 +306,12 @@ void PercentageErrors(const ThroughputModel& model, const std::vector<FrameFeatu
   *max_ape_percent = worst;
 }
 
-Status FitFeatures(const std::vector<FrameFeatures>& features, const std::vector<double>& cycles,
-                   const FitOptions& options, FitResult* result) {
+Status FitFeatures(const std::vector<FrameFeatures>& features,
+                   const std::vector<double>& cycles, const FitOptions& options,
+                   FitResult* result) {
   Solved solved;
-  if (Status s = Solve(features, cycles, options, true, &solved); !s.ok()) return s;
+  if (Status s = Solve(features, cycles, options, true, &solved); !s.ok())
+    return s;
   result->model = solved.model;
   result->rows = features.size();
   result->residual_sigma = solved.sigma;
@@ -291,7 +324,8 @@ Status FitFeatures(const std::vector<FrameFeatures>& features, const std::vector
 }
 
 Status TableFeatures(const ResultsTable& table, const FitOptions& options,
-                     std::vector<FrameFeatures>* features, std::vector<double>* cycles) {
+                     std::vector<FrameFeatures>* features,
+                     std::vector<double>* cycles) {
   std::vector<std::string> chips;
   if (Status s = table.Texts("chip", &chips); !s.ok()) return s;
   if (Status s = table.Numbers(options.target, cycles); !s.ok()) return s;
@@ -301,16 +335,22 @@ Status TableFeatures(const ResultsTable& table, const FitOptions& options,
     auto it = configs.find(chips[r]);
     if (it == configs.end()) {
       ChipConfig config;
-      if (Status s = ResolveChipConfig(chips[r], options.configs_dir, &config); !s.ok()) {
-        return Status::Error(table.source() + ":" + std::to_string(table.Line(r)) +
+      if (Status s = ResolveChipConfig(chips[r], options.configs_dir, &config);
+          !s.ok()) {
+        return Status::Error(table.source() + ":" +
+                             std::to_string(table.Line(r)) +
                              ": column chip: " + s.message());
       }
       it = configs.emplace(chips[r], config).first;
     }
-    if (Status s = FeaturesFromRow(table, r, it->second, &(*features)[r]); !s.ok()) return s;
+    if (Status s = FeaturesFromRow(table, r, it->second, &(*features)[r]);
+        !s.ok())
+      return s;
     if (!((*cycles)[r] > 0)) {
-      return Status::Error(table.source() + ":" + std::to_string(table.Line(r)) + ": column " +
-                           options.target + ": " + table.Cell(r, table.ColumnIndex(options.target)) +
+      return Status::Error(table.source() + ":" +
+                           std::to_string(table.Line(r)) + ": column " +
+                           options.target + ": " +
+                           table.Cell(r, table.ColumnIndex(options.target)) +
                            " is not a positive number of cycles");
     }
   }
@@ -324,14 +364,15 @@ Status FitThroughputModel(const ResultsTable& table, const FitOptions& options,
     SplitSpec spec;
     if (Status s = ParseSplit(name, &spec); !s.ok()) return s;
     if (!table.HasColumn(spec.column)) {
-      return Status::Error(table.source() + ": no column " + spec.column + " (split " +
-                           name + ")");
+      return Status::Error(table.source() + ": no column " + spec.column +
+                           " (split " + name + ")");
     }
     specs.push_back(spec);
   }
   std::vector<FrameFeatures> features;
   std::vector<double> cycles;
-  if (Status s = TableFeatures(table, options, &features, &cycles); !s.ok()) return s;
+  if (Status s = TableFeatures(table, options, &features, &cycles); !s.ok())
+    return s;
   if (Status s = FitFeatures(features, cycles, options, result); !s.ok()) {
     return Status::Error(table.source() + ": " + s.message());
   }
@@ -344,7 +385,8 @@ Status FitThroughputModel(const ResultsTable& table, const FitOptions& options,
     split.name = spec.name;
     split.column = spec.column;
     if (distinct.size() < 2) {
-      split.not_run = "column " + spec.column + " has " + std::to_string(distinct.size()) +
+      split.not_run = "column " + spec.column + " has " +
+                      std::to_string(distinct.size()) +
                       " value; holding one out needs at least 2";
       result->splits.push_back(split);
       continue;
@@ -359,18 +401,21 @@ Status FitThroughputModel(const ResultsTable& table, const FitOptions& options,
         (values[r] == held ? test_y : train_y).push_back(cycles[r]);
       }
       Solved solved;
-      if (Status s = Solve(train_f, train_y, options, false, &solved); !s.ok()) {
-        return Status::Error(table.source() + ": split " + spec.name + ", holding out " +
-                             held + ": " + s.message());
+      if (Status s = Solve(train_f, train_y, options, false, &solved);
+          !s.ok()) {
+        return Status::Error(table.source() + ": split " + spec.name +
+                             ", holding out " + held + ": " + s.message());
       }
       FoldResult fold;
       fold.held_out = held;
       fold.train_rows = train_f.size();
       fold.test_rows = test_f.size();
-      PercentageErrors(solved.model, test_f, test_y, &fold.mape_percent, &fold.max_ape_percent);
+      PercentageErrors(solved.model, test_f, test_y, &fold.mape_percent,
+                       &fold.max_ape_percent);
       sum += fold.mape_percent * double(fold.test_rows);
       count += fold.test_rows;
-      split.max_ape_percent = std::max(split.max_ape_percent, fold.max_ape_percent);
+      split.max_ape_percent =
+          std::max(split.max_ape_percent, fold.max_ape_percent);
       split.folds.push_back(fold);
     }
     split.mape_percent = count == 0 ? 0.0 : sum / double(count);
@@ -383,18 +428,21 @@ std::string FitResult::Summary() const {
   std::string out;
   char line[512];
   std::snprintf(line, sizeof line,
-                "throughput model: %zu frames, MAPE %.3f%% (max %.3f%%) on the fitted frames, "
+                "throughput model: %zu frames, MAPE %.3f%% (max %.3f%%) on the "
+                "fitted frames, "
                 "rms relative residual %.4f\n",
                 rows, mape_percent, max_ape_percent, residual_sigma);
   out += line;
   for (int k = 0; k < kParameterCount; ++k) {
     const double se = model.standard_errors[size_t(k)];
     if (std::isnan(se)) {
-      std::snprintf(line, sizeof line, "  %-30s %12.6g   (no error: held fixed)  %s\n",
-                    kParameters[k].name, model.values[size_t(k)], kParameters[k].unit);
+      std::snprintf(
+          line, sizeof line, "  %-30s %12.6g   (no error: held fixed)  %s\n",
+          kParameters[k].name, model.values[size_t(k)], kParameters[k].unit);
     } else {
-      std::snprintf(line, sizeof line, "  %-30s %12.6g +- %-10.3g %s\n", kParameters[k].name,
-                    model.values[size_t(k)], se, kParameters[k].unit);
+      std::snprintf(line, sizeof line, "  %-30s %12.6g +- %-10.3g %s\n",
+                    kParameters[k].name, model.values[size_t(k)], se,
+                    kParameters[k].unit);
     }
     out += line;
   }
@@ -406,10 +454,12 @@ std::string FitResult::Summary() const {
       continue;
     }
     std::snprintf(line, sizeof line, "held out, %s: MAPE %.3f%% (max %.3f%%)\n",
-                  split.name.c_str(), split.mape_percent, split.max_ape_percent);
+                  split.name.c_str(), split.mape_percent,
+                  split.max_ape_percent);
     out += line;
     for (const FoldResult& fold : split.folds) {
-      std::snprintf(line, sizeof line, "  %-40s %6zu frames  MAPE %7.3f%%  max %7.3f%%\n",
+      std::snprintf(line, sizeof line,
+                    "  %-40s %6zu frames  MAPE %7.3f%%  max %7.3f%%\n",
                     fold.held_out.c_str(), fold.test_rows, fold.mape_percent,
                     fold.max_ape_percent);
       out += line;

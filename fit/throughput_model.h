@@ -21,9 +21,9 @@
 // packets and a draw's pipeline fill are timed on their own, hence the sums.
 //
 // Parameters are per-unit costs: cycles per ideal bus cycle, bursts lost to
-// rounding per packet, cycles per packet (arbitration), cycles per SIMD issue, cycles per
-// draw. The fit minimises squared relative errors (pred - y) / y, the
-// quantity MAPE averages. Standard errors come from ceres::Covariance over
+// rounding per packet, cycles per packet (arbitration), cycles per SIMD issue,
+// cycles per draw. The fit minimises squared relative errors (pred - y) / y,
+// the quantity MAPE averages. Standard errors come from ceres::Covariance over
 // the Jacobian of those residuals at the optimum (J^T J)^-1, scaled by the
 // residual variance s^2 = sum r^2 / (n - k): they assume the model is right
 // and the relative errors are independent with one variance; where the model
@@ -66,8 +66,8 @@ struct ParameterInfo {
   const char* name;  // snake_case, as in fit.json
   const char* unit;
   const char* description;
-  double initial;    // the fit's starting point (the chip's nominal cost)
-  double lower;      // bound the fit keeps to
+  double initial;  // the fit's starting point (the chip's nominal cost)
+  double lower;    // bound the fit keeps to
 };
 const ParameterInfo& DescribeParameter(int parameter);
 
@@ -87,16 +87,16 @@ struct ThroughputModel {
 // "leave-one-mesh-out" (column workload), "leave-one-chip-out" (column chip),
 // or "leave-one-out:COLUMN" for any text column.
 struct FoldResult {
-  std::string held_out;       // the column value held out
+  std::string held_out;  // the column value held out
   size_t train_rows = 0, test_rows = 0;
-  double mape_percent = 0;    // over the held-out rows
+  double mape_percent = 0;  // over the held-out rows
   double max_ape_percent = 0;
 };
 struct SplitResult {
-  std::string name;           // e.g. "leave-one-mesh-out"
-  std::string column;         // e.g. "workload"
+  std::string name;    // e.g. "leave-one-mesh-out"
+  std::string column;  // e.g. "workload"
   std::vector<FoldResult> folds;
-  double mape_percent = 0;    // over every held-out row of every fold
+  double mape_percent = 0;  // over every held-out row of every fold
   double max_ape_percent = 0;
   // Empty when it ran; else why not (the column has one value: nothing to
   // hold out), and folds is empty.
@@ -108,7 +108,8 @@ struct FitOptions {
   std::string configs_dir;
   // The measured figure to fit.
   std::string target = "timing.frame_cycles";
-  std::vector<std::string> splits = {"leave-one-mesh-out", "leave-one-chip-out"};
+  std::vector<std::string> splits = {"leave-one-mesh-out",
+                                     "leave-one-chip-out"};
   // Huber loss on the relative residuals, scale huber_scale (0.05 = 5%):
   // frames of a regime the model lacks weigh linearly, not quadratically.
   bool robust_loss = false;
@@ -117,14 +118,14 @@ struct FitOptions {
 };
 
 struct FitResult {
-  ThroughputModel model;         // fitted on every row
+  ThroughputModel model;  // fitted on every row
   size_t rows = 0;
-  double mape_percent = 0;       // on the rows it was fitted on
+  double mape_percent = 0;  // on the rows it was fitted on
   double max_ape_percent = 0;
-  double residual_sigma = 0;     // s: rms relative residual, n - k dof
+  double residual_sigma = 0;  // s: rms relative residual, n - k dof
   bool covariance_ok = false;
-  std::string covariance_note;   // why not, or "rank k of K"
-  std::string solver_report;     // ceres::Solver::Summary::BriefReport()
+  std::string covariance_note;  // why not, or "rank k of K"
+  std::string solver_report;    // ceres::Solver::Summary::BriefReport()
   std::vector<SplitResult> splits;
   // Parameters with errors, the MAPE per split: a few lines.
   std::string Summary() const;
@@ -140,7 +141,8 @@ Status FitFeatures(const std::vector<FrameFeatures>& features,
 // loaded by name from options.configs_dir (once per name). Errors name the
 // file, line and column.
 Status TableFeatures(const ResultsTable& table, const FitOptions& options,
-                     std::vector<FrameFeatures>* features, std::vector<double>* cycles);
+                     std::vector<FrameFeatures>* features,
+                     std::vector<double>* cycles);
 
 // Fits every row, then each named split's folds. An unknown split name or a
 // missing split column is an error naming it; a split column with one value
@@ -149,7 +151,8 @@ Status FitThroughputModel(const ResultsTable& table, const FitOptions& options,
                           FitResult* result);
 
 // The model's mean and largest absolute percentage error on rows.
-void PercentageErrors(const ThroughputModel& model, const std::vector<FrameFeatures>& features,
+void PercentageErrors(const ThroughputModel& model,
+                      const std::vector<FrameFeatures>& features,
                       const std::vector<double>& cycles, double* mape_percent,
                       double* max_ape_percent);
 

@@ -39,17 +39,18 @@ std::vector<std::string> SplitList(const std::string& value) {
   return out;
 }
 
-const char* const kAxisColumns[] = {"point",     "workload", "chip",  "mode",
-                                    "tolerance_px", "colour_bits", "coherence", "lights",
-                                    "cull",      "fidelity", "frame", "distance_scale"};
+const char* const kAxisColumns[] = {
+    "point",        "workload",    "chip",      "mode",
+    "tolerance_px", "colour_bits", "coherence", "lights",
+    "cull",         "fidelity",    "frame",     "distance_scale"};
 
 }  // namespace
 
 std::vector<FitSetting> DefaultFitSettings() {
   std::vector<FitSetting> s;
-  s.push_back({});                                     // uniform, 1 px
-  s.push_back({.tolerance_px = 0.25});                 // more bits
-  s.push_back({.tolerance_px = 4.0});                  // fewer bits
+  s.push_back({});                      // uniform, 1 px
+  s.push_back({.tolerance_px = 0.25});  // more bits
+  s.push_back({.tolerance_px = 4.0});   // fewer bits
   s.push_back({.mode = "view-dependent"});
   s.push_back({.mode = "view-dependent", .distance_scale = 3.0});
   s.push_back({.mode = "view-dependent", .coherence = "spatial"});
@@ -63,12 +64,15 @@ std::vector<FitSetting> DefaultFitSettings() {
 }
 
 std::vector<std::string> SharedFitMeshes(const std::string& shared_dir) {
-  const char* const names[] = {
-      "stanford_bunny_bun_zipper.ply.xz", "ajc_fandisk.obj.xz",
-      "odedstein_spot.obj.xz",            "stanford_dragon_vrip_res3.ply.xz",
-      "ajc_teapot.obj.xz",                "ajc_cow.obj.xz",
-      "ajc_rocker-arm.obj.xz",            "hoppe_mechpart.recon.obj.xz",
-      "dhfr_5dfr_blobby_surface.obj.xz"};
+  const char* const names[] = {"stanford_bunny_bun_zipper.ply.xz",
+                               "ajc_fandisk.obj.xz",
+                               "odedstein_spot.obj.xz",
+                               "stanford_dragon_vrip_res3.ply.xz",
+                               "ajc_teapot.obj.xz",
+                               "ajc_cow.obj.xz",
+                               "ajc_rocker-arm.obj.xz",
+                               "hoppe_mechpart.recon.obj.xz",
+                               "dhfr_5dfr_blobby_surface.obj.xz"};
   std::vector<std::string> out;
   for (const char* name : names) {
     const std::string path = shared_dir + "/" + name;
@@ -77,10 +81,14 @@ std::vector<std::string> SharedFitMeshes(const std::string& shared_dir) {
   return out;
 }
 
-Status GenerateFitTable(const FitDataOptions& options, fit::ResultsTable* table) {
+Status GenerateFitTable(const FitDataOptions& options,
+                        fit::ResultsTable* table) {
   std::vector<std::string> meshes = options.meshes;
-  if (meshes.empty()) meshes.push_back(DataDir() + "/meshes/stanford_bunny_bun_zipper_res3.ply.xz");
-  std::vector<std::string> columns(std::begin(kAxisColumns), std::end(kAxisColumns));
+  if (meshes.empty())
+    meshes.push_back(DataDir() +
+                     "/meshes/stanford_bunny_bun_zipper_res3.ply.xz");
+  std::vector<std::string> columns(std::begin(kAxisColumns),
+                                   std::end(kAxisColumns));
   std::map<std::string, size_t> stat_column;
   struct Row {
     std::vector<std::string> axes;
@@ -109,26 +117,35 @@ Status GenerateFitTable(const FitDataOptions& options, fit::ResultsTable* table)
         run.timing_only = true;  // statistics only: the same bit for bit
         RunResult result;
         if (Status s = Run(run, &result); !s.ok()) {
-          return Status::Error("vpsim fit --generate: " + Stem(mesh) + " on " + chip + ": " +
-                               s.message());
+          return Status::Error("vpsim fit --generate: " + Stem(mesh) + " on " +
+                               chip + ": " + s.message());
         }
         if (options.progress) {
-          std::fprintf(stderr, "fit data: point %d: %s, %s, %s%s%s, %d lights\n", point,
-                       Stem(mesh).c_str(), chip.c_str(), setting.mode.c_str(),
-                       setting.coherence == "none" ? "" : (" " + setting.coherence).c_str(),
-                       setting.cull == "none" ? "" : " culled", setting.lights);
+          std::fprintf(
+              stderr, "fit data: point %d: %s, %s, %s%s%s, %d lights\n", point,
+              Stem(mesh).c_str(), chip.c_str(), setting.mode.c_str(),
+              setting.coherence == "none" ? ""
+                                          : (" " + setting.coherence).c_str(),
+              setting.cull == "none" ? "" : " culled", setting.lights);
         }
         for (const FrameResult& frame : result.frames) {
           Row row;
-          row.axes = {std::to_string(point),         Stem(mesh),
-                      chip,                          setting.mode,
-                      Text(setting.tolerance_px),    std::to_string(setting.colour_bits),
-                      setting.coherence,             std::to_string(setting.lights),
-                      setting.cull,                  options.fidelity,
-                      std::to_string(frame.frame),   Text(setting.distance_scale)};
+          row.axes = {std::to_string(point),
+                      Stem(mesh),
+                      chip,
+                      setting.mode,
+                      Text(setting.tolerance_px),
+                      std::to_string(setting.colour_bits),
+                      setting.coherence,
+                      std::to_string(setting.lights),
+                      setting.cull,
+                      options.fidelity,
+                      std::to_string(frame.frame),
+                      Text(setting.distance_scale)};
           row.stats = frame.all_stats;
           for (const auto& [name, value] : frame.all_stats) {
-            if (stat_column.emplace(name, columns.size()).second) columns.push_back(name);
+            if (stat_column.emplace(name, columns.size()).second)
+              columns.push_back(name);
           }
           rows.push_back(std::move(row));
         }
@@ -140,7 +157,8 @@ Status GenerateFitTable(const FitDataOptions& options, fit::ResultsTable* table)
   for (const Row& row : rows) {
     std::vector<std::string> cells(columns.size());
     for (size_t i = 0; i < row.axes.size(); ++i) cells[i] = row.axes[i];
-    for (const auto& [name, value] : row.stats) cells[stat_column[name]] = Text(value);
+    for (const auto& [name, value] : row.stats)
+      cells[stat_column[name]] = Text(value);
     out.AddRow(std::move(cells));
   }
   *table = std::move(out);
@@ -192,12 +210,13 @@ options:
 )";
 }
 
-Status ParseFitOptions(int argc, const char* const* argv, FitCommandOptions* options,
-                       bool* help) {
+Status ParseFitOptions(int argc, const char* const* argv,
+                       FitCommandOptions* options, bool* help) {
   FitCommandOptions o;
   *help = false;
   bool splits_given = false;
-  for (int i = 0; i < argc; ++i) o.command_line += (i ? " " : "vpsim ") + std::string(argv[i]);
+  for (int i = 0; i < argc; ++i)
+    o.command_line += (i ? " " : "vpsim ") + std::string(argv[i]);
   for (int i = 1; i < argc; ++i) {
     const std::string flag = argv[i];
     if (flag == "--help" || flag == "-h") {
@@ -206,32 +225,51 @@ Status ParseFitOptions(int argc, const char* const* argv, FitCommandOptions* opt
     }
     if (!flag.starts_with("-")) {
       if (!o.results.empty()) {
-        return Status::Error("vpsim fit: a second results table " + flag + " (one at a time)");
+        return Status::Error("vpsim fit: a second results table " + flag +
+                             " (one at a time)");
       }
       o.results = flag;
       continue;
     }
-    if (flag == "--generate") { o.generate = true; continue; }
-    if (flag == "--shared-meshes") { o.shared_meshes = true; continue; }
-    if (flag == "--robust") { o.fit.robust_loss = true; continue; }
-    if (flag == "--quiet") { o.quiet = true; continue; }
-    if (i + 1 >= argc) return Status::Error("vpsim fit: " + flag + " needs a value");
+    if (flag == "--generate") {
+      o.generate = true;
+      continue;
+    }
+    if (flag == "--shared-meshes") {
+      o.shared_meshes = true;
+      continue;
+    }
+    if (flag == "--robust") {
+      o.fit.robust_loss = true;
+      continue;
+    }
+    if (flag == "--quiet") {
+      o.quiet = true;
+      continue;
+    }
+    if (i + 1 >= argc)
+      return Status::Error("vpsim fit: " + flag + " needs a value");
     const std::string value = argv[++i];
     if (flag == "--meshes") {
       o.data.meshes = SplitList(value);
     } else if (flag == "--chips") {
       o.data.chips = SplitList(value);
-      if (o.data.chips.empty()) return Status::Error("vpsim fit: --chips: no chip named");
+      if (o.data.chips.empty())
+        return Status::Error("vpsim fit: --chips: no chip named");
     } else if (flag == "--frames") {
       int n = 0;
-      const auto r = std::from_chars(value.data(), value.data() + value.size(), n);
-      if (r.ec != std::errc() || r.ptr != value.data() + value.size() || n < 1 || n > 10000) {
-        return Status::Error("vpsim fit: --frames " + value + ": expected 1..10000");
+      const auto r =
+          std::from_chars(value.data(), value.data() + value.size(), n);
+      if (r.ec != std::errc() || r.ptr != value.data() + value.size() ||
+          n < 1 || n > 10000) {
+        return Status::Error("vpsim fit: --frames " + value +
+                             ": expected 1..10000");
       }
       o.data.frames = n;
     } else if (flag == "--fidelity") {
       if (value != "cycle" && value != "approximate") {
-        return Status::Error("vpsim fit: --fidelity " + value + ": expected cycle or approximate");
+        return Status::Error("vpsim fit: --fidelity " + value +
+                             ": expected cycle or approximate");
       }
       o.data.fidelity = value;
     } else if (flag == "--target") {
@@ -243,17 +281,20 @@ Status ParseFitOptions(int argc, const char* const* argv, FitCommandOptions* opt
     } else if (flag == "--out") {
       o.out_dir = value;
     } else {
-      return Status::Error("vpsim fit: unknown option " + flag + " (see vpsim fit --help)");
+      return Status::Error("vpsim fit: unknown option " + flag +
+                           " (see vpsim fit --help)");
     }
   }
   if (o.generate == !o.results.empty()) {
-    return Status::Error(o.generate ? "vpsim fit: --generate and a results table " + o.results +
-                                          ": give one"
-                                    : "vpsim fit: no results table (give RESULTS.csv or "
-                                      "--generate)");
+    return Status::Error(
+        o.generate ? "vpsim fit: --generate and a results table " + o.results +
+                         ": give one"
+                   : "vpsim fit: no results table (give RESULTS.csv or "
+                     "--generate)");
   }
   if ((o.shared_meshes || !o.data.meshes.empty()) && !o.generate) {
-    return Status::Error("vpsim fit: --meshes and --shared-meshes need --generate");
+    return Status::Error(
+        "vpsim fit: --meshes and --shared-meshes need --generate");
   }
   *options = o;
   return Status::Ok();
@@ -270,8 +311,8 @@ Status FitCommand(const FitCommandOptions& options, fit::FitResult* result) {
     std::error_code error;
     std::filesystem::create_directories(options.out_dir, error);
     if (error) {
-      return Status::Error("vpsim fit: cannot create output folder " + options.out_dir + ": " +
-                           error.message());
+      return Status::Error("vpsim fit: cannot create output folder " +
+                           options.out_dir + ": " + error.message());
     }
   }
   if (options.generate) {
@@ -280,13 +321,15 @@ Status FitCommand(const FitCommandOptions& options, fit::FitResult* result) {
       const std::string shared = DataDir() + "/../../shared/data/meshes";
       data.meshes = SharedFitMeshes(shared);
       if (data.meshes.empty()) {
-        return Status::Error("vpsim fit: --shared-meshes: no shared meshes in " + shared);
+        return Status::Error(
+            "vpsim fit: --shared-meshes: no shared meshes in " + shared);
       }
     }
     data.progress = !options.quiet;
     if (Status s = GenerateFitTable(data, &table); !s.ok()) return s;
-    provenance.source = "vpsim fit --generate (vpsim::Run, fidelity " + data.fidelity + ", " +
-                        std::to_string(data.frames) + " frames per run)";
+    provenance.source = "vpsim fit --generate (vpsim::Run, fidelity " +
+                        data.fidelity + ", " + std::to_string(data.frames) +
+                        " frames per run)";
     if (!options.out_dir.empty()) {
       const std::string path = options.out_dir + "/results.csv";
       if (Status s = fit::WriteResultsCsv(table, path); !s.ok()) return s;
@@ -297,7 +340,8 @@ Status FitCommand(const FitCommandOptions& options, fit::FitResult* result) {
       table = std::move(reread);
     }
   } else {
-    if (Status s = fit::ReadResultsCsv(options.results, &table); !s.ok()) return s;
+    if (Status s = fit::ReadResultsCsv(options.results, &table); !s.ok())
+      return s;
     provenance.source = options.results;
   }
   for (const char* column : {"workload", "chip"}) {
@@ -307,20 +351,25 @@ Status FitCommand(const FitCommandOptions& options, fit::FitResult* result) {
     (std::string(column) == "chip" ? provenance.chips : provenance.workloads)
         .assign(distinct.begin(), distinct.end());
   }
-  if (Status s = fit::FitThroughputModel(table, fit_options, result); !s.ok()) return s;
+  if (Status s = fit::FitThroughputModel(table, fit_options, result); !s.ok())
+    return s;
   if (!options.out_dir.empty()) {
-    if (Status s = fit::WriteFitJson(*result, provenance, options.out_dir + "/fit.json");
+    if (Status s = fit::WriteFitJson(*result, provenance,
+                                     options.out_dir + "/fit.json");
         !s.ok()) {
       return s;
     }
   }
   if (!options.quiet) {
-    std::printf("vpsim fit: %s, %zu frames, %zu workloads, %zu chips, target %s\n",
-                provenance.source.c_str(), table.row_count(), provenance.workloads.size(),
-                provenance.chips.size(), fit_options.target.c_str());
+    std::printf(
+        "vpsim fit: %s, %zu frames, %zu workloads, %zu chips, target %s\n",
+        provenance.source.c_str(), table.row_count(),
+        provenance.workloads.size(), provenance.chips.size(),
+        fit_options.target.c_str());
     std::fputs(result->Summary().c_str(), stdout);
     std::printf("solver: %s\n", result->solver_report.c_str());
-    if (!options.out_dir.empty()) std::printf("wrote %s/fit.json\n", options.out_dir.c_str());
+    if (!options.out_dir.empty())
+      std::printf("wrote %s/fit.json\n", options.out_dir.c_str());
   }
   return Status::Ok();
 }

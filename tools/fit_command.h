@@ -19,7 +19,7 @@ namespace vpsim {
 // One setting of the generator's grid: `vpsim run` options besides mesh,
 // chip and frames.
 struct FitSetting {
-  std::string mode = "uniform";   // uniform | view-dependent | float32
+  std::string mode = "uniform";  // uniform | view-dependent | float32
   double tolerance_px = 1.0;
   int lights = 0;
   int colour_bits = 8;
@@ -34,11 +34,12 @@ std::vector<FitSetting> DefaultFitSettings();
 
 struct FitDataOptions {
   std::vector<std::string> meshes;  // empty: the bundled bunny
-  std::vector<std::string> chips = {"geforce2", "pci-bus-starved", "wide-simd", "bit-sliced"};
+  std::vector<std::string> chips = {"geforce2", "pci-bus-starved", "wide-simd",
+                                    "bit-sliced"};
   std::vector<FitSetting> settings = DefaultFitSettings();
-  int frames = 6;                   // of a full orbit each
-  std::string fidelity = "cycle";   // the timing the table records
-  bool progress = false;            // a line per run on stderr
+  int frames = 6;                  // of a full orbit each
+  std::string fidelity = "cycle";  // the timing the table records
+  bool progress = false;           // a line per run on stderr
 };
 
 // Runs every mesh x chip x setting through vpsim::Run (writing nothing) and
@@ -47,13 +48,14 @@ struct FitDataOptions {
 // frame, distance_scale), then every statistic of FrameResult::all_stats,
 // doubles in shortest round-trip text. Deterministic: the same options give
 // the same table byte for byte.
-Status GenerateFitTable(const FitDataOptions& options, fit::ResultsTable* table);
+Status GenerateFitTable(const FitDataOptions& options,
+                        fit::ResultsTable* table);
 
 struct FitCommandOptions {
-  std::string results;             // a results CSV (positional), or
-  bool generate = false;           // generate one
+  std::string results;    // a results CSV (positional), or
+  bool generate = false;  // generate one
   FitDataOptions data;
-  bool shared_meshes = false;      // --shared-meshes: the default shared set
+  bool shared_meshes = false;  // --shared-meshes: the default shared set
   std::string out_dir = "vpsim-fit";
   fit::FitOptions fit;
   bool quiet = false;
@@ -62,8 +64,8 @@ struct FitCommandOptions {
 // The shared meshes the generator uses with --shared-meshes (those present).
 std::vector<std::string> SharedFitMeshes(const std::string& shared_dir);
 
-Status ParseFitOptions(int argc, const char* const* argv, FitCommandOptions* options,
-                       bool* help);
+Status ParseFitOptions(int argc, const char* const* argv,
+                       FitCommandOptions* options, bool* help);
 std::string FitUsage();
 Status FitCommand(const FitCommandOptions& options, fit::FitResult* result);
 

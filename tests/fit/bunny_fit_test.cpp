@@ -87,7 +87,8 @@ TEST(BunnyFitTest, TableAndFitAreDeterministicThroughTheCsvFile) {
 }
 
 // A copy of the bunny table with one cell replaced (or a column dropped).
-fit::ResultsTable Edited(const std::string& column, const std::string& cell, bool drop) {
+fit::ResultsTable Edited(const std::string& column, const std::string& cell,
+                         bool drop) {
   const fit::ResultsTable& table = BunnyTable();
   std::vector<std::string> columns;
   for (const std::string& c : table.columns()) {
@@ -111,31 +112,40 @@ fit::ResultsTable Edited(const std::string& column, const std::string& cell, boo
 
 TEST(BunnyFitTest, BadTablesNameFileLineAndColumn) {
   fit::FitResult result;
-  Status s = fit::FitThroughputModel(Edited("bus.packets", "", true), Options(), &result);
+  Status s = fit::FitThroughputModel(Edited("bus.packets", "", true), Options(),
+                                     &result);
   ASSERT_FALSE(s.ok());
   EXPECT_EQ(s.message(), "edited.csv: no column bus.packets");
   // Row 5 is on line 7 (the header is line 1).
-  s = fit::FitThroughputModel(Edited("bus.total_bytes", "lots", false), Options(), &result);
+  s = fit::FitThroughputModel(Edited("bus.total_bytes", "lots", false),
+                              Options(), &result);
   ASSERT_FALSE(s.ok());
-  EXPECT_EQ(s.message(), "edited.csv:7: column bus.total_bytes: 'lots' is not a number");
-  s = fit::FitThroughputModel(Edited("timing.frame_cycles", "0", false), Options(), &result);
+  EXPECT_EQ(s.message(),
+            "edited.csv:7: column bus.total_bytes: 'lots' is not a number");
+  s = fit::FitThroughputModel(Edited("timing.frame_cycles", "0", false),
+                              Options(), &result);
   ASSERT_FALSE(s.ok());
-  EXPECT_NE(s.message().find("edited.csv:7: column timing.frame_cycles"), std::string::npos)
+  EXPECT_NE(s.message().find("edited.csv:7: column timing.frame_cycles"),
+            std::string::npos)
       << s.message();
-  s = fit::FitThroughputModel(Edited("chip", "geforce9", false), Options(), &result);
+  s = fit::FitThroughputModel(Edited("chip", "geforce9", false), Options(),
+                              &result);
   ASSERT_FALSE(s.ok());
-  EXPECT_NE(s.message().find("edited.csv:7: column chip: unknown chip config \"geforce9\""),
+  EXPECT_NE(s.message().find(
+                "edited.csv:7: column chip: unknown chip config \"geforce9\""),
             std::string::npos)
       << s.message();
   fit::FitOptions options = Options();
   options.splits = {"leave-two-out"};
   s = fit::FitThroughputModel(BunnyTable(), options, &result);
   ASSERT_FALSE(s.ok());
-  EXPECT_NE(s.message().find("split leave-two-out"), std::string::npos) << s.message();
+  EXPECT_NE(s.message().find("split leave-two-out"), std::string::npos)
+      << s.message();
   options.splits = {"leave-one-out:nosuch"};
   s = fit::FitThroughputModel(BunnyTable(), options, &result);
   ASSERT_FALSE(s.ok());
-  EXPECT_EQ(s.message(), "generated: no column nosuch (split leave-one-out:nosuch)");
+  EXPECT_EQ(s.message(),
+            "generated: no column nosuch (split leave-one-out:nosuch)");
 }
 
 void WriteFile(const std::string& path, const std::string& text) {
@@ -152,7 +162,8 @@ TEST(ModelFileTest, BadModelFilesNameFileAndKey) {
   WriteFile(dir + "/m1.json", "{\"format\": \"vpsim-fit\", [");
   Status s = fit::ReadModelFile(dir + "/m1.json", &m);
   ASSERT_FALSE(s.ok());
-  EXPECT_NE(s.message().find(dir + "/m1.json:1: not JSON"), std::string::npos) << s.message();
+  EXPECT_NE(s.message().find(dir + "/m1.json:1: not JSON"), std::string::npos)
+      << s.message();
 
   std::string text = good;
   text.replace(text.find("vpsim-fit"), 9, "other-fit");
@@ -166,7 +177,8 @@ TEST(ModelFileTest, BadModelFilesNameFileAndKey) {
   WriteFile(dir + "/m3.json", text);
   s = fit::ReadModelFile(dir + "/m3.json", &m);
   ASSERT_FALSE(s.ok());
-  EXPECT_EQ(s.message(), dir + "/m3.json: parameters[11]: unknown parameter sharpnes");
+  EXPECT_EQ(s.message(),
+            dir + "/m3.json: parameters[11]: unknown parameter sharpnes");
 
   text = good;
   const size_t at = text.find("\"value\": ", text.find("\"cycles_per_draw\""));
@@ -174,8 +186,9 @@ TEST(ModelFileTest, BadModelFilesNameFileAndKey) {
   WriteFile(dir + "/m4.json", text);
   s = fit::ReadModelFile(dir + "/m4.json", &m);
   ASSERT_FALSE(s.ok());
-  EXPECT_EQ(s.message(),
-            dir + "/m4.json: parameters[10]: key value of cycles_per_draw: not a finite number");
+  EXPECT_EQ(s.message(), dir +
+                             "/m4.json: parameters[10]: key value of "
+                             "cycles_per_draw: not a finite number");
 
   s = fit::ReadModelFile(dir + "/none.json", &m);
   ASSERT_FALSE(s.ok());
@@ -188,14 +201,21 @@ TEST(FitCommandTest, BadOptionsAreErrors) {
   auto parse = [&](std::vector<const char*> argv) {
     return ParseFitOptions(int(argv.size()), argv.data(), &o, &help);
   };
-  EXPECT_NE(parse({"fit"}).message().find("no results table"), std::string::npos);
+  EXPECT_NE(parse({"fit"}).message().find("no results table"),
+            std::string::npos);
   EXPECT_NE(parse({"fit", "r.csv", "--generate"}).message().find("give one"),
             std::string::npos);
-  EXPECT_NE(parse({"fit", "--generate", "--frames", "0"}).message().find("--frames 0"),
+  EXPECT_NE(parse({"fit", "--generate", "--frames", "0"})
+                .message()
+                .find("--frames 0"),
             std::string::npos);
-  EXPECT_NE(parse({"fit", "--generate", "--bogus", "1"}).message().find("unknown option --bogus"),
+  EXPECT_NE(parse({"fit", "--generate", "--bogus", "1"})
+                .message()
+                .find("unknown option --bogus"),
             std::string::npos);
-  EXPECT_NE(parse({"fit", "r.csv", "--meshes", "a.ply"}).message().find("need --generate"),
+  EXPECT_NE(parse({"fit", "r.csv", "--meshes", "a.ply"})
+                .message()
+                .find("need --generate"),
             std::string::npos);
   EXPECT_TRUE(parse({"fit", "r.csv", "--split", "leave-one-chip-out"}).ok());
   EXPECT_EQ(o.fit.splits, std::vector<std::string>{"leave-one-chip-out"});
@@ -208,8 +228,9 @@ TEST(FitCommandTest, BadOptionsAreErrors) {
             "vpsim run: --fidelity fitted needs --model FILE");
   EXPECT_EQ(parse_run({"run", "--model", "fit.json"}).message(),
             "vpsim run: --model needs --fidelity fitted");
-  EXPECT_EQ(parse_run({"run", "--fidelity", "fast"}).message(),
-            "vpsim run: --fidelity fast: expected approximate, cycle or fitted");
+  EXPECT_EQ(
+      parse_run({"run", "--fidelity", "fast"}).message(),
+      "vpsim run: --fidelity fast: expected approximate, cycle or fitted");
 }
 
 }  // namespace

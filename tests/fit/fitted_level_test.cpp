@@ -58,7 +58,8 @@ std::vector<Setting> Settings() {
 TEST(FittedLevelTest, PredictsFromTheSameFeaturesTheChipsStatisticsGive) {
   fit::FitResult result;
   result.model = fit::ThroughputModel::Initial();
-  const std::string model_path = testing::TempDir() + "/vpsim_fitted_level_model.json";
+  const std::string model_path =
+      testing::TempDir() + "/vpsim_fitted_level_model.json";
   ASSERT_TRUE(fit::WriteFitJson(result, fit::FitProvenance(), model_path).ok());
   for (const Setting& setting : Settings()) {
     SCOPED_TRACE(setting.name);
@@ -89,7 +90,8 @@ TEST(FittedLevelTest, PredictsFromTheSameFeaturesTheChipsStatisticsGive) {
       EXPECT_EQ(predicted.at("fitted.packets"), chip.at("bus.packets"));
       EXPECT_EQ(predicted.at("fitted.index_bytes"), chip.at("bus.index_bytes"));
       // The driver's statistics are the same with and without the chip.
-      EXPECT_EQ(predicted.at("driver.vertices_sent"), chip.at("driver.vertices_sent"));
+      EXPECT_EQ(predicted.at("driver.vertices_sent"),
+                chip.at("driver.vertices_sent"));
       // The prediction is the model's on the features of the chip's
       // statistics: the level's lighting plan and light counts agree too.
       fit::FrameFeatures features;
@@ -99,7 +101,8 @@ TEST(FittedLevelTest, PredictsFromTheSameFeaturesTheChipsStatisticsGive) {
         *value = it->second;
         return true;
       };
-      ASSERT_TRUE(fit::FeaturesFromStats(stat, config, "chip run", &features).ok());
+      ASSERT_TRUE(
+          fit::FeaturesFromStats(stat, config, "chip run", &features).ok());
       EXPECT_EQ(predicted.at("fitted.frame_cycles"),
                 double(std::llround(result.model.PredictCycles(features))));
       EXPECT_EQ(fitted_run.frames[f].stats.frame_cycles,

@@ -10,7 +10,9 @@ namespace {
 TEST(ResultsTableTest, ParsesQuotedCellsAndKeepsLines) {
   ResultsTable t;
   const Status s = ParseResultsCsv(
-      "workload,chip,timing.frame_cycles\n\"a,b\",geforce2,12\n\nc,\"x\"\"y\",1e3\n", "t.csv", &t);
+      "workload,chip,timing.frame_cycles\n\"a,b\",geforce2,12\n\nc,\"x\"\"y\","
+      "1e3\n",
+      "t.csv", &t);
   ASSERT_TRUE(s.ok()) << s.message();
   ASSERT_EQ(t.row_count(), 2u);
   EXPECT_EQ(t.Cell(0, 0), "a,b");
@@ -39,7 +41,8 @@ TEST(ResultsTableTest, ErrorsNameFileLineAndColumn) {
   EXPECT_EQ(s.message(), "r.csv: no column c");
   // Non-finite and partly numeric cells are not numbers either.
   for (const char* bad : {"nan", "inf", "1.5x", ""}) {
-    ASSERT_TRUE(ParseResultsCsv(std::string("a,b\n") + bad + ",1\n", "r.csv", &t).ok());
+    ASSERT_TRUE(
+        ParseResultsCsv(std::string("a,b\n") + bad + ",1\n", "r.csv", &t).ok());
     EXPECT_FALSE(t.Numbers("a", &v).ok()) << bad;
   }
 

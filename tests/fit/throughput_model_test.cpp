@@ -64,7 +64,8 @@ TEST(ThroughputModelTest, RecoversKnownParametersWithinFourSigma) {
   constexpr double kNoise = 0.01;
   std::normal_distribution<double> noise(0.0, kNoise);
   std::vector<double> cycles;
-  for (const FrameFeatures& f : frames) cycles.push_back(truth.PredictCycles(f) * (1 + noise(rng)));
+  for (const FrameFeatures& f : frames)
+    cycles.push_back(truth.PredictCycles(f) * (1 + noise(rng)));
 
   FitResult result;
   const Status s = FitFeatures(frames, cycles, FitOptions(), &result);
@@ -79,9 +80,11 @@ TEST(ThroughputModelTest, RecoversKnownParametersWithinFourSigma) {
     ASSERT_TRUE(std::isfinite(se) && se > 0) << "standard error " << se;
     // 4 sigma: if the covariance is right, each estimate misses by more with
     // probability 6e-5, any of the 12 with 8e-4 (and the seed is fixed).
-    EXPECT_LE(std::fabs(result.model.values[size_t(k)] - truth.values[size_t(k)]), 4 * se)
-        << "estimate " << result.model.values[size_t(k)] << " +- " << se << ", true "
-        << truth.values[size_t(k)];
+    EXPECT_LE(
+        std::fabs(result.model.values[size_t(k)] - truth.values[size_t(k)]),
+        4 * se)
+        << "estimate " << result.model.values[size_t(k)] << " +- " << se
+        << ", true " << truth.values[size_t(k)];
   }
 }
 
@@ -90,7 +93,8 @@ TEST(ThroughputModelTest, NoiselessFramesAreFittedExactly) {
   const std::vector<FrameFeatures> frames = SyntheticFrames(120, &rng);
   const ThroughputModel truth = TrueModel();
   std::vector<double> cycles;
-  for (const FrameFeatures& f : frames) cycles.push_back(truth.PredictCycles(f));
+  for (const FrameFeatures& f : frames)
+    cycles.push_back(truth.PredictCycles(f));
   FitResult result;
   ASSERT_TRUE(FitFeatures(frames, cycles, FitOptions(), &result).ok());
   // The solver stops at function_tolerance 1e-12 of the cost (half the sum of
@@ -106,7 +110,8 @@ TEST(ThroughputModelTest, SmoothMaximumLiesBetweenMaximumAndSum) {
   m.values[kCyclesPerDraw] = 0;
   const double tie = m.PredictCycles(f);
   // Two terms a < b: ||(a, b)||_p = a (1 + (b/a)^p)^(1/p), between b and a + b.
-  EXPECT_NEAR(tie, 1030 * std::pow(1 + std::pow(1050.0 / 1030, 10), 0.1), 1e-9 * tie);
+  EXPECT_NEAR(tie, 1030 * std::pow(1 + std::pow(1050.0 / 1030, 10), 0.1),
+              1e-9 * tie);
   EXPECT_GT(tie, 1050);
   EXPECT_LT(tie, 1030 + 1050);
   f.draws = 2;
