@@ -93,3 +93,9 @@ if(TARGET vpsim AND MPIEXEC_EXECUTABLE)
   set_tests_properties(sweep_mpi_and_resume PROPERTIES ENVIRONMENT "${sweep_mpi_env}"
     TIMEOUT 300)
 endif()
+# The throughput-model fits (fit/): the bunny fit measures its data with the
+# tools' vpsim::Run.
+vpsim_test_suite(fit vpsim_fit)
+if(TARGET fit_tests)
+  target_link_libraries(fit_tests PRIVATE vpsim_tool_lib)
+endif()
