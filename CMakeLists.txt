@@ -35,6 +35,8 @@ find_package(VTK REQUIRED COMPONENTS
   CommonCore CommonDataModel IOXML IOImage RenderingCore RenderingOpenGL2
   RenderingAnnotation RenderingFreeType InteractionStyle ChartsCore
   ViewsContext2D RenderingContextOpenGL2)
+# viz/ asks XOpenDisplay before VTK makes a window (VTK aborts without one).
+find_package(X11 REQUIRED)
 
 add_subdirectory(core)
 add_subdirectory(chip_model)
@@ -42,6 +44,7 @@ add_subdirectory(driver)
 add_subdirectory(api)
 add_subdirectory(workloads)
 add_subdirectory(analysis)
+add_subdirectory(viz)
 add_subdirectory(tools)
 
 if(VPSIM_BUILD_TESTS)

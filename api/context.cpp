@@ -62,6 +62,11 @@ void Context::Draw(const DrawCall& call, uint32_t source_offset,
     SetError(VP_INVALID_VALUE, std::string(what) + ": " + s.message());
     return;
   }
+  if (record_vertex_plans) {
+    plans_.emplace_back();
+    driver_.LastDrawVertexPlan(&plans_.back());
+    plans_.back().first += source_offset;
+  }
   if (count == 0) return;
   FrameDraw draw{frame_outputs_, count, source_offset + first,
                  order != nullptr ? octree : nullptr, {}};
@@ -92,6 +97,8 @@ void Context::EndFrame() {
   }
   last_draws_ = std::move(draws_);
   draws_.clear();
+  last_plans_ = std::move(plans_);
+  plans_.clear();
   frame_outputs_ = 0;
 }
 

@@ -119,6 +119,8 @@ class Context {
   VPint node_culling = 0;
   // What the driver is asked to skip for a draw.
   NodeCullingPolicy culling_policy() const;
+  // Keep the driver's per-vertex plan of every draw (SetVertexPlanRecording).
+  bool record_vertex_plans = false;
 
   // Draw a validated call; an error from the driver becomes VP_INVALID_VALUE.
   // source_offset: the array index of call.positions[0] (vpDrawArrays' first).
@@ -131,6 +133,11 @@ class Context {
   void SetFidelity(Fidelity fidelity) { driver_.mutable_chip().set_fidelity(fidelity); }
   void SetTimingOnly(bool timing_only) { driver_.mutable_chip().set_timing_only(timing_only); }
   const std::vector<FrameDraw>& last_frame_draws() const { return last_draws_; }
+  // One per successful draw of the last frame (also those that sent
+  // nothing), in call order; empty unless record_vertex_plans was on.
+  const std::vector<DrawVertexPlan>& last_frame_vertex_plans() const {
+    return last_plans_;
+  }
   VPframestats last_frame_stats() const;
 
  private:
@@ -139,6 +146,7 @@ class Context {
   std::string error_message_;
   std::vector<FrameDraw> draws_;
   std::vector<FrameDraw> last_draws_;
+  std::vector<DrawVertexPlan> plans_, last_plans_;
   uint32_t frame_outputs_ = 0;
 };
 
@@ -148,6 +156,21 @@ class Context {
 // VP_INVALID_OPERATION instead of a read past replay's copy. SIZE_MAX, the
 // default, means unknown, as for any client. No current context: no effect.
 void SetClientVertexLimit(size_t vertices);
+
+// vpsim's C++ extension for tools (viz/, `vpsim run --vtp-frame`), not part
+// of vp.h: the driver's per-vertex decisions (driver/vertex_plan.h) of the
+// last completed frame. A C entry point would need its own trace call and
+// replay and would freeze the record into the public ABI; these read only
+// analysis data, record nothing in traces and cost nothing while off.
+// SetVertexPlanRecording(true) makes the current context keep, from its next
+// draw on, one DrawVertexPlan per successful draw (plan.first is the array
+// index of its first vertex, vpDrawArrays' first included); the frame's
+// plans become readable at vpSwapBuffers / vpFinish, as output vertices do.
+// LastFrameVertexPlans: null when no context is current; valid until the
+// next frame ends or the context is destroyed. Note: VPoutputvertex.draw
+// counts only draws that sent vertices; these count every successful draw.
+void SetVertexPlanRecording(bool on);
+const std::vector<DrawVertexPlan>* LastFrameVertexPlans();
 
 }  // namespace vpsim
 

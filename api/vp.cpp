@@ -345,6 +345,14 @@ void SetClientVertexLimit(size_t vertices) {
   if (current != nullptr) current->client_vertex_limit = vertices;
 }
 
+void SetVertexPlanRecording(bool on) {
+  if (current != nullptr) current->record_vertex_plans = on;
+}
+
+const std::vector<DrawVertexPlan>* LastFrameVertexPlans() {
+  return current != nullptr ? &current->last_frame_vertex_plans() : nullptr;
+}
+
 }  // namespace vpsim
 
 using namespace vpsim;

@@ -70,6 +70,7 @@ Status Driver::Draw(const DrawCall& call, uint32_t* sent_first,
   if (sent_first != nullptr) *sent_first = 0;
   if (sent_count != nullptr) *sent_count = 0;
   if (sent_order != nullptr) *sent_order = nullptr;
+  last_draw_ = LastDraw{};
   // The vertices the draw references: all of them, or the index range.
   uint32_t first = 0, last = 0;
   if (call.resident != nullptr) {
@@ -149,6 +150,7 @@ Status Driver::Draw(const DrawCall& call, uint32_t* sent_first,
     order = culled_.order.data();
   }
   const uint32_t sent = culled ? uint32_t(culled_.order.size()) : count;
+  last_draw_ = {first, count, bits, view_dependent ? call.octree : nullptr, culled};
 
   // Quantise first, so that a bad vertex leaves the stream untouched.
   if (qx_.size() < count) {

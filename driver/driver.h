@@ -27,6 +27,7 @@
 #include "driver/precision.h"
 #include "driver/octree.h"
 #include "driver/stream_encoder.h"
+#include "driver/vertex_plan.h"
 #include "driver/view_planner.h"
 
 namespace vpsim {
@@ -202,6 +203,10 @@ class Driver {
   const std::vector<StatValue>& last_frame_stats() const { return last_stats_; }
   // The planner's answer for the last draw.
   const UniformPlan& last_plan() const { return last_plan_; }
+  // Per vertex of the last successful Draw (vertex_plan.h), in array order
+  // relative to its first referenced vertex (*first of Draw). Empty after a
+  // draw that referenced nothing. O(vertices); reads what Draw kept.
+  void LastDrawVertexPlan(DrawVertexPlan* out) const;
 
  private:
   void EncodeVertices(int bits, uint32_t count, bool spatial);
@@ -216,6 +221,15 @@ class Driver {
   Status PrepareAttributes(const DrawCall& call, uint32_t first, uint32_t count,
                            const uint32_t* order, bool float32);
   void EncodeAttributes(uint32_t start, uint32_t n);
+
+  // What LastDrawVertexPlan needs of the last draw (set by Draw).
+  struct LastDraw {
+    uint32_t first = 0, count = 0;
+    int bits = 0;  // 0: float32 (or nothing referenced: count 0)
+    const Octree* octree = nullptr;  // view-dependent draws only
+    bool culled = false;
+  };
+  LastDraw last_draw_;
 
   ChipConfig config_;
   std::unique_ptr<Chip> chip_;

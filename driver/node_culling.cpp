@@ -422,6 +422,7 @@ NodeCuller::Outcome NodeCuller::Cull(const Octree& tree,
                                      const std::vector<PlannedRange>& ranges,
                                      const NodeCullingPolicy& policy,
                                      uint64_t whole_bytes, CulledDraw* out) {
+  last_mesh_ = nullptr;
   if (!policy.any() || tree.nodes.empty() || ranges.empty())
     return Outcome::kNothingDropped;
   const CullingMesh* mesh = nullptr;
@@ -451,6 +452,7 @@ NodeCuller::Outcome NodeCuller::Cull(const Octree& tree,
   double clip_error[4];
   ClipErrorBound(clip_from_normalized, fewest_bits, clip_error);
   CullNodes(*mesh, tree, clip_from_normalized, clip_error, policy, &result_);
+  last_mesh_ = mesh;
   if (result_.all_kept) return Outcome::kNothingDropped;
   const size_t kept_indices = 3 * size_t(result_.triangles_kept);
 

@@ -239,6 +239,9 @@ class NodeCuller {
                const NodeCullingPolicy& policy, uint64_t whole_bytes,
                CulledDraw* out);
   const CullResult& last_result() const { return result_; }
+  // The triangles the last Cull walked (null if it returned before the
+  // walk); valid until the next Cull.
+  const CullingMesh* last_mesh() const { return last_mesh_; }
 
  private:
   struct Kept {
@@ -249,6 +252,7 @@ class NodeCuller {
   std::map<std::tuple<uint32_t, uint32_t, size_t, uint64_t>, Kept> meshes_;
   CullingMesh scratch_mesh_;
   CullResult result_;
+  const CullingMesh* last_mesh_ = nullptr;
   void EmitIndices(const CullingMesh& mesh, const Octree& tree,
                    CulledDraw* out);
   std::vector<uint32_t> sent_at_;  // octree position -> sent index

@@ -85,6 +85,7 @@ struct Walk {
         v_max == v_min && (split == RangeSplit::kMerged ||
                            (split == RangeSplit::kSpatial && !SplitPays(node, v_max)));
     if (settled || node.leaf()) {
+      plan->nodes.push_back({node.first, node.count, node.level});
       Emit(node.first, node.count, v_max);
       return;
     }
@@ -101,6 +102,7 @@ void PlanViewDependent(const Octree& tree, const double projection[16],
                        const Viewport& viewport, double tolerance_px,
                        ViewPlan* plan, RangeSplit split) {
   plan->ranges.clear();
+  plan->nodes.clear();
   plan->nodes_visited = 0;
   plan->reachable = true;
   if (tree.nodes.empty()) return;

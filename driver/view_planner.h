@@ -28,8 +28,17 @@ struct PlannedRange {
   int bits = 0;
 };
 
+// A node whose bits the walk settled (or a leaf), before ranges merge: for
+// tools that show which octree level planned a vertex (driver/vertex_plan.h).
+struct PlannedNode {
+  uint32_t first = 0;  // into Octree::order
+  uint32_t count = 0;
+  uint8_t level = 0;   // OctreeNode::level
+};
+
 struct ViewPlan {
   std::vector<PlannedRange> ranges;  // cover the order in sequence
+  std::vector<PlannedNode> nodes;    // cover the order in sequence
   uint32_t nodes_visited = 0;
   bool reachable = true;  // false: some node needs more than 32 bits
 };

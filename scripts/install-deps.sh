@@ -7,7 +7,7 @@ packages=(
   libglm-dev libopenmesh-dev libeigen3-dev libceres-dev libvtk9-dev
   googletest libgtest-dev libbenchmark-dev liblzma-dev xz-utils
   libyaml-cpp-dev clang libclang-rt-14-dev
-  xvfb xauth libosmesa6-dev
+  xvfb xauth libosmesa6-dev libx11-dev
   libopenmpi-dev openmpi-bin
 )
 

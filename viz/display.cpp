@@ -1,0 +1,46 @@
+#include "viz/display.h"
+
+#include <X11/Xlib.h>
+#include <vtkNew.h>
+#include <vtkRenderWindow.h>
+
+#include <cstdlib>
+#include <mutex>
+
+namespace vpsim::viz {
+
+bool DisplayAvailable(std::string* why) {
+  static std::once_flag once;
+  static bool available = false;
+  static std::string reason;
+  std::call_once(once, [] {
+    const char* display = std::getenv("DISPLAY");
+    if (display == nullptr || *display == '\0') {
+      reason = "DISPLAY is not set";
+      return;
+    }
+    Display* x = XOpenDisplay(nullptr);
+    if (x == nullptr) {
+      reason = std::string("cannot open X display '") + display + "'";
+      return;
+    }
+    XCloseDisplay(x);
+    // Only now is it safe to let VTK make a window; SupportsOpenGL opens a
+    // context of its own and reports whether GLX gives it a usable one.
+    vtkNew<vtkRenderWindow> window;
+    window->SetOffScreenRendering(1);
+    if (window->SupportsOpenGL() == 0) {
+      reason = std::string("X display '") + display + "' has no usable OpenGL for VTK";
+      return;
+    }
+    available = true;
+  });
+  if (why != nullptr) *why = reason;
+  return available;
+}
+
+std::string NoDisplayMessage(const std::string& why) {
+  return "pictures need a display (" + why + "): run under xvfb-run -a";
+}
+
+}  // namespace vpsim::viz
