@@ -3,6 +3,7 @@
 #include <cstring>
 #include <string>
 
+#include "tools/plot_command.h"
 #include "tools/run_command.h"
 #include "tools/trace_commands.h"
 
@@ -19,6 +20,9 @@ commands:
            trace file (vpsim record --help)
   replay   play a trace back through any chip configuration and report the
            same statistics per frame (vpsim replay --help)
+  plot     VTK charts to PNG: a run's bus bytes, lanes and cycles per frame,
+           error against simulator run time (vpsim plot --help); pictures
+           of the bits per vertex are vpsim run --picture-frame K
 )";
 
 }  // namespace
@@ -44,6 +48,26 @@ int main(int argc, char** argv) {
     if (!s.ok()) {
       std::fprintf(stderr, "%s\n", s.message().c_str());
       return 1;
+    }
+    return 0;
+  }
+  if (command == "plot") {
+    vpsim::PlotOptions options;
+    bool help = false;
+    vpsim::Status s = vpsim::ParsePlotOptions(argc - 1, argv + 1, &options, &help);
+    if (help) {
+      std::fputs(vpsim::PlotUsage().c_str(), stdout);
+      return 0;
+    }
+    vpsim::PlotResult result;
+    if (s.ok()) s = vpsim::Plot(options, &result);
+    if (!s.ok()) {
+      std::fprintf(stderr, "%s\n", s.message().c_str());
+      return 1;
+    }
+    for (const std::string& path : result.written) std::printf("wrote %s\n", path.c_str());
+    if (!result.picture_message.empty()) {
+      std::fprintf(stderr, "%s\n", result.picture_message.c_str());
     }
     return 0;
   }

@@ -23,8 +23,12 @@
 #include "chip_model/timing_model.h"
 #include "driver/bounding_cube.h"
 #include "tools/json_writer.h"
+#include "tools/run_charts.h"
 #include "tools/scene_run.h"
 #include "workloads/camera_path.h"
+#include "viz/bits_picture.h"
+#include "viz/display.h"
+#include "viz/frame_export.h"
 #include "workloads/mesh_loader.h"
 
 #ifndef VPSIM_SOURCE_DIR
@@ -77,6 +81,74 @@ void WriteStatsJson(JsonWriter& json, const VPframestats& s) {
   json.Field("frame_cycles", s.frame_cycles);
   json.Field("float32_frame_cycles", s.float32_frame_cycles);
   json.Field("speedup", s.speedup);
+}
+
+// The vertex frame (RunOptions::vtp_frame / picture_frame): its per-vertex
+// data into *result (when `keep`), and when writing, the .vtp and, for the
+// picture frame, the PNG.
+Status WriteVertexFrame(const RunOptions& options, const Mesh& mesh,
+                        const std::vector<analysis::WindowVertex>& reference,
+                        const std::vector<VPoutputvertex>& chip_out, int frame, bool keep,
+                        bool write, RunResult* result) {
+  const std::vector<DrawVertexPlan>* plans = LastFrameVertexPlans();
+  const DrawVertexPlan* plan = plans != nullptr && plans->size() == 1 ? &plans->front() : nullptr;
+  viz::FrameVertexData data;
+  if (Status s = viz::BuildFrameVertexData(mesh.vertex_count(), chip_out.data(), chip_out.size(),
+                                           reference.data(), plan, &data);
+      !s.ok()) {
+    return Status::Error("vpsim run: frame " + std::to_string(frame) + ": " + s.message());
+  }
+  viz::FrameCamera camera;
+  vpGetDoublev(VP_MODELVIEW_MATRIX, camera.modelview);
+  vpGetDoublev(VP_PROJECTION_MATRIX, camera.projection);
+  camera.width = options.width;
+  camera.height = options.height;
+  const viz::MeshView view{mesh.positions.data(), mesh.vertex_count(), mesh.indices.data(),
+                           mesh.indices.size()};
+  if (write) {
+    const std::string base = options.out_dir + "/frame_" + std::to_string(frame);
+    const auto start = std::chrono::steady_clock::now();
+    if (Status s = viz::WriteFrameVtp(view, data, base + ".vtp"); !s.ok()) {
+      return Status::Error("vpsim run: " + s.message());
+    }
+    result->vtp_write_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    result->viz_files.push_back(base + ".vtp");
+    if (!options.quiet) {
+      struct stat st {};
+      stat((base + ".vtp").c_str(), &st);
+      std::printf("wrote %s.vtp (%lld bytes, %.1f ms)\n", base.c_str(), (long long)st.st_size,
+                  1e3 * result->vtp_write_seconds);
+    }
+    if (frame == options.picture_frame) {
+      std::string why;
+      if (!viz::DisplayAvailable(&why)) {
+        result->picture_message = "vpsim run: " + base + "_bits.png not written: " +
+                                  viz::NoDisplayMessage(why) + " (" + base +
+                                  ".vtp was written)";
+        std::fprintf(stderr, "%s\n", result->picture_message.c_str());
+      } else {
+        viz::PictureOptions picture;
+        char title[256];
+        std::snprintf(title, sizeof title, "frame %d, %s, %dx%d, tolerance %g px", frame,
+                      options.mode.c_str(), options.width, options.height,
+                      options.tolerance_px);
+        picture.title = title;
+        if (Status s = viz::RenderBitsPicture(view, data, camera, picture, base + "_bits.png");
+            !s.ok()) {
+          return Status::Error("vpsim run: " + s.message());
+        }
+        result->viz_files.push_back(base + "_bits.png");
+        if (!options.quiet) std::printf("wrote %s_bits.png\n", base.c_str());
+      }
+    }
+  }
+  if (keep) {
+    result->vertex_frame = frame;
+    result->vertex_data = std::move(data);
+    result->vertex_camera = camera;
+  }
+  return Status::Ok();
 }
 
 }  // namespace
@@ -168,6 +240,20 @@ options:
   --temporal           with --mode view-dependent: temporal coherence (§5.2),
                        the chip keeps each octree leaf's vertices and applies
                        the change of the matrix to them (same output vertices)
+  --vtp-frame K        write frame K's mesh with per-vertex arrays (bits,
+                       planned_bits, error_px, culled, cull_reason,
+                       octree_level; viz/README.md) as DIR/frame_K.vtp for
+                       ParaView
+  --picture-frame K    also write DIR/frame_K.vtp and a PNG of frame K's mesh
+                       coloured by bits per coordinate with a colour bar,
+                       DIR/frame_K_bits.png, at the run's camera and window
+                       size
+  --charts             write DIR/bus_bytes.png, lane_occupancy.png and
+                       cycles.png (per frame, float32 vs fixed point)
+                       Pictures and charts need an X display (VTK renders
+                       off screen through one); without one the run says so,
+                       writes everything else and exits 0: run it under
+                       `xvfb-run -a vpsim run ...`
   --quiet              no per-frame lines
   --help               this text
 )";
@@ -209,6 +295,10 @@ Status ParseRunOptions(int argc, const char* const* argv, RunOptions* options,
     }
     if (flag == "--temporal") {
       o.temporal = true;
+      continue;
+    }
+    if (flag == "--charts") {
+      o.charts = true;
       continue;
     }
     if (i + 1 >= argc) return Status::Error("vpsim run: " + flag + " needs a value");
@@ -271,6 +361,10 @@ Status ParseRunOptions(int argc, const char* const* argv, RunOptions* options,
       s = ParseInt(flag, value, 1, 16, &o.colour_bits);
     } else if (flag == "--dump-frame") {
       s = ParseInt(flag, value, 0, 1000000, &o.dump_frame);
+    } else if (flag == "--vtp-frame") {
+      s = ParseInt(flag, value, 0, 1000000, &o.vtp_frame);
+    } else if (flag == "--picture-frame") {
+      s = ParseInt(flag, value, 0, 1000000, &o.picture_frame);
     } else {
       s = Status::Error("vpsim run: unknown option " + flag + " (see vpsim run --help)");
     }
@@ -279,6 +373,26 @@ Status ParseRunOptions(int argc, const char* const* argv, RunOptions* options,
   if ((o.spatial || o.temporal) && o.mode != "view-dependent") {
     return Status::Error(std::string("vpsim run: ") + (o.spatial ? "--spatial" : "--temporal") +
                          " needs --mode view-dependent (mode is " + o.mode + ")");
+  }
+  for (const auto& [flag, frame] : {std::pair<const char*, int>{"--vtp-frame", o.vtp_frame},
+                                   {"--picture-frame", o.picture_frame}}) {
+    if (frame < 0) continue;
+    if (frame >= o.frames) {
+      return Status::Error(std::string("vpsim run: ") + flag + " " + std::to_string(frame) +
+                           ": the run has frames 0.." + std::to_string(o.frames - 1));
+    }
+    if (o.timing_only) {
+      return Status::Error(std::string("vpsim run: ") + flag +
+                           " needs the output vertices (not --timing-only)");
+    }
+    if (!o.scene.empty()) {
+      return Status::Error(std::string("vpsim run: ") + flag +
+                           " draws one mesh; not with a scene file (" + o.scene + ")");
+    }
+  }
+  if (o.charts && !o.scene.empty()) {
+    return Status::Error("vpsim run: --charts: not with a scene file (" + o.scene +
+                         "); vpsim plot frames DIR/frames.csv draws its charts");
   }
   *options = o;
   return Status::Ok();
@@ -317,6 +431,11 @@ Status Run(const RunOptions& options, RunResult* result) {
   result->vertices = mesh.vertex_count();
   result->triangles = mesh.triangle_count();
   result->frames.clear();
+  result->vertex_frame = -1;
+  result->vertex_data = viz::FrameVertexData();
+  result->viz_files.clear();
+  result->picture_message.clear();
+  result->vtp_write_seconds = 0;
 
   // Static geometry in buffer objects: the driver normalises it once.
   VPuint buffers[2];
@@ -499,6 +618,9 @@ Status Run(const RunOptions& options, RunResult* result) {
     reference.MatrixMode(analysis::MatrixStack::kModelview);
     reference.LoadMatrix(view);
 
+    const int vertex_frame =
+        options.picture_frame >= 0 ? options.picture_frame : options.vtp_frame;
+    SetVertexPlanRecording(frame == vertex_frame || frame == options.vtp_frame);
     const auto start = std::chrono::steady_clock::now();
     vpDrawElements(VP_TRIANGLES, VPsizei(mesh.indices.size()), VP_UNSIGNED_INT, nullptr);
     vpSwapBuffers();
@@ -588,6 +710,14 @@ Status Run(const RunOptions& options, RunResult* result) {
         if (worst > 1) ++fr.colour_violations;
       }
     }
+    }
+    if (frame == vertex_frame || frame == options.vtp_frame) {
+      if (Status vs = WriteVertexFrame(options, mesh, ref_out, chip_out, frame,
+                                       frame == vertex_frame, write, result);
+          !vs.ok()) {
+        vpDestroyContext(context);
+        return vs;
+      }
     }
     const VPframestats& s = fr.stats;
     if (!options.quiet) {
@@ -701,6 +831,15 @@ Status Run(const RunOptions& options, RunResult* result) {
     json.EndObject();
   }
   vpDestroyContext(context);
+  if (write && options.charts) {
+    if (Status cs = WriteRunCharts(*result, options.mode, options.out_dir, &result->viz_files);
+        !cs.ok()) {
+      std::string why;
+      if (viz::DisplayAvailable(&why)) return cs;
+      result->picture_message = "vpsim run: charts not written: " + viz::NoDisplayMessage(why);
+      std::fprintf(stderr, "%s\n", result->picture_message.c_str());
+    }
+  }
   if (options.lights > 0) {
     // Figure 8's figures over the run. The timing models have no lighting
     // stage on this branch yet, so the T&L estimate adds the lighting unit's

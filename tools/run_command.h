@@ -12,6 +12,7 @@
 
 #include "analysis/error_metrics.h"
 #include "core/status.h"
+#include "viz/frame_data.h"
 #include "vpsim/vp.h"
 
 namespace vpsim {
@@ -55,6 +56,15 @@ struct RunOptions {
   double specular = 0.5;                // material specular grey, 0..1
   int colour_bits = 8;                  // VP_COLOR_BITS, 1..16
   bool cull_even_if_costlier = false;  // VP_NODE_CULL_EVEN_IF_COSTLIER
+  // Issue 7's VTK output (viz/), into out_dir. vtp_frame >= 0: that frame's
+  // per-vertex data as DIR/frame_N.vtp (viz/frame_export.h); picture_frame
+  // >= 0: that frame's .vtp and DIR/frame_N_bits.png (viz/bits_picture.h).
+  // charts: DIR/bus_bytes.png, lane_occupancy.png, cycles.png at the end.
+  // Without a display the pictures are skipped with a message (the .vtp and
+  // the CSV/JSON are still written) and the run still succeeds.
+  int vtp_frame = -1;
+  int picture_frame = -1;
+  bool charts = false;
 };
 
 struct FrameResult {
@@ -83,6 +93,17 @@ struct RunResult {
   uint64_t vertices = 0;
   uint64_t triangles = 0;
   std::vector<FrameResult> frames;
+  // With vtp_frame or picture_frame (the picture's frame if both): that
+  // frame's per-client-vertex data and camera, also when out_dir is "";
+  // vertex_frame is -1 otherwise.
+  int vertex_frame = -1;
+  viz::FrameVertexData vertex_data;
+  viz::FrameCamera vertex_camera;
+  // Files the VTK output wrote (.vtp, PNGs), and, when pictures were asked
+  // for and there is no display, the message saying so (else empty).
+  std::vector<std::string> viz_files;
+  std::string picture_message;
+  double vtp_write_seconds = 0;
   uint64_t total_violations() const;
   double max_error_px() const;
 };

@@ -2,6 +2,7 @@
 
 #include <vtkActor.h>
 #include <vtkCamera.h>
+#include <vtkDoubleArray.h>
 #include <vtkLookupTable.h>
 #include <vtkMatrix4x4.h>
 #include <vtkNew.h>
@@ -17,6 +18,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "viz/display.h"
 #include "viz/mesh_polydata.h"
@@ -48,6 +50,21 @@ Status RenderBitsPicture(const MeshView& mesh, const FrameVertexData& data,
   if (lo < 1 || hi > 32 || lo > hi) {
     return Status::Error(what + "bits range [" + std::to_string(lo) + ", " + std::to_string(hi) +
                          "] (within [1, 32], min <= max)");
+  }
+  // glFrustum's form (column-major): only x, y scaled and shifted, -z into w.
+  const double* p = camera.projection;
+  const bool frustum = p[1] == 0 && p[2] == 0 && p[3] == 0 && p[4] == 0 && p[6] == 0 &&
+                       p[7] == 0 && p[11] == -1 && p[12] == 0 && p[13] == 0 && p[15] == 0 &&
+                       p[0] > 0 && p[5] > 0 && p[14] < 0 && p[10] < -1;
+  if (!frustum) {
+    return Status::Error(what + "the camera's projection is not a perspective frustum "
+                                "(glFrustum's form); other projections are not drawn");
+  }
+  // The image's aspect must be the frustum's, or the picture is stretched.
+  const double aspect = p[5] / p[0];
+  if (std::fabs(aspect * height / width - 1.0) > 1e-9) {
+    return Status::Error(what + "size " + std::to_string(width) + "x" + std::to_string(height) +
+                         " does not have the frustum's aspect " + std::to_string(aspect));
   }
   std::string why;
   if (!DisplayAvailable(&why)) return Status::Error(what + NoDisplayMessage(why));
@@ -98,28 +115,41 @@ Status RenderBitsPicture(const MeshView& mesh, const FrameVertexData& data,
   renderer->AddActor(actor);
   renderer->SetBackground(1.0, 1.0, 1.0);
   vtkCamera* cam = renderer->GetActiveCamera();
+  // Eye space: the modelview (the actor's matrix) already took the mesh there.
   cam->SetPosition(0, 0, 0);
   cam->SetFocalPoint(0, 0, -1);
   cam->SetViewUp(0, 1, 0);
-  cam->SetExplicitProjectionTransformMatrix(projection);
-  cam->UseExplicitProjectionTransformMatrixOn();
+  // The frustum as VTK's camera takes it: vertical view angle, window centre
+  // (an off-centre frustum) and clipping range; VTK takes the aspect from
+  // the image. (An explicit projection matrix, vtkCamera's
+  // UseExplicitProjectionTransformMatrix, drew the mesh at twice the size
+  // in VTK 9.1 here.)
+  cam->SetViewAngle(2.0 * std::atan(1.0 / p[5]) * 180.0 / std::numbers::pi);
+  cam->SetWindowCenter(p[8], p[9]);
+  cam->SetClippingRange(p[14] / (p[10] - 1.0), p[14] / (p[10] + 1.0));
 
   vtkNew<vtkScalarBarActor> bar;
   bar->SetLookupTable(table);
-  bar->SetTitle("bits per coordinate");
-  bar->SetNumberOfLabels(std::min(entries, 12));
+  bar->SetTitle("bits per\ncoordinate");
+  // Labels at the whole bit counts, the middles of their colours (evenly
+  // spaced labels would sit at the half-bit ends of the range); at most 12.
+  vtkNew<vtkDoubleArray> labels;
+  const int step = (entries + 11) / 12;
+  for (int b = lo; b <= hi; b += step) labels->InsertNextValue(b);
+  bar->SetCustomLabels(labels);
+  bar->SetUseCustomLabels(true);
   bar->SetLabelFormat("%.0f");
   bar->SetMaximumNumberOfColors(entries);
-  bar->SetPosition(0.86, 0.1);
-  bar->SetWidth(0.12);
-  bar->SetHeight(0.8);
+  bar->SetPosition(0.80, 0.06);
+  bar->SetWidth(0.18);
+  bar->SetHeight(0.80);
   bar->UnconstrainedFontSizeOn();
   const int font = std::max(10, height / 48);
-  for (vtkTextProperty* p : {bar->GetTitleTextProperty(), bar->GetLabelTextProperty()}) {
-    p->SetColor(0, 0, 0);
-    p->SetFontSize(font);
-    p->ShadowOff();
-    p->ItalicOff();
+  for (vtkTextProperty* text : {bar->GetTitleTextProperty(), bar->GetLabelTextProperty()}) {
+    text->SetColor(0, 0, 0);
+    text->SetFontSize(font);
+    text->ShadowOff();
+    text->ItalicOff();
   }
   renderer->AddViewProp(bar);
   vtkNew<vtkTextActor> title;

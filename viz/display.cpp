@@ -24,7 +24,12 @@ bool DisplayAvailable(std::string* why) {
       reason = std::string("cannot open X display '") + display + "'";
       return;
     }
-    XCloseDisplay(x);
+    // Kept open for the life of the process, on purpose: an X server such
+    // as Xvfb resets when its last client disconnects, and a VTK window that
+    // connects during the reset aborts ("bad X server connection"). Each
+    // VTK window opens and closes its own connection, so without this one
+    // the picture and the charts after it would race the reset.
+    static_cast<void>(x);
     // Only now is it safe to let VTK make a window; SupportsOpenGL opens a
     // context of its own and reports whether GLX gives it a usable one.
     vtkNew<vtkRenderWindow> window;

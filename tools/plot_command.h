@@ -1,0 +1,45 @@
+// `vpsim plot`: VTK charts to PNG (issue 7, viz/charts.h).
+//   vpsim plot frames FRAMES.csv [--out DIR] [--title T]
+//   vpsim plot error-time DATA.csv --out FILE.png [--title T] [--y-title T]
+//   vpsim plot fidelity [--mesh M] [--mode M] [--frames N]
+//                       [--tolerances A,B,...] [--out DIR]
+#ifndef VPSIM_TOOLS_PLOT_COMMAND_H_
+#define VPSIM_TOOLS_PLOT_COMMAND_H_
+
+#include <string>
+#include <vector>
+
+#include "core/status.h"
+#include "viz/charts.h"
+
+namespace vpsim {
+
+struct PlotOptions {
+  std::string what;     // frames | error-time | fidelity
+  std::string input;    // the CSV of frames and error-time
+  std::string out;      // frames, fidelity: a folder; error-time: the PNG
+  std::string title;
+  std::string y_title = "error";
+  // fidelity:
+  std::string mesh;     // empty: the bundled bunny
+  std::string mode = "view-dependent";
+  int frames = 6;
+  std::vector<double> tolerances = {0.25, 1, 4};
+};
+
+struct PlotResult {
+  std::vector<std::string> written;  // CSVs and PNGs
+  // Without a display: what was not drawn and why (the CSV of `fidelity`
+  // is still written); empty otherwise.
+  std::string picture_message;
+  std::vector<viz::ErrorTimePoint> points;  // fidelity: the measured points
+};
+
+Status ParsePlotOptions(int argc, const char* const* argv, PlotOptions* options,
+                        bool* help);
+std::string PlotUsage();
+Status Plot(const PlotOptions& options, PlotResult* result);
+
+}  // namespace vpsim
+
+#endif  // VPSIM_TOOLS_PLOT_COMMAND_H_
