@@ -40,6 +40,25 @@ target_compile_options(api_c_client PRIVATE -Wshadow -Wconversion)
 add_test(NAME api_c_client COMMAND api_c_client)
 vpsim_test_suite(workloads vpsim_workloads)
 vpsim_test_suite(analysis vpsim_analysis)
+# viz (issue 7): .vtp, pictures and charts; the suites run `vpsim run`, read
+# the files back with VTK and decode the PNGs. Picture and chart tests need
+# an X display: the discovered tests skip without one (saying why), and
+# viz_pictures runs them under `xvfb-run -a` when xvfb-run is found;
+# viz_no_display runs the no-display path with DISPLAY unset.
+vpsim_test_suite(viz vpsim_viz)
+if(TARGET viz_tests)
+  target_link_libraries(viz_tests PRIVATE vpsim_tool_lib VTK::CommonCore
+    VTK::CommonDataModel VTK::IOXML VTK::IOImage)
+  find_program(XVFB_RUN xvfb-run)
+  if(XVFB_RUN)
+    add_test(NAME viz_pictures COMMAND ${XVFB_RUN} -a $<TARGET_FILE:viz_tests>
+      --gtest_filter=Picture*:Chart*)
+  else()
+    message(STATUS "xvfb-run not found: viz picture tests run only with a display")
+  endif()
+  add_test(NAME viz_no_display COMMAND ${CMAKE_COMMAND} -E env --unset=DISPLAY
+    $<TARGET_FILE:viz_tests> --gtest_filter=NoDisplay*)
+endif()
 # End-to-end suites need several modules.
 file(GLOB e2e_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/e2e/*_test.cpp)
 if(e2e_sources)

@@ -29,7 +29,8 @@ bool DisplayAvailable(std::string* why) {
     // connects during the reset aborts ("bad X server connection"). Each
     // VTK window opens and closes its own connection, so without this one
     // the picture and the charts after it would race the reset.
-    static_cast<void>(x);
+    static Display* const held = x;
+    static_cast<void>(held);
     // Only now is it safe to let VTK make a window; SupportsOpenGL opens a
     // context of its own and reports whether GLX gives it a usable one.
     vtkNew<vtkRenderWindow> window;
