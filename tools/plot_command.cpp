@@ -2,6 +2,7 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -32,9 +33,9 @@ VTK charts to PNG, drawn off screen (viz/README.md).
                the error and its unit (default "error")
   fidelity     runs the fidelity levels approximate and cycle at each
                tolerance (default 0.25,1,4 px) on the mesh (default the
-               bundled bunny, --mode view-dependent, 6 frames, 1024x1024) and
+               bundled bunny, --mode view-dependent, 12 frames, 1024x1024) and
                writes DIR/error_time.csv (label = fidelity level, seconds =
-               mean simulator seconds per frame, error = the run's largest
+               median simulator seconds per frame, error = the run's largest
                screen error in pixels, tolerance_px, cycle_error_pct = mean
                |approximate - cycle| / cycle frame cycles in percent, measured
                in the cycle run) and DIR/error_time.png (default DIR
@@ -200,9 +201,12 @@ Status Plot(const PlotOptions& options, PlotResult* result) {
         return Status::Error("vpsim plot fidelity: " + std::string(level) + " at " +
                              std::to_string(tolerance) + " px: " + s.message());
       }
-      double seconds = 0, diff = 0;
+      // The median frame: frame 0 also builds the octree and uploads the
+      // indices, and the host is shared; the median is what a frame costs.
+      std::vector<double> seconds;
+      double diff = 0;
       for (const FrameResult& f : r.frames) {
-        seconds += f.simulator_seconds;
+        seconds.push_back(f.simulator_seconds);
         if (f.stats.frame_cycles > 0 && f.approximate_frame_cycles > 0) {
           diff += std::fabs(double(f.approximate_frame_cycles) - double(f.stats.frame_cycles)) /
                   double(f.stats.frame_cycles);
@@ -210,7 +214,11 @@ Status Plot(const PlotOptions& options, PlotResult* result) {
       }
       const double frames = double(r.frames.size());
       if (std::string(level) == "cycle") cycle_error_pct = 100.0 * diff / frames;
-      level_rows.push_back({level, seconds / frames, r.max_error_px(), tolerance, 0});
+      std::sort(seconds.begin(), seconds.end());
+      const size_t m = seconds.size() / 2;
+      const double median =
+          seconds.size() % 2 == 1 ? seconds[m] : 0.5 * (seconds[m - 1] + seconds[m]);
+      level_rows.push_back({level, median, r.max_error_px(), tolerance, 0});
     }
     for (Row& row : level_rows) {
       row.cycle_error_pct = row.label == "approximate" ? cycle_error_pct : 0.0;

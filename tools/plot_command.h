@@ -23,7 +23,7 @@ struct PlotOptions {
   // fidelity:
   std::string mesh;     // empty: the bundled bunny
   std::string mode = "view-dependent";
-  int frames = 6;
+  int frames = 12;
   std::vector<double> tolerances = {0.25, 1, 4};
 };
 

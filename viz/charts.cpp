@@ -15,12 +15,14 @@
 #include <vtkTable.h>
 #include <vtkTextProperty.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <tuple>
 
 #include "viz/display.h"
 #include "viz/png_output.h"
@@ -104,6 +106,22 @@ Status WriteChart(const std::vector<ChartSeries>& series, const ChartOptions& op
   y->SetTitle(options.y_title);
   x->SetLogScale(options.log_x);
   y->SetLogScale(options.log_y);
+  // A log axis spans whole decades around the data (labelled 10^k, and no
+  // marker cut in half at an edge); a linear one is left to VTK.
+  for (const auto& [axis, log, of_x] : {std::tuple{x, options.log_x, true},
+                                        std::tuple{y, options.log_y, false}}) {
+    if (!log) continue;
+    double lo = HUGE_VAL, hi = -HUGE_VAL;
+    for (const ChartSeries& s : series) {
+      for (double v : of_x ? s.x : s.y) {
+        lo = std::min(lo, v);
+        hi = std::max(hi, v);
+      }
+    }
+    axis->SetBehavior(vtkAxis::FIXED);
+    axis->SetUnscaledMinimum(std::pow(10.0, std::floor(std::log10(lo) - 0.05)));
+    axis->SetUnscaledMaximum(std::pow(10.0, std::ceil(std::log10(hi) + 0.05)));
+  }
 
   // One table per series: their x values differ.
   std::vector<vtkSmartPointer<vtkTable>> tables;
