@@ -39,7 +39,8 @@ vpsim::RunOptions FrameOptions() {
 const Frame& BenchFrame() {
   static Frame frame = [] {
     Frame f;
-    vpsim::Status s = vpsim::LoadMesh(vpsim::bench::DefaultBenchMesh(), &f.mesh);
+    vpsim::Status s =
+        vpsim::LoadMesh(vpsim::bench::DefaultBenchMesh(), &f.mesh);
     if (s.ok()) s = vpsim::Run(FrameOptions(), &f.run);
     if (!s.ok()) {
       std::fprintf(stderr, "%s\n", s.message().c_str());
@@ -52,7 +53,8 @@ const Frame& BenchFrame() {
 
 std::string OutPath(const char* name) {
   const char* dir = std::getenv("TMPDIR");
-  return std::string(dir != nullptr ? dir : "/tmp") + "/vpsim_viz_bench_" + name;
+  return std::string(dir != nullptr ? dir : "/tmp") + "/vpsim_viz_bench_" +
+         name;
 }
 
 template <typename T>
@@ -82,11 +84,13 @@ BENCHMARK(BM_RawArraysFwrite)->Unit(benchmark::kMillisecond);
 
 void BM_WriteFrameVtp(benchmark::State& state) {
   const Frame& f = BenchFrame();
-  const vpsim::viz::MeshView view{f.mesh.positions.data(), f.mesh.vertex_count(),
-                                  f.mesh.indices.data(), f.mesh.indices.size()};
+  const vpsim::viz::MeshView view{f.mesh.positions.data(),
+                                  f.mesh.vertex_count(), f.mesh.indices.data(),
+                                  f.mesh.indices.size()};
   const std::string path = OutPath("frame.vtp");
   for (auto _ : state) {
-    const vpsim::Status s = vpsim::viz::WriteFrameVtp(view, f.run.vertex_data, path);
+    const vpsim::Status s =
+        vpsim::viz::WriteFrameVtp(view, f.run.vertex_data, path);
     if (!s.ok()) state.SkipWithError(s.message().c_str());
   }
 }
@@ -109,9 +113,10 @@ class RatioReporter : public benchmark::ConsoleReporter {
   void ReportRuns(const std::vector<Run>& runs) override {
     ConsoleReporter::ReportRuns(runs);
     for (const Run& run : runs) {
-      if (run.run_type == Run::RT_Aggregate && run.aggregate_name != "median") continue;
+      if (run.run_type == Run::RT_Aggregate && run.aggregate_name != "median")
+        continue;
       medians_[run.run_name.function_name] = {run.GetAdjustedRealTime(),
-                                               run.GetAdjustedCPUTime()};
+                                              run.GetAdjustedCPUTime()};
     }
   }
   void Finalize() override {
@@ -119,10 +124,13 @@ class RatioReporter : public benchmark::ConsoleReporter {
     const auto base = medians_.find("BM_RawArraysFwrite");
     if (base == medians_.end()) return;
     // CPU time too: on a shared host the real time is mostly waiting.
-    std::printf("\nmedians and ratios to one fwrite per array:   real            cpu\n");
+    std::printf(
+        "\nmedians and ratios to one fwrite per array:   real            "
+        "cpu\n");
     for (const auto& [name, t] : medians_) {
-      std::printf("  %-24s %9.3f ms %7.2fx  %9.3f ms %7.2fx\n", name.c_str(), t.first,
-                  t.first / base->second.first, t.second, t.second / base->second.second);
+      std::printf("  %-24s %9.3f ms %7.2fx  %9.3f ms %7.2fx\n", name.c_str(),
+                  t.first, t.first / base->second.first, t.second,
+                  t.second / base->second.second);
     }
   }
 

@@ -38,9 +38,10 @@ void Driver::LastDrawVertexPlan(DrawVertexPlan* out) const {
   for (uint32_t v = 0; v < d.count; ++v) {
     if (sent[v]) continue;
     const uint8_t why = result.VertexReason(*mesh, tree.inverse[v]);
-    out->vertices[v].fate = why == kDroppedByFrustum   ? VertexFate::kCulledFrustum
-                            : why == kDroppedByBackFace ? VertexFate::kCulledBackFace
-                                                        : VertexFate::kUnreferenced;
+    out->vertices[v].fate =
+        why == kDroppedByFrustum    ? VertexFate::kCulledFrustum
+        : why == kDroppedByBackFace ? VertexFate::kCulledBackFace
+                                    : VertexFate::kUnreferenced;
   }
 }
 

@@ -16,9 +16,9 @@ namespace vpsim {
 // to know: a sent vertex may still come out clipped (VPoutputvertex).
 enum class VertexFate : uint8_t {
   kSent = 0,
-  kCulledFrustum = 1,      // every triangle using it dropped; the first one's
-  kCulledBackFace = 2,     // node was beyond a clip plane / facing away
-  kUnreferenced = 3,       // a culled draw: no triangle uses it, not sent
+  kCulledFrustum = 1,   // every triangle using it dropped; the first one's
+  kCulledBackFace = 2,  // node was beyond a clip plane / facing away
+  kUnreferenced = 3,    // a culled draw: no triangle uses it, not sent
 };
 
 struct VertexPlan {

@@ -58,13 +58,15 @@ Status ParseList(const std::string& value, std::vector<double>* out) {
     char* end = nullptr;
     errno = 0;
     const double v = std::strtod(item.c_str(), &end);
-    if (item.empty() || *end != '\0' || errno != 0 || !(v >= 1.0 / 65536 && v <= 1e6)) {
+    if (item.empty() || *end != '\0' || errno != 0 ||
+        !(v >= 1.0 / 65536 && v <= 1e6)) {
       return Status::Error("vpsim plot: --tolerances " + value + ": '" + item +
                            "' is not a tolerance in [2^-16, 1e6] px");
     }
     out->push_back(v);
   }
-  if (out->empty()) return Status::Error("vpsim plot: --tolerances: empty list");
+  if (out->empty())
+    return Status::Error("vpsim plot: --tolerances: empty list");
   return Status::Ok();
 }
 
@@ -80,7 +82,9 @@ Status ParsePlotOptions(int argc, const char* const* argv, PlotOptions* options,
   PlotOptions o;
   *help = false;
   int i = 1;
-  if (argc < 2) return Status::Error("vpsim plot: which plot? frames, error-time or fidelity");
+  if (argc < 2)
+    return Status::Error(
+        "vpsim plot: which plot? frames, error-time or fidelity");
   o.what = argv[i++];
   if (o.what == "--help" || o.what == "-h") {
     *help = true;
@@ -98,12 +102,14 @@ Status ParsePlotOptions(int argc, const char* const* argv, PlotOptions* options,
     }
     if (!flag.starts_with("-")) {
       if (o.what == "fidelity" || !o.input.empty()) {
-        return Status::Error("vpsim plot " + o.what + ": unexpected argument " + flag);
+        return Status::Error("vpsim plot " + o.what + ": unexpected argument " +
+                             flag);
       }
       o.input = flag;
       continue;
     }
-    if (i + 1 >= argc) return Status::Error("vpsim plot: " + flag + " needs a value");
+    if (i + 1 >= argc)
+      return Status::Error("vpsim plot: " + flag + " needs a value");
     const std::string value = argv[++i];
     const bool fidelity = o.what == "fidelity";
     if (flag == "--out") {
@@ -115,7 +121,8 @@ Status ParsePlotOptions(int argc, const char* const* argv, PlotOptions* options,
     } else if (flag == "--mesh" && fidelity) {
       o.mesh = value;
     } else if (flag == "--mode" && fidelity) {
-      if (value != "uniform" && value != "view-dependent" && value != "float32") {
+      if (value != "uniform" && value != "view-dependent" &&
+          value != "float32") {
         return Status::Error("vpsim plot: --mode " + value +
                              ": expected uniform, view-dependent or float32");
       }
@@ -124,7 +131,8 @@ Status ParsePlotOptions(int argc, const char* const* argv, PlotOptions* options,
       char* end = nullptr;
       const long v = std::strtol(value.c_str(), &end, 10);
       if (value.empty() || *end != '\0' || v < 1 || v > 100000) {
-        return Status::Error("vpsim plot: --frames " + value + ": expected 1..100000");
+        return Status::Error("vpsim plot: --frames " + value +
+                             ": expected 1..100000");
       }
       o.frames = int(v);
     } else if (flag == "--tolerances" && fidelity) {
@@ -135,7 +143,8 @@ Status ParsePlotOptions(int argc, const char* const* argv, PlotOptions* options,
     }
   }
   if (o.what != "fidelity" && o.input.empty()) {
-    return Status::Error("vpsim plot " + o.what + ": which CSV? (see vpsim plot --help)");
+    return Status::Error("vpsim plot " + o.what +
+                         ": which CSV? (see vpsim plot --help)");
   }
   if (o.what == "error-time" && o.out.empty()) {
     return Status::Error("vpsim plot error-time: --out FILE.png is required");
@@ -154,7 +163,8 @@ Status Plot(const PlotOptions& options, PlotResult* result) {
     if (Status s = viz::ReadFramesCsv(options.input, &frames); !s.ok()) {
       return Status::Error("vpsim plot frames: " + s.message());
     }
-    if (Status s = viz::WriteFrameCharts(frames, options.title, options.out, &result->written);
+    if (Status s = viz::WriteFrameCharts(frames, options.title, options.out,
+                                         &result->written);
         !s.ok()) {
       return Status::Error("vpsim plot frames: " + s.message());
     }
@@ -165,9 +175,11 @@ Status Plot(const PlotOptions& options, PlotResult* result) {
     if (Status s = viz::ReadErrorTimeCsv(options.input, &points); !s.ok()) {
       return Status::Error("vpsim plot error-time: " + s.message());
     }
-    const std::string title =
-        options.title.empty() ? "Error against simulator run time" : options.title;
-    if (Status s = viz::WriteErrorTimeChart(points, title, options.y_title, options.out);
+    const std::string title = options.title.empty()
+                                  ? "Error against simulator run time"
+                                  : options.title;
+    if (Status s = viz::WriteErrorTimeChart(points, title, options.y_title,
+                                            options.out);
         !s.ok()) {
       return Status::Error("vpsim plot error-time: " + s.message());
     }
@@ -176,8 +188,8 @@ Status Plot(const PlotOptions& options, PlotResult* result) {
   }
   // fidelity: the same runs at each level and tolerance.
   if (mkdir(options.out.c_str(), 0755) != 0 && errno != EEXIST) {
-    return Status::Error("vpsim plot fidelity: cannot create " + options.out + ": " +
-                         std::strerror(errno));
+    return Status::Error("vpsim plot fidelity: cannot create " + options.out +
+                         ": " + std::strerror(errno));
   }
   struct Row {
     std::string label;
@@ -198,8 +210,9 @@ Status Plot(const PlotOptions& options, PlotResult* result) {
       run.quiet = true;
       RunResult r;
       if (Status s = Run(run, &r); !s.ok()) {
-        return Status::Error("vpsim plot fidelity: " + std::string(level) + " at " +
-                             std::to_string(tolerance) + " px: " + s.message());
+        return Status::Error("vpsim plot fidelity: " + std::string(level) +
+                             " at " + std::to_string(tolerance) +
+                             " px: " + s.message());
       }
       // The median frame: frame 0 also builds the octree and uploads the
       // indices, and the host is shared; the median is what a frame costs.
@@ -208,16 +221,19 @@ Status Plot(const PlotOptions& options, PlotResult* result) {
       for (const FrameResult& f : r.frames) {
         seconds.push_back(f.simulator_seconds);
         if (f.stats.frame_cycles > 0 && f.approximate_frame_cycles > 0) {
-          diff += std::fabs(double(f.approximate_frame_cycles) - double(f.stats.frame_cycles)) /
+          diff += std::fabs(double(f.approximate_frame_cycles) -
+                            double(f.stats.frame_cycles)) /
                   double(f.stats.frame_cycles);
         }
       }
       const double frames = double(r.frames.size());
-      if (std::string(level) == "cycle") cycle_error_pct = 100.0 * diff / frames;
+      if (std::string(level) == "cycle")
+        cycle_error_pct = 100.0 * diff / frames;
       std::sort(seconds.begin(), seconds.end());
       const size_t m = seconds.size() / 2;
-      const double median =
-          seconds.size() % 2 == 1 ? seconds[m] : 0.5 * (seconds[m - 1] + seconds[m]);
+      const double median = seconds.size() % 2 == 1
+                                ? seconds[m]
+                                : 0.5 * (seconds[m - 1] + seconds[m]);
       level_rows.push_back({level, median, r.max_error_px(), tolerance, 0});
     }
     for (Row& row : level_rows) {
@@ -228,29 +244,35 @@ Status Plot(const PlotOptions& options, PlotResult* result) {
   const std::string csv_path = options.out + "/error_time.csv";
   {
     std::ofstream csv(csv_path);
-    if (!csv) return Status::Error("vpsim plot fidelity: cannot write " + csv_path);
+    if (!csv)
+      return Status::Error("vpsim plot fidelity: cannot write " + csv_path);
     csv.precision(9);
     csv << "label,seconds,error,tolerance_px,cycle_error_pct\n";
     for (const Row& row : rows) {
-      csv << row.label << ',' << row.seconds << ',' << row.error << ',' << row.tolerance << ','
-          << row.cycle_error_pct << '\n';
+      csv << row.label << ',' << row.seconds << ',' << row.error << ','
+          << row.tolerance << ',' << row.cycle_error_pct << '\n';
       result->points.push_back({row.label, row.seconds, row.error});
     }
-    if (!csv) return Status::Error("vpsim plot fidelity: writing " + csv_path + " failed");
+    if (!csv)
+      return Status::Error("vpsim plot fidelity: writing " + csv_path +
+                           " failed");
   }
   result->written.push_back(csv_path);
   std::string why;
   const std::string png = options.out + "/error_time.png";
   if (!viz::DisplayAvailable(&why)) {
-    result->picture_message = "vpsim plot fidelity: " + png + " not written: " +
-                              viz::NoDisplayMessage(why) + " (" + csv_path + " was written)";
+    result->picture_message = "vpsim plot fidelity: " + png +
+                              " not written: " + viz::NoDisplayMessage(why) +
+                              " (" + csv_path + " was written)";
     return Status::Ok();
   }
-  const std::string title = options.title.empty()
-                                ? "Screen error against simulator time per frame (" +
-                                      options.mode + ", tolerances as given)"
-                                : options.title;
-  if (Status s = viz::WriteErrorTimeChart(result->points, title, "max screen error (px)", png);
+  const std::string title =
+      options.title.empty()
+          ? "Screen error against simulator time per frame (" + options.mode +
+                ", tolerances as given)"
+          : options.title;
+  if (Status s = viz::WriteErrorTimeChart(result->points, title,
+                                          "max screen error (px)", png);
       !s.ok()) {
     return Status::Error("vpsim plot fidelity: " + s.message());
   }

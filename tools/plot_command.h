@@ -15,13 +15,13 @@
 namespace vpsim {
 
 struct PlotOptions {
-  std::string what;     // frames | error-time | fidelity
-  std::string input;    // the CSV of frames and error-time
-  std::string out;      // frames, fidelity: a folder; error-time: the PNG
+  std::string what;   // frames | error-time | fidelity
+  std::string input;  // the CSV of frames and error-time
+  std::string out;    // frames, fidelity: a folder; error-time: the PNG
   std::string title;
   std::string y_title = "error";
   // fidelity:
-  std::string mesh;     // empty: the bundled bunny
+  std::string mesh;  // empty: the bundled bunny
   std::string mode = "view-dependent";
   int frames = 12;
   std::vector<double> tolerances = {0.25, 1, 4};

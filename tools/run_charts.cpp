@@ -18,7 +18,8 @@ viz::FrameSeries FrameSeriesOf(const RunResult& result) {
 }
 
 Status WriteRunCharts(const RunResult& result, const std::string& subtitle,
-                      const std::string& dir, std::vector<std::string>* written) {
+                      const std::string& dir,
+                      std::vector<std::string>* written) {
   return viz::WriteFrameCharts(FrameSeriesOf(result), subtitle, dir, written);
 }
 

@@ -18,7 +18,8 @@ viz::FrameSeries FrameSeriesOf(const RunResult& result);
 // DIR/bus_bytes.png, lane_occupancy.png, cycles.png (viz::WriteFrameCharts);
 // needs a display (viz/display.h).
 Status WriteRunCharts(const RunResult& result, const std::string& subtitle,
-                      const std::string& dir, std::vector<std::string>* written);
+                      const std::string& dir,
+                      std::vector<std::string>* written);
 
 }  // namespace vpsim
 

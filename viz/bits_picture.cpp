@@ -27,14 +27,15 @@
 namespace vpsim::viz {
 
 Status RenderBitsPicture(const MeshView& mesh, const FrameVertexData& data,
-                         const FrameCamera& camera, const PictureOptions& options,
+                         const FrameCamera& camera,
+                         const PictureOptions& options,
                          const std::string& png_path) {
   const std::string what = "bits picture " + png_path + ": ";
   const int width = options.width > 0 ? options.width : camera.width;
   const int height = options.height > 0 ? options.height : camera.height;
   if (width <= 0 || height <= 0 || width > 16384 || height > 16384) {
-    return Status::Error(what + "size " + std::to_string(width) + "x" + std::to_string(height) +
-                         " (1..16384 each)");
+    return Status::Error(what + "size " + std::to_string(width) + "x" +
+                         std::to_string(height) + " (1..16384 each)");
   }
   int lo = options.bits_min, hi = options.bits_max;
   if (lo == 0 && hi == 0) {
@@ -48,29 +49,34 @@ Status RenderBitsPicture(const MeshView& mesh, const FrameVertexData& data,
     if (hi < lo) lo = hi = 32;  // nothing sent: an all-grey picture
   }
   if (lo < 1 || hi > 32 || lo > hi) {
-    return Status::Error(what + "bits range [" + std::to_string(lo) + ", " + std::to_string(hi) +
-                         "] (within [1, 32], min <= max)");
+    return Status::Error(what + "bits range [" + std::to_string(lo) + ", " +
+                         std::to_string(hi) + "] (within [1, 32], min <= max)");
   }
   // glFrustum's form (column-major): only x, y scaled and shifted, -z into w.
   const double* p = camera.projection;
-  const bool frustum = p[1] == 0 && p[2] == 0 && p[3] == 0 && p[4] == 0 && p[6] == 0 &&
-                       p[7] == 0 && p[11] == -1 && p[12] == 0 && p[13] == 0 && p[15] == 0 &&
-                       p[0] > 0 && p[5] > 0 && p[14] < 0 && p[10] < -1;
+  const bool frustum = p[1] == 0 && p[2] == 0 && p[3] == 0 && p[4] == 0 &&
+                       p[6] == 0 && p[7] == 0 && p[11] == -1 && p[12] == 0 &&
+                       p[13] == 0 && p[15] == 0 && p[0] > 0 && p[5] > 0 &&
+                       p[14] < 0 && p[10] < -1;
   if (!frustum) {
-    return Status::Error(what + "the camera's projection is not a perspective frustum "
-                                "(glFrustum's form); other projections are not drawn");
+    return Status::Error(what +
+                         "the camera's projection is not a perspective frustum "
+                         "(glFrustum's form); other projections are not drawn");
   }
   // The image's aspect must be the frustum's, or the picture is stretched.
   const double aspect = p[5] / p[0];
   if (std::fabs(aspect * height / width - 1.0) > 1e-9) {
-    return Status::Error(what + "size " + std::to_string(width) + "x" + std::to_string(height) +
-                         " does not have the frustum's aspect " + std::to_string(aspect));
+    return Status::Error(
+        what + "size " + std::to_string(width) + "x" + std::to_string(height) +
+        " does not have the frustum's aspect " + std::to_string(aspect));
   }
   std::string why;
-  if (!DisplayAvailable(&why)) return Status::Error(what + NoDisplayMessage(why));
+  if (!DisplayAvailable(&why))
+    return Status::Error(what + NoDisplayMessage(why));
 
   vtkNew<vtkPolyData> poly;
-  if (Status s = BuildPolyData(mesh, data, poly); !s.ok()) return Status::Error(what + s.message());
+  if (Status s = BuildPolyData(mesh, data, poly); !s.ok())
+    return Status::Error(what + s.message());
 
   // One table entry per whole bit count; the range is widened by half a bit
   // each side so that count b maps to the middle of its entry.
@@ -81,7 +87,8 @@ Status RenderBitsPicture(const MeshView& mesh, const FrameVertexData& data,
   for (int i = 0; i < entries; ++i) {
     const double t = entries == 1 ? 1.0 : double(i) / (entries - 1);
     double rgb[3];
-    vtkMath::HSVToRGB(0.6667 * (1.0 - t), 0.85, 0.95, &rgb[0], &rgb[1], &rgb[2]);
+    vtkMath::HSVToRGB(0.6667 * (1.0 - t), 0.85, 0.95, &rgb[0], &rgb[1],
+                      &rgb[2]);
     table->SetTableValue(i, rgb[0], rgb[1], rgb[2], 1.0);
   }
   table->SetNanColor(0.55, 0.55, 0.55, 1.0);
@@ -145,7 +152,8 @@ Status RenderBitsPicture(const MeshView& mesh, const FrameVertexData& data,
   bar->SetHeight(0.80);
   bar->UnconstrainedFontSizeOn();
   const int font = std::max(10, height / 48);
-  for (vtkTextProperty* text : {bar->GetTitleTextProperty(), bar->GetLabelTextProperty()}) {
+  for (vtkTextProperty* text :
+       {bar->GetTitleTextProperty(), bar->GetLabelTextProperty()}) {
     text->SetColor(0, 0, 0);
     text->SetFontSize(font);
     text->ShadowOff();

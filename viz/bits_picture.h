@@ -35,7 +35,8 @@ struct PictureOptions {
 // an error with NoDisplayMessage and writes nothing. Bad sizes, ranges or
 // mesh data are errors naming them.
 Status RenderBitsPicture(const MeshView& mesh, const FrameVertexData& data,
-                         const FrameCamera& camera, const PictureOptions& options,
+                         const FrameCamera& camera,
+                         const PictureOptions& options,
                          const std::string& png_path);
 
 }  // namespace vpsim::viz

@@ -31,10 +31,10 @@ namespace vpsim::viz {
 namespace {
 
 // A fixed palette (Tableau 10), so a chart's colours are the same every run.
-const unsigned char kPalette[][3] = {{31, 119, 180}, {255, 127, 14}, {44, 160, 44},
-                                     {214, 39, 40},  {148, 103, 189}, {140, 86, 75},
-                                     {227, 119, 194}, {127, 127, 127}, {188, 189, 34},
-                                     {23, 190, 207}};
+const unsigned char kPalette[][3] = {
+    {31, 119, 180},  {255, 127, 14}, {44, 160, 44},   {214, 39, 40},
+    {148, 103, 189}, {140, 86, 75},  {227, 119, 194}, {127, 127, 127},
+    {188, 189, 34},  {23, 190, 207}};
 
 std::vector<std::string> SplitCsv(const std::string& line) {
   std::vector<std::string> fields;
@@ -62,8 +62,8 @@ std::string StripCr(std::string line) {
 
 }  // namespace
 
-Status WriteChart(const std::vector<ChartSeries>& series, const ChartOptions& options,
-                  const std::string& png_path) {
+Status WriteChart(const std::vector<ChartSeries>& series,
+                  const ChartOptions& options, const std::string& png_path) {
   const std::string what = "chart " + png_path + ": ";
   if (series.empty()) return Status::Error(what + "no series");
   if (options.width <= 0 || options.height <= 0 || options.width > 16384 ||
@@ -73,20 +73,24 @@ Status WriteChart(const std::vector<ChartSeries>& series, const ChartOptions& op
   }
   for (const ChartSeries& s : series) {
     if (s.x.size() != s.y.size() || s.x.empty()) {
-      return Status::Error(what + "series '" + s.name + "' has " + std::to_string(s.x.size()) +
-                           " x and " + std::to_string(s.y.size()) + " y values");
+      return Status::Error(what + "series '" + s.name + "' has " +
+                           std::to_string(s.x.size()) + " x and " +
+                           std::to_string(s.y.size()) + " y values");
     }
     for (size_t i = 0; i < s.x.size(); ++i) {
       if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i]) ||
-          (options.log_x && !(s.x[i] > 0)) || (options.log_y && !(s.y[i] > 0))) {
-        return Status::Error(what + "series '" + s.name + "' point " + std::to_string(i) +
-                             " (" + std::to_string(s.x[i]) + ", " + std::to_string(s.y[i]) +
+          (options.log_x && !(s.x[i] > 0)) ||
+          (options.log_y && !(s.y[i] > 0))) {
+        return Status::Error(what + "series '" + s.name + "' point " +
+                             std::to_string(i) + " (" + std::to_string(s.x[i]) +
+                             ", " + std::to_string(s.y[i]) +
                              ") is not finite, or not > 0 on a log axis");
       }
     }
   }
   std::string why;
-  if (!DisplayAvailable(&why)) return Status::Error(what + NoDisplayMessage(why));
+  if (!DisplayAvailable(&why))
+    return Status::Error(what + NoDisplayMessage(why));
 
   vtkNew<vtkContextView> view;
   view->GetRenderer()->SetBackground(1.0, 1.0, 1.0);
@@ -138,9 +142,11 @@ Status WriteChart(const std::vector<ChartSeries>& series, const ChartOptions& op
     table->AddColumn(xs);
     table->AddColumn(ys);
     tables.push_back(table);
-    vtkPlot* plot = chart->AddPlot(options.points ? vtkChart::POINTS : vtkChart::LINE);
+    vtkPlot* plot =
+        chart->AddPlot(options.points ? vtkChart::POINTS : vtkChart::LINE);
     plot->SetInputData(table, 0, 1);
-    const unsigned char* c = kPalette[k % (sizeof kPalette / sizeof kPalette[0])];
+    const unsigned char* c =
+        kPalette[k % (sizeof kPalette / sizeof kPalette[0])];
     plot->SetColor(c[0], c[1], c[2], 255);
     plot->SetWidth(options.points ? 1.0f : 2.0f);
     plot->SetLabel(s.name);
@@ -159,13 +165,15 @@ Status ReadFramesCsv(const std::string& path, FrameSeries* out) {
   std::ifstream in(path);
   if (!in) return Status::Error(path + ": cannot open");
   std::string line;
-  if (!std::getline(in, line)) return Status::Error(path + ": empty (no header line)");
+  if (!std::getline(in, line))
+    return Status::Error(path + ": empty (no header line)");
   const std::vector<std::string> header = SplitCsv(StripCr(line));
-  const char* names[] = {"frame",        "bus_bytes",           "float32_bus_bytes",
-                         "lane_occupancy", "frame_cycles", "float32_frame_cycles"};
-  std::vector<double>* columns[] = {&out->frame,          &out->bus_bytes,
-                                    &out->float32_bus_bytes, &out->lane_occupancy,
-                                    &out->frame_cycles,   &out->float32_frame_cycles};
+  const char* names[] = {
+      "frame",          "bus_bytes",    "float32_bus_bytes",
+      "lane_occupancy", "frame_cycles", "float32_frame_cycles"};
+  std::vector<double>* columns[] = {
+      &out->frame,          &out->bus_bytes,    &out->float32_bus_bytes,
+      &out->lane_occupancy, &out->frame_cycles, &out->float32_frame_cycles};
   size_t at[6];
   for (int k = 0; k < 6; ++k) {
     at[k] = header.size();
@@ -173,7 +181,8 @@ Status ReadFramesCsv(const std::string& path, FrameSeries* out) {
       if (header[i] == names[k]) at[k] = i;
     }
     if (at[k] == header.size()) {
-      return Status::Error(path + ":1: no column '" + names[k] + "' (vpsim run's frames.csv)");
+      return Status::Error(path + ":1: no column '" + names[k] +
+                           "' (vpsim run's frames.csv)");
     }
     columns[k]->clear();
   }
@@ -186,10 +195,11 @@ Status ReadFramesCsv(const std::string& path, FrameSeries* out) {
     for (int k = 0; k < 6; ++k) {
       double v = 0;
       if (at[k] >= fields.size() || !ParseNumber(fields[at[k]], &v)) {
-        return Status::Error(path + ":" + std::to_string(line_number) + ": column '" +
-                             names[k] + "': " +
-                             (at[k] >= fields.size() ? std::string("missing")
-                                                     : "'" + fields[at[k]] + "' is not a number"));
+        return Status::Error(path + ":" + std::to_string(line_number) +
+                             ": column '" + names[k] + "': " +
+                             (at[k] >= fields.size()
+                                  ? std::string("missing")
+                                  : "'" + fields[at[k]] + "' is not a number"));
       }
       columns[k]->push_back(v);
     }
@@ -199,7 +209,8 @@ Status ReadFramesCsv(const std::string& path, FrameSeries* out) {
 }
 
 Status WriteFrameCharts(const FrameSeries& f, const std::string& subtitle,
-                        const std::string& dir, std::vector<std::string>* written) {
+                        const std::string& dir,
+                        std::vector<std::string>* written) {
   const std::string suffix = subtitle.empty() ? "" : " (" + subtitle + ")";
   struct Chart {
     std::string file;
@@ -209,14 +220,16 @@ Status WriteFrameCharts(const FrameSeries& f, const std::string& subtitle,
   const Chart charts[] = {
       {"bus_bytes.png",
        {"Bus bytes per frame" + suffix, "frame", "bus bytes"},
-       {{"float32", f.frame, f.float32_bus_bytes}, {"fixed point", f.frame, f.bus_bytes}}},
+       {{"float32", f.frame, f.float32_bus_bytes},
+        {"fixed point", f.frame, f.bus_bytes}}},
       {"lane_occupancy.png",
        {"Transform SIMD lane occupancy per frame" + suffix, "frame",
         "active lanes / lanes issued"},
        {{"fixed point", f.frame, f.lane_occupancy}}},
       {"cycles.png",
        {"Modelled T&L cycles per frame" + suffix, "frame", "cycles"},
-       {{"float32", f.frame, f.float32_frame_cycles}, {"fixed point", f.frame, f.frame_cycles}}},
+       {{"float32", f.frame, f.float32_frame_cycles},
+        {"fixed point", f.frame, f.frame_cycles}}},
   };
   for (const Chart& c : charts) {
     const std::string path = dir + "/" + c.file;
@@ -226,15 +239,18 @@ Status WriteFrameCharts(const FrameSeries& f, const std::string& subtitle,
   return Status::Ok();
 }
 
-Status ReadErrorTimeCsv(const std::string& path, std::vector<ErrorTimePoint>* out) {
+Status ReadErrorTimeCsv(const std::string& path,
+                        std::vector<ErrorTimePoint>* out) {
   std::ifstream in(path);
   if (!in) return Status::Error(path + ": cannot open");
   std::string line;
-  if (!std::getline(in, line)) return Status::Error(path + ": empty (no header line)");
+  if (!std::getline(in, line))
+    return Status::Error(path + ": empty (no header line)");
   const std::vector<std::string> header = SplitCsv(StripCr(line));
   if (header.size() < 3 || header[0] != "label" || header[1] != "seconds" ||
       header[2] != "error") {
-    return Status::Error(path + ":1: the header must start label,seconds,error");
+    return Status::Error(path +
+                         ":1: the header must start label,seconds,error");
   }
   out->clear();
   int line_number = 1;
@@ -249,10 +265,12 @@ Status ReadErrorTimeCsv(const std::string& path, std::vector<ErrorTimePoint>* ou
     p.label = fields[0];
     if (p.label.empty()) return Status::Error(where + "empty label");
     if (!ParseNumber(fields[1], &p.seconds) || !(p.seconds > 0)) {
-      return Status::Error(where + "seconds '" + fields[1] + "' is not a number > 0");
+      return Status::Error(where + "seconds '" + fields[1] +
+                           "' is not a number > 0");
     }
     if (!ParseNumber(fields[2], &p.error) || !(p.error > 0)) {
-      return Status::Error(where + "error '" + fields[2] + "' is not a number > 0 (log axis)");
+      return Status::Error(where + "error '" + fields[2] +
+                           "' is not a number > 0 (log axis)");
     }
     out->push_back(p);
   }
@@ -260,8 +278,9 @@ Status ReadErrorTimeCsv(const std::string& path, std::vector<ErrorTimePoint>* ou
   return Status::Ok();
 }
 
-Status WriteErrorTimeChart(const std::vector<ErrorTimePoint>& points, const std::string& title,
-                           const std::string& y_title, const std::string& png_path) {
+Status WriteErrorTimeChart(const std::vector<ErrorTimePoint>& points,
+                           const std::string& title, const std::string& y_title,
+                           const std::string& png_path) {
   std::vector<ChartSeries> series;
   std::map<std::string, size_t> index;  // label -> series, in first-seen order
   for (const ErrorTimePoint& p : points) {

@@ -22,14 +22,14 @@ struct ChartSeries {
 struct ChartOptions {
   std::string title, x_title, y_title;
   int width = 900, height = 560;  // pixels
-  bool points = false;  // markers and no lines (scatter), else lines
+  bool points = false;            // markers and no lines (scatter), else lines
   bool log_x = false, log_y = false;  // then every value must be > 0
 };
 
 // One chart of the series (at least one, each with a point), colours in
 // series order from a fixed palette.
-Status WriteChart(const std::vector<ChartSeries>& series, const ChartOptions& options,
-                  const std::string& png_path);
+Status WriteChart(const std::vector<ChartSeries>& series,
+                  const ChartOptions& options, const std::string& png_path);
 
 // vpsim run's frames.csv (tools/run_command.cpp), the columns charts use.
 struct FrameSeries {
@@ -44,7 +44,8 @@ Status ReadFramesCsv(const std::string& path, FrameSeries* out);
 // DIR/cycles.png (float32 and fixed point) per frame; `subtitle` (e.g. the
 // mesh and mode) goes in each title. *written gets the paths.
 Status WriteFrameCharts(const FrameSeries& frames, const std::string& subtitle,
-                        const std::string& dir, std::vector<std::string>* written);
+                        const std::string& dir,
+                        std::vector<std::string>* written);
 
 // (simulator run time, error) pairs, one series per label: e.g. label the
 // fidelity level, one point per tolerance. From a CSV whose header starts
@@ -54,7 +55,8 @@ struct ErrorTimePoint {
   double seconds = 0;  // > 0
   double error = 0;    // > 0 (log axis)
 };
-Status ReadErrorTimeCsv(const std::string& path, std::vector<ErrorTimePoint>* out);
+Status ReadErrorTimeCsv(const std::string& path,
+                        std::vector<ErrorTimePoint>* out);
 // Log-log scatter, seconds across, error up; the axis titles name the units
 // (y_title, e.g. "max screen error (px)").
 Status WriteErrorTimeChart(const std::vector<ErrorTimePoint>& points,

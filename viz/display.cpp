@@ -36,7 +36,8 @@ bool DisplayAvailable(std::string* why) {
     vtkNew<vtkRenderWindow> window;
     window->SetOffScreenRendering(1);
     if (window->SupportsOpenGL() == 0) {
-      reason = std::string("X display '") + display + "' has no usable OpenGL for VTK";
+      reason = std::string("X display '") + display +
+               "' has no usable OpenGL for VTK";
       return;
     }
     available = true;

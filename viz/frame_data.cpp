@@ -11,7 +11,8 @@ Status BuildFrameVertexData(size_t vertex_count, const VPoutputvertex* output,
                             const analysis::WindowVertex* reference,
                             const DrawVertexPlan* plan, FrameVertexData* data) {
   const float nan = std::numeric_limits<float>::quiet_NaN();
-  if (plan != nullptr && size_t(plan->first) + plan->vertices.size() > vertex_count) {
+  if (plan != nullptr &&
+      size_t(plan->first) + plan->vertices.size() > vertex_count) {
     return Status::Error("frame data: the draw's plan covers vertices [" +
                          std::to_string(plan->first) + ", " +
                          std::to_string(plan->first + plan->vertices.size()) +
@@ -30,22 +31,24 @@ Status BuildFrameVertexData(size_t vertex_count, const VPoutputvertex* output,
       const size_t v = plan->first + i;
       d.planned_bits[v] = p.planned_bits == 0 ? 32.0f : float(p.planned_bits);
       d.octree_level[v] = p.octree_level;
-      d.cull_reason[v] = uint8_t(p.fate == VertexFate::kCulledFrustum   ? CullReason::kFrustum
-                                 : p.fate == VertexFate::kCulledBackFace ? CullReason::kBackFace
-                                 : p.fate == VertexFate::kUnreferenced   ? CullReason::kUnreferenced
-                                                                         : CullReason::kKept);
+      d.cull_reason[v] = uint8_t(
+          p.fate == VertexFate::kCulledFrustum    ? CullReason::kFrustum
+          : p.fate == VertexFate::kCulledBackFace ? CullReason::kBackFace
+          : p.fate == VertexFate::kUnreferenced   ? CullReason::kUnreferenced
+                                                  : CullReason::kKept);
     }
   }
   for (size_t i = 0; i < output_count; ++i) {
     const VPoutputvertex& o = output[i];
     if (o.draw != 0) {
-      return Status::Error("frame data: output vertex " + std::to_string(i) + " is of draw " +
-                           std::to_string(o.draw) + " (one draw of the mesh expected)");
+      return Status::Error("frame data: output vertex " + std::to_string(i) +
+                           " is of draw " + std::to_string(o.draw) +
+                           " (one draw of the mesh expected)");
     }
     if (o.vertex >= vertex_count) {
-      return Status::Error("frame data: output vertex " + std::to_string(i) + " names vertex " +
-                           std::to_string(o.vertex) + " of a mesh of " +
-                           std::to_string(vertex_count));
+      return Status::Error("frame data: output vertex " + std::to_string(i) +
+                           " names vertex " + std::to_string(o.vertex) +
+                           " of a mesh of " + std::to_string(vertex_count));
     }
     const size_t v = o.vertex;
     const float bits = o.bits == 0 ? 32.0f : float(o.bits);
@@ -56,7 +59,8 @@ Status BuildFrameVertexData(size_t vertex_count, const VPoutputvertex* output,
       continue;
     }
     d.cull_reason[v] = uint8_t(CullReason::kKept);
-    d.error_px[v] = float(std::hypot(o.x - reference[v].x, o.y - reference[v].y));
+    d.error_px[v] =
+        float(std::hypot(o.x - reference[v].x, o.y - reference[v].y));
   }
   *data = std::move(d);
   return Status::Ok();

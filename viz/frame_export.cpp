@@ -25,7 +25,8 @@ Status WriteFrameVtp(const MeshView& mesh, const FrameVertexData& data,
   if (std::FILE* f = std::fopen(path.c_str(), "wb")) {
     std::fclose(f);
   } else {
-    return Status::Error("vtp " + path + ": cannot write: " + std::strerror(errno));
+    return Status::Error("vtp " + path +
+                         ": cannot write: " + std::strerror(errno));
   }
   vtkNew<vtkXMLPolyDataWriter> writer;
   writer->SetFileName(path.c_str());
@@ -34,8 +35,9 @@ Status WriteFrameVtp(const MeshView& mesh, const FrameVertexData& data,
   writer->EncodeAppendedDataOff();  // raw binary, not base64
   writer->SetCompressorTypeToNone();
   if (writer->Write() != 1 || writer->GetErrorCode() != vtkErrorCode::NoError) {
-    return Status::Error("vtp " + path + ": cannot write: " +
-                         vtkErrorCode::GetStringFromErrorCode(writer->GetErrorCode()));
+    return Status::Error(
+        "vtp " + path + ": cannot write: " +
+        vtkErrorCode::GetStringFromErrorCode(writer->GetErrorCode()));
   }
   return Status::Ok();
 }

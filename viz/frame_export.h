@@ -1,9 +1,10 @@
 // A frame as a VTK XML PolyData file (.vtp, opens in ParaView): the client's
 // mesh, triangles as polys, in object coordinates, with one point-data array
 // per FrameVertexData field (issue 7):
-//   bits          float32  bits per coordinate sent (NaN: not sent; 32: float32)
-//   planned_bits  float32  the driver's planned bits, culled vertices too
-//   error_px      float32  screen error against the double reference, pixels
+//   bits          float32  bits per coordinate sent (NaN: not sent; 32:
+//   float32) planned_bits  float32  the driver's planned bits, culled vertices
+//   too error_px      float32  screen error against the double reference,
+//   pixels
 //                          (NaN: not sent or clipped)
 //   culled        uint8    1: not on screen (culled by the driver or clipped
 //                          by the chip), 0: drawn

@@ -15,12 +15,14 @@ namespace vpsim::viz {
 namespace {
 
 template <typename Array, typename T>
-void AddArray(vtkPolyData* poly, const char* name, const std::vector<T>& values) {
+void AddArray(vtkPolyData* poly, const char* name,
+              const std::vector<T>& values) {
   vtkNew<Array> a;
   a->SetName(name);
   a->SetNumberOfComponents(1);
   a->SetNumberOfTuples(vtkIdType(values.size()));
-  for (size_t i = 0; i < values.size(); ++i) a->SetValue(vtkIdType(i), values[i]);
+  for (size_t i = 0; i < values.size(); ++i)
+    a->SetValue(vtkIdType(i), values[i]);
   poly->GetPointData()->AddArray(a);
 }
 
@@ -29,13 +31,15 @@ void AddArray(vtkPolyData* poly, const char* name, const std::vector<T>& values)
 Status BuildPolyData(const MeshView& mesh, const FrameVertexData& data,
                      vtkPolyData* poly) {
   const size_t n = mesh.vertex_count;
-  if (mesh.positions == nullptr && n > 0) return Status::Error("no vertex positions");
+  if (mesh.positions == nullptr && n > 0)
+    return Status::Error("no vertex positions");
   if (mesh.index_count % 3 != 0) {
     return Status::Error(std::to_string(mesh.index_count) +
                          " indices is not a whole number of triangles");
   }
-  if (data.bits.size() != n || data.planned_bits.size() != n || data.error_px.size() != n ||
-      data.cull_reason.size() != n || data.octree_level.size() != n) {
+  if (data.bits.size() != n || data.planned_bits.size() != n ||
+      data.error_px.size() != n || data.cull_reason.size() != n ||
+      data.octree_level.size() != n) {
     return Status::Error("frame data has " + std::to_string(data.bits.size()) +
                          " vertices, the mesh " + std::to_string(n));
   }
@@ -59,7 +63,8 @@ Status BuildPolyData(const MeshView& mesh, const FrameVertexData& data,
     }
     connectivity->SetValue(vtkIdType(i), vtkIdType(mesh.indices[i]));
   }
-  for (size_t t = 0; t <= triangles; ++t) offsets->SetValue(vtkIdType(t), vtkIdType(3 * t));
+  for (size_t t = 0; t <= triangles; ++t)
+    offsets->SetValue(vtkIdType(t), vtkIdType(3 * t));
   vtkNew<vtkCellArray> polys;
   polys->SetData(offsets, connectivity);
   poly->SetPoints(points);

@@ -18,7 +18,8 @@ Status WriteWindowPng(vtkRenderWindow* window, const std::string& path,
   if (std::FILE* f = std::fopen(path.c_str(), "wb")) {
     std::fclose(f);
   } else {
-    return Status::Error(what + "cannot write " + path + ": " + std::strerror(errno));
+    return Status::Error(what + "cannot write " + path + ": " +
+                         std::strerror(errno));
   }
   vtkNew<vtkWindowToImageFilter> grab;
   grab->SetInput(window);
@@ -30,8 +31,9 @@ Status WriteWindowPng(vtkRenderWindow* window, const std::string& path,
   writer->SetInputConnection(grab->GetOutputPort());
   writer->Write();
   if (writer->GetErrorCode() != vtkErrorCode::NoError) {
-    return Status::Error(what + "writing " + path + " failed: " +
-                         vtkErrorCode::GetStringFromErrorCode(writer->GetErrorCode()));
+    return Status::Error(
+        what + "writing " + path + " failed: " +
+        vtkErrorCode::GetStringFromErrorCode(writer->GetErrorCode()));
   }
   return Status::Ok();
 }

@@ -19,7 +19,8 @@ using api_test::MakeCurrentContext;
 std::vector<float> Triangles(int n) {
   std::vector<float> p;
   for (int i = 0; i < n; ++i) {
-    const float x = -0.8f + 0.1f * float(i % 16), y = -0.8f + 0.1f * float(i / 16);
+    const float x = -0.8f + 0.1f * float(i % 16),
+                y = -0.8f + 0.1f * float(i / 16);
     const float t[9] = {x, y, -2, x + 0.05f, y, -2, x, y + 0.05f, -2};
     p.insert(p.end(), t, t + 9);
   }
@@ -84,7 +85,8 @@ TEST(VertexPlan, RecordingChangesNoStatistic) {
   }
   EXPECT_EQ(stats[0], stats[1]);
   ASSERT_EQ(out[0].size(), out[1].size());
-  EXPECT_EQ(std::memcmp(out[0].data(), out[1].data(), out[0].size() * sizeof(VPoutputvertex)),
+  EXPECT_EQ(std::memcmp(out[0].data(), out[1].data(),
+                        out[0].size() * sizeof(VPoutputvertex)),
             0);
 }
 

@@ -48,7 +48,8 @@ TEST(FrameData, CulledViewMatchesTheDriversCounts) {
     SCOPED_TRACE("vertex " + std::to_string(v));
     const auto reason = static_cast<CullReason>(d.cull_reason[v]);
     ++by_reason[reason];
-    const bool sent = reason == CullReason::kKept || reason == CullReason::kClipped;
+    const bool sent =
+        reason == CullReason::kKept || reason == CullReason::kClipped;
     EXPECT_EQ(std::isnan(d.bits[v]), !sent);
     EXPECT_EQ(std::isnan(d.error_px[v]), reason != CullReason::kKept);
     // The plan covers every vertex, culled or not, and was what was sent.
@@ -64,7 +65,8 @@ TEST(FrameData, CulledViewMatchesTheDriversCounts) {
       EXPECT_LE(d.error_px[v], o.tolerance_px);
     }
   }
-  EXPECT_EQ(by_reason[CullReason::kFrustum], uint64_t(Stat(f, "driver.cull_vertices_frustum")));
+  EXPECT_EQ(by_reason[CullReason::kFrustum],
+            uint64_t(Stat(f, "driver.cull_vertices_frustum")));
   EXPECT_EQ(by_reason[CullReason::kBackFace],
             uint64_t(Stat(f, "driver.cull_vertices_back_face")));
   EXPECT_EQ(by_reason[CullReason::kUnreferenced],
@@ -74,7 +76,8 @@ TEST(FrameData, CulledViewMatchesTheDriversCounts) {
   EXPECT_GT(by_reason[CullReason::kBackFace], 0u);
   // Figure 9's histogram counts the same vertices at the same bits.
   for (int bits = 2; bits <= 32; ++bits) {
-    const std::string name = "driver.vertices_at_" + std::to_string(bits) + "_bits";
+    const std::string name =
+        "driver.vertices_at_" + std::to_string(bits) + "_bits";
     EXPECT_EQ(by_bits[bits], uint64_t(Stat(f, name))) << name;
   }
   // The errors are the run's: the largest is the frame's max_px.
@@ -123,7 +126,8 @@ TEST(FrameData, BadOutputVerticesAreErrorsNamingThem) {
   viz::FrameVertexData d;
   Status s = viz::BuildFrameVertexData(4, &out, 1, ref.data(), nullptr, &d);
   ASSERT_FALSE(s.ok());
-  EXPECT_NE(s.message().find("output vertex 0 names vertex 4"), std::string::npos)
+  EXPECT_NE(s.message().find("output vertex 0 names vertex 4"),
+            std::string::npos)
       << s.message();
   out.vertex = 1;
   out.draw = 2;
@@ -144,12 +148,14 @@ TEST(FrameData, RunOptionsAreChecked) {
   bool help = false;
   Status s = ParseRunOptions(5, too_late, &o, &help);
   ASSERT_FALSE(s.ok());
-  EXPECT_NE(s.message().find("--vtp-frame 3: the run has frames 0..2"), std::string::npos)
+  EXPECT_NE(s.message().find("--vtp-frame 3: the run has frames 0..2"),
+            std::string::npos)
       << s.message();
   const char* timing[] = {"run", "--picture-frame", "0", "--timing-only"};
   s = ParseRunOptions(4, timing, &o, &help);
   ASSERT_FALSE(s.ok());
-  EXPECT_NE(s.message().find("--picture-frame needs the output vertices"), std::string::npos)
+  EXPECT_NE(s.message().find("--picture-frame needs the output vertices"),
+            std::string::npos)
       << s.message();
 }
 

@@ -51,8 +51,8 @@ TEST(FrameExport, VtpReadsBackWithEveryArray) {
   const Mesh mesh = BundledBunny();
   const viz::FrameVertexData& d = r.vertex_data;
   const std::string path = TempPath("frame.vtp");
-  const viz::MeshView view{mesh.positions.data(), mesh.vertex_count(), mesh.indices.data(),
-                           mesh.indices.size()};
+  const viz::MeshView view{mesh.positions.data(), mesh.vertex_count(),
+                           mesh.indices.data(), mesh.indices.size()};
   const Status s = viz::WriteFrameVtp(view, d, path);
   ASSERT_TRUE(s.ok()) << s.message();
 
@@ -75,7 +75,8 @@ TEST(FrameExport, VtpReadsBackWithEveryArray) {
   for (size_t i = 0; i < n; ++i) {
     double p[3];
     poly->GetPoint(vtkIdType(i), p);
-    for (int a = 0; a < 3; ++a) ASSERT_EQ(p[a], double(mesh.positions[3 * i + a]));
+    for (int a = 0; a < 3; ++a)
+      ASSERT_EQ(p[a], double(mesh.positions[3 * i + a]));
   }
   vtkCellArray* polys = poly->GetPolys();
   vtkNew<vtkIdList> ids;
@@ -83,34 +84,44 @@ TEST(FrameExport, VtpReadsBackWithEveryArray) {
   for (size_t t = 0; t < mesh.triangle_count(); ++t) {
     ASSERT_TRUE(polys->GetNextCell(ids));
     ASSERT_EQ(ids->GetNumberOfIds(), 3);
-    for (int k = 0; k < 3; ++k) ASSERT_EQ(ids->GetId(k), vtkIdType(mesh.indices[3 * t + k]));
+    for (int k = 0; k < 3; ++k)
+      ASSERT_EQ(ids->GetId(k), vtkIdType(mesh.indices[3 * t + k]));
   }
   vtkPointData* pd = poly->GetPointData();
-  ExpectSameValues(pd->GetArray("bits"), "bits", n,
-                   [](const viz::FrameVertexData& f, size_t i) { return double(f.bits[i]); }, d);
-  ExpectSameValues(pd->GetArray("planned_bits"), "planned_bits", n,
-                   [](const viz::FrameVertexData& f, size_t i) {
-                     return double(f.planned_bits[i]);
-                   },
-                   d);
-  ExpectSameValues(pd->GetArray("error_px"), "error_px", n,
-                   [](const viz::FrameVertexData& f, size_t i) { return double(f.error_px[i]); },
-                   d);
-  ExpectSameValues(pd->GetArray("culled"), "culled", n,
-                   [](const viz::FrameVertexData& f, size_t i) {
-                     return f.cull_reason[i] != 0 ? 1.0 : 0.0;
-                   },
-                   d);
-  ExpectSameValues(pd->GetArray("cull_reason"), "cull_reason", n,
-                   [](const viz::FrameVertexData& f, size_t i) {
-                     return double(f.cull_reason[i]);
-                   },
-                   d);
-  ExpectSameValues(pd->GetArray("octree_level"), "octree_level", n,
-                   [](const viz::FrameVertexData& f, size_t i) {
-                     return double(f.octree_level[i]);
-                   },
-                   d);
+  ExpectSameValues(
+      pd->GetArray("bits"), "bits", n,
+      [](const viz::FrameVertexData& f, size_t i) { return double(f.bits[i]); },
+      d);
+  ExpectSameValues(
+      pd->GetArray("planned_bits"), "planned_bits", n,
+      [](const viz::FrameVertexData& f, size_t i) {
+        return double(f.planned_bits[i]);
+      },
+      d);
+  ExpectSameValues(
+      pd->GetArray("error_px"), "error_px", n,
+      [](const viz::FrameVertexData& f, size_t i) {
+        return double(f.error_px[i]);
+      },
+      d);
+  ExpectSameValues(
+      pd->GetArray("culled"), "culled", n,
+      [](const viz::FrameVertexData& f, size_t i) {
+        return f.cull_reason[i] != 0 ? 1.0 : 0.0;
+      },
+      d);
+  ExpectSameValues(
+      pd->GetArray("cull_reason"), "cull_reason", n,
+      [](const viz::FrameVertexData& f, size_t i) {
+        return double(f.cull_reason[i]);
+      },
+      d);
+  ExpectSameValues(
+      pd->GetArray("octree_level"), "octree_level", n,
+      [](const viz::FrameVertexData& f, size_t i) {
+        return double(f.octree_level[i]);
+      },
+      d);
   // The run had every reason but "unreferenced" as a real case.
   int reasons[5] = {};
   for (uint8_t c : d.cull_reason) ++reasons[c];
@@ -123,8 +134,8 @@ TEST(FrameExport, VtpReadsBackWithEveryArray) {
 TEST(FrameExport, BadInputIsAnErrorNamingIt) {
   const Mesh mesh = BundledBunny();
   viz::FrameVertexData d;
-  viz::MeshView view{mesh.positions.data(), mesh.vertex_count(), mesh.indices.data(),
-                     mesh.indices.size()};
+  viz::MeshView view{mesh.positions.data(), mesh.vertex_count(),
+                     mesh.indices.data(), mesh.indices.size()};
   Status s = viz::WriteFrameVtp(view, d, TempPath("bad.vtp"));
   ASSERT_FALSE(s.ok());
   EXPECT_NE(s.message().find("frame data has 0 vertices, the mesh " +
@@ -136,7 +147,8 @@ TEST(FrameExport, BadInputIsAnErrorNamingIt) {
   view.index_count = 4;
   s = viz::WriteFrameVtp(view, r.vertex_data, TempPath("bad.vtp"));
   ASSERT_FALSE(s.ok());
-  EXPECT_NE(s.message().find("4 indices is not a whole number of triangles"), std::string::npos)
+  EXPECT_NE(s.message().find("4 indices is not a whole number of triangles"),
+            std::string::npos)
       << s.message();
   view.index_count = mesh.indices.size();
   std::vector<uint32_t> indices(mesh.indices);
@@ -144,13 +156,15 @@ TEST(FrameExport, BadInputIsAnErrorNamingIt) {
   view.indices = indices.data();
   s = viz::WriteFrameVtp(view, r.vertex_data, TempPath("bad.vtp"));
   ASSERT_FALSE(s.ok());
-  EXPECT_NE(s.message().find("index 7 is " + std::to_string(mesh.vertex_count())),
-            std::string::npos)
+  EXPECT_NE(
+      s.message().find("index 7 is " + std::to_string(mesh.vertex_count())),
+      std::string::npos)
       << s.message();
   view.indices = mesh.indices.data();
   s = viz::WriteFrameVtp(view, r.vertex_data, "/nonexistent-folder/frame.vtp");
   ASSERT_FALSE(s.ok());
-  EXPECT_NE(s.message().find("/nonexistent-folder/frame.vtp"), std::string::npos)
+  EXPECT_NE(s.message().find("/nonexistent-folder/frame.vtp"),
+            std::string::npos)
       << s.message();
 }
 

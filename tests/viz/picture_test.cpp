@@ -29,10 +29,11 @@ using testing_viz::BundledBunny;
 using testing_viz::SmallRun;
 using testing_viz::TempPath;
 
-#define SKIP_WITHOUT_DISPLAY()                                                 \
-  do {                                                                         \
-    std::string why;                                                           \
-    if (!viz::DisplayAvailable(&why)) GTEST_SKIP() << viz::NoDisplayMessage(why); \
+#define SKIP_WITHOUT_DISPLAY()                    \
+  do {                                            \
+    std::string why;                              \
+    if (!viz::DisplayAvailable(&why))             \
+      GTEST_SKIP() << viz::NoDisplayMessage(why); \
   } while (0)
 
 struct Png {
@@ -56,7 +57,8 @@ Png ReadPng(const std::string& path) {
   png.height = dims[1];
   png.components = image->GetNumberOfScalarComponents();
   const auto* p = static_cast<const unsigned char*>(image->GetScalarPointer());
-  png.rgb.assign(p, p + size_t(png.components) * size_t(dims[0]) * size_t(dims[1]));
+  png.rgb.assign(
+      p, p + size_t(png.components) * size_t(dims[0]) * size_t(dims[1]));
   return png;
 }
 
@@ -127,11 +129,13 @@ TEST(Picture, SameInputSamePixels) {
   RunResult r;
   ASSERT_TRUE(vpsim::Run(SmallRun(), &r).ok());
   const Mesh mesh = BundledBunny();
-  const viz::MeshView view{mesh.positions.data(), mesh.vertex_count(), mesh.indices.data(),
-                           mesh.indices.size()};
+  const viz::MeshView view{mesh.positions.data(), mesh.vertex_count(),
+                           mesh.indices.data(), mesh.indices.size()};
   const std::string a = TempPath("a.png"), b = TempPath("b.png");
-  ASSERT_TRUE(viz::RenderBitsPicture(view, r.vertex_data, r.vertex_camera, {}, a).ok());
-  ASSERT_TRUE(viz::RenderBitsPicture(view, r.vertex_data, r.vertex_camera, {}, b).ok());
+  ASSERT_TRUE(
+      viz::RenderBitsPicture(view, r.vertex_data, r.vertex_camera, {}, a).ok());
+  ASSERT_TRUE(
+      viz::RenderBitsPicture(view, r.vertex_data, r.vertex_camera, {}, b).ok());
   EXPECT_EQ(ReadPng(a).rgb, ReadPng(b).rgb);
 }
 
@@ -139,13 +143,13 @@ TEST(Picture, BadArgumentsAreErrorsNamingThem) {
   RunResult r;
   ASSERT_TRUE(vpsim::Run(SmallRun(), &r).ok());
   const Mesh mesh = BundledBunny();
-  const viz::MeshView view{mesh.positions.data(), mesh.vertex_count(), mesh.indices.data(),
-                           mesh.indices.size()};
+  const viz::MeshView view{mesh.positions.data(), mesh.vertex_count(),
+                           mesh.indices.data(), mesh.indices.size()};
   viz::PictureOptions options;
   options.width = 512;
   options.height = 256;
-  Status s = viz::RenderBitsPicture(view, r.vertex_data, r.vertex_camera, options,
-                                    TempPath("x.png"));
+  Status s = viz::RenderBitsPicture(view, r.vertex_data, r.vertex_camera,
+                                    options, TempPath("x.png"));
   ASSERT_FALSE(s.ok());
   EXPECT_NE(s.message().find("size 512x256 does not have the frustum's aspect"),
             std::string::npos)
@@ -153,15 +157,18 @@ TEST(Picture, BadArgumentsAreErrorsNamingThem) {
   options = {};
   options.bits_min = 12;
   options.bits_max = 8;
-  s = viz::RenderBitsPicture(view, r.vertex_data, r.vertex_camera, options, TempPath("x.png"));
+  s = viz::RenderBitsPicture(view, r.vertex_data, r.vertex_camera, options,
+                             TempPath("x.png"));
   ASSERT_FALSE(s.ok());
-  EXPECT_NE(s.message().find("bits range [12, 8]"), std::string::npos) << s.message();
+  EXPECT_NE(s.message().find("bits range [12, 8]"), std::string::npos)
+      << s.message();
   viz::FrameCamera ortho = r.vertex_camera;
   ortho.projection[11] = 0;
   ortho.projection[15] = 1;
   s = viz::RenderBitsPicture(view, r.vertex_data, ortho, {}, TempPath("x.png"));
   ASSERT_FALSE(s.ok());
-  EXPECT_NE(s.message().find("not a perspective frustum"), std::string::npos) << s.message();
+  EXPECT_NE(s.message().find("not a perspective frustum"), std::string::npos)
+      << s.message();
 }
 
 TEST(Chart, FrameChartsOfARun) {
@@ -173,7 +180,8 @@ TEST(Chart, FrameChartsOfARun) {
   RunResult r;
   const Status s = vpsim::Run(o, &r);
   ASSERT_TRUE(s.ok()) << s.message();
-  for (const char* name : {"bus_bytes.png", "lane_occupancy.png", "cycles.png"}) {
+  for (const char* name :
+       {"bus_bytes.png", "lane_occupancy.png", "cycles.png"}) {
     SCOPED_TRACE(name);
     const Png png = ReadPng(o.out_dir + "/" + name);
     EXPECT_EQ(png.width, 900);
@@ -194,7 +202,8 @@ TEST(Chart, ErrorTimeChartFromCsv) {
   const std::string csv = TempPath("error_time.csv");
   {
     std::ofstream out(csv);
-    out << "label,seconds,error,extra\napproximate,0.002,0.5,x\ncycle,0.02,0.5,y\n"
+    out << "label,seconds,error,extra\napproximate,0.002,0.5,x\ncycle,0.02,0.5,"
+           "y\n"
            "approximate,0.003,0.12,z\n";
   }
   PlotOptions o;
@@ -212,49 +221,48 @@ TEST(Chart, ErrorTimeChartFromCsv) {
 TEST(ChartCsv, MalformedInputNamesFileLineAndColumn) {
   const std::string csv = TempPath("bad.csv");
   std::vector<viz::ErrorTimePoint> points;
-  {
-    std::ofstream(csv) << "label,seconds,err\n";
-  }
+  { std::ofstream(csv) << "label,seconds,err\n"; }
   Status s = viz::ReadErrorTimeCsv(csv, &points);
   ASSERT_FALSE(s.ok());
-  EXPECT_NE(s.message().find(csv + ":1: the header must start label,seconds,error"),
-            std::string::npos)
+  EXPECT_NE(
+      s.message().find(csv + ":1: the header must start label,seconds,error"),
+      std::string::npos)
       << s.message();
-  {
-    std::ofstream(csv) << "label,seconds,error\na,0.1,0.2\nb,fast,0.2\n";
-  }
+  { std::ofstream(csv) << "label,seconds,error\na,0.1,0.2\nb,fast,0.2\n"; }
   s = viz::ReadErrorTimeCsv(csv, &points);
   ASSERT_FALSE(s.ok());
-  EXPECT_NE(s.message().find(csv + ":3: seconds 'fast'"), std::string::npos) << s.message();
-  {
-    std::ofstream(csv) << "label,seconds,error\na,0.1,0\n";
-  }
+  EXPECT_NE(s.message().find(csv + ":3: seconds 'fast'"), std::string::npos)
+      << s.message();
+  { std::ofstream(csv) << "label,seconds,error\na,0.1,0\n"; }
   s = viz::ReadErrorTimeCsv(csv, &points);
   ASSERT_FALSE(s.ok());
-  EXPECT_NE(s.message().find(csv + ":2: error '0'"), std::string::npos) << s.message();
+  EXPECT_NE(s.message().find(csv + ":2: error '0'"), std::string::npos)
+      << s.message();
   viz::FrameSeries frames;
-  {
-    std::ofstream(csv) << "frame,bus_bytes\n0,1\n";
-  }
+  { std::ofstream(csv) << "frame,bus_bytes\n0,1\n"; }
   s = viz::ReadFramesCsv(csv, &frames);
   ASSERT_FALSE(s.ok());
-  EXPECT_NE(s.message().find(csv + ":1: no column 'float32_bus_bytes'"), std::string::npos)
+  EXPECT_NE(s.message().find(csv + ":1: no column 'float32_bus_bytes'"),
+            std::string::npos)
       << s.message();
   {
-    std::ofstream(csv) << "frame,bus_bytes,float32_bus_bytes,lane_occupancy,frame_cycles,"
-                          "float32_frame_cycles\n0,1,2,0.5,3,4\n1,1,2,0.5,3\n";
+    std::ofstream(csv)
+        << "frame,bus_bytes,float32_bus_bytes,lane_occupancy,frame_cycles,"
+           "float32_frame_cycles\n0,1,2,0.5,3,4\n1,1,2,0.5,3\n";
   }
   s = viz::ReadFramesCsv(csv, &frames);
   ASSERT_FALSE(s.ok());
-  EXPECT_NE(s.message().find(csv + ":3: column 'float32_frame_cycles': missing"),
-            std::string::npos)
+  EXPECT_NE(
+      s.message().find(csv + ":3: column 'float32_frame_cycles': missing"),
+      std::string::npos)
       << s.message();
   EXPECT_FALSE(viz::ReadFramesCsv(TempPath("none.csv"), &frames).ok());
 }
 
 TEST(NoDisplay, RunWritesTheVtpAndSaysWhyThereIsNoPicture) {
   if (std::getenv("DISPLAY") != nullptr) {
-    GTEST_SKIP() << "DISPLAY is set; ctest's viz_no_display runs this with it unset";
+    GTEST_SKIP()
+        << "DISPLAY is set; ctest's viz_no_display runs this with it unset";
   }
   RunOptions o = SmallRun();
   o.picture_frame = 1;
@@ -268,21 +276,25 @@ TEST(NoDisplay, RunWritesTheVtpAndSaysWhyThereIsNoPicture) {
   EXPECT_TRUE(std::filesystem::exists(o.out_dir + "/frames.csv"));
   EXPECT_FALSE(std::filesystem::exists(o.out_dir + "/frame_1_bits.png"));
   EXPECT_FALSE(std::filesystem::exists(o.out_dir + "/bus_bytes.png"));
-  EXPECT_NE(r.picture_message.find("pictures need a display (DISPLAY is not set): run under "
-                                   "xvfb-run -a"),
+  EXPECT_NE(r.picture_message.find(
+                "pictures need a display (DISPLAY is not set): run under "
+                "xvfb-run -a"),
             std::string::npos)
       << r.picture_message;
   // The library calls say the same instead of letting VTK abort.
   const Mesh mesh = BundledBunny();
-  const viz::MeshView view{mesh.positions.data(), mesh.vertex_count(), mesh.indices.data(),
-                           mesh.indices.size()};
-  const Status p = viz::RenderBitsPicture(view, r.vertex_data, r.vertex_camera, {},
-                                          TempPath("none.png"));
+  const viz::MeshView view{mesh.positions.data(), mesh.vertex_count(),
+                           mesh.indices.data(), mesh.indices.size()};
+  const Status p = viz::RenderBitsPicture(view, r.vertex_data, r.vertex_camera,
+                                          {}, TempPath("none.png"));
   ASSERT_FALSE(p.ok());
-  EXPECT_NE(p.message().find("pictures need a display"), std::string::npos) << p.message();
-  const Status c = viz::WriteChart({{"a", {0, 1}, {1, 2}}}, {}, TempPath("none_chart.png"));
+  EXPECT_NE(p.message().find("pictures need a display"), std::string::npos)
+      << p.message();
+  const Status c =
+      viz::WriteChart({{"a", {0, 1}, {1, 2}}}, {}, TempPath("none_chart.png"));
   ASSERT_FALSE(c.ok());
-  EXPECT_NE(c.message().find("pictures need a display"), std::string::npos) << c.message();
+  EXPECT_NE(c.message().find("pictures need a display"), std::string::npos)
+      << c.message();
 }
 
 }  // namespace

@@ -27,7 +27,8 @@ inline RunOptions SmallRun() {
 
 inline Mesh BundledBunny() {
   Mesh mesh;
-  const Status s = LoadMesh(DataDir() + "/meshes/stanford_bunny_bun_zipper_res3.ply.xz", &mesh);
+  const Status s = LoadMesh(
+      DataDir() + "/meshes/stanford_bunny_bun_zipper_res3.ply.xz", &mesh);
   EXPECT_TRUE(s.ok()) << s.message();
   return mesh;
 }
