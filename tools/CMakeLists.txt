@@ -8,7 +8,8 @@ list(REMOVE_ITEM tool_sources ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp
 if(tool_sources)
   add_library(vpsim_tool_lib STATIC ${tool_sources})
   target_include_directories(vpsim_tool_lib PUBLIC ${PROJECT_SOURCE_DIR})
-  target_link_libraries(vpsim_tool_lib PUBLIC vpsim_api vpsim_workloads vpsim_analysis vpsim_fit)
+  target_link_libraries(vpsim_tool_lib PUBLIC vpsim_api vpsim_workloads vpsim_analysis vpsim_fit
+    vpsim_viz)
   vpsim_target_defaults(vpsim_tool_lib)
   add_library(vpsim_sweep_command STATIC sweep_command.cpp)
   target_link_libraries(vpsim_sweep_command PUBLIC vpsim_sweep)
