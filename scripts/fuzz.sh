@@ -8,7 +8,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${VPSIM_FUZZ_SECONDS:-60}
-targets=(trace_reader scene_reader mesh_loader)
+targets=(trace_reader scene_reader mesh_loader sweep_readers)
 
 cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
@@ -35,6 +35,14 @@ printf '\001v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nvn 0 0 1\nf 1 3 2\nf 1 2 4\nf 1/
 printf '\002OFF\n4 4 6\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n' > $m/tetra.off
 printf '\003solid t\nfacet normal 0 0 -1\nouter loop\nvertex 0 0 0\nvertex 0 1 0\nvertex 1 0 0\nendloop\nendfacet\nendsolid t\n' > $m/tri.stl
 { printf '\004'; printf "$ply" | xz -c; } > $m/tetra.ply.xz
+
+# The sweep target's first byte picks the reader (fuzz_sweep_readers.cpp):
+# 0 a spec, 1 a results table, 2 a point journal.
+w=build-fuzz/corpus/sweep_readers
+mkdir -p $w
+for f in sweeps/*.yaml; do { printf '\000'; cat "$f"; } > "$w/$(basename "$f")"; done
+printf '\001point,key,workload,frame,timing.frame_cycles\n0,"a,b",bundled,0,5961\n1,c,,1,1e+20\n' > $w/table.csv
+printf '\002vpsim-sweep-point 1\nindex 0\nkey k\nspec 0123456789abcdef\nrank 0\nsimulator_seconds 0.5\nwall_seconds 1\nrows 1\nframe,timing.frame_cycles\n0,5961\nend\n' > $w/point.txt
 
 for t in "${targets[@]}"; do
   mkdir -p "build-fuzz/crashes/$t"
