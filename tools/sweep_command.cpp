@@ -88,8 +88,9 @@ int Parse(int argc, const char* const* argv, SweepCommandOptions* o,
       if (flag == "--out") {
         o->out_dir = value;
       } else {
-        // A test hook, not in --help: stop after N points run in this process,
-        // as a kill between two points would (tests/sweep/resume_test.cpp).
+        // A test hook, not in --help: stop after N points run in this
+        // process, as a kill between two points would
+        // (tests/sweep/mpi_sweep_test.cmake).
         char* end = nullptr;
         errno = 0;
         const long n = std::strtol(value.c_str(), &end, 10);
