@@ -45,7 +45,8 @@ class FittedLevel {
   // Lighting: the driver sends its state (kSetLighting) when it changes, so
   // the level keeps the last one and plans its widths as the chip's lighting
   // unit does (PlanLightingPrecision); every vertex sent while it is enabled
-  // is lit, by each enabled light.
+  // is lit, by each enabled light. (A lit float32 stream is planned as a
+  // fixed-point one: the chip lights float32 on 32-bit lanes.)
   FittedLevel(const ThroughputModel& model, const ChipConfig& config);
   FittedLevel(const FittedLevel&) = delete;
   FittedLevel& operator=(const FittedLevel&) = delete;

@@ -47,13 +47,14 @@ std::string List(const std::vector<std::string>& items) {
 
 const char* kModelFormula =
     "cycles = (sum_k t_k^p)^(1/p) + index_cycles_per_ideal_cycle * "
-    "index_bus_cycles + "
-    "cycles_per_draw * draws; t = {bus_cycles_per_ideal_cycle * bus_cycles + "
-    "bursts_per_packet * packet_burst_cycles + cycles_per_packet * packets, "
-    "fetch_cycles_per_ideal_cycle * fetch_cycles, "
-    "cycles_per_transform_issue * transform_issues, cycles_per_vertex_issue * "
-    "vertex_issues, cycles_per_lit_vertex_issue * lit_vertex_issues + "
-    "cycles_per_light_issue * light_issues}; p = sharpness";
+    "index_bus_cycles + cycles_per_draw * draws; t = "
+    "{bus_cycles_per_ideal_cycle * bus_cycles + bursts_per_packet * "
+    "packet_burst_cycles + cycles_per_packet * packets, "
+    "fetch_cycles_per_ideal_cycle * fetch_cycles, cycles_per_transform_issue "
+    "* transform_issues, cycles_per_vertex_issue * vertex_issues, "
+    "cycles_per_lit_vertex_issue * lit_vertex_issues + "
+    "cycles_per_wide_light_issue * wide_light_issues + "
+    "cycles_per_narrow_light_issue * narrow_light_issues}; p = sharpness";
 
 const char* kFeatures[][2] = {
     {"draws", "driver.draws"},

@@ -152,6 +152,19 @@ void WriteFile(const std::string& path, const std::string& text) {
   std::ofstream(path) << text;
 }
 
+TEST(ModelFileTest, FormulaNamesEveryParameter) {
+  fit::FitResult result;
+  result.model = fit::ThroughputModel::Initial();
+  const std::string text = fit::FitJsonText(result, fit::FitProvenance());
+  const size_t begin = text.find("\"model\": ");
+  const std::string formula =
+      text.substr(begin, text.find('\n', begin) - begin);
+  for (int k = 0; k < fit::kParameterCount; ++k) {
+    EXPECT_NE(formula.find(fit::DescribeParameter(k).name), std::string::npos)
+        << fit::DescribeParameter(k).name;
+  }
+}
+
 TEST(ModelFileTest, BadModelFilesNameFileAndKey) {
   const std::string dir = testing::TempDir();
   fit::ThroughputModel m;
