@@ -36,20 +36,20 @@ void Context::Draw(const DrawCall& call, uint32_t source_offset,
   DrawCall planned = call;
   std::shared_ptr<const Octree> octree;
   if (call.policy.mode == PrecisionMode::kViewDependent && call.static_cube != nullptr) {
-    // The octree of a static buffer's vertices, built once (§4.1): find the
-    // cached cube this draw uses and build its octree on first use.
+    // The octree of a static buffer's vertices, built once (§4.1) over the
+    // cube's vertices: find the cached cube this draw uses and build its
+    // octree on first use. The driver plans per node only when the draw's
+    // vertices start where the octree's do (call.positions for
+    // vpDrawArrays, vertex 0 for vpDrawElements), so no other is built.
     for (auto& [id, buffer] : buffers) {
       if (!buffer) continue;
       for (BufferObject::CachedCube& cached : buffer->cubes) {
         if (&cached.cube != call.static_cube) continue;
-        if (!cached.octree) {
-          const size_t available =
-              buffer->data.size() < cached.offset + 12
-                  ? 0
-                  : (buffer->data.size() - cached.offset - 12) / cached.stride + 1;
+        if (!cached.octree && cached.first == source_offset) {
           cached.octree = std::make_shared<const Octree>(BuildOctree(
-              reinterpret_cast<const float*>(buffer->data.data() + cached.offset),
-              cached.stride / 4, available, cached.cube));
+              reinterpret_cast<const float*>(buffer->data.data() + cached.offset) +
+                  cached.first * (cached.stride / 4),
+              cached.stride / 4, cached.count, cached.cube));
         }
         octree = cached.octree;
       }

@@ -22,17 +22,26 @@ namespace vpsim {
 struct BufferObject {
   std::vector<uint8_t> data;
   VPenum usage = VP_STATIC_DRAW;
-  // The bounding cube of the float xyz vertices at (offset, stride), computed
-  // on the first draw that reads them and kept until the data changes:
-  // static geometry is normalised once.
+  // The bounding cube of the float xyz vertices [first, first + count) at
+  // (offset, stride), the vertices a draw references (vpDrawArrays' range, or
+  // the smallest to the largest index of a vpDrawElements), computed on the
+  // first draw that reads them and kept until the data changes: static
+  // geometry is normalised once. Not the buffer's tail from the pointer: a
+  // buffer that holds normals or colours after the positions would have
+  // them taken as positions (a cube 13x too big for the bunny, 19 bits
+  // instead of 14.7, and no view-dependent plan). At most kMaxCachedCubes per
+  // buffer, the oldest dropped first, for clients that draw many ranges.
   struct CachedCube {
     size_t offset;
     size_t stride;
+    size_t first;
+    size_t count;
     BoundingCube cube;
     // Built on the first view-dependent draw of these vertices (§4.1).
     std::shared_ptr<const Octree> octree;
   };
   std::vector<CachedCube> cubes;
+  static constexpr size_t kMaxCachedCubes = 16;
   // Set from Context::data_versions at every change of data: the driver
   // re-uploads resident indices of a static element buffer when it changes.
   uint64_t version = 0;

@@ -190,7 +190,9 @@ struct PositionSource {
   const float* base = nullptr;
   size_t stride_floats = 3;
   size_t available = SIZE_MAX;  // vertices in the buffer; unknown for client memory
-  const BoundingCube* cube = nullptr;
+  const BoundingCube* cube = nullptr;  // set by StaticCube
+  BufferObject* buffer = nullptr;      // null: client memory
+  size_t offset = 0, stride_bytes = 12;
 };
 
 bool ResolvePositions(Context* c, const char* call, PositionSource* out) {
@@ -227,20 +229,37 @@ bool ResolvePositions(Context* c, const char* call, PositionSource* out) {
   const size_t bytes = buffer.data.size() - offset;
   out->available = bytes < 12 ? 0 : (bytes - 12) / stride_bytes + 1;
   out->base = reinterpret_cast<const float*>(buffer.data.data() + offset);
-  if (buffer.usage == VP_STATIC_DRAW && out->available > 0) {
-    for (const BufferObject::CachedCube& cached : buffer.cubes) {
-      if (cached.offset == offset && cached.stride == stride_bytes) {
-        out->cube = &cached.cube;
-        return true;
-      }
-    }
-    BoundingCube cube;
-    if (ComputeBoundingCube(out->base, out->stride_floats, out->available, &cube).ok()) {
-      buffer.cubes.push_back({offset, stride_bytes, cube, nullptr});
-      out->cube = &buffer.cubes.back().cube;
+  out->buffer = &buffer;
+  out->offset = offset;
+  out->stride_bytes = stride_bytes;
+  return true;
+}
+
+// The cube of a static buffer's vertices [first, first + count) (the ones
+// the draw references; BufferObject::CachedCube), computed once; none for
+// client memory or a dynamic buffer, whose draws get a cube each. A
+// non-finite vertex leaves it unset, and the driver's own check names it.
+void StaticCube(PositionSource* source, size_t first, size_t count) {
+  BufferObject* buffer = source->buffer;
+  if (buffer == nullptr || buffer->usage != VP_STATIC_DRAW || count == 0) return;
+  for (const BufferObject::CachedCube& cached : buffer->cubes) {
+    if (cached.offset == source->offset && cached.stride == source->stride_bytes &&
+        cached.first == first && cached.count == count) {
+      source->cube = &cached.cube;
+      return;
     }
   }
-  return true;
+  BoundingCube cube;
+  if (!ComputeBoundingCube(source->base + first * source->stride_floats, source->stride_floats,
+                           count, &cube)
+           .ok()) {
+    return;
+  }
+  if (buffer->cubes.size() >= BufferObject::kMaxCachedCubes) {
+    buffer->cubes.erase(buffer->cubes.begin());
+  }
+  buffer->cubes.push_back({source->offset, source->stride_bytes, first, count, cube, nullptr});
+  source->cube = &buffer->cubes.back().cube;
 }
 
 // Index i of an array of 1-, 2- or 4-byte little-endian indices.
@@ -968,6 +987,7 @@ void vpDrawArrays(VPenum mode, VPint first, VPsizei count) {
   if (t && c->vertex_array.buffer == 0) {
     t->VertexSection(source.base, source.stride_floats, size_t(first), size_t(count));
   }
+  StaticCube(&source, size_t(first), size_t(count));
   DrawCall call = BaseCall(c, source);
   if (!ResolveAttributes(c, "vpDrawArrays", size_t(first) + size_t(count), &call)) return;
   if (t) TraceAttributes(current_recorder, c, call, size_t(first), size_t(count));
@@ -1013,7 +1033,7 @@ void vpDrawElements(VPenum mode, VPsizei count, VPenum type, const void* indices
   if (!ResolvePositions(c, "vpDrawElements", &source)) return;
   DrawCall call = BaseCall(c, source);
   std::vector<uint32_t> widened;
-  uint32_t largest = 0;
+  uint32_t largest = 0, smallest = 0;
   BufferObject* element = c->element_buffer != 0 ? Bound(c, VP_ELEMENT_ARRAY_BUFFER) : nullptr;
   if (element != nullptr && element->usage == VP_STATIC_DRAW && count > 0) {
     const size_t offset = reinterpret_cast<size_t>(indices);
@@ -1069,6 +1089,7 @@ void vpDrawElements(VPenum mode, VPsizei count, VPenum type, const void* indices
       range = &w->ranges.back();
     }
     largest = range->max;
+    smallest = range->min;
     call.resident = &w->resident;
     call.first_index = uint32_t(first);
     call.index_min = range->min;
@@ -1083,6 +1104,7 @@ void vpDrawElements(VPenum mode, VPsizei count, VPenum type, const void* indices
     for (size_t i = 0; i < size_t(count); ++i) {
       widened[i] = ReadIndex(index_bytes, index_size, i);
       largest = std::max(largest, widened[i]);
+      smallest = i == 0 ? widened[i] : std::min(smallest, widened[i]);
     }
     call.indices = widened.data();
     call.index_count = widened.size();
@@ -1102,6 +1124,10 @@ void vpDrawElements(VPenum mode, VPsizei count, VPenum type, const void* indices
                      " vertices");
   }
   call.vertex_count = count > 0 ? size_t(largest) + 1 : 0;
+  if (count > 0) {
+    StaticCube(&source, smallest, size_t(largest) - smallest + 1);
+    call.static_cube = source.cube;
+  }
   if (!ResolveAttributes(c, "vpDrawElements", call.vertex_count, &call)) return;
   if (t && c->vertex_array.buffer == 0) {
     t->VertexSection(source.base, source.stride_floats, 0, call.vertex_count);

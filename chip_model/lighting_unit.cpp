@@ -167,8 +167,14 @@ LightingPrecision PlanLightingPrecision(const ChipLightingSetup& setup) {
     wide_weight += a * (spot * (amb + dif + spe) + s * spe);
     narrow_weight += a * (dif + amb);
   }
-  p.wide = n + 5 + CeilLog2AtLeast1(wide_weight);
-  p.narrow = n + 5 + CeilLog2AtLeast1(narrow_weight);
+  // With a positional light or a local viewer the vertex's position error
+  // moves the colour too: it gets 2^-(n+2) of the budget
+  // (driver/position_lighting_bound.h) and each path one bit more, 2^-(n+3).
+  bool positional = setup.local_viewer;
+  for (const ChipLight& l : setup.lights) positional |= l.position[3] != 0;
+  const int share = positional ? 6 : 5;
+  p.wide = n + share + CeilLog2AtLeast1(wide_weight);
+  p.narrow = n + share + CeilLog2AtLeast1(narrow_weight);
   // The wide path holds the normal and light vector the narrow path rounds.
   p.wide = std::max(p.wide, p.narrow);
   if (p.wide > kMaxLightingFractionBits) {

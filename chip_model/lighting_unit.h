@@ -111,6 +111,14 @@ struct ChipLightingSetup {
 // Half the budget goes to each path:
 //   wide   = n + 2 + 3 + ceil(log2(sum_i A_i (spot_i P_i + s S_i)))
 //   narrow = n + 2 + 3 + ceil(log2(1 + sum_i A_i D_i))
+// With a positional light or a local viewer the vertex positions' error
+// takes half of the budget (driver/position_lighting_bound.h, which the
+// planner's position bits meet) and each path gets one bit more.
+// The same budget keeps the chip's N.L and spot cosine within half of
+// LightingBranchMargin (core/lighting_state.h) for its normal's share: the
+// normal travels at wide + 1 >= n + 7 bits (block exponent), so its
+// direction is within about 2^-(n+5) for a normal matrix of condition up to 4,
+// and the switch decisions within 8 wide LSB are redone exactly.
 // (A_i attenuation bound, P_i the light's largest ambient + diffuse +
 // specular product, S_i and D_i its largest specular and diffuse products,
 // spot_i its spot exponent or 0 without a spotlight, s the shininess, each

@@ -17,6 +17,17 @@ namespace vpsim {
 
 inline constexpr int kMaxLights = 8;
 
+// The colour contract at GL's two switches, the specular term's N.L > 0 and
+// the spot cone's edge (analysis/lighting_reference.h): the chip keeps its
+// N.L and spot cosine within this of their exact values for n colour bits
+// (half of it for the position's share, driver/position_lighting_bound.h,
+// half for the normal's and the arithmetic's, chip_model/lighting_unit.h),
+// and where the exact value is this close to the switch either side is
+// accepted. 2^-(n+2): 2^-10 at 8 bits, an angle of 0.056 degrees.
+inline double LightingBranchMargin(int colour_bits) {
+  return 1.0 / double(uint64_t{1} << (colour_bits + 2));
+}
+
 struct LightSourceState {
   bool enabled = false;
   std::array<double, 4> ambient{0, 0, 0, 1};

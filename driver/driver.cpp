@@ -8,6 +8,7 @@
 #include "core/check.h"
 #include "core/fixed_point.h"
 #include "driver/lighting_setup.h"
+#include "driver/position_lighting_bound.h"
 #include "driver/view_planner.h"
 
 namespace vpsim {
@@ -119,6 +120,25 @@ Status Driver::Draw(const DrawCall& call, uint32_t* sent_first,
     bits = call.policy.fixed_bits > 0 ? call.policy.fixed_bits : last_plan_.bits;
   }
 
+  // The chip's light setup (§6), before the plan: with positional lights or
+  // a local viewer the positions' bits reach the colour too
+  // (position_lighting_bound.h).
+  {
+    double eye_from_vertex[16];
+    if (bits == 0) {
+      std::memcpy(eye_from_vertex, call.modelview, sizeof eye_from_vertex);
+    } else {
+      double object_from_normalized[16];
+      cube.ObjectFromNormalized(object_from_normalized);
+      Multiply(call.modelview, object_from_normalized, eye_from_vertex);
+    }
+    const LightingState off;
+    BuildChipLightingSetup(call.lighting != nullptr ? *call.lighting : off, call.modelview,
+                           eye_from_vertex, &cube, call.colour_bits, &lighting_setup_);
+  }
+  const PositionLightingBound lighting_bound(lighting_setup_);
+  const bool plan_lighting = bits != 0 && call.policy.fixed_bits == 0 && lighting_bound.active();
+
   // The ranges to send and their bits: one range for uniform precision, the
   // planner's octree ranges for view-dependent (§4.4), whose vertices go in
   // octree order.
@@ -131,16 +151,42 @@ Status Driver::Draw(const DrawCall& call, uint32_t* sent_first,
   ranges_.clear();
   const bool temporal = view_dependent && call.policy.temporal_coherence;
   const bool spatial = view_dependent && !temporal && call.policy.spatial_coherence;
+  int lighting_bits = 0;
   if (view_dependent) {
     PlanViewDependent(*call.octree, call.projection, transform, call.viewport,
                       call.policy.tolerance_px, &view_plan_,
                       temporal  ? RangeSplit::kLeaves
                       : spatial ? RangeSplit::kSpatial
-                                : RangeSplit::kMerged);
+                                : RangeSplit::kMerged,
+                      plan_lighting ? &lighting_bound : nullptr);
     ranges_ = view_plan_.ranges;
     order = call.octree->order.data();
+    lighting_bits = view_plan_.lighting_bits_max;
   } else {
+    if (plan_lighting) {
+      // One width for the draw: what its vertex nearest to a light (or the
+      // eye), relative to its weights, needs.
+      double allowed = INFINITY;
+      for (uint32_t i = 0; i < count; ++i) {
+        const float* p = base + size_t(i) * call.stride_floats;
+        const double u[3] = {(p[0] - cube.center[0]) / cube.half_extent,
+                             (p[1] - cube.center[1]) / cube.half_extent,
+                             (p[2] - cube.center[2]) / cube.half_extent};
+        const double a = lighting_bound.AllowedError(u);
+        if (a < allowed) allowed = a;  // NaN positions: caught when quantised
+      }
+      lighting_bits = lighting_bound.BitsForError(allowed);
+      if (lighting_bits > 32) {
+        last_plan_.reachable = false;
+        lighting_bits = 32;
+      }
+      bits = std::max(bits, lighting_bits);
+    }
     ranges_.push_back({0, count, bits});
+  }
+  if (lighting_bits > 0) {
+    ++stats_.lighting_planned_draws;
+    stats_.lighting_position_bits_max.SetMax(uint64_t(std::min(lighting_bits, 32)));
   }
   const bool culled =
       view_dependent && call.culling.any() && CullViewDependent(call, cube, transform, count);
@@ -187,22 +233,9 @@ Status Driver::Draw(const DrawCall& call, uint32_t* sent_first,
     }
   }
 
-  // Lighting state and the vertices' normals and colours (§6), checked
-  // before anything is encoded.
-  {
-    double eye_from_vertex[16];
-    if (bits == 0) {
-      std::memcpy(eye_from_vertex, call.modelview, sizeof eye_from_vertex);
-    } else {
-      double object_from_normalized[16];
-      cube.ObjectFromNormalized(object_from_normalized);
-      Multiply(call.modelview, object_from_normalized, eye_from_vertex);
-    }
-    const LightingState off;
-    BuildChipLightingSetup(call.lighting != nullptr ? *call.lighting : off, call.modelview,
-                           eye_from_vertex, &cube, call.colour_bits, &lighting_setup_);
-    if (Status s = PrepareAttributes(call, first, sent, order, bits == 0); !s.ok()) return s;
-  }
+  // The vertices' normals and colours (§6), checked before anything is
+  // encoded.
+  if (Status s = PrepareAttributes(call, first, sent, order, bits == 0); !s.ok()) return s;
 
   if (sent == 0) {  // everything culled: nothing to send
     ++stats_.draws;

@@ -80,10 +80,12 @@ struct DrawCall {
   const ResidentIndexData* resident = nullptr;
   uint32_t first_index = 0;
   uint32_t index_min = 0, index_max = 0;
-  // Non-null for geometry from a static buffer object: its cube, computed once.
+  // Non-null for geometry from a static buffer object: the cube of the
+  // vertices the draw references, computed once (api/context.h, CachedCube).
   const BoundingCube* static_cube = nullptr;
-  // The octree of that geometry, for view-dependent precision. A draw that
-  // does not send the whole buffer falls back to uniform precision.
+  // The octree over the same vertices from positions[0], for view-dependent
+  // precision. A draw that does not send exactly its vertices falls back to
+  // uniform precision.
   const Octree* octree = nullptr;
   PrecisionPolicy policy;
   // View-dependent draws only (they have the octree): skip the nodes whose
@@ -128,6 +130,12 @@ struct DriverStats {
       "most bits per coordinate sent in the frame (32 for float32)");
   Counter& coordinate_bits_sent = group.AddCounter("coordinate_bits_sent",
       Unit::kBits, "sum of the bit widths of the coordinates sent");
+  Counter& lighting_planned_draws = group.AddCounter("lighting_planned_draws",
+      Unit::kCount, "fixed-point draws whose position bits also met the lighting bound "
+      "(positional lights or a local viewer, position_lighting_bound.h)");
+  Counter& lighting_position_bits_max = group.AddCounter("lighting_position_bits_max",
+      Unit::kBits, "most position bits the lighting bound asked for in the frame "
+      "(0: no positional lighting)");
   Counter& view_dependent_draws = group.AddCounter("view_dependent_draws",
       Unit::kCount, "draws planned per octree node (§4)");
   Counter& planner_nodes_visited = group.AddCounter("planner_nodes_visited",

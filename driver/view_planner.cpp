@@ -17,6 +17,7 @@ struct Walk {
   double near_w;
   ViewPlan* plan;
   RangeSplit split;
+  const PositionLightingBound* lighting;
 
   // w is affine, so the box's corners bound it; widened by a float ulp per
   // coordinate because the box was stored in float.
@@ -79,12 +80,19 @@ struct Walk {
       box.hi[a] = std::nextafter(double(node.hi[a]), 2.0);
     }
     // V_max from the nearest point, V_min from the farthest (§4.4).
-    const int v_max = bound.Bits(box, std::max(w_min, near_w));
-    const int v_min = bound.Bits(box, std::max(w_max, near_w));
+    int v_max = bound.Bits(box, std::max(w_min, near_w));
+    int v_min = bound.Bits(box, std::max(w_max, near_w));
+    int lighting_bits = 0;
+    if (lighting != nullptr && lighting->active()) {
+      lighting_bits = lighting->Bits(box);
+      v_max = std::max(v_max, lighting_bits);
+      v_min = std::max(v_min, lighting->BitsAtFarthest(box));
+    }
     const bool settled =
         v_max == v_min && (split == RangeSplit::kMerged ||
                            (split == RangeSplit::kSpatial && !SplitPays(node, v_max)));
     if (settled || node.leaf()) {
+      plan->lighting_bits_max = std::max(plan->lighting_bits_max, lighting_bits);
       Emit(node.first, node.count, v_max);
       return;
     }
@@ -99,10 +107,12 @@ struct Walk {
 void PlanViewDependent(const Octree& tree, const double projection[16],
                        const double clip_from_normalized[16],
                        const Viewport& viewport, double tolerance_px,
-                       ViewPlan* plan, RangeSplit split) {
+                       ViewPlan* plan, RangeSplit split,
+                       const PositionLightingBound* lighting) {
   plan->ranges.clear();
   plan->nodes_visited = 0;
   plan->reachable = true;
+  plan->lighting_bits_max = 0;
   if (tree.nodes.empty()) return;
   const NodeBound bound(clip_from_normalized, viewport, tolerance_px);
   const DepthPlanes planes = ProjectionPlanes(projection);
@@ -113,7 +123,7 @@ void PlanViewDependent(const Octree& tree, const double projection[16],
     const CubeDepth cube = CubeClipDepth(clip_from_normalized);
     near_w = cube.w_min > 0 ? cube.w_min : std::max(cube.w_max, 1.0) * 1e-6;
   }
-  Walk walk{tree, clip_from_normalized, bound, near_w, plan, split};
+  Walk walk{tree, clip_from_normalized, bound, near_w, plan, split, lighting};
   walk.Visit(0);
 }
 

@@ -19,6 +19,7 @@
 
 #include "chip_model/clip_divide_unit.h"
 #include "driver/octree.h"
+#include "driver/position_lighting_bound.h"
 
 namespace vpsim {
 
@@ -32,6 +33,9 @@ struct ViewPlan {
   std::vector<PlannedRange> ranges;  // cover the order in sequence
   uint32_t nodes_visited = 0;
   bool reachable = true;  // false: some node needs more than 32 bits
+  // The most bits a planned node's distance to the lights asked for (0: no
+  // positional lighting); those nodes send max(screen, lighting) bits.
+  int lighting_bits_max = 0;
 };
 
 // How the walk cuts the vertices into ranges.
@@ -49,10 +53,16 @@ enum class RangeSplit {
   kLeaves,
 };
 
+// lighting (may be null or inactive): with positional lights or a local
+// viewer, each node takes the larger of its screen bits and the bits its
+// distance to the lights and the eye needs (position_lighting_bound.h), and
+// a node is split while either differs between its nearest and farthest
+// points.
 void PlanViewDependent(const Octree& tree, const double projection[16],
                        const double clip_from_normalized[16],
                        const Viewport& viewport, double tolerance_px,
-                       ViewPlan* plan, RangeSplit split = RangeSplit::kMerged);
+                       ViewPlan* plan, RangeSplit split = RangeSplit::kMerged,
+                       const PositionLightingBound* lighting = nullptr);
 
 }  // namespace vpsim
 

@@ -568,7 +568,6 @@ Status Run(const RunOptions& options, RunResult* result) {
       // and normals (eye space through the frame's modelview).
       double normal_matrix[9];
       analysis::ReferenceNormalMatrix(view, false, normal_matrix);
-      const double levels = std::ldexp(1.0, options.colour_bits) - 1;
       const double white[4] = {1, 1, 1, 1};
       for (const VPoutputvertex& v : chip_out) {
         const float* p = &mesh.positions[3 * size_t(v.vertex)];
@@ -579,11 +578,11 @@ Status Run(const RunOptions& options, RunResult* result) {
           normal[r] = normal_matrix[r] * nn[0] + normal_matrix[3 + r] * nn[1] +
                       normal_matrix[6 + r] * nn[2];
         }
-        double ref[4];
-        analysis::LightVertexReference(lighting, eye, normal, white, ref);
+        // Within 1 LSB of GL's colour, either side of a switch within the
+        // branch margin (analysis/lighting_reference.h, ColourErrorLsb).
         const double got[4] = {v.r, v.g, v.b, v.a};
-        double worst = 0;
-        for (int k = 0; k < 4; ++k) worst = std::max(worst, std::fabs(got[k] - ref[k]) * levels);
+        const double worst = analysis::ColourErrorLsb(lighting, eye, normal, white, got,
+                                                      options.colour_bits);
         fr.max_colour_lsb = std::max(fr.max_colour_lsb, worst);
         if (worst > 1) ++fr.colour_violations;
       }

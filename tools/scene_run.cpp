@@ -94,7 +94,6 @@ void CheckColours(const LightingState& lighting, const Matrix& modelview,
   double normal_matrix[9];
   analysis::ReferenceNormalMatrix(modelview.data(), lighting.rescale_normal,
                                   normal_matrix);
-  const double levels = std::ldexp(1.0, colour_bits) - 1;
   const double white[4] = {1, 1, 1, 1};  // no colour array: GL's current
   for (size_t i = 0; i < count; ++i) {
     const VPoutputvertex& v = out[i];
@@ -107,13 +106,11 @@ void CheckColours(const LightingState& lighting, const Matrix& modelview,
       normal[r] = normal_matrix[r] * nn[0] + normal_matrix[3 + r] * nn[1] +
                   normal_matrix[6 + r] * nn[2];
     }
-    double ref[4];
-    analysis::LightVertexReference(lighting, eye, normal, white, ref);
+    // Either side of a switch within the branch margin is accepted
+    // (analysis/lighting_reference.h, ColourErrorLsb).
     const double got[4] = {v.r, v.g, v.b, v.a};
-    double worst = 0;
-    for (int k = 0; k < 4; ++k) {
-      worst = std::max(worst, std::fabs(got[k] - ref[k]) * levels);
-    }
+    const double worst =
+        analysis::ColourErrorLsb(lighting, eye, normal, white, got, colour_bits);
     fr->max_colour_lsb = std::max(fr->max_colour_lsb, worst);
     if (worst > 1) ++fr->colour_violations;
   }

@@ -229,8 +229,16 @@ TEST(LightingPrecisionPlan, UnboundedOrTooWideIsUnguaranteed) {
   l.diffuse[0] = l.specular[0] = 1;
   s.lights = {l};
   EXPECT_TRUE(PlanLightingPrecision(s).guaranteed);
-  EXPECT_EQ(PlanLightingPrecision(s).wide, 8 + 5 + 7);  // 128 x S = 2^7
-  EXPECT_EQ(PlanLightingPrecision(s).narrow, 8 + 5 + 1);
+  // A positional light: the position's error takes half the budget, one
+  // bit more on each path (position_lighting_bound.h).
+  EXPECT_EQ(PlanLightingPrecision(s).wide, 8 + 6 + 7);  // 128 x S = 2^7
+  EXPECT_EQ(PlanLightingPrecision(s).narrow, 8 + 6 + 1);
+  ChipLightingSetup directional = s;
+  directional.lights[0].position[3] = 0;
+  EXPECT_EQ(PlanLightingPrecision(directional).wide, 8 + 5 + 7);
+  EXPECT_EQ(PlanLightingPrecision(directional).narrow, 8 + 5 + 1);
+  directional.local_viewer = true;
+  EXPECT_EQ(PlanLightingPrecision(directional).wide, 8 + 6 + 7);
   s.lights[0].attenuation_bound = 0;
   EXPECT_FALSE(PlanLightingPrecision(s).guaranteed);
   s.lights[0].attenuation_bound = std::ldexp(1.0, 20);
