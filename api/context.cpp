@@ -119,7 +119,7 @@ VPframestats Context::last_frame_stats() const {
   s.bus_colour_bytes = count("bus", "colour_bytes");
   s.bus_light_state_bytes = count("bus", "light_state_bytes");
   s.lit_vertices = count("lighting", "lit_vertices");
-  s.lighting_issues = count("lighting", "issues");
+  s.lighting_issues = count("lighting", "issues") + count("lighting", "fallback_issues");
   s.float32_lighting_issues = count("lighting", "float32_issues");
   s.float32_bus_bytes = count("float32_baseline", "bus_bytes");
   s.bus_bytes_ratio = get("frame", "bus_bytes_ratio");

@@ -1080,10 +1080,14 @@ Status Chip::ShadeVertexBlock(const Packet& packet, size_t first, size_t count,
     st.black_vertices += counts.black_vertices;
     st.incremental_light_vectors += counts.incremental;
     st.fallbacks += counts.fallbacks;
+    // The fallbacks' double-precision work, in the lighting stage's time.
+    const uint64_t fallback_issues =
+        counts.fallbacks * uint64_t(config_.lighting_fallback_issues);
+    st.fallback_issues += fallback_issues;
     st.unguaranteed_vertices += counts.unguaranteed_vertices;
     st.float32_issues += counts.baseline_packing.issues;
     work->lit_vertices = count;
-    work->lighting_issues = counts.packing.issues;
+    work->lighting_issues = counts.packing.issues + fallback_issues;
     baseline->lit_vertices = count;
     baseline->lighting_issues = counts.baseline_packing.issues;
   }

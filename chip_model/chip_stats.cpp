@@ -137,9 +137,10 @@ TransformStats::TransformStats() : SimdStats("transform") {
 
 LightingStats::LightingStats() : SimdStats("lighting") {
   group.AddFormula("issue_speedup", Unit::kRatio,
-                   "float32 lighting issues / lighting issues (Figure 8's lighting unit)",
+                   "float32 lighting issues / lighting issues, fallbacks' included "
+                   "(Figure 8's lighting unit)",
                    [this] { return Ratio(double(float32_issues.value()),
-                                         double(issues.value())); });
+                                         double(issues.value() + fallback_issues.value())); });
 }
 
 TimingStats::TimingStats() {

@@ -166,6 +166,9 @@ struct LightingStats : SimdStats {
       Unit::kCount, "light vectors formed incrementally (§6.2) instead of normalised");
   Counter& fallbacks = group.AddCounter("fallbacks", Unit::kCount,
       "decisions at a discontinuity redone on the wide fallback path");
+  Counter& fallback_issues = group.AddCounter("fallback_issues", Unit::kCount,
+      "lighting-stage issues charged for the fallbacks (lighting_fallback_issues "
+      "each), timed with the unit's SIMD issues");
   Counter& unguaranteed_vertices = group.AddCounter("unguaranteed_vertices",
       Unit::kCount, "vertices lit where the 1-LSB colour bound does not hold");
   Counter& wide_bits_max = group.AddCounter("wide_bits_max", Unit::kBits,

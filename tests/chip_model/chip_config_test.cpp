@@ -70,6 +70,7 @@ ChipConfig NonDefaultConfig() {
   c.reciprocal_issues_per_cycle = 8;
   c.lighting_issues_per_cycle = 14;
   c.lighting_latency_cycles = 15;
+  c.lighting_fallback_issues = 0;
   c.unpack_bits_per_cycle = 9;
   c.output_vertices_per_cycle = 10;
   c.command_cycles_per_packet = 11;
@@ -529,6 +530,8 @@ TEST(ChipConfigTest, ValidateBoundaries) {
   EXPECT_FALSE(valid([](ChipConfig& c) { c.lighting_issues_per_cycle = 0; }));
   EXPECT_TRUE(valid([](ChipConfig& c) { c.lighting_latency_cycles = 1; }));
   EXPECT_FALSE(valid([](ChipConfig& c) { c.lighting_latency_cycles = 0; }));
+  EXPECT_TRUE(valid([](ChipConfig& c) { c.lighting_fallback_issues = 0; }));
+  EXPECT_FALSE(valid([](ChipConfig& c) { c.lighting_fallback_issues = -1; }));
   EXPECT_TRUE(valid([](ChipConfig& c) { c.vertex_fetch = "indexed"; }));
   EXPECT_TRUE(valid([](ChipConfig& c) { c.vertex_fetch = "stream"; }));
   EXPECT_FALSE(valid([](ChipConfig& c) { c.vertex_fetch = "Indexed"; }));

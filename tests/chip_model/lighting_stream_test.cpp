@@ -336,3 +336,62 @@ TEST(LightingChip, AttributeBlockRules) {
 
 }  // namespace
 }  // namespace vpsim
+
+namespace vpsim {
+namespace {
+
+double ChipStat(const Chip& chip, const std::string& group, const std::string& name) {
+  for (const StatValue& v : chip.last_frame_stats()) {
+    if (v.group == group && v.name == name) return v.value;
+  }
+  ADD_FAILURE() << "no statistic " << group << "." << name;
+  return 0;
+}
+
+// A lit batch whose every vertex sits exactly on the specular N.L > 0 switch
+// (normal +z, light along +x): each decision is redone on the fallback path
+// and charged lighting_fallback_issues in the lighting stage, in both timing
+// models; the colours do not depend on the charge.
+TEST(LightingChip, FallbacksAreChargedInTheLightingStage) {
+  constexpr int kVertices = 64;
+  StreamEncoder e;
+  e.Begin();
+  const double identity[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+  e.SetTransform(identity);
+  e.SetViewport(0, 0, 64, 64, 0, 1);
+  ChipLightingSetup s;
+  s.enabled = true;
+  s.shininess = 1;
+  ChipLight l;
+  l.position[0] = 1;
+  l.position[2] = 0;  // directional, along +x
+  l.specular[0] = l.specular[1] = l.specular[2] = 1;
+  s.lights = {l};
+  e.SetLighting(s);
+  const std::vector<int32_t> zero(kVertices, 0), one(kVertices, 32767), q(kVertices, 3);
+  e.NormalBlockFixed(16, 0, kVertices, zero.data(), zero.data(), one.data());
+  e.VertexBlockFixed(8, kVertices, q.data(), q.data(), q.data());
+  e.Draw(kVertices, 0);
+  e.EndFrame();
+  for (const Fidelity fidelity : {Fidelity::kApproximate, Fidelity::kCycle}) {
+    double cycles[2] = {}, colour[2] = {};
+    for (int k = 0; k < 2; ++k) {
+      ChipConfig config;
+      config.lighting_fallback_issues = k == 0 ? 0 : 1000;
+      Chip chip(config, fidelity);
+      const Status st = chip.Execute(e.bytes().data(), e.bytes().size());
+      ASSERT_TRUE(st.ok()) << st.message();
+      EXPECT_EQ(ChipStat(chip, "lighting", "fallbacks"), kVertices);
+      EXPECT_EQ(ChipStat(chip, "lighting", "fallback_issues"), kVertices * (k == 0 ? 0 : 1000));
+      cycles[k] = ChipStat(chip, "timing", "frame_cycles");
+      colour[k] = chip.last_frame_output().r[0];
+    }
+    // 64 000 more issues at 1 issue per cycle: the lighting stage is the
+    // bottleneck then, so the frame takes at least that much longer.
+    EXPECT_GE(cycles[1] - cycles[0], kVertices * 1000.0) << ToString(fidelity);
+    EXPECT_EQ(colour[0], colour[1]);
+  }
+}
+
+}  // namespace
+}  // namespace vpsim

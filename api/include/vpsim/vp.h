@@ -344,7 +344,8 @@ typedef struct VPframestats {
       bus_index_bytes, bus_padding_bytes;
   VPuint64 bus_normal_bytes, bus_colour_bytes, bus_light_state_bytes;
   VPuint64 lit_vertices;
-  VPuint64 lighting_issues, float32_lighting_issues; /* lighting unit SIMD issues */
+  VPuint64 lighting_issues, float32_lighting_issues; /* lighting unit SIMD issues, the
+                                                        fixed point's fallbacks included */
   VPuint64 float32_bus_bytes;     /* the same draws as float32 */
   double bus_bytes_ratio;         /* bus_bytes / float32_bus_bytes */
   double lane_occupancy;          /* transform: active / issued lanes */
