@@ -1597,7 +1597,10 @@ void SetLightModel(const char* call, VPenum pname, const double* values, int cou
     if (values[0] != 0) {
       return Error(c, VP_INVALID_VALUE, std::string(call) +
                                             ": VP_LIGHT_MODEL_TWO_SIDE: two-sided lighting is "
-                                            "not modelled (front faces only)");
+                                            "not modelled (the chip lights front faces only and "
+                                            "outputs one colour per vertex; GL's per-polygon "
+                                            "choice of the back colour is triangle setup, "
+                                            "outside the model); set it to 0");
     }
     c->lighting.two_side = false;
   }

@@ -116,10 +116,9 @@ const KeySpec kKeys[] = {
               "From a vertex's first lighting issue to its colour "
               "(normalisation, dot products, specular power table)."),
     VPSIM_KEY(kLighting, lighting_fallback_issues, "issues", kNonNegative,
-              "Lighting-stage issues charged per decision redone on the "
-              "double-precision fallback path (a spot-cone edge, the specular "
-              "N.L > 0 switch or a short half vector within the error bound): "
-              "about 16 double operations of 2 issues each."),
+              "Lighting-stage issues charged per evaluation on the "
+              "double-precision fallback path (a half vector shorter than "
+              "1/2): about 16 double operations of 2 issues each."),
     VPSIM_KEY(kStages, unpack_bits_per_cycle, "bits/cycle", kPositive,
               "Stream bits the vertex unpacker consumes per cycle."),
     VPSIM_KEY(kStages, output_vertices_per_cycle, "vertices/cycle", kPositive,

@@ -49,10 +49,9 @@ struct ChipConfig {
   // (table reciprocal square root, §6), the dot products and the specular
   // power table, in a pipelined unit.
   int lighting_latency_cycles = 16;
-  // A decision the lighting unit redoes on its double-precision fallback
-  // path (lighting_unit.h: a spot-cone edge, the specular N.L > 0 switch or
-  // a short half vector within the error bound): the exact light vector, a
-  // dot product and the spot or specular power on a scalar double unit,
+  // A vertex x light the lighting unit evaluates on its double-precision
+  // fallback path (lighting_unit.h: a half vector shorter than 1/2): the
+  // exact light vector, the half vector and N.H on a scalar double unit,
   // about 16 double operations of 2 issues each on 32-bit lanes. Charged
   // as this many lighting-stage issues per fallback, in both timing models.
   int lighting_fallback_issues = 32;

@@ -165,7 +165,7 @@ struct LightingStats : SimdStats {
   Counter& incremental_light_vectors = group.AddCounter("incremental_light_vectors",
       Unit::kCount, "light vectors formed incrementally (§6.2) instead of normalised");
   Counter& fallbacks = group.AddCounter("fallbacks", Unit::kCount,
-      "decisions at a discontinuity redone on the wide fallback path");
+      "half vectors shorter than 1/2 evaluated on the double-precision fallback path");
   Counter& fallback_issues = group.AddCounter("fallback_issues", Unit::kCount,
       "lighting-stage issues charged for the fallbacks (lighting_fallback_issues "
       "each), timed with the unit's SIMD issues");

@@ -128,15 +128,7 @@ int CeilLog2AtLeast1(double w) {
   return w <= 1 ? 0 : int(std::ceil(std::log2(w)));
 }
 
-// The exact (double) spot factor, N.L > 0 switch or N.h: the wide fallback.
-double ExactSpot(const ChipLight& l, const double vp[3]) {
-  const double c = -(vp[0] * l.spot_direction[0] + vp[1] * l.spot_direction[1] +
-                     vp[2] * l.spot_direction[2]);
-  return c < std::cos(l.spot_cutoff * M_PI / 180)
-             ? 0.0
-             : std::pow(std::max(c, 0.0), l.spot_exponent);
-}
-
+// The exact (double) light vector, for the fallback of a short half vector.
 void ExactLightVector(const ChipLight& l, const double e[3], double vp[3]) {
   double d[3];
   for (int i = 0; i < 3; ++i) {
@@ -362,13 +354,11 @@ void LightFixed(const ChipConfig& config, const ChipLightingSetup& setup,
           const int64_t neg[3] = {-lw[0], -lw[1], -lw[2]};
           const int64_t c = Dot(neg, p.spot_dir, fw);
           wide_ops += kDotOps + 1;
-          // The dot product's error bound: 4 wide LSB (header).
-          if (std::llabs(c - p.cos_cutoff) <= 8) {
-            double vp[3];
-            ExactLightVector(l, eye, vp);
-            spot = Quantize(ExactSpot(l, vp), fw);
-            ++counts->fallbacks;
-          } else if (c < p.cos_cutoff) {
+          // The cone's edge is decided on the chip's own cosine: within its
+          // error (4 wide LSB, header, plus the inputs') of the edge, the
+          // exact cosine is within LightingBranchMargin of it and the
+          // contract takes either side (analysis/lighting_reference.h).
+          if (c < p.cos_cutoff) {
             spot = 0;
           } else {
             spot = Power(std::max<int64_t>(c, 0), l.spot_exponent, fw, &wide_ops);
@@ -400,17 +390,12 @@ void LightFixed(const ChipConfig& config, const ChipLightingSetup& setup,
           ++counts->skipped_terms;
         }
         if (p.has_spe) {
-          // GL's f_i: specular only where N.L > 0; near 0 decided exactly.
+          // GL's f_i: specular only where N.L > 0, decided on the chip's
+          // N.L as the spot edge above (either side is the contract within
+          // LightingBranchMargin of the switch).
           const int64_t ndotl_w = Dot(nw, lw, fw);
           wide_ops += kDotOps;
-          bool front = ndotl_w > 0;
-          if (std::llabs(ndotl_w) <= 8) {
-            double vp[3];
-            ExactLightVector(l, eye, vp);
-            front = b.nx[v] * vp[0] + b.ny[v] * vp[1] + b.nz[v] * vp[2] > 0;
-            ++counts->fallbacks;
-          }
-          if (front) {
+          if (ndotl_w > 0) {
             int64_t h[3] = {lw[0] + view[0], lw[1] + view[1], lw[2] + view[2]};
             wide_ops += 3;
             const i128 h2 = i128(h[0]) * h[0] + i128(h[1]) * h[1] + i128(h[2]) * h[2];

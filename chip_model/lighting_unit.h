@@ -22,12 +22,16 @@
 //  - the attenuation 1/(kc + kl d + kq d^2) in the reciprocal unit, rounded
 //    to `wide` bits.
 // Widths, the guarantee and where it stops: see PlanLightingPrecision.
-// Decisions on a discontinuity (inside the spot cone or not, N.L > 0 or not,
-// for the specular switch) that fall within the dot product's error bound of
-// the threshold, and half vectors shorter than 1/2, are redone on the wide
-// fallback path (double precision) and counted (`fallbacks`): there a 1-LSB
-// guarantee is otherwise impossible at any finite width, because the colour
-// jumps.
+// GL's two switches (inside the spot cone or not; N.L > 0 or not, for the
+// specular term) are decided on the unit's own cosines. Their error is
+// within LightingBranchMargin (core/lighting_state.h) of exact, so a vertex
+// decided the other way than GL is within that margin of the switch, where
+// the colour contract takes either side (analysis/lighting_reference.h): no
+// finite width decides a vertex exactly on a switch (the colour jumps), and
+// a double-precision redo of the decision on the chip's own rounded inputs
+// would not either. Half vectors shorter than 1/2 (normalising would double
+// the error) are evaluated on the wide fallback path (double precision),
+// counted (`fallbacks`) and charged lighting_fallback_issues each.
 //
 // Skipped, at no cost (and counted): disabled lights (never sent), terms whose
 // product is zero (ambient, diffuse, specular), the spot test of a light with
@@ -148,7 +152,7 @@ struct LightingCounts {
   uint64_t skipped_spot_tests = 0;   // cutoff 180
   uint64_t black_vertices = 0;       // every product zero: nothing lit
   uint64_t incremental = 0;          // §6.2 light vectors
-  uint64_t fallbacks = 0;            // decisions redone on the wide path
+  uint64_t fallbacks = 0;            // short half vectors done in double
   uint64_t unguaranteed_vertices = 0;
   uint64_t narrow_ops = 0, wide_ops = 0, wide32_ops = 0;  // lane operations
   SimdPacking packing;               // this unit's issues

@@ -348,10 +348,12 @@ double ChipStat(const Chip& chip, const std::string& group, const std::string& n
   return 0;
 }
 
-// A lit batch whose every vertex sits exactly on the specular N.L > 0 switch
-// (normal +z, light along +x): each decision is redone on the fallback path
-// and charged lighting_fallback_issues in the lighting stage, in both timing
-// models; the colours do not depend on the charge.
+// A lit batch whose every vertex has a half vector shorter than 1/2 (light
+// from (0.3, 0, -1), nearly behind the vertex as the infinite viewer sees
+// it; normal +x, so N.L > 0 and the specular term is taken): each is
+// evaluated on the fallback path and charged lighting_fallback_issues in the
+// lighting stage, in both timing models; the colours do not depend on the
+// charge.
 TEST(LightingChip, FallbacksAreChargedInTheLightingStage) {
   constexpr int kVertices = 64;
   StreamEncoder e;
@@ -363,13 +365,13 @@ TEST(LightingChip, FallbacksAreChargedInTheLightingStage) {
   s.enabled = true;
   s.shininess = 1;
   ChipLight l;
-  l.position[0] = 1;
-  l.position[2] = 0;  // directional, along +x
+  l.position[0] = 0.3;
+  l.position[2] = -1;  // directional; |L + (0, 0, 1)| = 0.29
   l.specular[0] = l.specular[1] = l.specular[2] = 1;
   s.lights = {l};
   e.SetLighting(s);
   const std::vector<int32_t> zero(kVertices, 0), one(kVertices, 32767), q(kVertices, 3);
-  e.NormalBlockFixed(16, 0, kVertices, zero.data(), zero.data(), one.data());
+  e.NormalBlockFixed(16, 0, kVertices, one.data(), zero.data(), zero.data());
   e.VertexBlockFixed(8, kVertices, q.data(), q.data(), q.data());
   e.Draw(kVertices, 0);
   e.EndFrame();

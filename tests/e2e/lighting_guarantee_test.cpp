@@ -141,6 +141,8 @@ Scene RandomScene(std::mt19937_64& rng, int vertices, bool normalize, double nor
 struct Outcome {
   bool guaranteed = false;
   double max_lsb = 0;
+  uint64_t near_switch = 0;  // vertices within the margin of a switch
+  uint64_t other_side = 0;   // of those, decided the other way than GL
   LightingCounts counts;
 };
 
@@ -158,11 +160,18 @@ Outcome LightAndCompare(const Scene& s, int colour_bits) {
   for (size_t v = 0; v < s.ex.size(); ++v) {
     const double eye[3] = {s.ex[v], s.ey[v], s.ez[v]};
     const double n[3] = {s.nx[v], s.ny[v], s.nz[v]};
+    // The contract: GL's colour, or near a switch either side's
+    // (analysis/lighting_reference.h).
+    int choices = 1;
+    const double e = analysis::ColourErrorLsb(s.state, eye, n, &s.color[4 * v], &out[4 * v],
+                                              colour_bits, &choices);
+    o.max_lsb = std::max(o.max_lsb, e);
+    if (choices > 1) ++o.near_switch;
     double ref[4];
     analysis::LightVertexReference(s.state, eye, n, &s.color[4 * v], ref);
-    for (int k = 0; k < 4; ++k) {
-      o.max_lsb = std::max(o.max_lsb, std::fabs(out[4 * v + k] - ref[k]) * levels);
-    }
+    double strict = 0;
+    for (int k = 0; k < 4; ++k) strict = std::max(strict, std::fabs(out[4 * v + k] - ref[k]) * levels);
+    if (strict > 1) ++o.other_side;
   }
   return o;
 }
@@ -183,6 +192,7 @@ TEST_P(LightingGuarantee, EveryChannelWithinOneLsb) {
   int guaranteed = 0, sets = 0;
   double worst = 0;
   LightingCounts total;
+  uint64_t near_switch = 0, other_side = 0;
   while (guaranteed < 1000) {
     const Scene s = RandomScene(rng, 16, c.normalize, c.normal_length);
     const Outcome o = LightAndCompare(s, c.colour_bits);
@@ -192,11 +202,15 @@ TEST_P(LightingGuarantee, EveryChannelWithinOneLsb) {
     if (!o.guaranteed) continue;
     ++guaranteed;
     worst = std::max(worst, o.max_lsb);
+    near_switch += o.near_switch;
+    other_side += o.other_side;
     ASSERT_LE(o.max_lsb, 1.0) << "set " << sets << " with "
                               << s.state.enabled_lights() << " lights";
   }
-  std::printf("[ %s ] %d sets (%d guaranteed), worst %.4f LSB, %llu fallbacks\n",
-              c.name, sets, guaranteed, worst, (unsigned long long)total.fallbacks);
+  std::printf("[ %s ] %d sets (%d guaranteed), worst %.4f LSB, %llu fallbacks, %llu vertices "
+              "near a switch (%llu on the other side than GL)\n",
+              c.name, sets, guaranteed, worst, (unsigned long long)total.fallbacks,
+              (unsigned long long)near_switch, (unsigned long long)other_side);
   // Nearly every set is inside the guarantee's domain (kc >= 1/4 here).
   EXPECT_GE(guaranteed * 10, sets * 9);
 }
