@@ -224,5 +224,61 @@ TEST(LightingPlan, PositionalLightsRaiseThePositionBits) {
   }
 }
 
+// The colour contract at GL's specular switch, end to end: a light along
+// +y lights the sphere's equator (normals with y = float(cos(pi/2)) =
+// 6e-17) exactly at grazing. GL's N.L > 0 switch is then on in the
+// reference and off on the chip (whose normal's y rounds to 0), a jump of
+// up to 0.48 x 0.71 = 87 LSB at shininess 1; within LightingBranchMargin
+// either side is accepted, so no vertex violates the contract, while the
+// strict reference flags the equator.
+TEST(LightingPlan, GrazingEquatorTakesEitherSideOfTheSwitch) {
+  ContextPtr ctx = MakeCurrentContext();
+  Camera();
+  vpEnable(VP_LIGHTING);
+  vpEnable(VP_LIGHT0);
+  const float spec[4] = {0.8f, 0.8f, 0.8f, 1}, light[4] = {0.6f, 0.6f, 0.6f, 1};
+  const float up[4] = {0, 1, 0, 0};
+  vpMaterialfv(VP_FRONT, VP_SPECULAR, spec);
+  vpMaterialf(VP_FRONT, VP_SHININESS, 1);
+  vpLightfv(VP_LIGHT0, VP_POSITION, up);
+  vpLightfv(VP_LIGHT0, VP_SPECULAR, light);
+  LightingState state;
+  state.lighting = true;
+  state.front.specular = {double(spec[0]), double(spec[1]), double(spec[2]), 1};
+  state.front.shininess = 1;
+  state.lights[0].enabled = true;
+  state.lights[0].position = {0, 1, 0, 0};
+  state.lights[0].diffuse = {1, 1, 1, 1};  // GL's light 0 default
+  state.lights[0].specular = {double(light[0]), double(light[1]), double(light[2]), 1};
+  vpTranslatef(0, 0, float(-kDistance));
+  VPuint buffers[2];
+  Upload(Layout::kAfterPositions, buffers);
+  vpDrawElements(VP_TRIANGLES, VPsizei(TheSphere().indices.size()), VP_UNSIGNED_INT, nullptr);
+  vpSwapBuffers();
+  ASSERT_EQ(vpGetError(), VP_NO_ERROR) << vpGetErrorMessage();
+  const double white[4] = {1, 1, 1, 1};
+  int strict_over = 0, over = 0, near = 0;
+  double worst_strict = 0;
+  for (const VPoutputvertex& v : ReadAllOutput()) {
+    const float* p = &TheSphere().p[3 * v.vertex];
+    const float* nn = &TheSphere().n[3 * v.vertex];
+    const double eye[3] = {p[0], p[1], p[2] - kDistance}, n[3] = {nn[0], nn[1], nn[2]};
+    const double got[4] = {v.r, v.g, v.b, v.a};
+    double ref[4];
+    analysis::LightVertexReference(state, eye, n, white, ref);
+    double strict = 0;
+    for (int k = 0; k < 4; ++k) strict = std::max(strict, std::fabs(got[k] - ref[k]) * 255);
+    worst_strict = std::max(worst_strict, strict);
+    if (strict > 1) ++strict_over;
+    int choices = 1;
+    if (analysis::ColourErrorLsb(state, eye, n, white, got, 8, &choices) > 1) ++over;
+    if (choices > 1) ++near;
+  }
+  EXPECT_EQ(over, 0);
+  EXPECT_GE(near, 48);          // the equator ring, at least
+  EXPECT_GT(strict_over, 10);   // the strict reference would flag it
+  EXPECT_GT(worst_strict, 50);
+}
+
 }  // namespace
 }  // namespace vpsim::api_test

@@ -104,8 +104,10 @@ TEST(SceneRunE2E, LitSceneMeetsTheColourContract) {
 }
 
 // Frame 0 only (test time). molecule.yaml's light is exactly perpendicular
-// to its spheres' equator normals and fails the colour contract in frames
-// 8-16 (scenes/README.md, "Known").
+// to its spheres' equator normals, GL's specular switch exactly at N.L = 0;
+// the contract takes either side there (analysis/lighting_reference.h; the
+// grazing case is tests/api/lighting_plan_test.cpp), and `vpsim run` of all
+// 24 frames has 0 colour violations.
 TEST(SceneRunE2E, ProceduralScenesMeetTheContract) {
   for (const char* name : {"terrain.yaml", "assembly.json", "molecule.yaml"}) {
     SCOPED_TRACE(name);
