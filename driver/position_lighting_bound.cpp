@@ -8,7 +8,9 @@
 namespace vpsim {
 namespace {
 
-double Length(const double v[3]) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
+double Length(const double v[3]) {
+  return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+}
 
 double MaxOf(const double v[3]) { return std::max({v[0], v[1], v[2]}); }
 
@@ -41,19 +43,23 @@ PositionLightingBound::PositionLightingBound(const ChipLightingSetup& setup) {
     Light light;
     light.positional = l.position[3] != 0;
     active_ |= light.positional;
-    for (int k = 0; k < 3; ++k) light.p[k] = light.positional ? l.position[k] / l.position[3] : 0;
+    for (int k = 0; k < 3; ++k)
+      light.p[k] = light.positional ? l.position[k] / l.position[3] : 0;
     light.kc = l.attenuation[0];
     light.kl = l.attenuation[1];
     light.kq = l.attenuation[2];
-    const double amb = MaxOf(l.ambient), dif = MaxOf(l.diffuse), spe = MaxOf(l.specular);
-    const double products = std::max(0.0, amb) + std::max(0.0, dif) + std::max(0.0, spe);
+    const double amb = MaxOf(l.ambient), dif = MaxOf(l.diffuse),
+                 spe = MaxOf(l.specular);
+    const double products =
+        std::max(0.0, amb) + std::max(0.0, dif) + std::max(0.0, spe);
     const bool spot = l.spot_cutoff != 180;
     const double spot_exponent = spot ? std::max(1.0, l.spot_exponent) : 0.0;
     const bool attenuated = light.kl != 0 || light.kq != 0;
     light.weight_h = 8 * s * std::max(0.0, spe);
     if (light.positional) {
-      light.weight_x = (3.0 * (attenuated ? 1 : 0) + 2 * spot_exponent) * products +
-                       2 * std::max(0.0, dif);
+      light.weight_x =
+          (3.0 * (attenuated ? 1 : 0) + 2 * spot_exponent) * products +
+          2 * std::max(0.0, dif);
       light.switches = spe > 0 || spot;
     }
     lights_.push_back(light);
@@ -63,13 +69,16 @@ PositionLightingBound::PositionLightingBound(const ChipLightingSetup& setup) {
   branch_margin_ = LightingBranchMargin(setup.colour_bits);
 }
 
-double PositionLightingBound::AllowedError(const NormalizedBox& box, bool farthest) const {
+double PositionLightingBound::AllowedError(const NormalizedBox& box,
+                                           bool farthest) const {
   double c[3], e[3];
   for (int a = 0; a < 3; ++a) c[a] = 0.5 * (box.lo[a] + box.hi[a]);
   for (int row = 0; row < 3; ++row) {
-    e[row] = m_[12 + row] + m_[row] * c[0] + m_[4 + row] * c[1] + m_[8 + row] * c[2];
+    e[row] =
+        m_[12 + row] + m_[row] * c[0] + m_[4 + row] * c[1] + m_[8 + row] * c[2];
   }
-  const double r = CornerRadius(m_, 0.5 * (box.hi[0] - box.lo[0]), 0.5 * (box.hi[1] - box.lo[1]),
+  const double r = CornerRadius(m_, 0.5 * (box.hi[0] - box.lo[0]),
+                                0.5 * (box.hi[1] - box.lo[1]),
                                 0.5 * (box.hi[2] - box.lo[2]));
   const auto distance = [&](double centre_distance) {
     return farthest ? centre_distance + r : std::max(0.0, centre_distance - r);

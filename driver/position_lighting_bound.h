@@ -8,10 +8,10 @@
 //
 // The derivation. A b-bit coordinate is off by at most 1/2 of
 // 1 / (2^(b-1) - 1) in normalised units (stream_format.h), so the eye-space
-// position by at most eps(b) = 1/2 max_signs |M (+-1, +-1, +-1)| / (2^(b-1) - 1),
-// M the upper 3x3 of eye_from_vertex (the box [-q/2, q/2]^3 through M, exact).
-// With d the distance from the vertex to a light, d_e to the eye,
-// x = eps / d, y = eps / d_e (0 for the infinite viewer), and x, y <= 1/8:
+// position by at most eps(b) = 1/2 max_signs |M (+-1, +-1, +-1)| / (2^(b-1) -
+// 1), M the upper 3x3 of eye_from_vertex (the box [-q/2, q/2]^3 through M,
+// exact). With d the distance from the vertex to a light, d_e to the eye, x =
+// eps / d, y = eps / d_e (0 for the infinite viewer), and x, y <= 1/8:
 //  - the unit light vector moves by <= 2x (|a/|a| - b/|b|| <= 2|a - b| / |a|),
 //    so N.L and the spot cosine by <= 2x (|N| <= 1);
 //  - the unit eye vector by <= 2y, the half vector H = (L + E) / |L + E| by
@@ -83,8 +83,8 @@ class PositionLightingBound {
     bool positional = false;
     double p[3] = {0, 0, 0};
     double kc = 1, kl = 0, kq = 0;
-    double weight_x = 0;  // the factor of x above, without A
-    double weight_h = 0;  // 8 s S: the factor of (x + y)
+    double weight_x = 0;    // the factor of x above, without A
+    double weight_h = 0;    // 8 s S: the factor of (x + y)
     bool switches = false;  // has a specular switch or a spot edge
   };
   std::vector<Light> lights_;

@@ -2,12 +2,13 @@
 // ColourErrorLsb): within LightingBranchMargin of the specular N.L > 0
 // switch or the spot cone's edge, either side is accepted; beyond it only
 // GL's.
+#include "analysis/lighting_reference.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 
-#include "analysis/lighting_reference.h"
 #include "core/lighting_state.h"
 
 namespace vpsim::analysis {
@@ -43,7 +44,8 @@ TEST(LightingContract, EitherSideOfTheSpecularSwitchWithinTheMargin) {
   const double eye[3] = {0, 0, -5}, white[4] = {1, 1, 1, 1};
   const double margin = LightingBranchMargin(8);
   EXPECT_EQ(margin, 1.0 / 1024);
-  for (const double ndotl : {0.0, 0.5 * margin, -0.5 * margin, margin, -margin}) {
+  for (const double ndotl :
+       {0.0, 0.5 * margin, -0.5 * margin, margin, -margin}) {
     double n[3];
     Normal(ndotl, n);
     // The colours with the switch on and off: what a chip whose N.L is off
@@ -59,7 +61,8 @@ TEST(LightingContract, EitherSideOfTheSpecularSwitchWithinTheMargin) {
     // The jump is most of the specular term: ~180 LSB at 8 bits.
     EXPECT_GT(std::fabs(c_on[0] - c_off[0]) * 255, 150) << ndotl;
     int choices = 0;
-    EXPECT_LE(ColourErrorLsb(s, eye, n, white, c_off, 8, &choices), 1.0) << ndotl;
+    EXPECT_LE(ColourErrorLsb(s, eye, n, white, c_off, 8, &choices), 1.0)
+        << ndotl;
     EXPECT_EQ(choices, 2) << ndotl;
     // N.L within 1e-12 of the normal's: the on colour within 1 LSB too.
     EXPECT_LE(ColourErrorLsb(s, eye, n, white, c_on, 8), 1.0) << ndotl;
@@ -80,7 +83,8 @@ TEST(LightingContract, OnlyGlsSideBeyondTheMargin) {
     // The other side of the switch: GL's colour plus or minus the specular
     // term (N.H)^1, H = (L + (0, 0, 1)) / sqrt(2), which N.L > 0 decides.
     const double spec = std::max(0.0, (n[0] + n[2]) / std::sqrt(2.0));
-    for (int k = 0; k < 3; ++k) other[k] = std::clamp(ref[k] + (ndotl > 0 ? -spec : spec), 0.0, 1.0);
+    for (int k = 0; k < 3; ++k)
+      other[k] = std::clamp(ref[k] + (ndotl > 0 ? -spec : spec), 0.0, 1.0);
     other[3] = ref[3];
     int choices = 0;
     EXPECT_LE(ColourErrorLsb(s, eye, n, white, ref, 8, &choices), 1e-12);
@@ -104,7 +108,8 @@ TEST(LightingContract, EitherSideOfTheSpotConesEdgeWithinTheMargin) {
   const double white[4] = {1, 1, 1, 1}, n[3] = {0, 0, 1};
   const double margin = LightingBranchMargin(8);
   const double cutoff = M_PI / 6;
-  for (const double offset : {0.0, 0.5 * margin, -0.5 * margin, 3 * margin, -3 * margin}) {
+  for (const double offset :
+       {0.0, 0.5 * margin, -0.5 * margin, 3 * margin, -3 * margin}) {
     // A vertex on the plane z = -1 whose spot cosine is cos(cutoff) + offset.
     const double c = std::cos(cutoff) + offset;
     const double r = std::sqrt(1 - c * c) / c;

@@ -28,7 +28,8 @@ Sphere MakeSphere(int slices, int stacks) {
     const double theta = M_PI * i / stacks;
     for (int j = 0; j < slices; ++j) {
       const double phi = 2 * M_PI * j / slices;
-      const float x = float(std::sin(theta) * std::cos(phi)), y = float(std::cos(theta)),
+      const float x = float(std::sin(theta) * std::cos(phi)),
+                  y = float(std::cos(theta)),
                   z = float(std::sin(theta) * std::sin(phi));
       s.p.insert(s.p.end(), {x, y, z});
       s.n.insert(s.n.end(), {x, y, z});
@@ -36,7 +37,8 @@ Sphere MakeSphere(int slices, int stacks) {
   }
   for (int i = 0; i < stacks; ++i) {
     for (int j = 0; j < slices; ++j) {
-      const uint32_t a = uint32_t(i * slices + j), b = uint32_t(i * slices + (j + 1) % slices);
+      const uint32_t a = uint32_t(i * slices + j),
+                     b = uint32_t(i * slices + (j + 1) % slices);
       const uint32_t c = a + uint32_t(slices), d = b + uint32_t(slices);
       s.indices.insert(s.indices.end(), {a, c, b, b, c, d});
     }
@@ -53,7 +55,8 @@ double Stat(const char* group, const char* name) {
   for (VPuint i = 0; i < n; ++i) {
     VPstatinfo info;
     vpGetStat(i, &info);
-    if (std::string(info.group) == group && std::string(info.name) == name) return info.value;
+    if (std::string(info.group) == group && std::string(info.name) == name)
+      return info.value;
   }
   ADD_FAILURE() << "no statistic " << group << "." << name;
   return 0;
@@ -75,21 +78,24 @@ void Upload(Layout layout, VPuint buffers[2]) {
     }
   } else {
     data = s.p;
-    if (layout == Layout::kAfterPositions) data.insert(data.end(), s.n.begin(), s.n.end());
+    if (layout == Layout::kAfterPositions)
+      data.insert(data.end(), s.n.begin(), s.n.end());
   }
-  vpBufferData(VP_ARRAY_BUFFER, VPsizeiptr(data.size() * sizeof(float)), data.data(),
-               VP_STATIC_DRAW);
+  vpBufferData(VP_ARRAY_BUFFER, VPsizeiptr(data.size() * sizeof(float)),
+               data.data(), VP_STATIC_DRAW);
   const VPsizei stride = layout == Layout::kInterleaved ? 24 : 0;
   vpVertexPointer(3, VP_FLOAT, stride, nullptr);
   if (layout == Layout::kSeparate) {
     vpBindBuffer(VP_ARRAY_BUFFER, 0);
     vpNormalPointer(VP_FLOAT, 0, s.n.data());
   } else {
-    const size_t offset = layout == Layout::kInterleaved ? 12 : s.p.size() * sizeof(float);
+    const size_t offset =
+        layout == Layout::kInterleaved ? 12 : s.p.size() * sizeof(float);
     vpNormalPointer(VP_FLOAT, stride, reinterpret_cast<const void*>(offset));
   }
   vpBindBuffer(VP_ELEMENT_ARRAY_BUFFER, buffers[1]);
-  vpBufferData(VP_ELEMENT_ARRAY_BUFFER, VPsizeiptr(s.indices.size() * sizeof(uint32_t)),
+  vpBufferData(VP_ELEMENT_ARRAY_BUFFER,
+               VPsizeiptr(s.indices.size() * sizeof(uint32_t)),
                s.indices.data(), VP_STATIC_DRAW);
   vpEnableClientState(VP_VERTEX_ARRAY);
   vpEnableClientState(VP_NORMAL_ARRAY);
@@ -123,9 +129,14 @@ LightingState Lights(bool positional) {
     float pos[4], dir[3], cutoff, exponent, lin;
   };
   const std::vector<L> lights =
-      positional ? std::vector<L>{{{1.5f, 1.0f, -1.5f, 1}, {0, 0, -1}, 180, 0, 0.3f},
-                                  {{-0.5f, 2.0f, -2.0f, 1}, {0.1f, -1, -0.3f}, 35, 8, 0}}
-                 : std::vector<L>{{{0.5f, 1.0f, 1.0f, 0}, {0, 0, -1}, 180, 0, 0}};
+      positional
+          ? std::vector<L>{{{1.5f, 1.0f, -1.5f, 1}, {0, 0, -1}, 180, 0, 0.3f},
+                           {{-0.5f, 2.0f, -2.0f, 1},
+                            {0.1f, -1, -0.3f},
+                            35,
+                            8,
+                            0}}
+          : std::vector<L>{{{0.5f, 1.0f, 1.0f, 0}, {0, 0, -1}, 180, 0, 0}};
   for (size_t i = 0; i < lights.size(); ++i) {
     const L& l = lights[i];
     const VPenum id = VP_LIGHT0 + VPenum(i);
@@ -145,7 +156,8 @@ LightingState Lights(bool positional) {
     r.spot_cutoff = l.cutoff;
     r.spot_exponent = l.exponent;
     r.linear_attenuation = l.lin;
-    r.diffuse = r.specular = {double(white[0]), double(white[1]), double(white[2]), 1};
+    r.diffuse =
+        r.specular = {double(white[0]), double(white[1]), double(white[2]), 1};
   }
   vpTranslatef(0, 0, float(-kDistance));
   return s;
@@ -166,7 +178,8 @@ Frame DrawSphere(Layout layout, VPenum mode, bool positional) {
   VPuint buffers[2];
   Upload(layout, buffers);
   vpHint(VP_PRECISION_MODE, mode);
-  vpDrawElements(VP_TRIANGLES, VPsizei(TheSphere().indices.size()), VP_UNSIGNED_INT, nullptr);
+  vpDrawElements(VP_TRIANGLES, VPsizei(TheSphere().indices.size()),
+                 VP_UNSIGNED_INT, nullptr);
   vpSwapBuffers();
   EXPECT_EQ(vpGetError(), VP_NO_ERROR) << vpGetErrorMessage();
   Frame f;
@@ -177,7 +190,8 @@ Frame DrawSphere(Layout layout, VPenum mode, bool positional) {
   for (const VPoutputvertex& v : ReadAllOutput()) {
     const float* p = &TheSphere().p[3 * v.vertex];
     const float* nn = &TheSphere().n[3 * v.vertex];
-    const double eye[3] = {p[0], p[1], p[2] - kDistance}, n[3] = {nn[0], nn[1], nn[2]};
+    const double eye[3] = {p[0], p[1], p[2] - kDistance},
+                 n[3] = {nn[0], nn[1], nn[2]};
     const double got[4] = {v.r, v.g, v.b, v.a};
     const double e = analysis::ColourErrorLsb(state, eye, n, white, got, 8);
     f.max_lsb = std::max(f.max_lsb, e);
@@ -187,7 +201,9 @@ Frame DrawSphere(Layout layout, VPenum mode, bool positional) {
 }
 
 std::string Name(Layout l) {
-  return l == Layout::kSeparate ? "separate" : l == Layout::kInterleaved ? "interleaved" : "after";
+  return l == Layout::kSeparate      ? "separate"
+         : l == Layout::kInterleaved ? "interleaved"
+                                     : "after";
 }
 
 // The cube and octree of the referenced vertices: the normals stored after
@@ -197,10 +213,12 @@ TEST(LightingPlan, NormalsInTheBufferDoNotChangeThePlan) {
     const Frame alone = DrawSphere(Layout::kSeparate, mode, false);
     EXPECT_EQ(alone.lighting_bits, 0);  // directional light, infinite viewer
     EXPECT_EQ(alone.view_dependent_draws, mode == VP_VIEW_DEPENDENT ? 1 : 0);
-    for (const Layout layout : {Layout::kAfterPositions, Layout::kInterleaved}) {
+    for (const Layout layout :
+         {Layout::kAfterPositions, Layout::kInterleaved}) {
       const Frame f = DrawSphere(layout, mode, false);
       EXPECT_EQ(f.bits, alone.bits) << Name(layout);
-      EXPECT_EQ(f.view_dependent_draws, alone.view_dependent_draws) << Name(layout);
+      EXPECT_EQ(f.view_dependent_draws, alone.view_dependent_draws)
+          << Name(layout);
       EXPECT_EQ(f.violations, 0) << Name(layout) << " max " << f.max_lsb;
     }
   }
@@ -219,8 +237,10 @@ TEST(LightingPlan, PositionalLightsRaiseThePositionBits) {
     EXPECT_GT(f.bits, directional.bits);
     EXPECT_LE(f.lighting_bits, 32);
     EXPECT_EQ(f.violations, 0) << "max " << f.max_lsb << " LSB";
-    std::printf("[ mode %#x ] bits %.3f (directional %.3f), lighting bits %g, max %.3f LSB\n",
-                unsigned(mode), f.bits, directional.bits, f.lighting_bits, f.max_lsb);
+    std::printf(
+        "[ mode %#x ] bits %.3f (directional %.3f), lighting bits %g, max %.3f "
+        "LSB\n",
+        unsigned(mode), f.bits, directional.bits, f.lighting_bits, f.max_lsb);
   }
 }
 
@@ -249,11 +269,13 @@ TEST(LightingPlan, GrazingEquatorTakesEitherSideOfTheSwitch) {
   state.lights[0].enabled = true;
   state.lights[0].position = {0, 1, 0, 0};
   state.lights[0].diffuse = {1, 1, 1, 1};  // GL's light 0 default
-  state.lights[0].specular = {double(light[0]), double(light[1]), double(light[2]), 1};
+  state.lights[0].specular = {double(light[0]), double(light[1]),
+                              double(light[2]), 1};
   vpTranslatef(0, 0, float(-kDistance));
   VPuint buffers[2];
   Upload(Layout::kAfterPositions, buffers);
-  vpDrawElements(VP_TRIANGLES, VPsizei(TheSphere().indices.size()), VP_UNSIGNED_INT, nullptr);
+  vpDrawElements(VP_TRIANGLES, VPsizei(TheSphere().indices.size()),
+                 VP_UNSIGNED_INT, nullptr);
   vpSwapBuffers();
   ASSERT_EQ(vpGetError(), VP_NO_ERROR) << vpGetErrorMessage();
   const double white[4] = {1, 1, 1, 1};
@@ -262,21 +284,24 @@ TEST(LightingPlan, GrazingEquatorTakesEitherSideOfTheSwitch) {
   for (const VPoutputvertex& v : ReadAllOutput()) {
     const float* p = &TheSphere().p[3 * v.vertex];
     const float* nn = &TheSphere().n[3 * v.vertex];
-    const double eye[3] = {p[0], p[1], p[2] - kDistance}, n[3] = {nn[0], nn[1], nn[2]};
+    const double eye[3] = {p[0], p[1], p[2] - kDistance},
+                 n[3] = {nn[0], nn[1], nn[2]};
     const double got[4] = {v.r, v.g, v.b, v.a};
     double ref[4];
     analysis::LightVertexReference(state, eye, n, white, ref);
     double strict = 0;
-    for (int k = 0; k < 4; ++k) strict = std::max(strict, std::fabs(got[k] - ref[k]) * 255);
+    for (int k = 0; k < 4; ++k)
+      strict = std::max(strict, std::fabs(got[k] - ref[k]) * 255);
     worst_strict = std::max(worst_strict, strict);
     if (strict > 1) ++strict_over;
     int choices = 1;
-    if (analysis::ColourErrorLsb(state, eye, n, white, got, 8, &choices) > 1) ++over;
+    if (analysis::ColourErrorLsb(state, eye, n, white, got, 8, &choices) > 1)
+      ++over;
     if (choices > 1) ++near;
   }
   EXPECT_EQ(over, 0);
-  EXPECT_GE(near, 48);          // the equator ring, at least
-  EXPECT_GT(strict_over, 10);   // the strict reference would flag it
+  EXPECT_GE(near, 48);         // the equator ring, at least
+  EXPECT_GT(strict_over, 10);  // the strict reference would flag it
   EXPECT_GT(worst_strict, 50);
 }
 
