@@ -32,9 +32,14 @@
 // where positions matter (PlanLightingPrecision), and the final rounding
 // takes the last 1/2 LSB. Also, for the colour contract at the specular
 // N.L > 0 switch and the spot cone's edge (analysis/lighting_reference.h),
-// the chip's N.L and spot cosine must be within kBranchMargin of exact: the
-// position's share, 1.5 * 2x, is kept within half of it for every light
-// whose specular or spot can switch.
+// the chip's N.L and spot cosine must be within LightingBranchMargin
+// (core/lighting_state.h) of exact: the position's share, 1.5 * 2x, is kept
+// within half of it for every light whose specular or spot can switch.
+// Conservative: on a test sphere with a point and a spot light
+// (tests/api/lighting_plan_test.cpp) it asks for up to 19 bits where the
+// screen's own 14 (uniform) and 11.2 (view-dependent, mean) measured 0.50
+// and 0.55 LSB; the slack is the 8 (x + y) for the half vector, the power's
+// s c^(s-1) <= s and the 1.5.
 //
 // Where the model stops: a vertex at a light (d = 0) or at the eye needs
 // infinitely many bits; the node gets 33 (the planner sends 32 and counts
