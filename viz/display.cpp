@@ -8,6 +8,16 @@
 #include <mutex>
 
 namespace vpsim::viz {
+namespace {
+
+struct HeldDisplay {
+  Display* display = nullptr;
+  ~HeldDisplay() {
+    if (display != nullptr) XCloseDisplay(display);
+  }
+};
+
+}  // namespace
 
 bool DisplayAvailable(std::string* why) {
   static std::once_flag once;
@@ -28,9 +38,10 @@ bool DisplayAvailable(std::string* why) {
     // as Xvfb resets when its last client disconnects, and a VTK window that
     // connects during the reset aborts ("bad X server connection"). Each
     // VTK window opens and closes its own connection, so without this one
-    // the picture and the charts after it would race the reset.
-    static Display* const held = x;
-    static_cast<void>(held);
+    // the picture and the charts after it would race the reset. Closed at
+    // exit (which also frees what the GL library hung off it).
+    static HeldDisplay held;
+    held.display = x;
     // Only now is it safe to let VTK make a window; SupportsOpenGL opens a
     // context of its own and reports whether GLX gives it a usable one.
     vtkNew<vtkRenderWindow> window;
