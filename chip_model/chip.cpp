@@ -25,6 +25,41 @@ uint64_t Float32VertexBlockBytes(uint64_t count) {
   return stream::kHeaderBytes + 4 + 12 * count;
 }
 
+// Width of the widest entry of dM = M' - M over the 12 linear entries (0
+// when the matrix did not change): the other operand of a temporal draw's
+// multiplies (§5.2).
+int MatrixDeltaBits(const FixedTransform& t, const int64_t previous[4][3]) {
+  int bits = 0;
+  for (int row = 0; row < 4; ++row) {
+    for (int col = 0; col < 3; ++col) {
+      const int64_t d = t.m[row][col] - previous[row][col];
+      if (d == 0) continue;
+      bits = std::max(bits, 1);
+      while (!FitsSigned(d, bits)) ++bits;
+    }
+  }
+  return bits;
+}
+
+// Exact row sums of count vectors v under t's entries, modulo 2^64 (deltas
+// may be n + 1 bits wide, where a signed product sum could overflow; the
+// sums that matter, M c + M d = M q, fit int64, so they come out exact).
+void ModularRowSums(const int64_t m[4][4], size_t count, const int32_t* x, const int32_t* y,
+                    const int32_t* z, int64_t* const sums[4]) {
+  for (int row = 0; row < 4; ++row) {
+    const uint64_t m0 = uint64_t(m[row][0]), m1 = uint64_t(m[row][1]), m2 = uint64_t(m[row][2]);
+    int64_t* out = sums[row];
+    for (size_t i = 0; i < count; ++i) {
+      out[i] = int64_t(m0 * uint64_t(int64_t(x[i])) + m1 * uint64_t(int64_t(y[i])) +
+                       m2 * uint64_t(int64_t(z[i])));
+    }
+  }
+}
+
+// The lane a multiply of operands this wide needs; a 33-bit operand (dM or
+// a delta at n = 32) is charged as the widest lane, 32.
+int LaneOperandBits(int bits) { return std::clamp(bits, 2, 32); }
+
 }  // namespace
 
 void FrameOutput::Clear() {
@@ -133,6 +168,9 @@ Status Chip::Execute(const uint8_t* data, size_t size) {
       case stream::Opcode::kTemporalUpload:
       case stream::Opcode::kTemporalDraw:
         if (Status s = ExecuteTemporal(packet); !s.ok()) return s;
+        break;
+      case stream::Opcode::kSpatioTemporalUpload:
+        if (Status s = ExecuteSpatioTemporalUpload(packet); !s.ok()) return s;
         break;
       case stream::Opcode::kSetLighting:
         if (Status s = ExecuteLighting(packet); !s.ok()) return s;
@@ -299,6 +337,8 @@ void Chip::RecordVertexBatch(const BatchWork& work, const BatchWork& attribute_b
   BatchWork baseline = work;
   baseline.bits = 0;
   baseline.extra_transforms = 0;
+  baseline.transform_bits = 0;
+  baseline.transform_macs_per_vertex = kTransformMacsPerVertex;
   baseline.bus_bytes = Float32VertexBlockBytes(work.vertices) + attribute_baseline.bus_bytes;
   baseline.stream_bits = (Float32VertexBlockBytes(work.vertices) - stream::kHeaderBytes) * 8 +
                          attribute_baseline.stream_bits;
@@ -383,6 +423,7 @@ Status Chip::ExecuteSpatialBlock(const Packet& packet) {
   work.bits = view.bits;
   work.vertices = count;
   work.extra_transforms = 1;  // the centre
+  work.transform_bits = LaneOperandBits(std::max(view.bits, d));
   work.divided = count - clipped;
   work.bus_bytes = stream::kHeaderBytes + packet.payload_bytes;
   work.packets = 1;
@@ -393,10 +434,11 @@ Status Chip::ExecuteSpatialBlock(const Packet& packet) {
     for (auto* v : {&px_, &py_, &pz_}) v->resize(count);
   }
   const double unit = 1.0 / (std::ldexp(1.0, view.bits - 1) - 1);
+  // qx_ holds the deltas: the raws are centre + delta.
   for (size_t i = 0; i < count; ++i) {
-    px_[i] = qx_[i] * unit;
-    py_[i] = qy_[i] * unit;
-    pz_[i] = qz_[i] * unit;
+    px_[i] = (int64_t(view.centre[0]) + qx_[i]) * unit;
+    py_[i] = (int64_t(view.centre[1]) + qy_[i]) * unit;
+    pz_[i] = (int64_t(view.centre[2]) + qz_[i]) * unit;
   }
   BatchWork lit_baseline;
   if (Status s = ShadeVertexBlock(packet, first, count, px_.data(), py_.data(), pz_.data(),
@@ -411,11 +453,14 @@ Status Chip::ExecuteSpatialBlock(const Packet& packet) {
   return Status::Ok();
 }
 
+
 // §5.2: an upload transforms its vertices as a kVertexBlock and keeps them
 // with their exact row sums; a draw updates the sums by (M' - M) q and
-// outputs from them, bit for bit a fresh transform (transform_unit.h). The
-// lanes are those of n bits (q is an n-bit operand); what the draw saves is
-// the bus (16 bytes instead of the vertices) and the unpacker.
+// outputs from them, bit for bit a fresh transform (transform_unit.h). A
+// slot a kSpatioTemporalUpload filled is updated in the combined form
+// (ExecuteSpatioTemporalUpload). What the draw saves is the bus (16 bytes
+// instead of the vertices), the unpacker, and the multiplies of an
+// unchanged matrix; its multiplies dM q keep n-bit lanes (q is n bits).
 Status Chip::ExecuteTemporal(const Packet& packet) {
   TemporalView view;
   if (Status s = DecodeTemporal(packet, &view, nullptr, nullptr, nullptr); !s.ok()) return s;
@@ -426,15 +471,17 @@ Status Chip::ExecuteTemporal(const Packet& packet) {
   const FixedTransform& t = TransformFor(view.bits);
   const size_t count = view.count;
   TemporalSlot* slot = nullptr;
-  int delta_bits = 0;  // width of the largest |m' - m|, Table 2
+  int delta_bits = 0;  // width of the largest |m' - m|
   if (view.upload) {
     slot = &temporal_[view.slot];
     slot->bits = view.bits;
+    slot->delta_bits = -1;
     for (auto& a : slot->q) a.resize(count);
     for (auto& a : slot->sums) a.resize(count);
     if (Status s = DecodeTemporal(packet, &view, slot->q[0].data(), slot->q[1].data(),
                                   slot->q[2].data());
         !s.ok()) {
+      temporal_.erase(view.slot);
       return s;
     }
     int64_t* const sums[4] = {slot->sums[0].data(), slot->sums[1].data(),
@@ -463,28 +510,81 @@ Status Chip::ExecuteTemporal(const Packet& packet) {
                                             std::to_string(t.exponent[row]) +
                                             "); dM needs the same scale"));
       }
-      for (int col = 0; col < 3; ++col) {
-        const int64_t d = t.m[row][col] - slot->m[row][col];
-        if (d == 0) continue;
-        delta_bits = std::max(delta_bits, 1);
-        while (!FitsSigned(d, delta_bits)) ++delta_bits;
-      }
     }
+    delta_bits = MatrixDeltaBits(t, slot->m);
     int64_t* const sums[4] = {slot->sums[0].data(), slot->sums[1].data(),
                               slot->sums[2].data(), slot->sums[3].data()};
-    UpdateRowSums(t, slot->m, count, slot->q[0].data(), slot->q[1].data(),
-                  slot->q[2].data(), sums);
+    if (delta_bits > 0) {
+      UpdateRowSums(t, slot->m, count, slot->q[0].data(), slot->q[1].data(),
+                    slot->q[2].data(), sums);
+      if (slot->delta_bits >= 0) {
+        // The combined form: dM c once for the slot (dM d per vertex above).
+        int64_t* const centre_sums[4] = {&slot->centre_sums[0], &slot->centre_sums[1],
+                                         &slot->centre_sums[2], &slot->centre_sums[3]};
+        UpdateRowSums(t, slot->m, 1, &slot->centre[0], &slot->centre[1], &slot->centre[2],
+                      centre_sums);
+      }
+    }
   }
+  FinishTemporal(packet, *slot, view.upload, delta_bits, count);
+  return Status::Ok();
+}
+
+// §5.2's combined form, M'(c + d) = M c + dM c + M d + dM d: a kSpatialBlock
+// whose centre and deltas the chip keeps with their row sums. The upload
+// costs what the kSpatialBlock costs; a later kTemporalDraw multiplies dM
+// (narrow: the matrix changes little between frames) by the deltas (narrow:
+// the node is small), so both operands of its per-vertex multiplies are
+// narrow, and the lanes with them.
+Status Chip::ExecuteSpatioTemporalUpload(const Packet& packet) {
+  SpatialBlockView view;
+  if (Status s = DecodeSpatialBlockHeader(packet, &view); !s.ok()) return s;
+  if (!have_transform_ || !have_viewport_) {
+    return Status::Error(At(packet, "kSpatioTemporalUpload before the transform and viewport"));
+  }
+  const FixedTransform& t = TransformFor(view.bits);
+  const size_t count = view.count;
+  TemporalSlot& slot = temporal_[view.slot];
+  for (auto& a : slot.q) a.resize(count);
+  for (auto& a : slot.sums) a.resize(count);
+  if (Status s = DecodeSpatialBlock(packet, &view, slot.q[0].data(), slot.q[1].data(),
+                                    slot.q[2].data());
+      !s.ok()) {
+    temporal_.erase(view.slot);
+    return s;
+  }
+  slot.bits = view.bits;
+  slot.delta_bits = view.delta_bits;
+  std::copy(view.centre, view.centre + 3, slot.centre);
+  int64_t* const sums[4] = {slot.sums[0].data(), slot.sums[1].data(), slot.sums[2].data(),
+                            slot.sums[3].data()};
+  ModularRowSums(t.m, count, slot.q[0].data(), slot.q[1].data(), slot.q[2].data(), sums);
+  int64_t* const centre_sums[4] = {&slot.centre_sums[0], &slot.centre_sums[1],
+                                   &slot.centre_sums[2], &slot.centre_sums[3]};
+  ModularRowSums(t.m, 1, &slot.centre[0], &slot.centre[1], &slot.centre[2], centre_sums);
+  FinishTemporal(packet, slot, true, 0, count);
+  return Status::Ok();
+}
+
+void Chip::FinishTemporal(const Packet& packet, TemporalSlot& slot, bool upload,
+                          int matrix_delta_bits, size_t count) {
+  const FixedTransform& t = TransformFor(slot.bits);
   for (int row = 0; row < 4; ++row) {
-    for (int col = 0; col < 3; ++col) slot->m[row][col] = t.m[row][col];
-    slot->exponent[row] = t.exponent[row];
+    for (int col = 0; col < 3; ++col) slot.m[row][col] = t.m[row][col];
+    slot.exponent[row] = t.exponent[row];
   }
-  const uint64_t n = uint64_t(view.bits);
-  const uint64_t bytes = CeilDiv(3 * n * count, 8) + CeilDiv(4 * (2 * n + 1) * count, 8) +
-                         CeilDiv(12 * n + 64, 8);
+  const bool combined = slot.delta_bits >= 0;
+  const uint64_t n = uint64_t(slot.bits);
+  const uint64_t d = combined ? uint64_t(slot.delta_bits) : 0;
+  // What the slot holds (LocalMemoryStats::temporal_bytes).
+  const uint64_t bytes =
+      combined ? CeilDiv(3 * d * count, 8) + (d > 0 ? CeilDiv(4 * (n + d + 1) * count, 8) : 0) +
+                     CeilDiv(3 * n + 4 * (2 * n + 1), 8) + CeilDiv(12 * n + 64, 8)
+               : CeilDiv(3 * n * count, 8) + CeilDiv(4 * (2 * n + 1) * count, 8) +
+                     CeilDiv(12 * n + 64, 8);
   stats_.local_memory.temporal_bytes.Set(stats_.local_memory.temporal_bytes.value() -
-                                         slot->stored_bytes + bytes);
-  slot->stored_bytes = bytes;
+                                         slot.stored_bytes + bytes);
+  slot.stored_bytes = bytes;
 
   if (cx_.size() < count) {
     for (auto* v : {&cx_, &cy_, &cz_, &cw_}) v->resize(count);
@@ -494,52 +594,106 @@ Status Chip::ExecuteTemporal(const Packet& packet) {
   const WindowBatch out{output_.x.data() + first, output_.y.data() + first,
                         output_.z.data() + first, output_.w.data() + first,
                         output_.clipped.data() + first};
-  for (size_t i = 0; i < count; ++i) output_.bits[first + i] = uint8_t(view.bits);
+  for (size_t i = 0; i < count; ++i) output_.bits[first + i] = uint8_t(slot.bits);
   const FixedClipBatch clip{cx_.data(), cy_.data(), cz_.data(), cw_.data()};
-  const int64_t* const sums[4] = {slot->sums[0].data(), slot->sums[1].data(),
-                                  slot->sums[2].data(), slot->sums[3].data()};
-  const int64_t largest = ClipFromRowSums(t, count, sums, clip);
+  const int64_t* const sums[4] = {slot.sums[0].data(), slot.sums[1].data(),
+                                  slot.sums[2].data(), slot.sums[3].data()};
+  const int64_t largest = combined ? ClipFromCentreRowSums(t, slot.centre_sums, count, sums, clip)
+                                   : ClipFromRowSums(t, count, sums, clip);
   VPSIM_CHECK_MSG(FitsSigned(largest, kClipRawBits),
                   "transform output overflowed kClipRawBits");
   const size_t clipped = ClipDivideViewportFixed(t, viewport_, count, clip, out);
 
-  const uint64_t position_bytes = view.upload ? CeilDiv(3 * n * count, 8) : 0;
+  // Bus: the slot (and count) is a command; an upload's raws or centre and
+  // deltas are positions, a spatio-temporal upload's width word a
+  // precision header.
+  const uint64_t position_bytes =
+      !upload    ? 0
+      : combined ? CeilDiv(32 + 96 + 3 * d * count, 8)
+                 : CeilDiv(3 * n * count, 8);
+  const uint64_t command_bytes = combined && upload ? 4 : 8;
+  const uint64_t precision_bytes = combined && upload ? 4 : 0;
   stats_.bus.header_bytes += stream::kHeaderBytes;
-  stats_.bus.command_bytes += 8;  // slot and count
+  stats_.bus.command_bytes += command_bytes;
   stats_.bus.position_bytes += position_bytes;
-  stats_.bus.padding_bytes += packet.payload_bytes - 8 - position_bytes;
+  stats_.bus.precision_header_bytes += precision_bytes;
+  stats_.bus.padding_bytes +=
+      packet.payload_bytes - command_bytes - position_bytes - precision_bytes;
   ++stats_.bus.packets;
   stats_.transform.vertices += count;
   stats_.transform.coordinate_bits += 3 * n * count;
   stats_.clip.divided += count - clipped;
   stats_.clip.clipped += clipped;
+
+  // Tables 2/3 (chip_stats.h: an operation at its narrower operand) and the
+  // lanes (timing_model.h: at its wider one).
   OperationStats& ops = stats_.operations;
+  CoherenceStats& coherence = stats_.coherence;
   ops.coordinates += 3 * uint64_t(count);
-  if (view.upload) {
-    ops.AddMultiplies(12 * uint64_t(count), view.bits);
-    ops.AddAdds(8 * uint64_t(count), view.bits);
+  BatchWork work;
+  work.bits = slot.bits;
+  work.vertices = count;
+  const int dm = matrix_delta_bits;
+  if (upload && !combined) {
+    ops.AddMultiplies(12 * uint64_t(count), slot.bits);
+    ops.AddAdds(12 * uint64_t(count), slot.bits);
     ++stats_.local_memory.temporal_uploads;
-  } else {
-    // dM q: 3 multiplies and 3 adds onto the kept sum per row at the width
-    // of dM (none when the matrix did not change).
-    if (delta_bits > 0) {
-      ops.AddMultiplies(12 * uint64_t(count), delta_bits);
-      ops.AddAdds(12 * uint64_t(count), delta_bits);
+  } else if (upload) {
+    // As the kSpatialBlock of the same centre and deltas.
+    ops.AddMultiplies(12, slot.bits);
+    ops.AddAdds(12, slot.bits);
+    if (d > 0) {
+      ops.AddMultiplies(12 * uint64_t(count), int(d));
+      ops.AddAdds(8 * uint64_t(count), int(d));
     }
+    ops.AddAdds(8 * uint64_t(count), slot.bits);
+    work.extra_transforms = 1;
+    work.transform_bits = LaneOperandBits(std::max(slot.bits, int(d)));
+    ++stats_.local_memory.temporal_uploads;
+    ++coherence.spatial_blocks;
+    coherence.spatial_vertices += count;
+    coherence.delta_coordinate_bits += 3 * d * count;
+    if (d == 0) coherence.limit_vertices += count;
+  } else if (!combined) {
+    // dM q: 3 multiplies and 3 adds onto the kept sum per row at the width
+    // of dM, then the translation; none when the matrix did not change.
+    if (dm > 0) {
+      ops.AddMultiplies(12 * uint64_t(count), dm);
+      ops.AddAdds(12 * uint64_t(count), dm);
+    }
+    ops.AddAdds(4 * uint64_t(count), slot.bits);
+    work.transform_bits = LaneOperandBits(std::max(dm, slot.bits));
+    work.transform_macs_per_vertex = dm > 0 ? kTransformMacsPerVertex : 0;
+  } else {
+    // dM d per vertex (both narrow) onto the kept M d, then M' c and the
+    // translation; dM c once for the slot.
+    const int narrow = std::min(dm, int(d));
+    if (dm > 0 && d > 0) {
+      ops.AddMultiplies(12 * uint64_t(count), narrow);
+      ops.AddAdds(12 * uint64_t(count), narrow);
+    }
+    if (dm > 0) {
+      ops.AddMultiplies(12, dm);
+      ops.AddAdds(12, dm);
+      work.extra_transforms = 1;
+    }
+    ops.AddAdds(8 * uint64_t(count), slot.bits);
+    work.transform_bits = LaneOperandBits(std::max(dm, int(d)));
+    work.transform_macs_per_vertex = dm > 0 && d > 0 ? kTransformMacsPerVertex : 0;
+    ++coherence.spatio_temporal_draws;
+    coherence.spatio_temporal_vertices += count;
+  }
+  if (!upload) {
     ++stats_.local_memory.temporal_draws;
     stats_.local_memory.temporal_vertices += count;
+    coherence.temporal_vertices += count;
+    coherence.matrix_delta_coordinate_bits += 3 * uint64_t(dm) * count;
   }
-  ops.AddAdds(4 * uint64_t(count), view.bits);  // the translation
-
-  BatchWork work;
-  work.bits = view.bits;
-  work.vertices = count;
   work.divided = count - clipped;
   work.bus_bytes = stream::kHeaderBytes + packet.payload_bytes;
   work.packets = 1;
   work.stream_bits = uint64_t(packet.payload_bytes) * 8;
   RecordVertexBatch(work, BatchWork(), 0, first);
-  return Status::Ok();
 }
 
 Status Chip::ExecuteIndexBlock(const Packet& packet) {

@@ -201,15 +201,27 @@ class Chip {
     std::vector<CheckedRange> checked;
   };
   std::map<uint32_t, ResidentBuffer> resident_;
-  // §5.2: vertices kept for temporal coherence, by slot.
+  // §5.2: vertices kept for temporal coherence, by slot. A kTemporalUpload
+  // slot keeps the raws q and their row sums M q; a kSpatioTemporalUpload
+  // slot the centre c and its sums M c once, and per vertex the deltas d and
+  // their sums M d (so q = c + d and M q = M c + M d). Sums are exact
+  // (kept modulo 2^64, exact where it matters: transform_unit.h).
   struct TemporalSlot {
     int bits = 0;
-    std::vector<int32_t> q[3];
-    std::vector<int64_t> sums[4];  // exact row sums under m
+    int delta_bits = -1;           // -1: a kTemporalUpload slot
+    std::vector<int32_t> q[3];     // raws, or deltas
+    std::vector<int64_t> sums[4];  // exact row sums under m of q[]
+    int32_t centre[3] = {};
+    int64_t centre_sums[4] = {};
     int64_t m[4][3] = {};
     int exponent[4] = {};
     uint64_t stored_bytes = 0;
   };
+  Status ExecuteSpatioTemporalUpload(const Packet& packet);
+  // Outputs, counts and times a temporal packet's vertices from the slot's
+  // kept sums (after its upload or its update to the current matrix).
+  void FinishTemporal(const Packet& packet, TemporalSlot& slot, bool upload,
+                      int matrix_delta_bits, size_t count);
   std::map<uint32_t, TemporalSlot> temporal_;
 
   // Lighting state (kSetLighting) and the attribute blocks waiting for the

@@ -57,7 +57,7 @@ bool IsKnownOpcode(uint16_t value) {
   return (value >= static_cast<uint16_t>(Opcode::kStreamBegin) &&
           value <= static_cast<uint16_t>(Opcode::kColorBlock)) ||
          (value >= static_cast<uint16_t>(Opcode::kSpatialBlock) &&
-          value <= static_cast<uint16_t>(Opcode::kTemporalDraw));
+          value <= static_cast<uint16_t>(Opcode::kSpatioTemporalUpload));
 }
 
 std::string Name(const Packet& packet) {
@@ -185,48 +185,51 @@ Status ValidateIndexBlock(const Packet& packet, uint32_t skip = 0) {
   return RequireZeroPadding(packet, field_bits);
 }
 
-Status ValidateSpatialBlock(const Packet& packet) {
+// kSpatialBlock, or kSpatioTemporalUpload after its u32 slot (skip = 4):
+// the spatial layout from payload + skip.
+Status ValidateSpatialBlock(const Packet& packet, uint32_t skip = 0) {
+  const std::string name = Name(packet);
   const int bits = packet.aux;
   if (bits < stream::kMinVertexBits || bits > stream::kMaxVertexBits) {
-    return Fail(packet.offset, "kSpatialBlock bits " + std::to_string(bits) +
-                                   " outside 2..32");
+    return Fail(packet.offset, name + " bits " + std::to_string(bits) + " outside 2..32");
   }
-  if (packet.payload_bytes < kSpatialPrefixBytes) {
-    return Fail(packet.offset, "kSpatialBlock payload_bytes " +
+  if (packet.payload_bytes < skip + kSpatialPrefixBytes) {
+    return Fail(packet.offset, name + " payload_bytes " +
                                    std::to_string(packet.payload_bytes) +
-                                   " has no room for its count, widths and centre");
+                                   (skip != 0 ? " has no room for its slot, count, widths and centre"
+                                              : " has no room for its count, widths and centre"));
   }
-  const uint8_t* p = packet.payload;
-  const uint64_t at = packet.offset + kHeaderBytes;
+  const uint8_t* p = packet.payload + skip;
+  const uint64_t at = packet.offset + kHeaderBytes + skip;
+  if (skip != 0 && LoadLittleEndian32(packet.payload) == 0) {
+    return Fail(packet.offset + kHeaderBytes, name + " slot 0");
+  }
   const uint64_t count = LoadLittleEndian32(p);
   const int delta_bits = LoadLittleEndian16(p + 4);
   const int max_delta_bits = std::min(bits + 1, 32);
   if (delta_bits > max_delta_bits) {
-    return Fail(at + 4, "kSpatialBlock delta_bits " + std::to_string(delta_bits) +
-                            " outside 0.." + std::to_string(max_delta_bits));
+    return Fail(at + 4, name + " delta_bits " + std::to_string(delta_bits) + " outside 0.." +
+                            std::to_string(max_delta_bits));
   }
   const uint16_t reserved = LoadLittleEndian16(p + 6);
   if (reserved != 0) {
-    return Fail(at + 6, "kSpatialBlock reserved u16 is " + std::to_string(reserved) +
-                            ", must be 0");
+    return Fail(at + 6, name + " reserved u16 is " + std::to_string(reserved) + ", must be 0");
   }
   for (int a = 0; a < 3; ++a) {
     const int64_t centre = int32_t(LoadLittleEndian32(p + 8 + 4 * a));
     if (!FitsSigned(centre, bits)) {
       return Fail(at + 8 + 4 * uint64_t(a),
-                  "kSpatialBlock centre " + std::to_string(a) + " = " +
-                      std::to_string(centre) + " does not fit " + std::to_string(bits) +
-                      " bits");
+                  name + " centre " + std::to_string(a) + " = " + std::to_string(centre) +
+                      " does not fit " + std::to_string(bits) + " bits");
     }
   }
   const uint64_t field_bits = 3 * count * uint64_t(delta_bits);
-  const uint64_t needed = kSpatialPrefixBytes + 4 * CeilDiv(field_bits, 32);
+  const uint64_t needed = skip + kSpatialPrefixBytes + 4 * CeilDiv(field_bits, 32);
   if (packet.payload_bytes != needed) {
-    return Fail(packet.offset, "kSpatialBlock of " + std::to_string(count) +
-                                   " vertices at " + std::to_string(delta_bits) +
-                                   "-bit deltas needs payload_bytes " +
-                                   std::to_string(needed) + ", header says " +
-                                   std::to_string(packet.payload_bytes));
+    return Fail(packet.offset, name + " of " + std::to_string(count) + " vertices at " +
+                                   std::to_string(delta_bits) +
+                                   "-bit deltas needs payload_bytes " + std::to_string(needed) +
+                                   ", header says " + std::to_string(packet.payload_bytes));
   }
   return RequireZeroPadding(packet, field_bits);
 }
@@ -376,6 +379,8 @@ Status ValidatePacket(const Packet& packet) {
       return RequirePayloadBytes(packet, kDrawResidentPayloadBytes);
     case Opcode::kSpatialBlock:
       return ValidateSpatialBlock(packet);
+    case Opcode::kSpatioTemporalUpload:
+      return ValidateSpatialBlock(packet, 4);
     case Opcode::kTemporalUpload:
     case Opcode::kTemporalDraw:
       return ValidateTemporal(packet);
@@ -448,6 +453,8 @@ const char* ToString(stream::Opcode opcode) {
       return "kTemporalUpload";
     case Opcode::kTemporalDraw:
       return "kTemporalDraw";
+    case Opcode::kSpatioTemporalUpload:
+      return "kSpatioTemporalUpload";
     case Opcode::kSetLighting:
       return "kSetLighting";
     case Opcode::kNormalBlock:
@@ -568,11 +575,28 @@ Status UnpackFloatVertices(const Packet& packet, float* x, float* y, float* z) {
   return Status::Ok();
 }
 
+namespace {
+
+// The spatial layout of a kSpatialBlock (skip 0) or kSpatioTemporalUpload
+// (skip 4, after the slot).
+uint32_t SpatialSkip(const Packet& packet) {
+  return packet.opcode == Opcode::kSpatioTemporalUpload ? 4 : 0;
+}
+
+}  // namespace
+
 Status DecodeSpatialBlockHeader(const Packet& packet, SpatialBlockView* view) {
   VPSIM_CHECK(view != nullptr);
-  if (Status s = RequirePacket(packet, Opcode::kSpatialBlock); !s.ok()) return s;
-  const uint8_t* p = packet.payload;
+  if (packet.opcode != Opcode::kSpatialBlock &&
+      packet.opcode != Opcode::kSpatioTemporalUpload) {
+    return Fail(packet.offset, "expected kSpatialBlock or kSpatioTemporalUpload, got " +
+                                   Name(packet));
+  }
+  if (Status s = ValidatePacket(packet); !s.ok()) return s;
+  const uint32_t skip = SpatialSkip(packet);
+  const uint8_t* p = packet.payload + skip;
   view->bits = packet.aux;
+  view->slot = skip != 0 ? LoadLittleEndian32(packet.payload) : 0;
   view->count = LoadLittleEndian32(p);
   view->delta_bits = LoadLittleEndian16(p + 4);
   for (int a = 0; a < 3; ++a) view->centre[a] = int32_t(LoadLittleEndian32(p + 8 + 4 * a));
@@ -582,6 +606,7 @@ Status DecodeSpatialBlockHeader(const Packet& packet, SpatialBlockView* view) {
 Status DecodeSpatialBlock(const Packet& packet, SpatialBlockView* view, int32_t* x,
                           int32_t* y, int32_t* z) {
   if (Status s = DecodeSpatialBlockHeader(packet, view); !s.ok()) return s;
+  const uint32_t prefix = SpatialSkip(packet) + kSpatialPrefixBytes;
   const uint8_t* p = packet.payload;
   VPSIM_CHECK(view->count == 0 || (x != nullptr && y != nullptr && z != nullptr));
   if (view->delta_bits == 0) {
@@ -589,7 +614,7 @@ Status DecodeSpatialBlock(const Packet& packet, SpatialBlockView* view, int32_t*
     std::fill(y, y + view->count, 0);
     std::fill(z, z + view->count, 0);
   } else {
-    BitUnpacker unpacker(p + kSpatialPrefixBytes, packet.payload_bytes - kSpatialPrefixBytes);
+    BitUnpacker unpacker(p + prefix, packet.payload_bytes - prefix);
     unpacker.GetSignedInterleaved3(view->delta_bits, view->count, x, y, z);
     VPSIM_CHECK(!unpacker.overrun());
   }
@@ -602,8 +627,8 @@ Status DecodeSpatialBlock(const Packet& packet, SpatialBlockView* view, int32_t*
       const int64_t v = int64_t(view->centre[a]) + out[a][i];
       if (v < lo || v > hi) {
         const uint64_t bit = (3 * uint64_t(i) + uint64_t(a)) * uint64_t(view->delta_bits);
-        return Fail(packet.offset + kHeaderBytes + kSpatialPrefixBytes + bit / 8,
-                    "kSpatialBlock vertex " + std::to_string(i) + " coordinate " +
+        return Fail(packet.offset + kHeaderBytes + prefix + bit / 8,
+                    Name(packet) + " vertex " + std::to_string(i) + " coordinate " +
                         std::to_string(a) + ": centre + delta = " + std::to_string(v) +
                         " does not fit " + std::to_string(view->bits) + " bits");
       }

@@ -90,12 +90,14 @@ Status UnpackFixedVertices(const Packet& packet, int32_t* x, int32_t* y,
                            int32_t* z);
 Status UnpackFloatVertices(const Packet& packet, float* x, float* y, float* z);
 
-// kSpatialBlock (§5.1): the header into *view and the deltas into
+// kSpatialBlock (§5.1) or kSpatioTemporalUpload (§5.2's combined form, the
+// same layout after its slot): the header into *view and the deltas into
 // caller-owned SoA arrays of view->count entries (zeros for delta_bits 0).
 // Also rejects, with the offset of the delta field, a vertex whose centre +
 // delta leaves the n-bit range (O(count)).
 struct SpatialBlockView {
   int bits = 0;        // n
+  uint32_t slot = 0;   // kSpatioTemporalUpload's (> 0); 0 for kSpatialBlock
   uint32_t count = 0;
   int delta_bits = 0;  // 0..min(n + 1, 32)
   int32_t centre[3] = {};

@@ -77,7 +77,19 @@
 //                  the output is bit for bit a fresh transform. The slot
 //                  must hold count vertices at n bits whose row exponents
 //                  equal the current transform's at n (the chip rejects
-//                  anything else, naming the packet).
+//                  anything else, naming the packet). For a slot that a
+//                  kSpatioTemporalUpload filled, the combined form below.
+//   kSpatioTemporalUpload aux = bits n (2..32). u32 slot (> 0), then the
+//                  payload of a kSpatialBlock of n bits (count, delta_bits,
+//                  reserved, centre c, deltas d), with its rules. The chip
+//                  outputs the vertices as that kSpatialBlock and keeps under
+//                  `slot` (replacing what it held) the centre, its exact row
+//                  sums M c, the deltas, each delta's exact row sums M d, and
+//                  the matrix. A kTemporalDraw of the slot updates both by
+//                  the change of matrix, M'(c + d) = M c + dM c + M d + dM d
+//                  (§5.2's spatio-temporal form): dM c once per slot, dM d per
+//                  vertex, whose operands are both narrow. Exact, so the output
+//                  is bit for bit a fresh transform of the raws c + d.
 //   kSetLighting   aux = 0   the lighting unit's state (§6; chip_model/
 //                  lighting_unit.h ChipLightingSetup), replacing the last:
 //                  u32 flags (bit 0 lighting on, 1 local viewer, 2 normalise,
@@ -153,7 +165,8 @@ enum class Opcode : uint16_t {
   kSpatialBlock = 15,
   kTemporalUpload = 16,
   kTemporalDraw = 17,
-  // 18-19 reserved (coherence, §5).
+  kSpatioTemporalUpload = 18,
+  // 19 reserved (coherence, §5).
 };
 
 inline constexpr int kMaxLightsInStream = 8;

@@ -54,6 +54,16 @@ struct BatchWork {
   // centre (§5.1). The approximate model times their multiply-adds; the
   // cycle model does not (one per block, at most 1/count of its transforms).
   uint64_t extra_transforms = 0;
+  // The per-vertex multiply-accumulates as coherence changes them (§5):
+  // their count and the width of their wider operand, which sets the lane
+  // (a lane multiplies two operands of its width; bit-exactness needs every
+  // bit of both). 0: `bits` (a full transform, both operands n bits). A
+  // temporal draw (§5.2) multiplies dM (its entries' width) by the kept
+  // n-bit raws, the spatio-temporal form dM by the kept deltas, so only
+  // the combined form has both operands narrow; an unchanged matrix needs
+  // no multiplies. The centre's (extra_transforms) stay at `bits`.
+  int transform_bits = 0;
+  uint64_t transform_macs_per_vertex = kTransformMacsPerVertex;
 };
 
 struct BatchTiming {

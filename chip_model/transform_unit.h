@@ -118,6 +118,13 @@ void UpdateRowSums(const FixedTransform& t, const int64_t previous[4][3], size_t
 // Same return value as TransformFixed.
 int64_t ClipFromRowSums(const FixedTransform& t, size_t count, const int64_t* const sums[4],
                         const FixedClipBatch& out);
+// The spatio-temporal form (§5.2 with §5.1): the outputs from a centre's
+// row sums S_c (one per row) and each vertex's delta sums S_d, from
+// S_c + S_d taken modulo 2^64, which is the exact sum_j m_ij q_j for
+// q = c + d (it fits int64): bit for bit TransformFixed's for the raws q.
+int64_t ClipFromCentreRowSums(const FixedTransform& t, const int64_t centre_sums[4],
+                              size_t count, const int64_t* const delta_sums[4],
+                              const FixedClipBatch& out);
 
 // Float32 baseline: the matrix rounded to float, products and sums in float
 // in the order ((m0 x + m1 y) + m2 z) + m3, as a float T&L unit would.

@@ -129,8 +129,9 @@ Status Driver::Draw(const DrawCall& call, uint32_t* sent_first,
       (call.resident == nullptr || call.resident->max_index < count);
   const uint32_t* order = nullptr;
   ranges_.clear();
+  // Both switches: the spatio-temporal form (§5.2, kSpatioTemporalUpload).
   const bool temporal = view_dependent && call.policy.temporal_coherence;
-  const bool spatial = view_dependent && !temporal && call.policy.spatial_coherence;
+  const bool spatial = view_dependent && call.policy.spatial_coherence;
   if (view_dependent) {
     PlanViewDependent(*call.octree, call.projection, transform, call.viewport,
                       call.policy.tolerance_px, &view_plan_,
@@ -244,7 +245,7 @@ Status Driver::Draw(const DrawCall& call, uint32_t* sent_first,
   // temporal slots carry positions only (no normals or colours to light),
   // so such draws go as plain (or spatial) blocks.
   if (temporal && !culled && !send_normals_ && !send_colors_) {
-    EncodeTemporal(transform, call.octree->id);
+    EncodeTemporal(transform, call.octree->id, spatial);
   } else {
     if (temporal) ++stats_.temporal_declined_draws;
     EncodeVertices(bits == 0 ? 0 : -1, sent, spatial);
@@ -309,8 +310,9 @@ Status Driver::Draw(const DrawCall& call, uint32_t* sent_first,
     stats_.vertices_at_bits(range.bits == 0 ? 32 : range.bits) += range.count;
     stats_.coordinate_bits_sent += 3 * uint64_t(range.bits == 0 ? 32 : range.bits) * range.count;
   }
-  if (spatial) ++stats_.spatial_draws;
-  if (temporal) ++stats_.temporal_draws;
+  if (spatial && !temporal) ++stats_.spatial_draws;
+  if (temporal && !spatial) ++stats_.temporal_draws;
+  if (temporal && spatial) ++stats_.spatio_temporal_draws;
   if (view_dependent) {
     ++stats_.view_dependent_draws;
     stats_.planner_nodes_visited += view_plan_.nodes_visited;
@@ -429,12 +431,25 @@ void Driver::EncodeVertices(int bits, uint32_t count, bool spatial) {
 // level than the vertices' n. The deltas are exact (q = centre + delta), so
 // the chip's output is the same bits as for the plain block.
 void Driver::EncodeSpatial(const PlannedRange& range, uint32_t start, uint32_t n) {
+  int32_t centre[3];
+  int delta_bits = 0;
+  if (!SpatialDeltas(range.bits, start, n, centre, &delta_bits)) {
+    // 32-bit vertices spanning their whole range: deltas would need 33 bits.
+    ++stats_.spatial_fallback_blocks;
+    encoder_.VertexBlockFixed(range.bits, n, qx_.data() + start, qy_.data() + start,
+                              qz_.data() + start);
+    return;
+  }
+  encoder_.SpatialBlock(range.bits, delta_bits, centre, n, dx_.data(), dy_.data(), dz_.data());
+}
+
+bool Driver::SpatialDeltas(int bits, uint32_t start, uint32_t n, int32_t centre[3],
+                           int* delta_bits_out) {
   if (dx_.size() < n) {
     for (auto* v : {&dx_, &dy_, &dz_}) v->resize(n);
   }
   const int32_t* const q[3] = {qx_.data() + start, qy_.data() + start, qz_.data() + start};
   int32_t* const d[3] = {dx_.data(), dy_.data(), dz_.data()};
-  int32_t centre[3];
   int64_t d_lo = 0, d_hi = 0;
   for (int a = 0; a < 3; ++a) {
     int64_t lo = INT64_MAX, hi = INT64_MIN;
@@ -451,17 +466,13 @@ void Driver::EncodeSpatial(const PlannedRange& range, uint32_t start, uint32_t n
     delta_bits = 1;
     while (!(FitsSigned(d_lo, delta_bits) && FitsSigned(d_hi, delta_bits))) ++delta_bits;
   }
-  if (delta_bits > std::min(range.bits + 1, 32)) {
-    // 32-bit vertices spanning their whole range: deltas would need 33 bits.
-    ++stats_.spatial_fallback_blocks;
-    encoder_.VertexBlockFixed(range.bits, n, q[0], q[1], q[2]);
-    return;
-  }
+  if (delta_bits > std::min(bits + 1, 32)) return false;
   // Every delta fits delta_bits <= 32 bits, so int32 holds it.
   for (int a = 0; a < 3; ++a) {
     for (uint32_t i = 0; i < n; ++i) d[a][i] = int32_t(int64_t(q[a][i]) - centre[a]);
   }
-  encoder_.SpatialBlock(range.bits, delta_bits, centre, n, d[0], d[1], d[2]);
+  *delta_bits_out = delta_bits;
+  return true;
 }
 
 Status Driver::PrepareAttributes(const DrawCall& call, uint32_t first, uint32_t count,
@@ -578,7 +589,7 @@ void Driver::EncodeAttributes(uint32_t start, uint32_t n) {
 // the chip's local memory. A slot the chip holds at the same bits, count and
 // row exponents (QuantizeTransform is deterministic, so the driver knows the
 // exponents the chip will use) is only named again; any other is uploaded.
-void Driver::EncodeTemporal(const double transform[16], uint64_t octree_id) {
+void Driver::EncodeTemporal(const double transform[16], uint64_t octree_id, bool spatial) {
   if (octree_id != temporal_octree_id_) {
     temporal_slots_.clear();  // a new octree: the slots mean other vertices
     temporal_octree_id_ = octree_id;
@@ -598,18 +609,29 @@ void Driver::EncodeTemporal(const double transform[16], uint64_t octree_id) {
       const uint32_t count = std::min(batch, end - start);
       const uint32_t slot_id = start + 1;
       TemporalSlot& slot = temporal_slots_[slot_id];
-      const bool held = slot.bits == n && slot.count == count &&
+      const bool held = slot.bits == n && slot.count == count && slot.spatial == spatial &&
                         std::equal(slot.exponent, slot.exponent + 4, exponents[n]);
       if (held) {
         encoder_.TemporalDraw(n, slot_id, count);
         stats_.temporal_reused += count;
         continue;
       }
-      encoder_.TemporalUpload(n, slot_id, count, qx_.data() + start, qy_.data() + start,
-                              qz_.data() + start);
+      // The spatio-temporal form keeps the batch as centre + deltas (§5.1);
+      // where the deltas would not fit, the plain form.
+      int32_t centre[3];
+      int delta_bits = 0;
+      if (spatial && SpatialDeltas(n, start, count, centre, &delta_bits)) {
+        encoder_.SpatioTemporalUpload(n, slot_id, delta_bits, centre, count, dx_.data(),
+                                      dy_.data(), dz_.data());
+      } else {
+        if (spatial) ++stats_.spatial_fallback_blocks;
+        encoder_.TemporalUpload(n, slot_id, count, qx_.data() + start, qy_.data() + start,
+                                qz_.data() + start);
+      }
       stats_.temporal_uploaded += count;
       slot.bits = n;
       slot.count = count;
+      slot.spatial = spatial;
       std::copy(exponents[n], exponents[n] + 4, slot.exponent);
     }
   }

@@ -49,7 +49,10 @@ struct PrecisionPolicy {
   // vertices on the chip (kTemporalUpload) and, while a leaf's bits and the
   // transform's row exponents stay the same, only ask for them again
   // (kTemporalDraw, dM applied to the kept sums); bit for bit the same output.
-  // Takes precedence over spatial_coherence for such draws.
+  // With spatial_coherence too, each leaf's batch is kept as centre + deltas
+  // (kSpatioTemporalUpload) and a draw applies dM to both, the combined
+  // form M'x' = Mx + dMx + M dx + dM dx. A draw that cannot be temporal
+  // (culled or lit) goes as spatial blocks then, else as plain blocks.
   bool temporal_coherence = false;
 };
 
@@ -135,7 +138,9 @@ struct DriverStats {
   Counter& spatial_draws = group.AddCounter("spatial_draws", Unit::kCount,
       "view-dependent draws sent as node centres and deltas (§5.1)");
   Counter& temporal_draws = group.AddCounter("temporal_draws", Unit::kCount,
-      "view-dependent draws sent with temporal coherence (§5.2)");
+      "view-dependent draws sent with temporal coherence only (§5.2)");
+  Counter& spatio_temporal_draws = group.AddCounter("spatio_temporal_draws", Unit::kCount,
+      "view-dependent draws sent with spatial and temporal coherence (§5.2, combined form)");
   Counter& temporal_reused = group.AddCounter("temporal_reused", Unit::kCount,
       "vertices the chip retransformed from local memory (kTemporalDraw)");
   Counter& temporal_declined_draws = group.AddCounter("temporal_declined_draws",
@@ -205,8 +210,12 @@ class Driver {
 
  private:
   void EncodeVertices(int bits, uint32_t count, bool spatial);
-  void EncodeTemporal(const double transform[16], uint64_t octree_id);
+  void EncodeTemporal(const double transform[16], uint64_t octree_id, bool spatial);
   void EncodeSpatial(const PlannedRange& range, uint32_t start, uint32_t n);
+  // §5.1: the centre (midpoint of the raws [start, start + n) per axis) and
+  // the deltas into dx_, dy_, dz_ at the fewest bits that hold them; false
+  // (nothing written) where they would need more than min(bits + 1, 32).
+  bool SpatialDeltas(int bits, uint32_t start, uint32_t n, int32_t centre[3], int* delta_bits);
   // The node-culling hook of a view-dependent draw: true when the culled
   // form (culled_) is to be sent.
   bool CullViewDependent(const DrawCall& call, const BoundingCube& cube,
@@ -259,6 +268,7 @@ class Driver {
   struct TemporalSlot {
     int bits = 0;
     uint32_t count = 0;
+    bool spatial = false;  // kept as centre + deltas (kSpatioTemporalUpload)
     int exponent[4] = {};
   };
   std::map<uint32_t, TemporalSlot> temporal_slots_;

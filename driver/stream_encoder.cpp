@@ -141,6 +141,20 @@ void StreamEncoder::VertexBlockFixed(int bits, size_t count, const int32_t* x,
 void StreamEncoder::SpatialBlock(int bits, int delta_bits, const int32_t centre[3],
                                  size_t count, const int32_t* dx, const int32_t* dy,
                                  const int32_t* dz) {
+  PutSpatial(0, bits, delta_bits, centre, count, dx, dy, dz);
+}
+
+void StreamEncoder::SpatioTemporalUpload(int bits, uint32_t slot, int delta_bits,
+                                         const int32_t centre[3], size_t count,
+                                         const int32_t* dx, const int32_t* dy,
+                                         const int32_t* dz) {
+  VPSIM_CHECK(slot > 0);
+  PutSpatial(slot, bits, delta_bits, centre, count, dx, dy, dz);
+}
+
+void StreamEncoder::PutSpatial(uint32_t slot, int bits, int delta_bits,
+                               const int32_t centre[3], size_t count, const int32_t* dx,
+                               const int32_t* dy, const int32_t* dz) {
   VPSIM_CHECK(bits >= stream::kMinVertexBits && bits <= stream::kMaxVertexBits);
   VPSIM_CHECK(delta_bits >= 0 && delta_bits <= std::min(bits + 1, 32));
   VPSIM_CHECK(count == 0 || delta_bits == 0 ||
@@ -153,8 +167,12 @@ void StreamEncoder::SpatialBlock(int bits, int delta_bits, const int32_t centre[
                       "spatial block: centre + delta beyond the vertex bits");
     }
   }
-  const uint64_t payload = SpatialBlockBytes(delta_bits, count) - stream::kHeaderBytes;
-  PutHeader(stream::Opcode::kSpatialBlock, uint16_t(bits), payload);
+  const uint64_t slot_bytes = slot != 0 ? 4 : 0;
+  const uint64_t payload =
+      SpatialBlockBytes(delta_bits, count) - stream::kHeaderBytes + slot_bytes;
+  PutHeader(slot != 0 ? stream::Opcode::kSpatioTemporalUpload : stream::Opcode::kSpatialBlock,
+            uint16_t(bits), payload);
+  if (slot != 0) PutU32(slot);
   PutU32(uint32_t(count));
   PutU32(uint32_t(delta_bits));  // u16 delta_bits, u16 reserved = 0
   for (int a = 0; a < 3; ++a) PutU32(uint32_t(centre[a]));
@@ -164,9 +182,10 @@ void StreamEncoder::SpatialBlock(int bits, int delta_bits, const int32_t centre[
     packer.Flush();
   }
   const uint64_t data = 16 + CeilDiv(3 * uint64_t(count) * uint64_t(delta_bits), 8);
+  counts_.commands += slot_bytes;
   counts_.positions += data;
   counts_.precision_headers += 4;
-  counts_.padding += payload - data - 4;
+  counts_.padding += payload - slot_bytes - data - 4;
 }
 
 void StreamEncoder::TemporalUpload(int bits, uint32_t slot, size_t count, const int32_t* x,

@@ -90,6 +90,11 @@ class StreamEncoder {
   void TemporalUpload(int bits, uint32_t slot, size_t count, const int32_t* x,
                       const int32_t* y, const int32_t* z);
   void TemporalDraw(int bits, uint32_t slot, uint32_t count);
+  // kSpatioTemporalUpload (§5.2, the combined form): a kSpatialBlock the chip
+  // also keeps under slot (> 0); same rules as SpatialBlock.
+  void SpatioTemporalUpload(int bits, uint32_t slot, int delta_bits, const int32_t centre[3],
+                            size_t count, const int32_t* dx, const int32_t* dy,
+                            const int32_t* dz);
   // kVertexBlock of IEEE float32 coordinates (aux 0), SoA.
   void VertexBlockFloat(size_t count, const float* x, const float* y,
                         const float* z);
@@ -134,6 +139,9 @@ class StreamEncoder {
                   uint32_t base, size_t count, const uint32_t* indices);
   void PutU32(uint32_t v);
   void PutF64(double v);
+  // kSpatialBlock (slot 0) or kSpatioTemporalUpload.
+  void PutSpatial(uint32_t slot, int bits, int delta_bits, const int32_t centre[3],
+                  size_t count, const int32_t* dx, const int32_t* dy, const int32_t* dz);
 
   std::vector<uint8_t> bytes_;
   StreamByteCounts counts_;

@@ -185,8 +185,8 @@ TEST_P(SpatialBlockWidth, OutputsEqualThePlainBlockBitForBit) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Bits, SpatialBlockWidth, ::testing::Range(2, 33),
-                         [](const ::testing::TestParamInfo<int>& info) {
-                           return "bits" + std::to_string(info.param);
+                         [](const ::testing::TestParamInfo<int>& param_info) {
+                           return "bits" + std::to_string(param_info.param);
                          });
 
 TEST(TransformFixedFromCentre, EqualsTransformFixedForAnyCentre) {

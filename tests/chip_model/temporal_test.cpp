@@ -127,8 +127,8 @@ TEST_P(TemporalWidth, KeptVerticesEqualAFreshTransformEveryFrame) {
 
 INSTANTIATE_TEST_SUITE_P(Bits, TemporalWidth,
                          ::testing::Values(2, 5, 10, 16, 24, 31, 32),
-                         [](const ::testing::TestParamInfo<int>& info) {
-                           return "bits" + std::to_string(info.param);
+                         [](const ::testing::TestParamInfo<int>& param_info) {
+                           return "bits" + std::to_string(param_info.param);
                          });
 
 TEST(ChipTemporal, BadDrawsAreErrorsNamingTheOffset) {
