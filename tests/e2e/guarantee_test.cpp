@@ -27,11 +27,15 @@ struct GuaranteeCase {
   std::string path;
   VPenum mode;
   int views;
-  bool spatial = false;  // VP_SPATIAL_COHERENCE (§5.1)
+  bool spatial = false;   // VP_SPATIAL_COHERENCE (§5.1)
+  bool temporal = false;  // VP_TEMPORAL_COHERENCE (§5.2; with spatial, the combined form)
 };
 
-std::string CaseName(const testing::TestParamInfo<GuaranteeCase>& info) {
-  return info.param.name;
+// gtest prints a parameter it cannot print as bytes: the case's name instead.
+void PrintTo(const GuaranteeCase& c, std::ostream* os) { *os << c.name; }
+
+std::string CaseName(const testing::TestParamInfo<GuaranteeCase>& param_info) {
+  return param_info.param.name;
 }
 
 class GuaranteeTest : public testing::TestWithParam<GuaranteeCase> {};
@@ -57,6 +61,7 @@ TEST_P(GuaranteeTest, EveryKeptVertexWithinTolerance) {
   vpVertexPointer(3, VP_FLOAT, 0, nullptr);
   vpHint(VP_PRECISION_MODE, param.mode);
   vpPrecisioni(VP_SPATIAL_COHERENCE, param.spatial ? 1 : 0);
+  vpPrecisioni(VP_TEMPORAL_COHERENCE, param.temporal ? 1 : 0);
   ASSERT_EQ(vpGetError(), VP_NO_ERROR) << vpGetErrorMessage();
   VPint mode = 0;
   vpGetIntegerv(VP_PRECISION_MODE, &mode);
@@ -183,7 +188,12 @@ INSTANTIATE_TEST_SUITE_P(
                       VP_VIEW_DEPENDENT, 1000},
         GuaranteeCase{"BundledBunnySpatial", kBundled, VP_VIEW_DEPENDENT, 1000, true},
         GuaranteeCase{"FandiskSpatial", kShared + "/ajc_fandisk.obj.xz", VP_VIEW_DEPENDENT,
-                      1000, true}),
+                      1000, true},
+        // Random views one after another: the kept slots are redrawn by dM
+        // where the bits and row exponents allow, else uploaded again.
+        GuaranteeCase{"BundledBunnyTemporal", kBundled, VP_VIEW_DEPENDENT, 1000, false, true},
+        GuaranteeCase{"BundledBunnySpatioTemporal", kBundled, VP_VIEW_DEPENDENT, 1000, true,
+                      true}),
     CaseName);
 
 }  // namespace

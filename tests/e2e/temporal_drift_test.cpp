@@ -1,5 +1,7 @@
 // Temporal coherence (§5.2) does not drift: a 10,000-frame camera path over
-// the bundled bunny with VP_TEMPORAL_COHERENCE, every frame's kept vertices
+// the bundled bunny with VP_TEMPORAL_COHERENCE, alone and with
+// VP_SPATIAL_COHERENCE (the spatio-temporal form, whose slots keep centre +
+// deltas and apply dM to both), every frame's kept vertices
 // within the tolerance of the double-precision reference, the chip reusing
 // its kept vertices on most frames, and the last frame bit for bit what a
 // fresh context (which uploads everything: a plain transform) outputs for the
@@ -40,7 +42,7 @@ struct Scene {
   double radius = 0;
 };
 
-VPcontext* MakeContext(const Scene& s) {
+VPcontext* MakeContext(const Scene& s, bool spatial) {
   VPcontext* context = vpCreateContext();
   vpMakeCurrent(context);
   VPuint buffers[2];
@@ -56,6 +58,7 @@ VPcontext* MakeContext(const Scene& s) {
   vpViewport(0, 0, 1024, 1024);
   vpHint(VP_PRECISION_MODE, VP_VIEW_DEPENDENT);
   vpPrecisioni(VP_TEMPORAL_COHERENCE, 1);
+  vpPrecisioni(VP_SPATIAL_COHERENCE, spatial ? 1 : 0);
   return context;
 }
 
@@ -119,7 +122,10 @@ double StatValue(const char* group, const char* name) {
   return 0;
 }
 
-TEST(TemporalDrift, TenThousandFramesStayWithinTheTolerance) {
+class TemporalDrift : public ::testing::TestWithParam<bool> {};
+
+TEST_P(TemporalDrift, TenThousandFramesStayWithinTheTolerance) {
+  const bool spatial = GetParam();
   Scene s;
   const Status loaded =
       LoadMesh(std::string(VPSIM_SOURCE_DIR) +
@@ -127,7 +133,7 @@ TEST(TemporalDrift, TenThousandFramesStayWithinTheTolerance) {
                &s.mesh);
   ASSERT_TRUE(loaded.ok()) << loaded.message();
   s.radius = BoundingRadius(s.mesh, s.center);
-  VPcontext* context = MakeContext(s);
+  VPcontext* context = MakeContext(s, spatial);
   ASSERT_EQ(vpGetError(), VP_NO_ERROR) << vpGetErrorMessage();
   VPint on = 0;
   vpGetIntegerv(VP_TEMPORAL_COHERENCE, &on);
@@ -147,6 +153,9 @@ TEST(TemporalDrift, TenThousandFramesStayWithinTheTolerance) {
     ASSERT_EQ(vpGetError(), VP_NO_ERROR)
         << "frame " << frame << ": " << vpGetErrorMessage();
     const double r = StatValue("driver", "temporal_reused");
+    if (spatial && r > 0) {
+      ASSERT_EQ(StatValue("coherence", "spatio_temporal_vertices"), r) << "frame " << frame;
+    }
     reused += r;
     uploaded += StatValue("driver", "temporal_uploaded");
     frames_reusing += r > 0;
@@ -177,7 +186,7 @@ TEST(TemporalDrift, TenThousandFramesStayWithinTheTolerance) {
 
   // The last frame, drawn by a fresh context (every vertex uploaded, a plain
   // transform), is the same bits: nothing built up over the path.
-  VPcontext* fresh = MakeContext(s);
+  VPcontext* fresh = MakeContext(s, spatial);
   const std::vector<VPoutputvertex> direct = DrawFrame(s, p, look);
   ASSERT_EQ(vpGetError(), VP_NO_ERROR) << vpGetErrorMessage();
   EXPECT_EQ(StatValue("driver", "temporal_reused"), 0.0);
@@ -192,11 +201,18 @@ TEST(TemporalDrift, TenThousandFramesStayWithinTheTolerance) {
     ASSERT_EQ(last[i].w, direct[i].w) << i;
   }
   std::printf(
-      "temporal drift: %d frames, %llu vertices compared, 0 violations, worst "
+      "%s drift: %d frames, %llu vertices compared, 0 violations, worst "
       "%.3f px; "
       "reused %.0f vertices, uploaded %.0f\n",
-      kFrames, (unsigned long long)compared, worst, reused, uploaded);
+      spatial ? "spatio-temporal" : "temporal", kFrames, (unsigned long long)compared, worst,
+      reused, uploaded);
 }
+
+INSTANTIATE_TEST_SUITE_P(Forms, TemporalDrift, ::testing::Bool(),
+                         [](const ::testing::TestParamInfo<bool>& param_info) {
+                           return param_info.param ? std::string("SpatioTemporal")
+                                                   : std::string("Temporal");
+                         });
 
 }  // namespace
 }  // namespace vpsim

@@ -157,7 +157,10 @@ typedef struct VPcontext VPcontext;
 /* VP_TEMPORAL_COHERENCE: view-dependent draws of static buffers keep each
  * octree leaf's vertices on the chip and, from frame to frame, send only the
  * new matrix: the chip applies dM to the kept sums (§5.2), bit for bit a
- * fresh transform. Takes precedence over VP_SPATIAL_COHERENCE. Default 0. */
+ * fresh transform. With VP_SPATIAL_COHERENCE too, the spatio-temporal form
+ * (§5.2): each leaf is kept as centre + deltas and the chip applies dM to
+ * both, so its multiplies have two narrow operands; a draw that cannot be
+ * kept (culled, or lit) goes as spatial blocks. Default 0. */
 #define VP_TEMPORAL_COHERENCE 0x10301
 
 /* Simulation fidelity (vpsim). Per context; applies to the frame ended by
