@@ -167,7 +167,9 @@ options:
   --colour-bits N      output colour bits per channel 1..16 (default 8)
   --temporal           with --mode view-dependent: temporal coherence (§5.2),
                        the chip keeps each octree leaf's vertices and applies
-                       the change of the matrix to them (same output vertices)
+                       the change of the matrix to them (same output vertices);
+                       with --spatial too, the spatio-temporal form: leaves
+                       kept as centre + deltas, dM applied to both (§5.2)
   --quiet              no per-frame lines
   --help               this text
 )";
