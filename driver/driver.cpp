@@ -433,7 +433,7 @@ void Driver::EncodeVertices(int bits, uint32_t count, bool spatial) {
 void Driver::EncodeSpatial(const PlannedRange& range, uint32_t start, uint32_t n) {
   int32_t centre[3];
   int delta_bits = 0;
-  if (!SpatialDeltas(range.bits, start, n, centre, &delta_bits)) {
+  if (!SpatialDeltas(range.bits, range.limit, start, n, centre, &delta_bits)) {
     // 32-bit vertices spanning their whole range: deltas would need 33 bits.
     ++stats_.spatial_fallback_blocks;
     encoder_.VertexBlockFixed(range.bits, n, qx_.data() + start, qy_.data() + start,
@@ -443,8 +443,8 @@ void Driver::EncodeSpatial(const PlannedRange& range, uint32_t start, uint32_t n
   encoder_.SpatialBlock(range.bits, delta_bits, centre, n, dx_.data(), dy_.data(), dz_.data());
 }
 
-bool Driver::SpatialDeltas(int bits, uint32_t start, uint32_t n, int32_t centre[3],
-                           int* delta_bits_out) {
+bool Driver::SpatialDeltas(int bits, bool limit, uint32_t start, uint32_t n,
+                           int32_t centre[3], int* delta_bits_out) {
   if (dx_.size() < n) {
     for (auto* v : {&dx_, &dy_, &dz_}) v->resize(n);
   }
@@ -460,6 +460,13 @@ bool Driver::SpatialDeltas(int bits, uint32_t start, uint32_t n, int32_t centre[
     centre[a] = int32_t((lo + hi) >> 1);  // floor: within [lo, hi], so n bits
     d_lo = std::min(d_lo, lo - centre[a]);
     d_hi = std::max(d_hi, hi - centre[a]);
+  }
+  if (limit) {
+    // §5.1's LIMIT: the planner found the centre alone within the
+    // tolerance (NodeBound::CentreMeets), so no deltas are sent.
+    *delta_bits_out = 0;
+    stats_.limit_vertices += n;
+    return true;
   }
   int delta_bits = 0;
   if (d_lo != 0 || d_hi != 0) {
@@ -609,7 +616,9 @@ void Driver::EncodeTemporal(const double transform[16], uint64_t octree_id, bool
       const uint32_t count = std::min(batch, end - start);
       const uint32_t slot_id = start + 1;
       TemporalSlot& slot = temporal_slots_[slot_id];
+      const bool limit = spatial && range.limit;
       const bool held = slot.bits == n && slot.count == count && slot.spatial == spatial &&
+                        slot.limit == limit &&
                         std::equal(slot.exponent, slot.exponent + 4, exponents[n]);
       if (held) {
         encoder_.TemporalDraw(n, slot_id, count);
@@ -620,7 +629,7 @@ void Driver::EncodeTemporal(const double transform[16], uint64_t octree_id, bool
       // where the deltas would not fit, the plain form.
       int32_t centre[3];
       int delta_bits = 0;
-      if (spatial && SpatialDeltas(n, start, count, centre, &delta_bits)) {
+      if (spatial && SpatialDeltas(n, limit, start, count, centre, &delta_bits)) {
         encoder_.SpatioTemporalUpload(n, slot_id, delta_bits, centre, count, dx_.data(),
                                       dy_.data(), dz_.data());
       } else {
@@ -632,6 +641,7 @@ void Driver::EncodeTemporal(const double transform[16], uint64_t octree_id, bool
       slot.bits = n;
       slot.count = count;
       slot.spatial = spatial;
+      slot.limit = limit;
       std::copy(exponents[n], exponents[n] + 4, slot.exponent);
     }
   }

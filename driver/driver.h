@@ -149,6 +149,9 @@ struct DriverStats {
   Counter& temporal_uploaded = group.AddCounter("temporal_uploaded", Unit::kCount,
       "vertices sent again for temporal coherence: new, or their bits or the "
       "row exponents changed");
+  Counter& limit_vertices = group.AddCounter("limit_vertices", Unit::kCount,
+      "vertices sent as their node's centre where the planner found that within the "
+      "tolerance (§5.1 LIMIT, delta width 0)");
   Counter& spatial_fallback_blocks = group.AddCounter("spatial_fallback_blocks",
       Unit::kCount, "batches of a spatial draw whose deltas did not fit n + 1 bits, "
       "sent as plain vertex blocks");
@@ -215,7 +218,9 @@ class Driver {
   // §5.1: the centre (midpoint of the raws [start, start + n) per axis) and
   // the deltas into dx_, dy_, dz_ at the fewest bits that hold them; false
   // (nothing written) where they would need more than min(bits + 1, 32).
-  bool SpatialDeltas(int bits, uint32_t start, uint32_t n, int32_t centre[3], int* delta_bits);
+  // limit (the planner's PlannedRange::limit): delta width 0, no deltas.
+  bool SpatialDeltas(int bits, bool limit, uint32_t start, uint32_t n, int32_t centre[3],
+                     int* delta_bits);
   // The node-culling hook of a view-dependent draw: true when the culled
   // form (culled_) is to be sent.
   bool CullViewDependent(const DrawCall& call, const BoundingCube& cube,
@@ -269,6 +274,7 @@ class Driver {
     int bits = 0;
     uint32_t count = 0;
     bool spatial = false;  // kept as centre + deltas (kSpatioTemporalUpload)
+    bool limit = false;    // ... of delta width 0 (§5.1 LIMIT)
     int exponent[4] = {};
   };
   std::map<uint32_t, TemporalSlot> temporal_slots_;

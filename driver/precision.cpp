@@ -107,6 +107,7 @@ NodeBound::NodeBound(const double clip_from_normalized[16],
       // relative covers them and the products below.
       row.vertex_term = 0.5 * m_abs / one + 0.5 * extra +
                         (r_abs + std::fabs(translation) + m_abs) * std::ldexp(1.0, -48);
+      row.entry_sum = m_abs / one * (1 + std::ldexp(1.0, -48));
     }
   }
 }
@@ -151,7 +152,8 @@ NodeBound::Box NodeBound::Measure(const NormalizedBox& box) const {
   return g;
 }
 
-NodeBound::Errors NodeBound::Evaluate(const Box& g, int bits, double nearest_w) const {
+NodeBound::Errors NodeBound::Evaluate(const Box& g, int bits, double nearest_w,
+                                      double snap_lsb) const {
   double d[4];
   for (int i = 0; i < 4; ++i) {
     const Row& row = rows_[bits][i];
@@ -160,7 +162,7 @@ NodeBound::Errors NodeBound::Evaluate(const Box& g, int bits, double nearest_w) 
       value += row.delta[j] * g.c[j];
       spread += std::fabs(row.delta[j]) * g.h[j];
     }
-    d[i] = (std::fabs(value) + spread + row.vertex_term) * row.lsb;
+    d[i] = (std::fabs(value) + spread + row.vertex_term + row.entry_sum * snap_lsb) * row.lsb;
   }
   Errors e;
   const double denominator = nearest_w - d[3];
@@ -191,21 +193,34 @@ double NodeBound::DepthErrorNdc(const NormalizedBox& box, int bits,
   return Evaluate(Measure(box), bits, nearest_w).depth_ndc;
 }
 
+bool NodeBound::MeetsDepthGuard(const Box& g, const Errors& e) const {
+  // Near the near or far plane the clip decision rests on z: there the
+  // depth error must be within the tolerance too (as NDC of the larger
+  // screen side), so a vertex classified differently from the exact one
+  // lies within the tolerance of the plane.
+  const bool near_depth_plane = g.z_hi + e.depth_ndc >= 1 || g.z_lo - e.depth_ndc <= -1;
+  return !near_depth_plane || e.depth_ndc <= depth_tolerance_ndc_;
+}
+
 int NodeBound::Bits(const NormalizedBox& box, double nearest_w) const {
   const Box g = Measure(box);
   for (int n = 2; n <= 32; ++n) {
     const Errors e = Evaluate(g, n, nearest_w);
     if (!(e.window_px <= tolerance_px_)) continue;
-    // Near the near or far plane the clip decision rests on z: there the
-    // depth error must be within the tolerance too (as NDC of the larger
-    // screen side), so a vertex classified differently from the exact one
-    // lies within the tolerance of the plane.
-    const bool near_depth_plane =
-        g.z_hi + e.depth_ndc >= 1 || g.z_lo - e.depth_ndc <= -1;
-    if (near_depth_plane && !(e.depth_ndc <= depth_tolerance_ndc_)) continue;
+    if (!MeetsDepthGuard(g, e)) continue;
     return n;
   }
   return 33;
+}
+
+bool NodeBound::CentreMeets(const NormalizedBox& box, int bits, double nearest_w) const {
+  VPSIM_CHECK(bits >= 2 && bits <= 32);
+  const Box g = Measure(box);
+  const double raws_per_unit = std::ldexp(1.0, bits - 1) - 1.0;
+  double snap = 0;
+  for (int j = 0; j < 3; ++j) snap = std::max(snap, g.h[j] * raws_per_unit + 1.0);
+  const Errors e = Evaluate(g, bits, nearest_w, snap);
+  return e.window_px <= tolerance_px_ && MeetsDepthGuard(g, e);
 }
 
 UniformPlan PlanUniform(const double projection[16],

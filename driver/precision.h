@@ -119,6 +119,14 @@ class NodeBound {
   // Smallest n in [2, 32] with ErrorPx <= tolerance (and the depth guard
   // above), or 33.
   int Bits(const NormalizedBox& box, double nearest_w) const;
+  // §5.1's LIMIT: whether every vertex of the box, sent at n bits as one
+  // point of the box (its raws' midpoint, the centre of a kSpatialBlock of
+  // delta width 0), still meets the tolerance and the depth guard. The
+  // snapped vertex is off its own raws by at most the box's half extent in
+  // raws plus one (the raws' and the midpoint's roundings) per coordinate;
+  // the bound adds that, through each row's actual entries, to the
+  // vertex's representation error.
+  bool CentreMeets(const NormalizedBox& box, int bits, double nearest_w) const;
 
  private:
   struct Box {
@@ -131,13 +139,16 @@ class NodeBound {
     double depth_ndc = INFINITY;
   };
   Box Measure(const NormalizedBox& box) const;
-  Errors Evaluate(const Box& box, int bits, double nearest_w) const;
+  // snap_lsb: a further error of each vertex coordinate, in raws (LSBs).
+  Errors Evaluate(const Box& box, int bits, double nearest_w, double snap_lsb = 0) const;
+  bool MeetsDepthGuard(const Box& box, const Errors& e) const;
 
   struct Row {
     double lsb = 0;         // L_i in clip units
     double delta[3] = {};   // (m^_ij - r_ij) (1 - 2^-(n-1)), per unit of u
     double offset = 0;      // T^_i - t_i, plus a margin for its double rounding
     double vertex_term = 0; // 1/2 sum_j |m^_ij| / 2^(n-1) + 1/2
+    double entry_sum = 0;   // sum_j |m^_ij| / 2^(n-1): the cost of one raw off
   };
   Row rows_[33][4];
   double m_[16];

@@ -47,6 +47,14 @@ struct Walk {
     plan->ranges.push_back({first, count, bits});
   }
 
+  // §5.1's LIMIT for the range just emitted (not merged: its box is the
+  // node's), where the centre alone meets the tolerance.
+  void MarkLimit(const NormalizedBox& box, double nearest_w) {
+    PlannedRange& range = plan->ranges.back();
+    if (split == RangeSplit::kMerged || range.bits > 32 || !plan->reachable) return;
+    range.limit = bound.CentreMeets(box, range.bits, nearest_w);
+  }
+
   // Spatial coherence (§5.1): the bus bits of a node sent as one block of
   // deltas from its centre at n bits, estimated from its extent (the deltas
   // span half of it, in raws of 2^(n-1) - 1 per unit), plus the block's
@@ -86,6 +94,7 @@ struct Walk {
                            (split == RangeSplit::kSpatial && !SplitPays(node, v_max)));
     if (settled || node.leaf()) {
       Emit(node.first, node.count, v_max);
+      MarkLimit(box, std::max(w_min, near_w));
       return;
     }
     for (int32_t child : node.children) {

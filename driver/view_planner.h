@@ -26,6 +26,10 @@ struct PlannedRange {
   uint32_t first = 0;  // into Octree::order
   uint32_t count = 0;
   int bits = 0;
+  // §5.1's LIMIT (kSpatial and kLeaves splits only): the node's vertices may
+  // all be sent as one point of it, a centre with delta width 0
+  // (NodeBound::CentreMeets: within the tolerance still).
+  bool limit = false;
 };
 
 struct ViewPlan {

@@ -38,6 +38,16 @@ std::string CaseName(const testing::TestParamInfo<GuaranteeCase>& param_info) {
   return param_info.param.name;
 }
 
+// The last frame's statistic group.name (0 if absent).
+double LastFrameStat(const std::string& group, const std::string& name) {
+  for (VPuint i = 0; i < vpGetStatCount(); ++i) {
+    VPstatinfo info;
+    vpGetStat(i, &info);
+    if (group == info.group && name == info.name) return info.value;
+  }
+  return 0;
+}
+
 class GuaranteeTest : public testing::TestWithParam<GuaranteeCase> {};
 
 TEST_P(GuaranteeTest, EveryKeptVertexWithinTolerance) {
@@ -80,6 +90,9 @@ TEST_P(GuaranteeTest, EveryKeptVertexWithinTolerance) {
   std::vector<analysis::ChipVertex> aligned;
   uint64_t compared = 0, violations = 0;
   double worst_ratio = 0;
+  // Vertices the planner sent as their node's centre (§5.1 LIMIT, spatial
+  // modes).
+  double limit_vertices = 0;
   for (int view = 0; view < param.views; ++view) {
     const double tol = tolerances[view % 5];
     const int* size = sizes[(view / 5) % 5];
@@ -144,6 +157,7 @@ TEST_P(GuaranteeTest, EveryKeptVertexWithinTolerance) {
     vpDrawElements(VP_TRIANGLES, VPsizei(mesh.indices.size()), VP_UNSIGNED_INT, nullptr);
     vpSwapBuffers();
     ASSERT_EQ(vpGetError(), VP_NO_ERROR) << vpGetErrorMessage();
+    limit_vertices += LastFrameStat("driver", "limit_vertices");
 
     reference.Transform(mesh.positions.data(), mesh.vertex_count(), &ref_out);
     const VPuint n = vpGetOutputVertexCount();
@@ -163,12 +177,17 @@ TEST_P(GuaranteeTest, EveryKeptVertexWithinTolerance) {
   }
   vpDestroyContext(context);
   EXPECT_GT(compared, 0u);
+  // The LIMIT must be exercised where it can be planned, or the guarantee
+  // above says nothing about it.
+  if (param.spatial) {
+    EXPECT_GT(limit_vertices, 0) << "the planner sent no vertex as its node's centre";
+  }
   RecordProperty("compared_vertices", std::to_string(compared));
   RecordProperty("worst_error_over_tolerance", std::to_string(worst_ratio));
   std::printf("%s: %llu vertices compared over %d views, %llu violations, worst error %.3f "
-              "of the tolerance\n",
+              "of the tolerance, %.0f sent as their node's centre (LIMIT)\n",
               param.name.c_str(), (unsigned long long)compared, param.views,
-              (unsigned long long)violations, worst_ratio);
+              (unsigned long long)violations, worst_ratio, limit_vertices);
 }
 
 const std::string kBundled =
