@@ -172,6 +172,9 @@ Status Chip::Execute(const uint8_t* data, size_t size) {
       case stream::Opcode::kSpatioTemporalUpload:
         if (Status s = ExecuteSpatioTemporalUpload(packet); !s.ok()) return s;
         break;
+      case stream::Opcode::kTemporalDrawList:
+        if (Status s = ExecuteTemporalDrawList(packet); !s.ok()) return s;
+        break;
       case stream::Opcode::kSetLighting:
         if (Status s = ExecuteLighting(packet); !s.ok()) return s;
         break;
@@ -357,8 +360,9 @@ void Chip::RecordVertexBatch(const BatchWork& work, const BatchWork& attribute_b
 // kVertexBlock path's, summed from the centre (TransformFixedFromCentre), so
 // the outputs are the same bits; what changes is the bus (deltas of
 // delta_bits instead of n-bit raws), the unpacker's bits, and one more
-// transform per block (the centre). The lanes stay those of n bits: the
-// matrix entries the deltas multiply are n-bit operands.
+// transform per block (the centre). The lanes stay those of n bits (of
+// max(n, d)): the matrix entries the deltas multiply are n-bit operands,
+// and a lane multiplies two operands of its width.
 Status Chip::ExecuteSpatialBlock(const Packet& packet) {
   SpatialBlockView view;
   if (Status s = DecodeSpatialBlockHeader(packet, &view); !s.ok()) return s;
@@ -468,65 +472,106 @@ Status Chip::ExecuteTemporal(const Packet& packet) {
     return Status::Error(At(packet, std::string(ToString(packet.opcode)) +
                                         " before the transform and viewport"));
   }
+  if (!view.upload) {
+    return DrawTemporalSlot(packet, view.slot, view.bits, view.count, packet.offset, nullptr);
+  }
   const FixedTransform& t = TransformFor(view.bits);
   const size_t count = view.count;
-  TemporalSlot* slot = nullptr;
-  int delta_bits = 0;  // width of the largest |m' - m|
-  if (view.upload) {
-    slot = &temporal_[view.slot];
-    slot->bits = view.bits;
-    slot->delta_bits = -1;
-    for (auto& a : slot->q) a.resize(count);
-    for (auto& a : slot->sums) a.resize(count);
-    if (Status s = DecodeTemporal(packet, &view, slot->q[0].data(), slot->q[1].data(),
-                                  slot->q[2].data());
-        !s.ok()) {
-      temporal_.erase(view.slot);
-      return s;
-    }
-    int64_t* const sums[4] = {slot->sums[0].data(), slot->sums[1].data(),
-                              slot->sums[2].data(), slot->sums[3].data()};
-    RowSums(t, count, slot->q[0].data(), slot->q[1].data(), slot->q[2].data(), sums);
-  } else {
-    auto it = temporal_.find(view.slot);
-    if (it == temporal_.end()) {
-      return Status::Error(At(packet, "kTemporalDraw of slot " + std::to_string(view.slot) +
-                                          ", which the chip does not hold"));
-    }
-    slot = &it->second;
-    if (slot->bits != view.bits || slot->q[0].size() != count) {
-      return Status::Error(At(packet, "kTemporalDraw of slot " + std::to_string(view.slot) +
-                                          ": " + std::to_string(count) + " vertices at " +
-                                          std::to_string(view.bits) + " bits, but it holds " +
-                                          std::to_string(slot->q[0].size()) + " at " +
-                                          std::to_string(slot->bits)));
-    }
-    for (int row = 0; row < 4; ++row) {
-      if (slot->exponent[row] != t.exponent[row]) {
-        return Status::Error(At(packet, "kTemporalDraw of slot " + std::to_string(view.slot) +
-                                            ": row " + std::to_string(row) +
-                                            " exponent changed since its sums were made (" +
-                                            std::to_string(slot->exponent[row]) + " -> " +
-                                            std::to_string(t.exponent[row]) +
-                                            "); dM needs the same scale"));
-      }
-    }
-    delta_bits = MatrixDeltaBits(t, slot->m);
-    int64_t* const sums[4] = {slot->sums[0].data(), slot->sums[1].data(),
-                              slot->sums[2].data(), slot->sums[3].data()};
-    if (delta_bits > 0) {
-      UpdateRowSums(t, slot->m, count, slot->q[0].data(), slot->q[1].data(),
-                    slot->q[2].data(), sums);
-      if (slot->delta_bits >= 0) {
-        // The combined form: dM c once for the slot (dM d per vertex above).
-        int64_t* const centre_sums[4] = {&slot->centre_sums[0], &slot->centre_sums[1],
-                                         &slot->centre_sums[2], &slot->centre_sums[3]};
-        UpdateRowSums(t, slot->m, 1, &slot->centre[0], &slot->centre[1], &slot->centre[2],
-                      centre_sums);
-      }
+  TemporalSlot* slot = &temporal_[view.slot];
+  slot->bits = view.bits;
+  slot->delta_bits = -1;
+  for (auto& a : slot->q) a.resize(count);
+  for (auto& a : slot->sums) a.resize(count);
+  if (Status s = DecodeTemporal(packet, &view, slot->q[0].data(), slot->q[1].data(),
+                                slot->q[2].data());
+      !s.ok()) {
+    temporal_.erase(view.slot);
+    return s;
+  }
+  int64_t* const sums[4] = {slot->sums[0].data(), slot->sums[1].data(), slot->sums[2].data(),
+                            slot->sums[3].data()};
+  RowSums(t, count, slot->q[0].data(), slot->q[1].data(), slot->q[2].data(), sums);
+  FinishTemporal(packet, *slot, true, 0, count, nullptr);
+  return Status::Ok();
+}
+
+// One kTemporalDraw, or one entry of a kTemporalDrawList (bits and count
+// -1: the slot's own; `at`: the offset errors name; `bus`: the list's
+// share of its packet for this entry, null for a kTemporalDraw packet).
+Status Chip::DrawTemporalSlot(const Packet& packet, uint32_t slot_id, int bits, int64_t count,
+                              uint64_t at, const BatchWork* bus) {
+  const std::string where = "stream offset " + std::to_string(at) + ": " +
+                            ToString(packet.opcode) + " of slot " + std::to_string(slot_id);
+  auto it = temporal_.find(slot_id);
+  if (it == temporal_.end()) {
+    return Status::Error(where + ", which the chip does not hold");
+  }
+  TemporalSlot* slot = &it->second;
+  if (bits < 0) bits = slot->bits;
+  if (count < 0) count = int64_t(slot->q[0].size());
+  if (slot->bits != bits || int64_t(slot->q[0].size()) != count) {
+    return Status::Error(where + ": " + std::to_string(count) + " vertices at " +
+                         std::to_string(bits) + " bits, but it holds " +
+                         std::to_string(slot->q[0].size()) + " at " +
+                         std::to_string(slot->bits));
+  }
+  const FixedTransform& t = TransformFor(bits);
+  for (int row = 0; row < 4; ++row) {
+    if (slot->exponent[row] != t.exponent[row]) {
+      return Status::Error(where + ": row " + std::to_string(row) +
+                           " exponent changed since its sums were made (" +
+                           std::to_string(slot->exponent[row]) + " -> " +
+                           std::to_string(t.exponent[row]) + "); dM needs the same scale");
     }
   }
-  FinishTemporal(packet, *slot, view.upload, delta_bits, count);
+  const int delta_bits = MatrixDeltaBits(t, slot->m);  // width of the largest |m' - m|
+  int64_t* const sums[4] = {slot->sums[0].data(), slot->sums[1].data(), slot->sums[2].data(),
+                            slot->sums[3].data()};
+  if (delta_bits > 0) {
+    UpdateRowSums(t, slot->m, size_t(count), slot->q[0].data(), slot->q[1].data(),
+                  slot->q[2].data(), sums);
+    if (slot->delta_bits >= 0) {
+      // The combined form: dM c once for the slot (dM d per vertex above).
+      int64_t* const centre_sums[4] = {&slot->centre_sums[0], &slot->centre_sums[1],
+                                       &slot->centre_sums[2], &slot->centre_sums[3]};
+      UpdateRowSums(t, slot->m, 1, &slot->centre[0], &slot->centre[1], &slot->centre[2],
+                    centre_sums);
+    }
+  }
+  FinishTemporal(packet, *slot, false, delta_bits, size_t(count), bus);
+  return Status::Ok();
+}
+
+// The list's packet crosses the bus once: its bytes, transaction and
+// unpacking go with its first entry's batch (the later entries need
+// nothing more from the bus), and the bus counters count it once.
+Status Chip::ExecuteTemporalDrawList(const Packet& packet) {
+  if (Status s = DecodeTemporalDrawList(packet, &list_slots_); !s.ok()) return s;
+  if (!have_transform_ || !have_viewport_) {
+    return Status::Error(At(packet, "kTemporalDrawList before the transform and viewport"));
+  }
+  for (size_t i = 0; i < list_slots_.size(); ++i) {
+    if (!temporal_.contains(list_slots_[i])) {
+      return Status::Error("stream offset " +
+                           std::to_string(packet.offset + stream::kHeaderBytes + 4 + 4 * i) +
+                           ": kTemporalDrawList entry " + std::to_string(i) + ": slot " +
+                           std::to_string(list_slots_[i]) + ", which the chip does not hold");
+    }
+  }
+  CountPacket(packet, packet.payload_bytes, stats_.bus.command_bytes);
+  for (size_t i = 0; i < list_slots_.size(); ++i) {
+    BatchWork bus;
+    if (i == 0) {
+      bus.bus_bytes = stream::kHeaderBytes + packet.payload_bytes;
+      bus.packets = 1;
+      bus.stream_bits = uint64_t(packet.payload_bytes) * 8;
+    }
+    if (Status s = DrawTemporalSlot(packet, list_slots_[i], -1, -1,
+                                    packet.offset + stream::kHeaderBytes + 4 + 4 * i, &bus);
+        !s.ok()) {
+      return s;
+    }
+  }
   return Status::Ok();
 }
 
@@ -562,12 +607,12 @@ Status Chip::ExecuteSpatioTemporalUpload(const Packet& packet) {
   int64_t* const centre_sums[4] = {&slot.centre_sums[0], &slot.centre_sums[1],
                                    &slot.centre_sums[2], &slot.centre_sums[3]};
   ModularRowSums(t.m, 1, &slot.centre[0], &slot.centre[1], &slot.centre[2], centre_sums);
-  FinishTemporal(packet, slot, true, 0, count);
+  FinishTemporal(packet, slot, true, 0, count, nullptr);
   return Status::Ok();
 }
 
 void Chip::FinishTemporal(const Packet& packet, TemporalSlot& slot, bool upload,
-                          int matrix_delta_bits, size_t count) {
+                          int matrix_delta_bits, size_t count, const BatchWork* bus) {
   const FixedTransform& t = TransformFor(slot.bits);
   for (int row = 0; row < 4; ++row) {
     for (int col = 0; col < 3; ++col) slot.m[row][col] = t.m[row][col];
@@ -613,13 +658,15 @@ void Chip::FinishTemporal(const Packet& packet, TemporalSlot& slot, bool upload,
                  : CeilDiv(3 * n * count, 8);
   const uint64_t command_bytes = combined && upload ? 4 : 8;
   const uint64_t precision_bytes = combined && upload ? 4 : 0;
-  stats_.bus.header_bytes += stream::kHeaderBytes;
-  stats_.bus.command_bytes += command_bytes;
-  stats_.bus.position_bytes += position_bytes;
-  stats_.bus.precision_header_bytes += precision_bytes;
-  stats_.bus.padding_bytes +=
-      packet.payload_bytes - command_bytes - position_bytes - precision_bytes;
-  ++stats_.bus.packets;
+  if (bus == nullptr) {
+    stats_.bus.header_bytes += stream::kHeaderBytes;
+    stats_.bus.command_bytes += command_bytes;
+    stats_.bus.position_bytes += position_bytes;
+    stats_.bus.precision_header_bytes += precision_bytes;
+    stats_.bus.padding_bytes +=
+        packet.payload_bytes - command_bytes - position_bytes - precision_bytes;
+    ++stats_.bus.packets;
+  }
   stats_.transform.vertices += count;
   stats_.transform.coordinate_bits += 3 * n * count;
   stats_.clip.divided += count - clipped;
@@ -690,9 +737,9 @@ void Chip::FinishTemporal(const Packet& packet, TemporalSlot& slot, bool upload,
     coherence.matrix_delta_coordinate_bits += 3 * uint64_t(dm) * count;
   }
   work.divided = count - clipped;
-  work.bus_bytes = stream::kHeaderBytes + packet.payload_bytes;
-  work.packets = 1;
-  work.stream_bits = uint64_t(packet.payload_bytes) * 8;
+  work.bus_bytes = bus != nullptr ? bus->bus_bytes : stream::kHeaderBytes + packet.payload_bytes;
+  work.packets = bus != nullptr ? bus->packets : 1;
+  work.stream_bits = bus != nullptr ? bus->stream_bits : uint64_t(packet.payload_bytes) * 8;
   RecordVertexBatch(work, BatchWork(), 0, first);
 }
 

@@ -64,21 +64,33 @@ struct TransformStats : SimdStats {
       "sum over transformed vertex coordinates of their bit width");
 };
 
-// The paper's Tables 2 and 3 for the transform, per mode (§5, §8). What an
-// operation "operates on" is its vertex-side operand: a multiply's vertex
-// coordinate or delta (the other operand is the matrix entry, always n
-// bits), an add's vertex-dependent addend: per output row the direct path
-// makes 3 multiplies and 3 adds (2 of products, 1 of the translation) at n
-// bits; the spatial path (§5.1) 3 multiplies at the delta width d, 2 adds of
-// delta products at d and 2 adds at n (onto the centre's sum, and the
-// translation), and once per block the centre's 3 multiplies and 3 adds at
-// n. Table 3 counts each operation as an equivalent 32-bit one by the
-// paper's rule (one 32-bit = two 16-bit = four 8-bit = eight 4-bit: the
-// width rounded up to 4, 8, 16 or 32, over 32; wider ones as several). Per
-// coordinate means per vertex coordinate, 3 per transformed vertex (the
-// paper's Table 3 counts 8 multiplies and 6 adds per coordinate for a 4x4
-// transform in 32 bits; ours is 4 and 4 because the translation is the
-// accumulator's initial value and w = 1 is not multiplied).
+// The paper's Tables 2 and 3 for the transform, per mode (§5, §8). An
+// operation "operates on" the width of its narrower operand, the one whose
+// bits set its partial products (the paper's reading: "the accuracy of the
+// transformation of a vertex coordinate with a matrix is represented by the
+// lower of the two accuracies", §5.1); an add at the width of the products
+// it sums, the translation and kept sums at n. Per output row:
+//   conventional   3 multiplies and 3 adds (2 of products, 1 of the
+//                  translation) at n;
+//   spatial (§5.1) 3 multiplies at the delta width d (the entry is n bits),
+//                  2 adds at d, 2 at n (onto the centre's sum, and the
+//                  translation); once per block the centre's 3 and 3 at n;
+//   temporal (§5.2) a draw: 3 multiplies dM q and 3 adds at dM's width
+//                  (none when the matrix did not change), 1 add at n;
+//   spatio-temporal a draw: 3 multiplies dM d and 3 adds at min(dM, d), 2
+//                  adds at n (the centre's sum, the translation); once per
+//                  slot dM c, 3 and 3 at dM's width.
+// Uploads count as the conventional or spatial block they are. Where these
+// widths stop: the lanes the chip issues are set by the wider operand
+// (timing_model.h BatchWork::transform_bits), so only the spatio-temporal
+// draw's multiplies have narrow lanes too. Table 3 counts each operation
+// as an equivalent 32-bit one by the paper's rule (one 32-bit = two 16-bit
+// = four 8-bit = eight 4-bit: the width rounded up to 4, 8, 16 or 32, over
+// 32; wider ones as several). Per coordinate means per vertex coordinate, 3
+// per transformed vertex (the paper's Table 3 counts 8 multiplies and 6 adds
+// per coordinate for a 4x4 transform in 32 bits; ours is 4 and 4 because
+// the translation is the accumulator's initial value and w = 1 is not
+// multiplied).
 struct OperationStats {
   OperationStats();
   StatGroup group{"operations"};
@@ -100,7 +112,8 @@ struct OperationStats {
   void AddAdds(uint64_t count, int bits);
 };
 
-// Spatial coherence (§5.1): blocks of node centre + deltas.
+// Spatial coherence (§5.1): blocks of node centre + deltas (kSpatialBlock
+// and kSpatioTemporalUpload); temporal draws (§5.2) of either form.
 struct CoherenceStats {
   CoherenceStats();
   StatGroup group{"coherence"};

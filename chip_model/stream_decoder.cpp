@@ -57,7 +57,7 @@ bool IsKnownOpcode(uint16_t value) {
   return (value >= static_cast<uint16_t>(Opcode::kStreamBegin) &&
           value <= static_cast<uint16_t>(Opcode::kColorBlock)) ||
          (value >= static_cast<uint16_t>(Opcode::kSpatialBlock) &&
-          value <= static_cast<uint16_t>(Opcode::kSpatioTemporalUpload));
+          value <= static_cast<uint16_t>(Opcode::kTemporalDrawList));
 }
 
 std::string Name(const Packet& packet) {
@@ -236,6 +236,31 @@ Status ValidateSpatialBlock(const Packet& packet, uint32_t skip = 0) {
 
 // kTemporalUpload: u32 slot, then a kVertexBlock payload; kTemporalDraw: u32
 // slot, u32 count.
+// kTemporalDrawList: u32 count (> 0), then count u32 slots (> 0).
+Status ValidateTemporalDrawList(const Packet& packet) {
+  if (Status s = RequireAuxZero(packet); !s.ok()) return s;
+  if (packet.payload_bytes < 4) {
+    return Fail(packet.offset, "kTemporalDrawList payload_bytes " +
+                                   std::to_string(packet.payload_bytes) +
+                                   " has no room for its u32 count");
+  }
+  const uint64_t count = LoadLittleEndian32(packet.payload);
+  if (count == 0) return Fail(packet.offset + kHeaderBytes, "kTemporalDrawList of 0 slots");
+  const uint64_t needed = 4 + 4 * count;
+  if (packet.payload_bytes != needed) {
+    return Fail(packet.offset, "kTemporalDrawList of " + std::to_string(count) +
+                                   " slots needs payload_bytes " + std::to_string(needed) +
+                                   ", header says " + std::to_string(packet.payload_bytes));
+  }
+  for (uint64_t i = 0; i < count; ++i) {
+    if (LoadLittleEndian32(packet.payload + 4 + 4 * i) == 0) {
+      return Fail(packet.offset + kHeaderBytes + 4 + 4 * i,
+                  "kTemporalDrawList entry " + std::to_string(i) + ": slot 0");
+    }
+  }
+  return Status::Ok();
+}
+
 Status ValidateTemporal(const Packet& packet) {
   const char* name = ToString(packet.opcode);
   const int bits = packet.aux;
@@ -381,6 +406,8 @@ Status ValidatePacket(const Packet& packet) {
       return ValidateSpatialBlock(packet);
     case Opcode::kSpatioTemporalUpload:
       return ValidateSpatialBlock(packet, 4);
+    case Opcode::kTemporalDrawList:
+      return ValidateTemporalDrawList(packet);
     case Opcode::kTemporalUpload:
     case Opcode::kTemporalDraw:
       return ValidateTemporal(packet);
@@ -455,6 +482,8 @@ const char* ToString(stream::Opcode opcode) {
       return "kTemporalDraw";
     case Opcode::kSpatioTemporalUpload:
       return "kSpatioTemporalUpload";
+    case Opcode::kTemporalDrawList:
+      return "kTemporalDrawList";
     case Opcode::kSetLighting:
       return "kSetLighting";
     case Opcode::kNormalBlock:
@@ -633,6 +662,18 @@ Status DecodeSpatialBlock(const Packet& packet, SpatialBlockView* view, int32_t*
                         " does not fit " + std::to_string(view->bits) + " bits");
       }
     }
+  }
+  return Status::Ok();
+}
+
+Status DecodeTemporalDrawList(const Packet& packet, std::vector<uint32_t>* slots) {
+  VPSIM_CHECK(slots != nullptr);
+  slots->clear();
+  if (Status s = RequirePacket(packet, Opcode::kTemporalDrawList); !s.ok()) return s;
+  const uint32_t count = LoadLittleEndian32(packet.payload);
+  slots->resize(count);  // safe: the payload holds count u32s (checked)
+  for (uint32_t i = 0; i < count; ++i) {
+    (*slots)[i] = LoadLittleEndian32(packet.payload + 4 + 4 * uint64_t(i));
   }
   return Status::Ok();
 }

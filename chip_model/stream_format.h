@@ -90,6 +90,12 @@
 //                  (§5.2's spatio-temporal form): dM c once per slot, dM d per
 //                  vertex, whose operands are both narrow. Exact, so the output
 //                  is bit for bit a fresh transform of the raws c + d.
+//   kTemporalDrawList aux = 0. u32 count (> 0), then count u32 slots (each
+//                  > 0): a kTemporalDraw of each slot in turn at the bits and
+//                  count it holds, in one packet (4 bytes a slot instead of a
+//                  16-byte packet: on small leaves the headers were most of
+//                  the temporal stream). The same checks as kTemporalDraw,
+//                  an error naming the slot's field.
 //   kSetLighting   aux = 0   the lighting unit's state (§6; chip_model/
 //                  lighting_unit.h ChipLightingSetup), replacing the last:
 //                  u32 flags (bit 0 lighting on, 1 local viewer, 2 normalise,
@@ -166,7 +172,7 @@ enum class Opcode : uint16_t {
   kTemporalUpload = 16,
   kTemporalDraw = 17,
   kSpatioTemporalUpload = 18,
-  // 19 reserved (coherence, §5).
+  kTemporalDrawList = 19,
 };
 
 inline constexpr int kMaxLightsInStream = 8;

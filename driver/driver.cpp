@@ -604,6 +604,12 @@ void Driver::EncodeTemporal(const double transform[16], uint64_t octree_id, bool
   int exponents[33][4];
   bool known[33] = {};
   const uint32_t batch = uint32_t(config_.batch_vertices);
+  held_slots_.clear();
+  auto flush = [&] {
+    if (held_slots_.empty()) return;
+    encoder_.TemporalDrawList(held_slots_.data(), held_slots_.size());
+    held_slots_.clear();
+  };
   for (const PlannedRange& range : ranges_) {
     const int n = range.bits;
     if (!known[n]) {
@@ -621,10 +627,13 @@ void Driver::EncodeTemporal(const double transform[16], uint64_t octree_id, bool
                         slot.limit == limit &&
                         std::equal(slot.exponent, slot.exponent + 4, exponents[n]);
       if (held) {
-        encoder_.TemporalDraw(n, slot_id, count);
+        // Named in a kTemporalDrawList with the held slots around it.
+        held_slots_.push_back(slot_id);
+        if (held_slots_.size() == kSlotsPerTemporalList) flush();
         stats_.temporal_reused += count;
         continue;
       }
+      flush();  // the output keeps the stream's order
       // The spatio-temporal form keeps the batch as centre + deltas (§5.1);
       // where the deltas would not fit, the plain form.
       int32_t centre[3];
@@ -645,6 +654,7 @@ void Driver::EncodeTemporal(const double transform[16], uint64_t octree_id, bool
       std::copy(exponents[n], exponents[n] + 4, slot.exponent);
     }
   }
+  flush();
 }
 
 Status Driver::EndFrame() {

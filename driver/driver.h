@@ -278,6 +278,12 @@ class Driver {
     int exponent[4] = {};
   };
   std::map<uint32_t, TemporalSlot> temporal_slots_;
+  // Held slots named together in one kTemporalDrawList, at most this many a
+  // packet: 8 + 4 + 4 k bytes instead of 16 k, and short enough that its bus
+  // time hides behind the first slot's transform (the packet's bytes are
+  // that batch's, chip.cpp).
+  static constexpr size_t kSlotsPerTemporalList = 16;
+  std::vector<uint32_t> held_slots_;
   uint64_t temporal_octree_id_ = 0;
 };
 

@@ -208,6 +208,17 @@ void StreamEncoder::TemporalUpload(int bits, uint32_t slot, size_t count, const 
   counts_.padding += payload - 8 - data;
 }
 
+void StreamEncoder::TemporalDrawList(const uint32_t* slots, size_t count) {
+  VPSIM_CHECK(count > 0 && count < kMaxU32 / 4);
+  PutHeader(stream::Opcode::kTemporalDrawList, 0, 4 + 4 * uint64_t(count));
+  PutU32(uint32_t(count));
+  for (size_t i = 0; i < count; ++i) {
+    VPSIM_CHECK(slots[i] > 0);
+    PutU32(slots[i]);
+  }
+  counts_.commands += 4 + 4 * uint64_t(count);
+}
+
 void StreamEncoder::TemporalDraw(int bits, uint32_t slot, uint32_t count) {
   VPSIM_CHECK(bits >= stream::kMinVertexBits && bits <= stream::kMaxVertexBits);
   VPSIM_CHECK(slot > 0);

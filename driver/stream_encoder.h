@@ -90,6 +90,9 @@ class StreamEncoder {
   void TemporalUpload(int bits, uint32_t slot, size_t count, const int32_t* x,
                       const int32_t* y, const int32_t* z);
   void TemporalDraw(int bits, uint32_t slot, uint32_t count);
+  // kTemporalDrawList: a kTemporalDraw of each slot (> 0; count > 0) in one
+  // packet.
+  void TemporalDrawList(const uint32_t* slots, size_t count);
   // kSpatioTemporalUpload (§5.2, the combined form): a kSpatialBlock the chip
   // also keeps under slot (> 0); same rules as SpatialBlock.
   void SpatioTemporalUpload(int bits, uint32_t slot, int delta_bits, const int32_t centre[3],

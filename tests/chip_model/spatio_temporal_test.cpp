@@ -456,3 +456,135 @@ TEST(SpatioTemporalDecoder, RejectsMalformedPacketsNamingTheOffset) {
 
 }  // namespace
 }  // namespace vpsim
+
+namespace vpsim {
+namespace {
+
+TEST(TemporalDrawList, EqualsOneDrawPerSlotBitForBitInFewerBytes) {
+  std::mt19937_64 rng(21);
+  constexpr uint32_t kSlots = 5, kCount = 30;
+  std::vector<Node> nodes;
+  for (uint32_t k = 0; k < kSlots; ++k) nodes.push_back(RandomNode(9 + int(k), 4, kCount, rng));
+  Chip listed{ChipConfig()}, single{ChipConfig()};
+  StreamEncoder a, b;
+  for (int frame = 0; frame < 3; ++frame) {
+    double m[16];
+    View(0.4 + 0.001 * frame, m);
+    Frame(a, m);
+    Frame(b, m);
+    std::vector<uint32_t> slots;
+    for (uint32_t k = 0; k < kSlots; ++k) {
+      const Node& node = nodes[k];
+      const int n = 9 + int(k);
+      for (StreamEncoder* e : {&a, &b}) {
+        if (frame == 0 && k % 2 == 0) {
+          e->SpatioTemporalUpload(n, 10 + k, 4, node.centre, kCount, node.d[0].data(),
+                                  node.d[1].data(), node.d[2].data());
+        } else if (frame == 0) {
+          e->TemporalUpload(n, 10 + k, kCount, node.q[0].data(), node.q[1].data(),
+                            node.q[2].data());
+        }
+      }
+      if (frame > 0) {
+        slots.push_back(10 + k);
+        b.TemporalDraw(n, 10 + k, kCount);
+      }
+    }
+    if (frame > 0) a.TemporalDrawList(slots.data(), slots.size());
+    for (StreamEncoder* e : {&a, &b}) {
+      e->Draw(kSlots * kCount, 0);
+      e->EndFrame();
+    }
+    ASSERT_TRUE(listed.Execute(a.bytes().data(), a.bytes().size()).ok());
+    ASSERT_TRUE(single.Execute(b.bytes().data(), b.bytes().size()).ok());
+    ExpectSameOutput(listed, single, frame);
+    const std::vector<StatValue>& st = listed.last_frame_stats();
+    EXPECT_EQ(uint64_t(Stat(st, "bus", "total_bytes")), a.bytes().size());
+    EXPECT_EQ(Stat(st, "transform", "vertices"), double(kSlots * kCount));
+    if (frame > 0) {
+      // One 8-byte header and a count instead of five 16-byte packets.
+      EXPECT_EQ(b.bytes().size() - a.bytes().size(), kSlots * 16 - (8 + 4 + 4 * kSlots));
+      EXPECT_EQ(Stat(st, "local_memory", "temporal_draws"), double(kSlots));
+      EXPECT_EQ(Stat(st, "bus", "packets"), Stat(single.last_frame_stats(), "bus", "packets") -
+                                                double(kSlots - 1));
+    }
+  }
+}
+
+TEST(TemporalDrawList, RejectsMalformedListsNamingTheOffset) {
+  StreamEncoder e;
+  e.Begin();
+  const uint32_t slots[3] = {4, 9, 2};
+  e.TemporalDrawList(slots, 3);
+  const std::vector<uint8_t> good = e.bytes();
+  // The list's header at 16, count at 24, slots at 28, 32, 36.
+  auto expect = [](const std::vector<uint8_t>& bytes, uint64_t offset,
+                   const std::string& reason) {
+    StreamDecoder decoder(bytes.data(), bytes.size());
+    Packet p;
+    ASSERT_TRUE(decoder.Next(&p).ok());
+    const Status s = decoder.Next(&p);
+    ASSERT_FALSE(s.ok()) << reason;
+    EXPECT_EQ(s.message().rfind("stream offset " + std::to_string(offset) + ": ", 0), 0u)
+        << s.message();
+    EXPECT_NE(s.message().find(reason), std::string::npos) << s.message();
+  };
+  {
+    StreamDecoder decoder(good.data(), good.size());
+    Packet p;
+    ASSERT_TRUE(decoder.Next(&p).ok());
+    ASSERT_TRUE(decoder.Next(&p).ok());
+    std::vector<uint32_t> decoded;
+    ASSERT_TRUE(DecodeTemporalDrawList(p, &decoded).ok());
+    EXPECT_EQ(decoded, std::vector<uint32_t>(slots, slots + 3));
+  }
+  for (size_t cut = 17; cut < good.size(); ++cut) {
+    std::vector<uint8_t> b(good.begin(), good.begin() + long(cut));
+    StreamDecoder decoder(b.data(), b.size());
+    Packet p;
+    ASSERT_TRUE(decoder.Next(&p).ok());
+    EXPECT_FALSE(decoder.Next(&p).ok()) << "truncated at " << cut;
+  }
+  {
+    std::vector<uint8_t> b = good;
+    b[16 + 2] = 1;  // aux
+    expect(b, 16, "kTemporalDrawList aux is 1, must be 0");
+  }
+  {
+    std::vector<uint8_t> b = good;
+    b[24] = 0;  // count 0
+    expect(b, 24, "kTemporalDrawList of 0 slots");
+  }
+  {
+    std::vector<uint8_t> b = good;
+    b[24] = 4;  // count 4
+    expect(b, 16, "kTemporalDrawList of 4 slots needs payload_bytes 20, header says 16");
+  }
+  {
+    std::vector<uint8_t> b = good;
+    b[32] = 0;  // entry 1: slot 0
+    expect(b, 32, "kTemporalDrawList entry 1: slot 0");
+  }
+  {
+    // A slot the chip does not hold: the chip names the entry's field.
+    StreamEncoder f;
+    f.Begin();
+    double m[16];
+    View(0, m);
+    f.SetTransform(m);
+    f.SetViewport(0, 0, 64, 64, 0, 1);
+    const int32_t q[1] = {1};
+    f.TemporalUpload(8, 4, 1, q, q, q);
+    const size_t list = f.bytes().size();
+    f.TemporalDrawList(slots, 3);
+    Chip chip{ChipConfig()};
+    const Status s = chip.Execute(f.bytes().data(), f.bytes().size());
+    ASSERT_FALSE(s.ok());
+    EXPECT_EQ(s.message(), "stream offset " + std::to_string(list + 8 + 8) +
+                               ": kTemporalDrawList entry 1: slot 9, which the chip does not "
+                               "hold");
+  }
+}
+
+}  // namespace
+}  // namespace vpsim
