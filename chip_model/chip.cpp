@@ -44,14 +44,17 @@ int MatrixDeltaBits(const FixedTransform& t, const int64_t previous[4][3]) {
 // Exact row sums of count vectors v under t's entries, modulo 2^64 (deltas
 // may be n + 1 bits wide, where a signed product sum could overflow; the
 // sums that matter, M c + M d = M q, fit int64, so they come out exact).
-void ModularRowSums(const int64_t m[4][4], size_t count, const int32_t* x, const int32_t* y,
-                    const int32_t* z, int64_t* const sums[4]) {
+void ModularRowSums(const int64_t m[4][4], size_t count, const int32_t* x,
+                    const int32_t* y, const int32_t* z,
+                    int64_t* const sums[4]) {
   for (int row = 0; row < 4; ++row) {
-    const uint64_t m0 = uint64_t(m[row][0]), m1 = uint64_t(m[row][1]), m2 = uint64_t(m[row][2]);
+    const uint64_t m0 = uint64_t(m[row][0]), m1 = uint64_t(m[row][1]),
+                   m2 = uint64_t(m[row][2]);
     int64_t* out = sums[row];
     for (size_t i = 0; i < count; ++i) {
-      out[i] = int64_t(m0 * uint64_t(int64_t(x[i])) + m1 * uint64_t(int64_t(y[i])) +
-                       m2 * uint64_t(int64_t(z[i])));
+      out[i] =
+          int64_t(m0 * uint64_t(int64_t(x[i])) + m1 * uint64_t(int64_t(y[i])) +
+                  m2 * uint64_t(int64_t(z[i])));
     }
   }
 }
@@ -457,7 +460,6 @@ Status Chip::ExecuteSpatialBlock(const Packet& packet) {
   return Status::Ok();
 }
 
-
 // §5.2: an upload transforms its vertices as a kVertexBlock and keeps them
 // with their exact row sums; a draw updates the sums by (M' - M) q and
 // outputs from them, bit for bit a fresh transform (transform_unit.h). A
@@ -473,7 +475,8 @@ Status Chip::ExecuteTemporal(const Packet& packet) {
                                         " before the transform and viewport"));
   }
   if (!view.upload) {
-    return DrawTemporalSlot(packet, view.slot, view.bits, view.count, packet.offset, nullptr);
+    return DrawTemporalSlot(packet, view.slot, view.bits, view.count,
+                            packet.offset, nullptr);
   }
   const FixedTransform& t = TransformFor(view.bits);
   const size_t count = view.count;
@@ -482,15 +485,16 @@ Status Chip::ExecuteTemporal(const Packet& packet) {
   slot->delta_bits = -1;
   for (auto& a : slot->q) a.resize(count);
   for (auto& a : slot->sums) a.resize(count);
-  if (Status s = DecodeTemporal(packet, &view, slot->q[0].data(), slot->q[1].data(),
-                                slot->q[2].data());
+  if (Status s = DecodeTemporal(packet, &view, slot->q[0].data(),
+                                slot->q[1].data(), slot->q[2].data());
       !s.ok()) {
     temporal_.erase(view.slot);
     return s;
   }
-  int64_t* const sums[4] = {slot->sums[0].data(), slot->sums[1].data(), slot->sums[2].data(),
-                            slot->sums[3].data()};
-  RowSums(t, count, slot->q[0].data(), slot->q[1].data(), slot->q[2].data(), sums);
+  int64_t* const sums[4] = {slot->sums[0].data(), slot->sums[1].data(),
+                            slot->sums[2].data(), slot->sums[3].data()};
+  RowSums(t, count, slot->q[0].data(), slot->q[1].data(), slot->q[2].data(),
+          sums);
   FinishTemporal(packet, *slot, true, 0, count, nullptr);
   return Status::Ok();
 }
@@ -498,10 +502,12 @@ Status Chip::ExecuteTemporal(const Packet& packet) {
 // One kTemporalDraw, or one entry of a kTemporalDrawList (bits and count
 // -1: the slot's own; `at`: the offset errors name; `bus`: the list's
 // share of its packet for this entry, null for a kTemporalDraw packet).
-Status Chip::DrawTemporalSlot(const Packet& packet, uint32_t slot_id, int bits, int64_t count,
-                              uint64_t at, const BatchWork* bus) {
+Status Chip::DrawTemporalSlot(const Packet& packet, uint32_t slot_id, int bits,
+                              int64_t count, uint64_t at,
+                              const BatchWork* bus) {
   const std::string where = "stream offset " + std::to_string(at) + ": " +
-                            ToString(packet.opcode) + " of slot " + std::to_string(slot_id);
+                            ToString(packet.opcode) + " of slot " +
+                            std::to_string(slot_id);
   auto it = temporal_.find(slot_id);
   if (it == temporal_.end()) {
     return Status::Error(where + ", which the chip does not hold");
@@ -510,8 +516,9 @@ Status Chip::DrawTemporalSlot(const Packet& packet, uint32_t slot_id, int bits, 
   if (bits < 0) bits = slot->bits;
   if (count < 0) count = int64_t(slot->q[0].size());
   if (slot->bits != bits || int64_t(slot->q[0].size()) != count) {
-    return Status::Error(where + ": " + std::to_string(count) + " vertices at " +
-                         std::to_string(bits) + " bits, but it holds " +
+    return Status::Error(where + ": " + std::to_string(count) +
+                         " vertices at " + std::to_string(bits) +
+                         " bits, but it holds " +
                          std::to_string(slot->q[0].size()) + " at " +
                          std::to_string(slot->bits));
   }
@@ -521,21 +528,24 @@ Status Chip::DrawTemporalSlot(const Packet& packet, uint32_t slot_id, int bits, 
       return Status::Error(where + ": row " + std::to_string(row) +
                            " exponent changed since its sums were made (" +
                            std::to_string(slot->exponent[row]) + " -> " +
-                           std::to_string(t.exponent[row]) + "); dM needs the same scale");
+                           std::to_string(t.exponent[row]) +
+                           "); dM needs the same scale");
     }
   }
-  const int delta_bits = MatrixDeltaBits(t, slot->m);  // width of the largest |m' - m|
-  int64_t* const sums[4] = {slot->sums[0].data(), slot->sums[1].data(), slot->sums[2].data(),
-                            slot->sums[3].data()};
+  const int delta_bits =
+      MatrixDeltaBits(t, slot->m);  // width of the largest |m' - m|
+  int64_t* const sums[4] = {slot->sums[0].data(), slot->sums[1].data(),
+                            slot->sums[2].data(), slot->sums[3].data()};
   if (delta_bits > 0) {
-    UpdateRowSums(t, slot->m, size_t(count), slot->q[0].data(), slot->q[1].data(),
-                  slot->q[2].data(), sums);
+    UpdateRowSums(t, slot->m, size_t(count), slot->q[0].data(),
+                  slot->q[1].data(), slot->q[2].data(), sums);
     if (slot->delta_bits >= 0) {
       // The combined form: dM c once for the slot (dM d per vertex above).
-      int64_t* const centre_sums[4] = {&slot->centre_sums[0], &slot->centre_sums[1],
-                                       &slot->centre_sums[2], &slot->centre_sums[3]};
-      UpdateRowSums(t, slot->m, 1, &slot->centre[0], &slot->centre[1], &slot->centre[2],
-                    centre_sums);
+      int64_t* const centre_sums[4] = {
+          &slot->centre_sums[0], &slot->centre_sums[1], &slot->centre_sums[2],
+          &slot->centre_sums[3]};
+      UpdateRowSums(t, slot->m, 1, &slot->centre[0], &slot->centre[1],
+                    &slot->centre[2], centre_sums);
     }
   }
   FinishTemporal(packet, *slot, false, delta_bits, size_t(count), bus);
@@ -546,16 +556,19 @@ Status Chip::DrawTemporalSlot(const Packet& packet, uint32_t slot_id, int bits, 
 // unpacking go with its first entry's batch (the later entries need
 // nothing more from the bus), and the bus counters count it once.
 Status Chip::ExecuteTemporalDrawList(const Packet& packet) {
-  if (Status s = DecodeTemporalDrawList(packet, &list_slots_); !s.ok()) return s;
+  if (Status s = DecodeTemporalDrawList(packet, &list_slots_); !s.ok())
+    return s;
   if (!have_transform_ || !have_viewport_) {
-    return Status::Error(At(packet, "kTemporalDrawList before the transform and viewport"));
+    return Status::Error(
+        At(packet, "kTemporalDrawList before the transform and viewport"));
   }
   for (size_t i = 0; i < list_slots_.size(); ++i) {
     if (!temporal_.contains(list_slots_[i])) {
-      return Status::Error("stream offset " +
-                           std::to_string(packet.offset + stream::kHeaderBytes + 4 + 4 * i) +
-                           ": kTemporalDrawList entry " + std::to_string(i) + ": slot " +
-                           std::to_string(list_slots_[i]) + ", which the chip does not hold");
+      return Status::Error(
+          "stream offset " +
+          std::to_string(packet.offset + stream::kHeaderBytes + 4 + 4 * i) +
+          ": kTemporalDrawList entry " + std::to_string(i) + ": slot " +
+          std::to_string(list_slots_[i]) + ", which the chip does not hold");
     }
   }
   CountPacket(packet, packet.payload_bytes, stats_.bus.command_bytes);
@@ -566,8 +579,9 @@ Status Chip::ExecuteTemporalDrawList(const Packet& packet) {
       bus.packets = 1;
       bus.stream_bits = uint64_t(packet.payload_bytes) * 8;
     }
-    if (Status s = DrawTemporalSlot(packet, list_slots_[i], -1, -1,
-                                    packet.offset + stream::kHeaderBytes + 4 + 4 * i, &bus);
+    if (Status s = DrawTemporalSlot(
+            packet, list_slots_[i], -1, -1,
+            packet.offset + stream::kHeaderBytes + 4 + 4 * i, &bus);
         !s.ok()) {
       return s;
     }
@@ -585,15 +599,16 @@ Status Chip::ExecuteSpatioTemporalUpload(const Packet& packet) {
   SpatialBlockView view;
   if (Status s = DecodeSpatialBlockHeader(packet, &view); !s.ok()) return s;
   if (!have_transform_ || !have_viewport_) {
-    return Status::Error(At(packet, "kSpatioTemporalUpload before the transform and viewport"));
+    return Status::Error(
+        At(packet, "kSpatioTemporalUpload before the transform and viewport"));
   }
   const FixedTransform& t = TransformFor(view.bits);
   const size_t count = view.count;
   TemporalSlot& slot = temporal_[view.slot];
   for (auto& a : slot.q) a.resize(count);
   for (auto& a : slot.sums) a.resize(count);
-  if (Status s = DecodeSpatialBlock(packet, &view, slot.q[0].data(), slot.q[1].data(),
-                                    slot.q[2].data());
+  if (Status s = DecodeSpatialBlock(packet, &view, slot.q[0].data(),
+                                    slot.q[1].data(), slot.q[2].data());
       !s.ok()) {
     temporal_.erase(view.slot);
     return s;
@@ -601,18 +616,21 @@ Status Chip::ExecuteSpatioTemporalUpload(const Packet& packet) {
   slot.bits = view.bits;
   slot.delta_bits = view.delta_bits;
   std::copy(view.centre, view.centre + 3, slot.centre);
-  int64_t* const sums[4] = {slot.sums[0].data(), slot.sums[1].data(), slot.sums[2].data(),
-                            slot.sums[3].data()};
-  ModularRowSums(t.m, count, slot.q[0].data(), slot.q[1].data(), slot.q[2].data(), sums);
+  int64_t* const sums[4] = {slot.sums[0].data(), slot.sums[1].data(),
+                            slot.sums[2].data(), slot.sums[3].data()};
+  ModularRowSums(t.m, count, slot.q[0].data(), slot.q[1].data(),
+                 slot.q[2].data(), sums);
   int64_t* const centre_sums[4] = {&slot.centre_sums[0], &slot.centre_sums[1],
                                    &slot.centre_sums[2], &slot.centre_sums[3]};
-  ModularRowSums(t.m, 1, &slot.centre[0], &slot.centre[1], &slot.centre[2], centre_sums);
+  ModularRowSums(t.m, 1, &slot.centre[0], &slot.centre[1], &slot.centre[2],
+                 centre_sums);
   FinishTemporal(packet, slot, true, 0, count, nullptr);
   return Status::Ok();
 }
 
 void Chip::FinishTemporal(const Packet& packet, TemporalSlot& slot, bool upload,
-                          int matrix_delta_bits, size_t count, const BatchWork* bus) {
+                          int matrix_delta_bits, size_t count,
+                          const BatchWork* bus) {
   const FixedTransform& t = TransformFor(slot.bits);
   for (int row = 0; row < 4; ++row) {
     for (int col = 0; col < 3; ++col) slot.m[row][col] = t.m[row][col];
@@ -623,12 +641,14 @@ void Chip::FinishTemporal(const Packet& packet, TemporalSlot& slot, bool upload,
   const uint64_t d = combined ? uint64_t(slot.delta_bits) : 0;
   // What the slot holds (LocalMemoryStats::temporal_bytes).
   const uint64_t bytes =
-      combined ? CeilDiv(3 * d * count, 8) + (d > 0 ? CeilDiv(4 * (n + d + 1) * count, 8) : 0) +
-                     CeilDiv(3 * n + 4 * (2 * n + 1), 8) + CeilDiv(12 * n + 64, 8)
-               : CeilDiv(3 * n * count, 8) + CeilDiv(4 * (2 * n + 1) * count, 8) +
-                     CeilDiv(12 * n + 64, 8);
-  stats_.local_memory.temporal_bytes.Set(stats_.local_memory.temporal_bytes.value() -
-                                         slot.stored_bytes + bytes);
+      combined
+          ? CeilDiv(3 * d * count, 8) +
+                (d > 0 ? CeilDiv(4 * (n + d + 1) * count, 8) : 0) +
+                CeilDiv(3 * n + 4 * (2 * n + 1), 8) + CeilDiv(12 * n + 64, 8)
+          : CeilDiv(3 * n * count, 8) + CeilDiv(4 * (2 * n + 1) * count, 8) +
+                CeilDiv(12 * n + 64, 8);
+  stats_.local_memory.temporal_bytes.Set(
+      stats_.local_memory.temporal_bytes.value() - slot.stored_bytes + bytes);
   slot.stored_bytes = bytes;
 
   if (cx_.size() < count) {
@@ -639,12 +659,14 @@ void Chip::FinishTemporal(const Packet& packet, TemporalSlot& slot, bool upload,
   const WindowBatch out{output_.x.data() + first, output_.y.data() + first,
                         output_.z.data() + first, output_.w.data() + first,
                         output_.clipped.data() + first};
-  for (size_t i = 0; i < count; ++i) output_.bits[first + i] = uint8_t(slot.bits);
+  for (size_t i = 0; i < count; ++i)
+    output_.bits[first + i] = uint8_t(slot.bits);
   const FixedClipBatch clip{cx_.data(), cy_.data(), cz_.data(), cw_.data()};
   const int64_t* const sums[4] = {slot.sums[0].data(), slot.sums[1].data(),
                                   slot.sums[2].data(), slot.sums[3].data()};
-  const int64_t largest = combined ? ClipFromCentreRowSums(t, slot.centre_sums, count, sums, clip)
-                                   : ClipFromRowSums(t, count, sums, clip);
+  const int64_t largest =
+      combined ? ClipFromCentreRowSums(t, slot.centre_sums, count, sums, clip)
+               : ClipFromRowSums(t, count, sums, clip);
   VPSIM_CHECK_MSG(FitsSigned(largest, kClipRawBits),
                   "transform output overflowed kClipRawBits");
   const size_t clipped = ClipDivideViewportFixed(t, viewport_, count, clip, out);
@@ -652,10 +674,10 @@ void Chip::FinishTemporal(const Packet& packet, TemporalSlot& slot, bool upload,
   // Bus: the slot (and count) is a command; an upload's raws or centre and
   // deltas are positions, a spatio-temporal upload's width word a
   // precision header.
-  const uint64_t position_bytes =
-      !upload    ? 0
-      : combined ? CeilDiv(32 + 96 + 3 * d * count, 8)
-                 : CeilDiv(3 * n * count, 8);
+  const uint64_t position_bytes = !upload ? 0
+                                  : combined
+                                      ? CeilDiv(32 + 96 + 3 * d * count, 8)
+                                      : CeilDiv(3 * n * count, 8);
   const uint64_t command_bytes = combined && upload ? 4 : 8;
   const uint64_t precision_bytes = combined && upload ? 4 : 0;
   if (bus == nullptr) {
@@ -726,7 +748,8 @@ void Chip::FinishTemporal(const Packet& packet, TemporalSlot& slot, bool upload,
     }
     ops.AddAdds(8 * uint64_t(count), slot.bits);
     work.transform_bits = LaneOperandBits(std::max(dm, int(d)));
-    work.transform_macs_per_vertex = dm > 0 && d > 0 ? kTransformMacsPerVertex : 0;
+    work.transform_macs_per_vertex =
+        dm > 0 && d > 0 ? kTransformMacsPerVertex : 0;
     ++coherence.spatio_temporal_draws;
     coherence.spatio_temporal_vertices += count;
   }
@@ -737,9 +760,11 @@ void Chip::FinishTemporal(const Packet& packet, TemporalSlot& slot, bool upload,
     coherence.matrix_delta_coordinate_bits += 3 * uint64_t(dm) * count;
   }
   work.divided = count - clipped;
-  work.bus_bytes = bus != nullptr ? bus->bus_bytes : stream::kHeaderBytes + packet.payload_bytes;
+  work.bus_bytes = bus != nullptr ? bus->bus_bytes
+                                  : stream::kHeaderBytes + packet.payload_bytes;
   work.packets = bus != nullptr ? bus->packets : 1;
-  work.stream_bits = bus != nullptr ? bus->stream_bits : uint64_t(packet.payload_bytes) * 8;
+  work.stream_bits =
+      bus != nullptr ? bus->stream_bits : uint64_t(packet.payload_bytes) * 8;
   RecordVertexBatch(work, BatchWork(), 0, first);
 }
 

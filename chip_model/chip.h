@@ -219,14 +219,15 @@ class Chip {
   };
   Status ExecuteSpatioTemporalUpload(const Packet& packet);
   Status ExecuteTemporalDrawList(const Packet& packet);
-  Status DrawTemporalSlot(const Packet& packet, uint32_t slot_id, int bits, int64_t count,
-                          uint64_t at, const BatchWork* bus);
+  Status DrawTemporalSlot(const Packet& packet, uint32_t slot_id, int bits,
+                          int64_t count, uint64_t at, const BatchWork* bus);
   // Outputs, counts and times a temporal packet's vertices from the slot's
   // kept sums (after its upload or its update to the current matrix). bus:
   // the batch's share of a kTemporalDrawList's packet (its bus counters are
   // the list's); null: the packet is the slot's own.
   void FinishTemporal(const Packet& packet, TemporalSlot& slot, bool upload,
-                      int matrix_delta_bits, size_t count, const BatchWork* bus);
+                      int matrix_delta_bits, size_t count,
+                      const BatchWork* bus);
   std::vector<uint32_t> list_slots_;  // scratch: a kTemporalDrawList's slots
   std::map<uint32_t, TemporalSlot> temporal_;
 

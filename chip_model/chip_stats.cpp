@@ -64,10 +64,13 @@ CoherenceStats::CoherenceStats() {
                    "delta width per coordinate over the spatial vertices",
                    [this] { return Ratio(double(delta_coordinate_bits.value()),
                                          3.0 * double(spatial_vertices.value())); });
-  group.AddFormula("average_matrix_delta_bits", Unit::kBits,
-                   "width of dM's entries per coordinate over the temporally drawn vertices",
-                   [this] { return Ratio(double(matrix_delta_coordinate_bits.value()),
-                                         3.0 * double(temporal_vertices.value())); });
+  group.AddFormula(
+      "average_matrix_delta_bits", Unit::kBits,
+      "width of dM's entries per coordinate over the temporally drawn vertices",
+      [this] {
+        return Ratio(double(matrix_delta_coordinate_bits.value()),
+                     3.0 * double(temporal_vertices.value()));
+      });
 }
 
 SimdStats::SimdStats(const char* name)

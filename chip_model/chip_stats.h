@@ -127,14 +127,19 @@ struct CoherenceStats {
       "vertices in blocks of delta width 0 (§5.1 LIMIT: the centre's value)");
   // §5.2: temporal draws (kTemporalDraw), and those of slots kept in the
   // spatio-temporal form (kSpatioTemporalUpload).
-  Counter& spatio_temporal_draws = group.AddCounter("spatio_temporal_draws", Unit::kCount,
-      "kTemporalDraw packets of spatio-temporal slots (dM d per vertex, dM c per slot)");
-  Counter& spatio_temporal_vertices = group.AddCounter("spatio_temporal_vertices",
-      Unit::kCount, "vertices retransformed in the spatio-temporal form");
-  Counter& temporal_vertices = group.AddCounter("temporal_vertices", Unit::kCount,
+  Counter& spatio_temporal_draws =
+      group.AddCounter("spatio_temporal_draws", Unit::kCount,
+                       "kTemporalDraw packets of spatio-temporal slots (dM d "
+                       "per vertex, dM c per slot)");
+  Counter& spatio_temporal_vertices =
+      group.AddCounter("spatio_temporal_vertices", Unit::kCount,
+                       "vertices retransformed in the spatio-temporal form");
+  Counter& temporal_vertices = group.AddCounter(
+      "temporal_vertices", Unit::kCount,
       "vertices retransformed from a temporal slot, either form");
-  Counter& matrix_delta_coordinate_bits = group.AddCounter("matrix_delta_coordinate_bits",
-      Unit::kBits, "sum over temporally drawn coordinates of the width of dM's entries");
+  Counter& matrix_delta_coordinate_bits = group.AddCounter(
+      "matrix_delta_coordinate_bits", Unit::kBits,
+      "sum over temporally drawn coordinates of the width of dM's entries");
 };
 
 struct ClipStats {

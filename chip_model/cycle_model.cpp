@@ -50,7 +50,8 @@ struct Item {
   uint64_t head_bits = 0;   // read before the first vertex
   uint64_t vertex_bits = 0; // per vertex
   uint64_t transform_slots = 0;  // MAC lanes per cycle at this width
-  uint64_t transform_macs = 0;   // per vertex (BatchWork::transform_macs_per_vertex)
+  uint64_t transform_macs =
+      0;  // per vertex (BatchWork::transform_macs_per_vertex)
   // Lighting, in units of 1 / lit_vertices issues: a lit vertex costs
   // lighting_issues units, the unit takes lit_vertices * rate per cycle, so
   // a batch takes ceil(lighting_issues / rate) cycles, as in TimeBatch.
@@ -209,8 +210,8 @@ Simulator::Simulator(const ChipConfig& config, std::span<const FrameWorkItem> wo
         it.head_bits = 0;
       }
       const int operand_bits = b.transform_bits != 0 ? b.transform_bits
-                               : b.bits == 0          ? 32
-                                                      : b.bits;
+                               : b.bits == 0         ? 32
+                                                     : b.bits;
       it.transform_macs = b.transform_macs_per_vertex;
       it.transform_slots = uint64_t(config.simd_width_bits / config.LaneWidthFor(operand_bits)) *
                            uint64_t(config.simd_mac_issues_per_cycle);

@@ -191,13 +191,15 @@ Status ValidateSpatialBlock(const Packet& packet, uint32_t skip = 0) {
   const std::string name = Name(packet);
   const int bits = packet.aux;
   if (bits < stream::kMinVertexBits || bits > stream::kMaxVertexBits) {
-    return Fail(packet.offset, name + " bits " + std::to_string(bits) + " outside 2..32");
+    return Fail(packet.offset,
+                name + " bits " + std::to_string(bits) + " outside 2..32");
   }
   if (packet.payload_bytes < skip + kSpatialPrefixBytes) {
-    return Fail(packet.offset, name + " payload_bytes " +
-                                   std::to_string(packet.payload_bytes) +
-                                   (skip != 0 ? " has no room for its slot, count, widths and centre"
-                                              : " has no room for its count, widths and centre"));
+    return Fail(
+        packet.offset,
+        name + " payload_bytes " + std::to_string(packet.payload_bytes) +
+            (skip != 0 ? " has no room for its slot, count, widths and centre"
+                       : " has no room for its count, widths and centre"));
   }
   const uint8_t* p = packet.payload + skip;
   const uint64_t at = packet.offset + kHeaderBytes + skip;
@@ -208,28 +210,33 @@ Status ValidateSpatialBlock(const Packet& packet, uint32_t skip = 0) {
   const int delta_bits = LoadLittleEndian16(p + 4);
   const int max_delta_bits = std::min(bits + 1, 32);
   if (delta_bits > max_delta_bits) {
-    return Fail(at + 4, name + " delta_bits " + std::to_string(delta_bits) + " outside 0.." +
-                            std::to_string(max_delta_bits));
+    return Fail(at + 4, name + " delta_bits " + std::to_string(delta_bits) +
+                            " outside 0.." + std::to_string(max_delta_bits));
   }
   const uint16_t reserved = LoadLittleEndian16(p + 6);
   if (reserved != 0) {
-    return Fail(at + 6, name + " reserved u16 is " + std::to_string(reserved) + ", must be 0");
+    return Fail(at + 6, name + " reserved u16 is " + std::to_string(reserved) +
+                            ", must be 0");
   }
   for (int a = 0; a < 3; ++a) {
     const int64_t centre = int32_t(LoadLittleEndian32(p + 8 + 4 * a));
     if (!FitsSigned(centre, bits)) {
       return Fail(at + 8 + 4 * uint64_t(a),
-                  name + " centre " + std::to_string(a) + " = " + std::to_string(centre) +
-                      " does not fit " + std::to_string(bits) + " bits");
+                  name + " centre " + std::to_string(a) + " = " +
+                      std::to_string(centre) + " does not fit " +
+                      std::to_string(bits) + " bits");
     }
   }
   const uint64_t field_bits = 3 * count * uint64_t(delta_bits);
-  const uint64_t needed = skip + kSpatialPrefixBytes + 4 * CeilDiv(field_bits, 32);
+  const uint64_t needed =
+      skip + kSpatialPrefixBytes + 4 * CeilDiv(field_bits, 32);
   if (packet.payload_bytes != needed) {
-    return Fail(packet.offset, name + " of " + std::to_string(count) + " vertices at " +
+    return Fail(packet.offset, name + " of " + std::to_string(count) +
+                                   " vertices at " +
                                    std::to_string(delta_bits) +
-                                   "-bit deltas needs payload_bytes " + std::to_string(needed) +
-                                   ", header says " + std::to_string(packet.payload_bytes));
+                                   "-bit deltas needs payload_bytes " +
+                                   std::to_string(needed) + ", header says " +
+                                   std::to_string(packet.payload_bytes));
   }
   return RequireZeroPadding(packet, field_bits);
 }
@@ -245,12 +252,14 @@ Status ValidateTemporalDrawList(const Packet& packet) {
                                    " has no room for its u32 count");
   }
   const uint64_t count = LoadLittleEndian32(packet.payload);
-  if (count == 0) return Fail(packet.offset + kHeaderBytes, "kTemporalDrawList of 0 slots");
+  if (count == 0)
+    return Fail(packet.offset + kHeaderBytes, "kTemporalDrawList of 0 slots");
   const uint64_t needed = 4 + 4 * count;
   if (packet.payload_bytes != needed) {
     return Fail(packet.offset, "kTemporalDrawList of " + std::to_string(count) +
-                                   " slots needs payload_bytes " + std::to_string(needed) +
-                                   ", header says " + std::to_string(packet.payload_bytes));
+                                   " slots needs payload_bytes " +
+                                   std::to_string(needed) + ", header says " +
+                                   std::to_string(packet.payload_bytes));
   }
   for (uint64_t i = 0; i < count; ++i) {
     if (LoadLittleEndian32(packet.payload + 4 + 4 * i) == 0) {
@@ -618,8 +627,9 @@ Status DecodeSpatialBlockHeader(const Packet& packet, SpatialBlockView* view) {
   VPSIM_CHECK(view != nullptr);
   if (packet.opcode != Opcode::kSpatialBlock &&
       packet.opcode != Opcode::kSpatioTemporalUpload) {
-    return Fail(packet.offset, "expected kSpatialBlock or kSpatioTemporalUpload, got " +
-                                   Name(packet));
+    return Fail(
+        packet.offset,
+        "expected kSpatialBlock or kSpatioTemporalUpload, got " + Name(packet));
   }
   if (Status s = ValidatePacket(packet); !s.ok()) return s;
   const uint32_t skip = SpatialSkip(packet);
@@ -656,20 +666,23 @@ Status DecodeSpatialBlock(const Packet& packet, SpatialBlockView* view, int32_t*
       const int64_t v = int64_t(view->centre[a]) + out[a][i];
       if (v < lo || v > hi) {
         const uint64_t bit = (3 * uint64_t(i) + uint64_t(a)) * uint64_t(view->delta_bits);
-        return Fail(packet.offset + kHeaderBytes + prefix + bit / 8,
-                    Name(packet) + " vertex " + std::to_string(i) + " coordinate " +
-                        std::to_string(a) + ": centre + delta = " + std::to_string(v) +
-                        " does not fit " + std::to_string(view->bits) + " bits");
+        return Fail(
+            packet.offset + kHeaderBytes + prefix + bit / 8,
+            Name(packet) + " vertex " + std::to_string(i) + " coordinate " +
+                std::to_string(a) + ": centre + delta = " + std::to_string(v) +
+                " does not fit " + std::to_string(view->bits) + " bits");
       }
     }
   }
   return Status::Ok();
 }
 
-Status DecodeTemporalDrawList(const Packet& packet, std::vector<uint32_t>* slots) {
+Status DecodeTemporalDrawList(const Packet& packet,
+                              std::vector<uint32_t>* slots) {
   VPSIM_CHECK(slots != nullptr);
   slots->clear();
-  if (Status s = RequirePacket(packet, Opcode::kTemporalDrawList); !s.ok()) return s;
+  if (Status s = RequirePacket(packet, Opcode::kTemporalDrawList); !s.ok())
+    return s;
   const uint32_t count = LoadLittleEndian32(packet.payload);
   slots->resize(count);  // safe: the payload holds count u32s (checked)
   for (uint32_t i = 0; i < count; ++i) {

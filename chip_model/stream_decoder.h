@@ -118,7 +118,8 @@ Status DecodeTemporal(const Packet& packet, TemporalView* view, int32_t* x, int3
                       int32_t* z);
 // kTemporalDrawList (§5.2): replaces *slots with the listed slot ids (each
 // > 0, checked), reusing its capacity; cleared on error.
-Status DecodeTemporalDrawList(const Packet& packet, std::vector<uint32_t>* slots);
+Status DecodeTemporalDrawList(const Packet& packet,
+                              std::vector<uint32_t>* slots);
 
 // kIndexBlock: replaces *indices with the block's absolute indices (base
 // added), reusing its capacity; cleared on error.

@@ -18,7 +18,8 @@
 //   kSetTransform  aux = 0   16 x f64, column-major: clip coordinates from the
 //                            buffer's normalised coordinates (the driver folds
 //                            projection, modelview and the bounding-cube
-//                            normalisation into one full-precision matrix, §7.2)
+//                            normalisation into one full-precision matrix,
+//                            §7.2)
 //   kSetViewport   aux = 0   6 x f64: x, y, width, height, depth near, far
 //   kVertexBlock   aux = bits per coordinate: 2..32 for fixed point, 0 for
 //                  IEEE float32.

@@ -39,17 +39,19 @@ Stage BatchTiming::bottleneck() const {
 BatchTiming TimeBatch(const ChipConfig& config, const BatchWork& work) {
   BatchTiming t;
   const int operand_bits = work.bits == 0 ? 32 : work.bits;
-  const int vertex_operand_bits = work.transform_bits != 0 ? work.transform_bits : operand_bits;
+  const int vertex_operand_bits =
+      work.transform_bits != 0 ? work.transform_bits : operand_bits;
   if (vertex_operand_bits == operand_bits &&
       work.transform_macs_per_vertex == kTransformMacsPerVertex) {
-    t.transform = PackOperations(config, operand_bits,
-                                 (work.vertices + work.extra_transforms) *
-                                     kTransformMacsPerVertex);
+    t.transform = PackOperations(
+        config, operand_bits,
+        (work.vertices + work.extra_transforms) * kTransformMacsPerVertex);
   } else {
-    t.transform = PackOperations(config, vertex_operand_bits,
-                                 work.vertices * work.transform_macs_per_vertex);
-    t.transform += PackOperations(config, operand_bits,
-                                  work.extra_transforms * kTransformMacsPerVertex);
+    t.transform =
+        PackOperations(config, vertex_operand_bits,
+                       work.vertices * work.transform_macs_per_vertex);
+    t.transform += PackOperations(
+        config, operand_bits, work.extra_transforms * kTransformMacsPerVertex);
   }
   // Reciprocals and multiply-adds share the divide unit's lanes.
   const SimdPacking reciprocal =

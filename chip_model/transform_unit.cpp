@@ -156,8 +156,9 @@ int64_t ClipFromRowSums(const FixedTransform& t, size_t count, const int64_t* co
   return largest;
 }
 
-int64_t ClipFromCentreRowSums(const FixedTransform& t, const int64_t centre_sums[4],
-                              size_t count, const int64_t* const delta_sums[4],
+int64_t ClipFromCentreRowSums(const FixedTransform& t,
+                              const int64_t centre_sums[4], size_t count,
+                              const int64_t* const delta_sums[4],
                               const FixedClipBatch& out) {
   const int shift = t.bits - 1 - kClipExtraFractionBits;
   const int left = shift < 0 ? -shift : 0;
@@ -170,8 +171,10 @@ int64_t ClipFromCentreRowSums(const FixedTransform& t, const int64_t centre_sums
     const int64_t* s = delta_sums[row];
     int64_t* d = dst[row];
     for (size_t i = 0; i < count; ++i) {
-      const int64_t sum = int64_t(centre + uint64_t(s[i]));  // C++20: modular conversion
-      const int64_t c = RoundShift(sum * (int64_t{1} << left), right) + translation;
+      const int64_t sum =
+          int64_t(centre + uint64_t(s[i]));  // C++20: modular conversion
+      const int64_t c =
+          RoundShift(sum * (int64_t{1} << left), right) + translation;
       d[i] = c;
       const int64_t magnitude = c < 0 ? -c : c;
       largest = magnitude > largest ? magnitude : largest;

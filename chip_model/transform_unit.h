@@ -122,8 +122,9 @@ int64_t ClipFromRowSums(const FixedTransform& t, size_t count, const int64_t* co
 // row sums S_c (one per row) and each vertex's delta sums S_d, from
 // S_c + S_d taken modulo 2^64, which is the exact sum_j m_ij q_j for
 // q = c + d (it fits int64): bit for bit TransformFixed's for the raws q.
-int64_t ClipFromCentreRowSums(const FixedTransform& t, const int64_t centre_sums[4],
-                              size_t count, const int64_t* const delta_sums[4],
+int64_t ClipFromCentreRowSums(const FixedTransform& t,
+                              const int64_t centre_sums[4], size_t count,
+                              const int64_t* const delta_sums[4],
                               const FixedClipBatch& out);
 
 // Float32 baseline: the matrix rounded to float, products and sums in float

@@ -436,11 +436,12 @@ void Driver::EncodeSpatial(const PlannedRange& range, uint32_t start, uint32_t n
   if (!SpatialDeltas(range.bits, range.limit, start, n, centre, &delta_bits)) {
     // 32-bit vertices spanning their whole range: deltas would need 33 bits.
     ++stats_.spatial_fallback_blocks;
-    encoder_.VertexBlockFixed(range.bits, n, qx_.data() + start, qy_.data() + start,
-                              qz_.data() + start);
+    encoder_.VertexBlockFixed(range.bits, n, qx_.data() + start,
+                              qy_.data() + start, qz_.data() + start);
     return;
   }
-  encoder_.SpatialBlock(range.bits, delta_bits, centre, n, dx_.data(), dy_.data(), dz_.data());
+  encoder_.SpatialBlock(range.bits, delta_bits, centre, n, dx_.data(),
+                        dy_.data(), dz_.data());
 }
 
 bool Driver::SpatialDeltas(int bits, bool limit, uint32_t start, uint32_t n,
@@ -596,7 +597,8 @@ void Driver::EncodeAttributes(uint32_t start, uint32_t n) {
 // the chip's local memory. A slot the chip holds at the same bits, count and
 // row exponents (QuantizeTransform is deterministic, so the driver knows the
 // exponents the chip will use) is only named again; any other is uploaded.
-void Driver::EncodeTemporal(const double transform[16], uint64_t octree_id, bool spatial) {
+void Driver::EncodeTemporal(const double transform[16], uint64_t octree_id,
+                            bool spatial) {
   if (octree_id != temporal_octree_id_) {
     temporal_slots_.clear();  // a new octree: the slots mean other vertices
     temporal_octree_id_ = octree_id;
@@ -623,9 +625,10 @@ void Driver::EncodeTemporal(const double transform[16], uint64_t octree_id, bool
       const uint32_t slot_id = start + 1;
       TemporalSlot& slot = temporal_slots_[slot_id];
       const bool limit = spatial && range.limit;
-      const bool held = slot.bits == n && slot.count == count && slot.spatial == spatial &&
-                        slot.limit == limit &&
-                        std::equal(slot.exponent, slot.exponent + 4, exponents[n]);
+      const bool held =
+          slot.bits == n && slot.count == count && slot.spatial == spatial &&
+          slot.limit == limit &&
+          std::equal(slot.exponent, slot.exponent + 4, exponents[n]);
       if (held) {
         // Named in a kTemporalDrawList with the held slots around it.
         held_slots_.push_back(slot_id);
@@ -638,13 +641,14 @@ void Driver::EncodeTemporal(const double transform[16], uint64_t octree_id, bool
       // where the deltas would not fit, the plain form.
       int32_t centre[3];
       int delta_bits = 0;
-      if (spatial && SpatialDeltas(n, limit, start, count, centre, &delta_bits)) {
-        encoder_.SpatioTemporalUpload(n, slot_id, delta_bits, centre, count, dx_.data(),
-                                      dy_.data(), dz_.data());
+      if (spatial &&
+          SpatialDeltas(n, limit, start, count, centre, &delta_bits)) {
+        encoder_.SpatioTemporalUpload(n, slot_id, delta_bits, centre, count,
+                                      dx_.data(), dy_.data(), dz_.data());
       } else {
         if (spatial) ++stats_.spatial_fallback_blocks;
-        encoder_.TemporalUpload(n, slot_id, count, qx_.data() + start, qy_.data() + start,
-                                qz_.data() + start);
+        encoder_.TemporalUpload(n, slot_id, count, qx_.data() + start,
+                                qy_.data() + start, qz_.data() + start);
       }
       stats_.temporal_uploaded += count;
       slot.bits = n;

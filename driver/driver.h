@@ -137,10 +137,13 @@ struct DriverStats {
       Unit::kCount, "octree nodes the §4.4 walk visited");
   Counter& spatial_draws = group.AddCounter("spatial_draws", Unit::kCount,
       "view-dependent draws sent as node centres and deltas (§5.1)");
-  Counter& temporal_draws = group.AddCounter("temporal_draws", Unit::kCount,
+  Counter& temporal_draws = group.AddCounter(
+      "temporal_draws", Unit::kCount,
       "view-dependent draws sent with temporal coherence only (§5.2)");
-  Counter& spatio_temporal_draws = group.AddCounter("spatio_temporal_draws", Unit::kCount,
-      "view-dependent draws sent with spatial and temporal coherence (§5.2, combined form)");
+  Counter& spatio_temporal_draws =
+      group.AddCounter("spatio_temporal_draws", Unit::kCount,
+                       "view-dependent draws sent with spatial and temporal "
+                       "coherence (§5.2, combined form)");
   Counter& temporal_reused = group.AddCounter("temporal_reused", Unit::kCount,
       "vertices the chip retransformed from local memory (kTemporalDraw)");
   Counter& temporal_declined_draws = group.AddCounter("temporal_declined_draws",
@@ -149,9 +152,11 @@ struct DriverStats {
   Counter& temporal_uploaded = group.AddCounter("temporal_uploaded", Unit::kCount,
       "vertices sent again for temporal coherence: new, or their bits or the "
       "row exponents changed");
-  Counter& limit_vertices = group.AddCounter("limit_vertices", Unit::kCount,
-      "vertices sent as their node's centre where the planner found that within the "
-      "tolerance (§5.1 LIMIT, delta width 0)");
+  Counter& limit_vertices =
+      group.AddCounter("limit_vertices", Unit::kCount,
+                       "vertices sent as their node's centre where the planner "
+                       "found that within the "
+                       "tolerance (§5.1 LIMIT, delta width 0)");
   Counter& spatial_fallback_blocks = group.AddCounter("spatial_fallback_blocks",
       Unit::kCount, "batches of a spatial draw whose deltas did not fit n + 1 bits, "
       "sent as plain vertex blocks");
@@ -213,14 +218,15 @@ class Driver {
 
  private:
   void EncodeVertices(int bits, uint32_t count, bool spatial);
-  void EncodeTemporal(const double transform[16], uint64_t octree_id, bool spatial);
+  void EncodeTemporal(const double transform[16], uint64_t octree_id,
+                      bool spatial);
   void EncodeSpatial(const PlannedRange& range, uint32_t start, uint32_t n);
   // §5.1: the centre (midpoint of the raws [start, start + n) per axis) and
   // the deltas into dx_, dy_, dz_ at the fewest bits that hold them; false
   // (nothing written) where they would need more than min(bits + 1, 32).
   // limit (the planner's PlannedRange::limit): delta width 0, no deltas.
-  bool SpatialDeltas(int bits, bool limit, uint32_t start, uint32_t n, int32_t centre[3],
-                     int* delta_bits);
+  bool SpatialDeltas(int bits, bool limit, uint32_t start, uint32_t n,
+                     int32_t centre[3], int* delta_bits);
   // The node-culling hook of a view-dependent draw: true when the culled
   // form (culled_) is to be sent.
   bool CullViewDependent(const DrawCall& call, const BoundingCube& cube,

@@ -162,7 +162,9 @@ NodeBound::Errors NodeBound::Evaluate(const Box& g, int bits, double nearest_w,
       value += row.delta[j] * g.c[j];
       spread += std::fabs(row.delta[j]) * g.h[j];
     }
-    d[i] = (std::fabs(value) + spread + row.vertex_term + row.entry_sum * snap_lsb) * row.lsb;
+    d[i] = (std::fabs(value) + spread + row.vertex_term +
+            row.entry_sum * snap_lsb) *
+           row.lsb;
   }
   Errors e;
   const double denominator = nearest_w - d[3];
@@ -198,7 +200,8 @@ bool NodeBound::MeetsDepthGuard(const Box& g, const Errors& e) const {
   // depth error must be within the tolerance too (as NDC of the larger
   // screen side), so a vertex classified differently from the exact one
   // lies within the tolerance of the plane.
-  const bool near_depth_plane = g.z_hi + e.depth_ndc >= 1 || g.z_lo - e.depth_ndc <= -1;
+  const bool near_depth_plane =
+      g.z_hi + e.depth_ndc >= 1 || g.z_lo - e.depth_ndc <= -1;
   return !near_depth_plane || e.depth_ndc <= depth_tolerance_ndc_;
 }
 
@@ -213,12 +216,14 @@ int NodeBound::Bits(const NormalizedBox& box, double nearest_w) const {
   return 33;
 }
 
-bool NodeBound::CentreMeets(const NormalizedBox& box, int bits, double nearest_w) const {
+bool NodeBound::CentreMeets(const NormalizedBox& box, int bits,
+                            double nearest_w) const {
   VPSIM_CHECK(bits >= 2 && bits <= 32);
   const Box g = Measure(box);
   const double raws_per_unit = std::ldexp(1.0, bits - 1) - 1.0;
   double snap = 0;
-  for (int j = 0; j < 3; ++j) snap = std::max(snap, g.h[j] * raws_per_unit + 1.0);
+  for (int j = 0; j < 3; ++j)
+    snap = std::max(snap, g.h[j] * raws_per_unit + 1.0);
   const Errors e = Evaluate(g, bits, nearest_w, snap);
   return e.window_px <= tolerance_px_ && MeetsDepthGuard(g, e);
 }

@@ -140,7 +140,8 @@ class NodeBound {
   };
   Box Measure(const NormalizedBox& box) const;
   // snap_lsb: a further error of each vertex coordinate, in raws (LSBs).
-  Errors Evaluate(const Box& box, int bits, double nearest_w, double snap_lsb = 0) const;
+  Errors Evaluate(const Box& box, int bits, double nearest_w,
+                  double snap_lsb = 0) const;
   bool MeetsDepthGuard(const Box& box, const Errors& e) const;
 
   struct Row {

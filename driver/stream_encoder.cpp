@@ -144,7 +144,8 @@ void StreamEncoder::SpatialBlock(int bits, int delta_bits, const int32_t centre[
   PutSpatial(0, bits, delta_bits, centre, count, dx, dy, dz);
 }
 
-void StreamEncoder::SpatioTemporalUpload(int bits, uint32_t slot, int delta_bits,
+void StreamEncoder::SpatioTemporalUpload(int bits, uint32_t slot,
+                                         int delta_bits,
                                          const int32_t centre[3], size_t count,
                                          const int32_t* dx, const int32_t* dy,
                                          const int32_t* dz) {
@@ -153,8 +154,9 @@ void StreamEncoder::SpatioTemporalUpload(int bits, uint32_t slot, int delta_bits
 }
 
 void StreamEncoder::PutSpatial(uint32_t slot, int bits, int delta_bits,
-                               const int32_t centre[3], size_t count, const int32_t* dx,
-                               const int32_t* dy, const int32_t* dz) {
+                               const int32_t centre[3], size_t count,
+                               const int32_t* dx, const int32_t* dy,
+                               const int32_t* dz) {
   VPSIM_CHECK(bits >= stream::kMinVertexBits && bits <= stream::kMaxVertexBits);
   VPSIM_CHECK(delta_bits >= 0 && delta_bits <= std::min(bits + 1, 32));
   VPSIM_CHECK(count == 0 || delta_bits == 0 ||
@@ -170,7 +172,8 @@ void StreamEncoder::PutSpatial(uint32_t slot, int bits, int delta_bits,
   const uint64_t slot_bytes = slot != 0 ? 4 : 0;
   const uint64_t payload =
       SpatialBlockBytes(delta_bits, count) - stream::kHeaderBytes + slot_bytes;
-  PutHeader(slot != 0 ? stream::Opcode::kSpatioTemporalUpload : stream::Opcode::kSpatialBlock,
+  PutHeader(slot != 0 ? stream::Opcode::kSpatioTemporalUpload
+                      : stream::Opcode::kSpatialBlock,
             uint16_t(bits), payload);
   if (slot != 0) PutU32(slot);
   PutU32(uint32_t(count));

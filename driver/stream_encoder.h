@@ -95,8 +95,9 @@ class StreamEncoder {
   void TemporalDrawList(const uint32_t* slots, size_t count);
   // kSpatioTemporalUpload (§5.2, the combined form): a kSpatialBlock the chip
   // also keeps under slot (> 0); same rules as SpatialBlock.
-  void SpatioTemporalUpload(int bits, uint32_t slot, int delta_bits, const int32_t centre[3],
-                            size_t count, const int32_t* dx, const int32_t* dy,
+  void SpatioTemporalUpload(int bits, uint32_t slot, int delta_bits,
+                            const int32_t centre[3], size_t count,
+                            const int32_t* dx, const int32_t* dy,
                             const int32_t* dz);
   // kVertexBlock of IEEE float32 coordinates (aux 0), SoA.
   void VertexBlockFloat(size_t count, const float* x, const float* y,
@@ -143,8 +144,9 @@ class StreamEncoder {
   void PutU32(uint32_t v);
   void PutF64(double v);
   // kSpatialBlock (slot 0) or kSpatioTemporalUpload.
-  void PutSpatial(uint32_t slot, int bits, int delta_bits, const int32_t centre[3],
-                  size_t count, const int32_t* dx, const int32_t* dy, const int32_t* dz);
+  void PutSpatial(uint32_t slot, int bits, int delta_bits,
+                  const int32_t centre[3], size_t count, const int32_t* dx,
+                  const int32_t* dy, const int32_t* dz);
 
   std::vector<uint8_t> bytes_;
   StreamByteCounts counts_;

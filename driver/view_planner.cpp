@@ -51,7 +51,8 @@ struct Walk {
   // node's), where the centre alone meets the tolerance.
   void MarkLimit(const NormalizedBox& box, double nearest_w) {
     PlannedRange& range = plan->ranges.back();
-    if (split == RangeSplit::kMerged || range.bits > 32 || !plan->reachable) return;
+    if (split == RangeSplit::kMerged || range.bits > 32 || !plan->reachable)
+      return;
     range.limit = bound.CentreMeets(box, range.bits, nearest_w);
   }
 

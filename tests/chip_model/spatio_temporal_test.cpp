@@ -41,7 +41,8 @@ double Stat(const std::vector<StatValue>& stats, const std::string& group,
 
 // A perspective view of the cube turned by `angle` about y.
 void View(double angle, double m[16]) {
-  const double f = 1.0 / std::tan(30.0 * std::numbers::pi / 180.0), n = 0.5, fa = 50;
+  const double f = 1.0 / std::tan(30.0 * std::numbers::pi / 180.0), n = 0.5,
+               fa = 50;
   const double c = std::cos(angle), s = std::sin(angle), distance = 4;
   const double r[3][3] = {{c, 0, s}, {0, 1, 0}, {-s, 0, c}};
   for (int i = 0; i < 16; ++i) m[i] = 0;
@@ -67,7 +68,8 @@ void ExpectSameOutput(const Chip& a, const Chip& b, int frame) {
   const FrameOutput& y = b.last_frame_output();
   ASSERT_EQ(x.vertex_count(), y.vertex_count());
   for (size_t i = 0; i < x.vertex_count(); ++i) {
-    ASSERT_EQ(x.clipped[i], y.clipped[i]) << "frame " << frame << " vertex " << i;
+    ASSERT_EQ(x.clipped[i], y.clipped[i])
+        << "frame " << frame << " vertex " << i;
     ASSERT_EQ(x.x[i], y.x[i]) << "frame " << frame << " vertex " << i;
     ASSERT_EQ(x.y[i], y.y[i]) << "frame " << frame << " vertex " << i;
     ASSERT_EQ(x.z[i], y.z[i]) << "frame " << frame << " vertex " << i;
@@ -76,7 +78,8 @@ void ExpectSameOutput(const Chip& a, const Chip& b, int frame) {
 }
 
 // A node of `count` n-bit raws: a random centre and deltas of exactly
-// delta_bits (0: every vertex is the centre), each centre + delta within n bits.
+// delta_bits (0: every vertex is the centre), each centre + delta within n
+// bits.
 struct Node {
   int32_t centre[3] = {};
   std::vector<int32_t> d[3], q[3];
@@ -98,7 +101,8 @@ Node RandomNode(int n, int delta_bits, uint32_t count, std::mt19937_64& rng) {
       const int64_t from = std::max<int64_t>(dlo, MinRaw(n) - node.centre[a]);
       const int64_t to = std::min<int64_t>(dhi, MaxRaw(n) - node.centre[a]);
       // The first vertex takes the widest delta, so the width is exact.
-      const int64_t delta = i == 0 ? (-dlo <= dhi ? dlo : dhi) : uniform(from, to);
+      const int64_t delta =
+          i == 0 ? (-dlo <= dhi ? dlo : dhi) : uniform(from, to);
       const int64_t fitted = std::clamp(delta, from, to);
       node.d[a].push_back(int32_t(fitted));
       node.q[a].push_back(int32_t(node.centre[a] + fitted));
@@ -147,7 +151,8 @@ TEST_P(SpatioTemporalWidth, KeptNodeEqualsAFreshTransformEveryFrame) {
     }
     a.TemporalDraw(n, 9, kCount);
     for (int k = 0; k < 2; ++k) {
-      b.VertexBlockFixed(n, kCount, node.q[0].data(), node.q[1].data(), node.q[2].data());
+      b.VertexBlockFixed(n, kCount, node.q[0].data(), node.q[1].data(),
+                         node.q[2].data());
     }
     for (StreamEncoder* e : {&a, &b}) {
       e->Draw(2 * kCount, 0);
@@ -164,7 +169,8 @@ TEST_P(SpatioTemporalWidth, KeptNodeEqualsAFreshTransformEveryFrame) {
     // matrix once (chip.h TemporalSlot).
     const uint64_t nb = uint64_t(n), db = uint64_t(dbits);
     EXPECT_EQ(uint64_t(Stat(st, "local_memory", "temporal_bytes")),
-              (3 * db * kCount + 7) / 8 + (db > 0 ? (4 * (nb + db + 1) * kCount + 7) / 8 : 0) +
+              (3 * db * kCount + 7) / 8 +
+                  (db > 0 ? (4 * (nb + db + 1) * kCount + 7) / 8 : 0) +
                   (3 * nb + 4 * (2 * nb + 1) + 7) / 8 + (12 * nb + 64 + 7) / 8);
   }
   EXPECT_GT(draws, 10 * uploads) << "the exponents should rarely change";
@@ -174,8 +180,9 @@ std::vector<WidthCase> WidthCases() {
   std::vector<WidthCase> cases;
   for (int n : {2, 5, 10, 16, 24, 31, 32}) {
     for (int d : {0, 1, n / 2, n, std::min(n + 1, 32)}) {
-      if (std::none_of(cases.begin(), cases.end(),
-                       [&](const WidthCase& c) { return c.bits == n && c.delta_bits == d; })) {
+      if (std::none_of(cases.begin(), cases.end(), [&](const WidthCase& c) {
+            return c.bits == n && c.delta_bits == d;
+          })) {
         cases.push_back({n, d});
       }
     }
@@ -183,11 +190,12 @@ std::vector<WidthCase> WidthCases() {
   return cases;
 }
 
-INSTANTIATE_TEST_SUITE_P(Widths, SpatioTemporalWidth, ::testing::ValuesIn(WidthCases()),
-                         [](const ::testing::TestParamInfo<WidthCase>& param_info) {
-                           return "bits" + std::to_string(param_info.param.bits) + "_delta" +
-                                  std::to_string(param_info.param.delta_bits);
-                         });
+INSTANTIATE_TEST_SUITE_P(
+    Widths, SpatioTemporalWidth, ::testing::ValuesIn(WidthCases()),
+    [](const ::testing::TestParamInfo<WidthCase>& param_info) {
+      return "bits" + std::to_string(param_info.param.bits) + "_delta" +
+             std::to_string(param_info.param.delta_bits);
+    });
 
 // The transform issues of one frame that draws a kept node after the
 // matrix turned by `turn` (0: unchanged).
@@ -210,7 +218,8 @@ DrawCost CostOfDraw(bool spatio, int n, int dbits, double turn) {
     e.SpatioTemporalUpload(n, 1, dbits, node.centre, kCount, node.d[0].data(),
                            node.d[1].data(), node.d[2].data());
   } else {
-    e.TemporalUpload(n, 1, kCount, node.q[0].data(), node.q[1].data(), node.q[2].data());
+    e.TemporalUpload(n, 1, kCount, node.q[0].data(), node.q[1].data(),
+                     node.q[2].data());
   }
   e.Draw(kCount, 0);
   e.EndFrame();
@@ -234,7 +243,8 @@ DrawCost CostOfDraw(bool spatio, int n, int dbits, double turn) {
     }
   }
   cost.issues = uint64_t(Stat(chip.last_frame_stats(), "transform", "issues"));
-  cost.cycles = uint64_t(Stat(chip.last_frame_stats(), "timing", "frame_cycles"));
+  cost.cycles =
+      uint64_t(Stat(chip.last_frame_stats(), "timing", "frame_cycles"));
   return cost;
 }
 
@@ -245,10 +255,12 @@ TEST(SpatioTemporalTiming, LanesFollowTheWiderOfDmAndTheDeltas) {
   const DrawCost spatio = CostOfDraw(true, kBits, kDeltaBits, 0.004);
   const DrawCost plain = CostOfDraw(false, kBits, kDeltaBits, 0.004);
   ASSERT_GT(spatio.matrix_delta_bits, 0);
-  ASSERT_LE(spatio.matrix_delta_bits, 8) << "the turn should change the entries little";
+  ASSERT_LE(spatio.matrix_delta_bits, 8)
+      << "the turn should change the entries little";
   // 12 dM d multiply-adds per vertex in 8-bit lanes, dM c once at n bits.
   const uint64_t expected =
-      PackOperations(config, std::max(spatio.matrix_delta_bits, kDeltaBits), 12 * kCount)
+      PackOperations(config, std::max(spatio.matrix_delta_bits, kDeltaBits),
+                     12 * kCount)
           .issues +
       PackOperations(config, kBits, 12).issues;
   EXPECT_EQ(spatio.issues, expected);
@@ -282,8 +294,9 @@ TEST(SpatioTemporalTiming, CycleModelAgreesWithTheApproximateModel) {
         Frame(e, m);
         for (uint32_t k = 0; k < 8; ++k) {
           if (frame == 0) {
-            e.SpatioTemporalUpload(13, k + 1, 6, node.centre, 256, node.d[0].data(),
-                                   node.d[1].data(), node.d[2].data());
+            e.SpatioTemporalUpload(13, k + 1, 6, node.centre, 256,
+                                   node.d[0].data(), node.d[1].data(),
+                                   node.d[2].data());
           } else {
             e.TemporalDraw(13, k + 1, 256);
           }
@@ -324,10 +337,11 @@ TEST(ChipSpatialBlock, LitBlockShadesLikeThePlainBlockOfTheSameRaws) {
     e.SetLighting(setup);
     e.NormalBlockFloat(kCount, nx.data(), ny.data(), nz.data());
     if (use_spatial) {
-      e.SpatialBlock(12, 9, node.centre, kCount, node.d[0].data(), node.d[1].data(),
-                     node.d[2].data());
+      e.SpatialBlock(12, 9, node.centre, kCount, node.d[0].data(),
+                     node.d[1].data(), node.d[2].data());
     } else {
-      e.VertexBlockFixed(12, kCount, node.q[0].data(), node.q[1].data(), node.q[2].data());
+      e.VertexBlockFixed(12, kCount, node.q[0].data(), node.q[1].data(),
+                         node.q[2].data());
     }
     e.Draw(kCount, 0);
     e.EndFrame();
@@ -365,7 +379,9 @@ TEST(SpatioTemporalDecoder, RejectsMalformedPacketsNamingTheOffset) {
     ASSERT_TRUE(s.ok()) << s.message();
     s = decoder.Next(&p);
     ASSERT_FALSE(s.ok()) << reason;
-    EXPECT_EQ(s.message().rfind("stream offset " + std::to_string(offset) + ": ", 0), 0u)
+    EXPECT_EQ(
+        s.message().rfind("stream offset " + std::to_string(offset) + ": ", 0),
+        0u)
         << s.message();
     EXPECT_NE(s.message().find(reason), std::string::npos) << s.message();
   };
@@ -415,12 +431,15 @@ TEST(SpatioTemporalDecoder, RejectsMalformedPacketsNamingTheOffset) {
   {
     std::vector<uint8_t> b = good;
     b[24 + 12] = 200;  // centre x = 200 does not fit 8 bits
-    expect(b, 24 + 12, "kSpatioTemporalUpload centre 0 = 200 does not fit 8 bits");
+    expect(b, 24 + 12,
+           "kSpatioTemporalUpload centre 0 = 200 does not fit 8 bits");
   }
   {
     std::vector<uint8_t> b = good;
     b[24 + 4] = 20;  // count 20: 120 field bits need four words
-    expect(b, 16, "kSpatioTemporalUpload of 20 vertices at 2-bit deltas needs payload_bytes 40");
+    expect(b, 16,
+           "kSpatioTemporalUpload of 20 vertices at 2-bit deltas needs "
+           "payload_bytes 40");
   }
   {
     std::vector<uint8_t> b = good;
@@ -445,7 +464,8 @@ TEST(SpatioTemporalDecoder, RejectsMalformedPacketsNamingTheOffset) {
     Chip chip{ChipConfig()};
     const Status s = chip.Execute(b.data(), b.size());
     ASSERT_FALSE(s.ok());
-    EXPECT_EQ(s.message().rfind("stream offset " + std::to_string(packet + 8 + 24) + ": ", 0),
+    EXPECT_EQ(s.message().rfind(
+                  "stream offset " + std::to_string(packet + 8 + 24) + ": ", 0),
               0u)
         << s.message();
     EXPECT_NE(s.message().find("kSpatioTemporalUpload vertex 0 coordinate 0"),
@@ -464,7 +484,8 @@ TEST(TemporalDrawList, EqualsOneDrawPerSlotBitForBitInFewerBytes) {
   std::mt19937_64 rng(21);
   constexpr uint32_t kSlots = 5, kCount = 30;
   std::vector<Node> nodes;
-  for (uint32_t k = 0; k < kSlots; ++k) nodes.push_back(RandomNode(9 + int(k), 4, kCount, rng));
+  for (uint32_t k = 0; k < kSlots; ++k)
+    nodes.push_back(RandomNode(9 + int(k), 4, kCount, rng));
   Chip listed{ChipConfig()}, single{ChipConfig()};
   StreamEncoder a, b;
   for (int frame = 0; frame < 3; ++frame) {
@@ -478,11 +499,12 @@ TEST(TemporalDrawList, EqualsOneDrawPerSlotBitForBitInFewerBytes) {
       const int n = 9 + int(k);
       for (StreamEncoder* e : {&a, &b}) {
         if (frame == 0 && k % 2 == 0) {
-          e->SpatioTemporalUpload(n, 10 + k, 4, node.centre, kCount, node.d[0].data(),
-                                  node.d[1].data(), node.d[2].data());
+          e->SpatioTemporalUpload(n, 10 + k, 4, node.centre, kCount,
+                                  node.d[0].data(), node.d[1].data(),
+                                  node.d[2].data());
         } else if (frame == 0) {
-          e->TemporalUpload(n, 10 + k, kCount, node.q[0].data(), node.q[1].data(),
-                            node.q[2].data());
+          e->TemporalUpload(n, 10 + k, kCount, node.q[0].data(),
+                            node.q[1].data(), node.q[2].data());
         }
       }
       if (frame > 0) {
@@ -503,10 +525,12 @@ TEST(TemporalDrawList, EqualsOneDrawPerSlotBitForBitInFewerBytes) {
     EXPECT_EQ(Stat(st, "transform", "vertices"), double(kSlots * kCount));
     if (frame > 0) {
       // One 8-byte header and a count instead of five 16-byte packets.
-      EXPECT_EQ(b.bytes().size() - a.bytes().size(), kSlots * 16 - (8 + 4 + 4 * kSlots));
+      EXPECT_EQ(b.bytes().size() - a.bytes().size(),
+                kSlots * 16 - (8 + 4 + 4 * kSlots));
       EXPECT_EQ(Stat(st, "local_memory", "temporal_draws"), double(kSlots));
-      EXPECT_EQ(Stat(st, "bus", "packets"), Stat(single.last_frame_stats(), "bus", "packets") -
-                                                double(kSlots - 1));
+      EXPECT_EQ(Stat(st, "bus", "packets"),
+                Stat(single.last_frame_stats(), "bus", "packets") -
+                    double(kSlots - 1));
     }
   }
 }
@@ -525,7 +549,9 @@ TEST(TemporalDrawList, RejectsMalformedListsNamingTheOffset) {
     ASSERT_TRUE(decoder.Next(&p).ok());
     const Status s = decoder.Next(&p);
     ASSERT_FALSE(s.ok()) << reason;
-    EXPECT_EQ(s.message().rfind("stream offset " + std::to_string(offset) + ": ", 0), 0u)
+    EXPECT_EQ(
+        s.message().rfind("stream offset " + std::to_string(offset) + ": ", 0),
+        0u)
         << s.message();
     EXPECT_NE(s.message().find(reason), std::string::npos) << s.message();
   };
@@ -558,7 +584,9 @@ TEST(TemporalDrawList, RejectsMalformedListsNamingTheOffset) {
   {
     std::vector<uint8_t> b = good;
     b[24] = 4;  // count 4
-    expect(b, 16, "kTemporalDrawList of 4 slots needs payload_bytes 20, header says 16");
+    expect(
+        b, 16,
+        "kTemporalDrawList of 4 slots needs payload_bytes 20, header says 16");
   }
   {
     std::vector<uint8_t> b = good;
@@ -580,9 +608,11 @@ TEST(TemporalDrawList, RejectsMalformedListsNamingTheOffset) {
     Chip chip{ChipConfig()};
     const Status s = chip.Execute(f.bytes().data(), f.bytes().size());
     ASSERT_FALSE(s.ok());
-    EXPECT_EQ(s.message(), "stream offset " + std::to_string(list + 8 + 8) +
-                               ": kTemporalDrawList entry 1: slot 9, which the chip does not "
-                               "hold");
+    EXPECT_EQ(
+        s.message(),
+        "stream offset " + std::to_string(list + 8 + 8) +
+            ": kTemporalDrawList entry 1: slot 9, which the chip does not "
+            "hold");
   }
 }
 

@@ -27,8 +27,9 @@ struct GuaranteeCase {
   std::string path;
   VPenum mode;
   int views;
-  bool spatial = false;   // VP_SPATIAL_COHERENCE (§5.1)
-  bool temporal = false;  // VP_TEMPORAL_COHERENCE (§5.2; with spatial, the combined form)
+  bool spatial = false;  // VP_SPATIAL_COHERENCE (§5.1)
+  bool temporal =
+      false;  // VP_TEMPORAL_COHERENCE (§5.2; with spatial, the combined form)
 };
 
 // gtest prints a parameter it cannot print as bytes: the case's name instead.
@@ -180,14 +181,17 @@ TEST_P(GuaranteeTest, EveryKeptVertexWithinTolerance) {
   // The LIMIT must be exercised where it can be planned, or the guarantee
   // above says nothing about it.
   if (param.spatial) {
-    EXPECT_GT(limit_vertices, 0) << "the planner sent no vertex as its node's centre";
+    EXPECT_GT(limit_vertices, 0)
+        << "the planner sent no vertex as its node's centre";
   }
   RecordProperty("compared_vertices", std::to_string(compared));
   RecordProperty("worst_error_over_tolerance", std::to_string(worst_ratio));
-  std::printf("%s: %llu vertices compared over %d views, %llu violations, worst error %.3f "
-              "of the tolerance, %.0f sent as their node's centre (LIMIT)\n",
-              param.name.c_str(), (unsigned long long)compared, param.views,
-              (unsigned long long)violations, worst_ratio, limit_vertices);
+  std::printf(
+      "%s: %llu vertices compared over %d views, %llu violations, worst error "
+      "%.3f "
+      "of the tolerance, %.0f sent as their node's centre (LIMIT)\n",
+      param.name.c_str(), (unsigned long long)compared, param.views,
+      (unsigned long long)violations, worst_ratio, limit_vertices);
 }
 
 const std::string kBundled =
@@ -198,21 +202,25 @@ INSTANTIATE_TEST_SUITE_P(
     Meshes, GuaranteeTest,
     testing::Values(
         GuaranteeCase{"BundledBunnyUniform", kBundled, VP_UNIFORM_FIXED, 1000},
-        GuaranteeCase{"BundledBunnyViewDependent", kBundled, VP_VIEW_DEPENDENT, 1000},
-        GuaranteeCase{"SphereViewDependent", kShared + "/odedstein_sphere.obj.xz",
-                      VP_VIEW_DEPENDENT, 1000},
+        GuaranteeCase{"BundledBunnyViewDependent", kBundled, VP_VIEW_DEPENDENT,
+                      1000},
+        GuaranteeCase{"SphereViewDependent",
+                      kShared + "/odedstein_sphere.obj.xz", VP_VIEW_DEPENDENT,
+                      1000},
         GuaranteeCase{"FandiskViewDependent", kShared + "/ajc_fandisk.obj.xz",
                       VP_VIEW_DEPENDENT, 1000},
         GuaranteeCase{"TeapotViewDependent", kShared + "/ajc_teapot.obj.xz",
                       VP_VIEW_DEPENDENT, 1000},
-        GuaranteeCase{"BundledBunnySpatial", kBundled, VP_VIEW_DEPENDENT, 1000, true},
-        GuaranteeCase{"FandiskSpatial", kShared + "/ajc_fandisk.obj.xz", VP_VIEW_DEPENDENT,
-                      1000, true},
+        GuaranteeCase{"BundledBunnySpatial", kBundled, VP_VIEW_DEPENDENT, 1000,
+                      true},
+        GuaranteeCase{"FandiskSpatial", kShared + "/ajc_fandisk.obj.xz",
+                      VP_VIEW_DEPENDENT, 1000, true},
         // Random views one after another: the kept slots are redrawn by dM
         // where the bits and row exponents allow, else uploaded again.
-        GuaranteeCase{"BundledBunnyTemporal", kBundled, VP_VIEW_DEPENDENT, 1000, false, true},
-        GuaranteeCase{"BundledBunnySpatioTemporal", kBundled, VP_VIEW_DEPENDENT, 1000, true,
-                      true}),
+        GuaranteeCase{"BundledBunnyTemporal", kBundled, VP_VIEW_DEPENDENT, 1000,
+                      false, true},
+        GuaranteeCase{"BundledBunnySpatioTemporal", kBundled, VP_VIEW_DEPENDENT,
+                      1000, true, true}),
     CaseName);
 
 }  // namespace

@@ -154,7 +154,8 @@ TEST_P(TemporalDrift, TenThousandFramesStayWithinTheTolerance) {
         << "frame " << frame << ": " << vpGetErrorMessage();
     const double r = StatValue("driver", "temporal_reused");
     if (spatial && r > 0) {
-      ASSERT_EQ(StatValue("coherence", "spatio_temporal_vertices"), r) << "frame " << frame;
+      ASSERT_EQ(StatValue("coherence", "spatio_temporal_vertices"), r)
+          << "frame " << frame;
     }
     reused += r;
     uploaded += StatValue("driver", "temporal_uploaded");
@@ -204,14 +205,15 @@ TEST_P(TemporalDrift, TenThousandFramesStayWithinTheTolerance) {
       "%s drift: %d frames, %llu vertices compared, 0 violations, worst "
       "%.3f px; "
       "reused %.0f vertices, uploaded %.0f\n",
-      spatial ? "spatio-temporal" : "temporal", kFrames, (unsigned long long)compared, worst,
-      reused, uploaded);
+      spatial ? "spatio-temporal" : "temporal", kFrames,
+      (unsigned long long)compared, worst, reused, uploaded);
 }
 
 INSTANTIATE_TEST_SUITE_P(Forms, TemporalDrift, ::testing::Bool(),
                          [](const ::testing::TestParamInfo<bool>& param_info) {
-                           return param_info.param ? std::string("SpatioTemporal")
-                                                   : std::string("Temporal");
+                           return param_info.param
+                                      ? std::string("SpatioTemporal")
+                                      : std::string("Temporal");
                          });
 
 }  // namespace
