@@ -52,7 +52,10 @@ struct PrecisionPolicy {
   // vertices on the chip (kTemporalUpload) and, while a leaf's bits and the
   // transform's row exponents stay the same, only ask for them again
   // (kTemporalDraw, dM applied to the kept sums); bit for bit the same output.
-  // Takes precedence over spatial_coherence for such draws.
+  // With spatial_coherence too, each leaf's batch is kept as centre + deltas
+  // (kSpatioTemporalUpload) and a draw applies dM to both, the combined
+  // form M'x' = Mx + dMx + M dx + dM dx. A draw that cannot be temporal
+  // (culled or lit) goes as spatial blocks then, else as plain blocks.
   bool temporal_coherence = false;
 };
 
@@ -145,8 +148,13 @@ struct DriverStats {
       Unit::kCount, "octree nodes the §4.4 walk visited");
   Counter& spatial_draws = group.AddCounter("spatial_draws", Unit::kCount,
       "view-dependent draws sent as node centres and deltas (§5.1)");
-  Counter& temporal_draws = group.AddCounter("temporal_draws", Unit::kCount,
-      "view-dependent draws sent with temporal coherence (§5.2)");
+  Counter& temporal_draws = group.AddCounter(
+      "temporal_draws", Unit::kCount,
+      "view-dependent draws sent with temporal coherence only (§5.2)");
+  Counter& spatio_temporal_draws =
+      group.AddCounter("spatio_temporal_draws", Unit::kCount,
+                       "view-dependent draws sent with spatial and temporal "
+                       "coherence (§5.2, combined form)");
   Counter& temporal_reused = group.AddCounter("temporal_reused", Unit::kCount,
       "vertices the chip retransformed from local memory (kTemporalDraw)");
   Counter& temporal_declined_draws = group.AddCounter("temporal_declined_draws",
@@ -155,6 +163,11 @@ struct DriverStats {
   Counter& temporal_uploaded = group.AddCounter("temporal_uploaded", Unit::kCount,
       "vertices sent again for temporal coherence: new, or their bits or the "
       "row exponents changed");
+  Counter& limit_vertices =
+      group.AddCounter("limit_vertices", Unit::kCount,
+                       "vertices sent as their node's centre where the planner "
+                       "found that within the "
+                       "tolerance (§5.1 LIMIT, delta width 0)");
   Counter& spatial_fallback_blocks = group.AddCounter("spatial_fallback_blocks",
       Unit::kCount, "batches of a spatial draw whose deltas did not fit n + 1 bits, "
       "sent as plain vertex blocks");
@@ -231,8 +244,15 @@ class Driver {
 
  private:
   void EncodeVertices(int bits, uint32_t count, bool spatial);
-  void EncodeTemporal(const double transform[16], uint64_t octree_id);
+  void EncodeTemporal(const double transform[16], uint64_t octree_id,
+                      bool spatial);
   void EncodeSpatial(const PlannedRange& range, uint32_t start, uint32_t n);
+  // §5.1: the centre (midpoint of the raws [start, start + n) per axis) and
+  // the deltas into dx_, dy_, dz_ at the fewest bits that hold them; false
+  // (nothing written) where they would need more than min(bits + 1, 32).
+  // limit (the planner's PlannedRange::limit): delta width 0, no deltas.
+  bool SpatialDeltas(int bits, bool limit, uint32_t start, uint32_t n,
+                     int32_t centre[3], int* delta_bits);
   // The node-culling hook of a view-dependent draw: true when the culled
   // form (culled_) is to be sent.
   bool CullViewDependent(const DrawCall& call, const BoundingCube& cube,
@@ -296,9 +316,17 @@ class Driver {
   struct TemporalSlot {
     int bits = 0;
     uint32_t count = 0;
+    bool spatial = false;  // kept as centre + deltas (kSpatioTemporalUpload)
+    bool limit = false;    // ... of delta width 0 (§5.1 LIMIT)
     int exponent[4] = {};
   };
   std::map<uint32_t, TemporalSlot> temporal_slots_;
+  // Held slots named together in one kTemporalDrawList, at most this many a
+  // packet: 8 + 4 + 4 k bytes instead of 16 k, and short enough that its bus
+  // time hides behind the first slot's transform (the packet's bytes are
+  // that batch's, chip.cpp).
+  static constexpr size_t kSlotsPerTemporalList = 16;
+  std::vector<uint32_t> held_slots_;
   uint64_t temporal_octree_id_ = 0;
 };
 

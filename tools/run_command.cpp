@@ -248,7 +248,9 @@ options:
   --colour-bits N      output colour bits per channel 1..16 (default 8)
   --temporal           with --mode view-dependent: temporal coherence (§5.2),
                        the chip keeps each octree leaf's vertices and applies
-                       the change of the matrix to them (same output vertices)
+                       the change of the matrix to them (same output vertices);
+                       with --spatial too, the spatio-temporal form: leaves
+                       kept as centre + deltas, dM applied to both (§5.2)
   --vtp-frame K        write frame K's mesh with per-vertex arrays (bits,
                        planned_bits, error_px, culled, cull_reason,
                        octree_level; viz/README.md) as DIR/frame_K.vtp for

@@ -28,10 +28,25 @@ struct GuaranteeCase {
   VPenum mode;
   int views;
   bool spatial = false;  // VP_SPATIAL_COHERENCE (§5.1)
+  bool temporal =
+      false;  // VP_TEMPORAL_COHERENCE (§5.2; with spatial, the combined form)
 };
 
-std::string CaseName(const testing::TestParamInfo<GuaranteeCase>& info) {
-  return info.param.name;
+// gtest prints a parameter it cannot print as bytes: the case's name instead.
+void PrintTo(const GuaranteeCase& c, std::ostream* os) { *os << c.name; }
+
+std::string CaseName(const testing::TestParamInfo<GuaranteeCase>& param_info) {
+  return param_info.param.name;
+}
+
+// The last frame's statistic group.name (0 if absent).
+double LastFrameStat(const std::string& group, const std::string& name) {
+  for (VPuint i = 0; i < vpGetStatCount(); ++i) {
+    VPstatinfo info;
+    vpGetStat(i, &info);
+    if (group == info.group && name == info.name) return info.value;
+  }
+  return 0;
 }
 
 class GuaranteeTest : public testing::TestWithParam<GuaranteeCase> {};
@@ -57,6 +72,7 @@ TEST_P(GuaranteeTest, EveryKeptVertexWithinTolerance) {
   vpVertexPointer(3, VP_FLOAT, 0, nullptr);
   vpHint(VP_PRECISION_MODE, param.mode);
   vpPrecisioni(VP_SPATIAL_COHERENCE, param.spatial ? 1 : 0);
+  vpPrecisioni(VP_TEMPORAL_COHERENCE, param.temporal ? 1 : 0);
   ASSERT_EQ(vpGetError(), VP_NO_ERROR) << vpGetErrorMessage();
   VPint mode = 0;
   vpGetIntegerv(VP_PRECISION_MODE, &mode);
@@ -75,6 +91,9 @@ TEST_P(GuaranteeTest, EveryKeptVertexWithinTolerance) {
   std::vector<analysis::ChipVertex> aligned;
   uint64_t compared = 0, violations = 0;
   double worst_ratio = 0;
+  // Vertices the planner sent as their node's centre (§5.1 LIMIT, spatial
+  // modes).
+  double limit_vertices = 0;
   for (int view = 0; view < param.views; ++view) {
     const double tol = tolerances[view % 5];
     const int* size = sizes[(view / 5) % 5];
@@ -139,6 +158,7 @@ TEST_P(GuaranteeTest, EveryKeptVertexWithinTolerance) {
     vpDrawElements(VP_TRIANGLES, VPsizei(mesh.indices.size()), VP_UNSIGNED_INT, nullptr);
     vpSwapBuffers();
     ASSERT_EQ(vpGetError(), VP_NO_ERROR) << vpGetErrorMessage();
+    limit_vertices += LastFrameStat("driver", "limit_vertices");
 
     reference.Transform(mesh.positions.data(), mesh.vertex_count(), &ref_out);
     const VPuint n = vpGetOutputVertexCount();
@@ -158,12 +178,20 @@ TEST_P(GuaranteeTest, EveryKeptVertexWithinTolerance) {
   }
   vpDestroyContext(context);
   EXPECT_GT(compared, 0u);
+  // The LIMIT must be exercised where it can be planned, or the guarantee
+  // above says nothing about it.
+  if (param.spatial) {
+    EXPECT_GT(limit_vertices, 0)
+        << "the planner sent no vertex as its node's centre";
+  }
   RecordProperty("compared_vertices", std::to_string(compared));
   RecordProperty("worst_error_over_tolerance", std::to_string(worst_ratio));
-  std::printf("%s: %llu vertices compared over %d views, %llu violations, worst error %.3f "
-              "of the tolerance\n",
-              param.name.c_str(), (unsigned long long)compared, param.views,
-              (unsigned long long)violations, worst_ratio);
+  std::printf(
+      "%s: %llu vertices compared over %d views, %llu violations, worst error "
+      "%.3f "
+      "of the tolerance, %.0f sent as their node's centre (LIMIT)\n",
+      param.name.c_str(), (unsigned long long)compared, param.views,
+      (unsigned long long)violations, worst_ratio, limit_vertices);
 }
 
 const std::string kBundled =
@@ -174,16 +202,25 @@ INSTANTIATE_TEST_SUITE_P(
     Meshes, GuaranteeTest,
     testing::Values(
         GuaranteeCase{"BundledBunnyUniform", kBundled, VP_UNIFORM_FIXED, 1000},
-        GuaranteeCase{"BundledBunnyViewDependent", kBundled, VP_VIEW_DEPENDENT, 1000},
-        GuaranteeCase{"SphereViewDependent", kShared + "/odedstein_sphere.obj.xz",
-                      VP_VIEW_DEPENDENT, 1000},
+        GuaranteeCase{"BundledBunnyViewDependent", kBundled, VP_VIEW_DEPENDENT,
+                      1000},
+        GuaranteeCase{"SphereViewDependent",
+                      kShared + "/odedstein_sphere.obj.xz", VP_VIEW_DEPENDENT,
+                      1000},
         GuaranteeCase{"FandiskViewDependent", kShared + "/ajc_fandisk.obj.xz",
                       VP_VIEW_DEPENDENT, 1000},
         GuaranteeCase{"TeapotViewDependent", kShared + "/ajc_teapot.obj.xz",
                       VP_VIEW_DEPENDENT, 1000},
-        GuaranteeCase{"BundledBunnySpatial", kBundled, VP_VIEW_DEPENDENT, 1000, true},
-        GuaranteeCase{"FandiskSpatial", kShared + "/ajc_fandisk.obj.xz", VP_VIEW_DEPENDENT,
-                      1000, true}),
+        GuaranteeCase{"BundledBunnySpatial", kBundled, VP_VIEW_DEPENDENT, 1000,
+                      true},
+        GuaranteeCase{"FandiskSpatial", kShared + "/ajc_fandisk.obj.xz",
+                      VP_VIEW_DEPENDENT, 1000, true},
+        // Random views one after another: the kept slots are redrawn by dM
+        // where the bits and row exponents allow, else uploaded again.
+        GuaranteeCase{"BundledBunnyTemporal", kBundled, VP_VIEW_DEPENDENT, 1000,
+                      false, true},
+        GuaranteeCase{"BundledBunnySpatioTemporal", kBundled, VP_VIEW_DEPENDENT,
+                      1000, true, true}),
     CaseName);
 
 }  // namespace
