@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -11,6 +12,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <memory>
 #include <numbers>
 #include <sstream>
 
@@ -168,6 +170,14 @@ options:
   --temporal           with --mode view-dependent: temporal coherence (§5.2),
                        the chip keeps each octree leaf's vertices and applies
                        the change of the matrix to them (same output vertices)
+  --image-error        per frame, the paper's image-space e_rms (§8, Table 1):
+                       the chip's output and the double reference drawn
+                       with the same rasteriser (OSMesa, at the window size)
+                       and compared over R, G, B in [0, 1]; "img_rms" per
+                       frame, image_rms in frames.csv, image_error in
+                       frames.json. Without
+                       OSMesa it says unavailable and why. Not with
+                       --timing-only or a scene file
   --quiet              no per-frame lines
   --help               this text
 )";
@@ -209,6 +219,10 @@ Status ParseRunOptions(int argc, const char* const* argv, RunOptions* options,
     }
     if (flag == "--temporal") {
       o.temporal = true;
+      continue;
+    }
+    if (flag == "--image-error") {
+      o.image_error = true;
       continue;
     }
     if (i + 1 >= argc) return Status::Error("vpsim run: " + flag + " needs a value");
@@ -279,6 +293,14 @@ Status ParseRunOptions(int argc, const char* const* argv, RunOptions* options,
   if ((o.spatial || o.temporal) && o.mode != "view-dependent") {
     return Status::Error(std::string("vpsim run: ") + (o.spatial ? "--spatial" : "--temporal") +
                          " needs --mode view-dependent (mode is " + o.mode + ")");
+  }
+  if (o.image_error && o.timing_only) {
+    return Status::Error("vpsim run: --image-error needs the output vertices, which "
+                         "--timing-only does not store");
+  }
+  if (o.image_error && !o.scene.empty()) {
+    return Status::Error("vpsim run: --image-error is not built for scene files yet (" +
+                         o.scene + ")");
   }
   *options = o;
   return Status::Ok();
@@ -464,7 +486,7 @@ Status Run(const RunOptions& options, RunResult* result) {
     csv << "frame,draws,vertices,clipped,bus_bytes,float32_bus_bytes,bus_bytes_ratio,"
            "lane_occupancy,bit_utilisation,bits_per_coordinate,frame_cycles,"
            "float32_frame_cycles,speedup,max_error_px,rms_error_px,violations,"
-           "object_rms,object_max,max_depth_error,kept_bits,limit_bits\n";
+           "object_rms,object_max,max_depth_error,kept_bits,limit_bits,image_rms\n";
   }
   if (!options.quiet) {
     std::printf("vpsim run: %s, %zu vertices, %zu triangles, chip %s, %dx%d, tolerance %g px, "
@@ -477,12 +499,23 @@ Status Run(const RunOptions& options, RunResult* result) {
                 "speedup", "max_px", "viol");
     if (cycle) std::printf(" %10s %8s %10s", "cyc_approx", "diff_%", "bottleneck");
     if (options.lights > 0) std::printf(" %10s %10s %7s %8s", "lit_f32", "lit_fix", "lit_x", "col_lsb");
+    if (options.image_error) std::printf(" %9s", "img_rms");
     std::printf("\n");
+  }
+  std::unique_ptr<analysis::ImageErrorMeter> meter;
+  if (options.image_error) {
+    meter = std::make_unique<analysis::ImageErrorMeter>(options.width, options.height);
+    if (!meter->available()) {
+      std::fprintf(stderr, "vpsim run: image-space error unavailable: %s\n",
+                   meter->unavailable_reason().c_str());
+    }
   }
 
   std::vector<analysis::WindowVertex> ref_out;
   std::vector<VPoutputvertex> chip_out;
   std::vector<analysis::ChipVertex> chip_aligned;
+  std::vector<std::array<double, 4>> ref_colour;
+  analysis::FrameVertices pictures;
   for (int frame = 0; frame < options.frames; ++frame) {
     const CameraPose pose = OrbitPose(center, distance, 0.35, frame, options.frames);
     double view[16];
@@ -563,30 +596,56 @@ Status Run(const RunOptions& options, RunResult* result) {
                                                         mesh.vertex_count())
                           .mean_bits;
     }
-    if (options.lights > 0) {
-      // Colours against the reference lit at the client's float positions
-      // and normals (eye space through the frame's modelview).
-      double normal_matrix[9];
-      analysis::ReferenceNormalMatrix(view, false, normal_matrix);
-      const double levels = std::ldexp(1.0, options.colour_bits) - 1;
-      const double white[4] = {1, 1, 1, 1};
-      for (const VPoutputvertex& v : chip_out) {
-        const float* p = &mesh.positions[3 * size_t(v.vertex)];
-        const float* nn = &mesh.normals[3 * size_t(v.vertex)];
-        double eye[3], normal[3];
-        for (int r = 0; r < 3; ++r) {
-          eye[r] = view[r] * p[0] + view[4 + r] * p[1] + view[8 + r] * p[2] + view[12 + r];
-          normal[r] = normal_matrix[r] * nn[0] + normal_matrix[3 + r] * nn[1] +
-                      normal_matrix[6 + r] * nn[2];
+    if (options.lights > 0 || meter) {
+      // Reference colours: lit at the client's float positions and normals
+      // (eye space through the frame's modelview), or the current colour
+      // (GL's initial white) when lighting is off.
+      ref_colour.assign(mesh.vertex_count(), {1, 1, 1, 1});
+      if (options.lights > 0) {
+        double normal_matrix[9];
+        analysis::ReferenceNormalMatrix(view, false, normal_matrix);
+        const double white[4] = {1, 1, 1, 1};
+        for (size_t i = 0; i < mesh.vertex_count(); ++i) {
+          const float* p = &mesh.positions[3 * i];
+          const float* nn = &mesh.normals[3 * i];
+          double eye[3], normal[3];
+          for (int r = 0; r < 3; ++r) {
+            eye[r] = view[r] * p[0] + view[4 + r] * p[1] + view[8 + r] * p[2] + view[12 + r];
+            normal[r] = normal_matrix[r] * nn[0] + normal_matrix[3 + r] * nn[1] +
+                        normal_matrix[6 + r] * nn[2];
+          }
+          analysis::LightVertexReference(lighting, eye, normal, white, ref_colour[i].data());
         }
-        double ref[4];
-        analysis::LightVertexReference(lighting, eye, normal, white, ref);
+      }
+    }
+    if (options.lights > 0) {
+      const double levels = std::ldexp(1.0, options.colour_bits) - 1;
+      for (const VPoutputvertex& v : chip_out) {
+        const std::array<double, 4>& ref = ref_colour[v.vertex];
         const double got[4] = {v.r, v.g, v.b, v.a};
         double worst = 0;
-        for (int k = 0; k < 4; ++k) worst = std::max(worst, std::fabs(got[k] - ref[k]) * levels);
+        for (int k = 0; k < 4; ++k) worst = std::max(worst, std::fabs(got[k] - ref[size_t(k)]) * levels);
         fr.max_colour_lsb = std::max(fr.max_colour_lsb, worst);
         if (worst > 1) ++fr.colour_violations;
       }
+    }
+    if (meter) {
+      // Both pictures index for index by source vertex; a vertex the chip
+      // did not output (culled) is not drawable.
+      const size_t count = mesh.vertex_count();
+      pictures.chip.assign(count, analysis::RasterVertex{});
+      pictures.reference.assign(count, analysis::RasterVertex{});
+      pictures.drawable.assign(count, 0);
+      for (size_t i = 0; i < count; ++i) {
+        analysis::RasterVertex& r = pictures.reference[i];
+        r = {ref_out[i].x, ref_out[i].y, ref_out[i].z,
+             {ref_colour[i][0], ref_colour[i][1], ref_colour[i][2]}};
+        pictures.drawable[i] = ref_out[i].inside && !chip_aligned[i].clipped ? 1 : 0;
+      }
+      for (const VPoutputvertex& v : chip_out) {
+        pictures.chip[v.vertex] = {v.x, v.y, v.z, {v.r, v.g, v.b}};
+      }
+      fr.image_error = meter->Measure(pictures, mesh.indices);
     }
     }
     const VPframestats& s = fr.stats;
@@ -615,6 +674,13 @@ Status Run(const RunOptions& options, RunResult* result) {
                                                  double(s.lighting_issues),
                     fr.max_colour_lsb);
       }
+      if (meter) {
+        if (fr.image_error.available) {
+          std::printf(" %9.3e", fr.image_error.rms);
+        } else {
+          std::printf(" %9s", "n/a");
+        }
+      }
       std::printf("\n");
     }
     if (write) {
@@ -625,7 +691,10 @@ Status Run(const RunOptions& options, RunResult* result) {
           << ',' << fr.error.max_px << ',' << fr.error.rms_px << ','
           << fr.error.over_tolerance << ',' << fr.error.object_rms << ','
           << fr.error.object_max << ',' << fr.error.max_depth_error << ',' << fr.kept_bits
-          << ',' << fr.limit_bits << '\n';
+          << ',' << fr.limit_bits << ',';
+      // Empty when not measured or unavailable: never a number that was not.
+      if (fr.image_error.available) csv << fr.image_error.rms;
+      csv << '\n';
     }
     if (write && frame == options.dump_frame && !options.timing_only) {
       std::ofstream vertices(options.out_dir + "/frame_" + std::to_string(frame) +
@@ -691,6 +760,24 @@ Status Run(const RunOptions& options, RunResult* result) {
         json.Field("max_colour_lsb", fr.max_colour_lsb);
         json.Field("colour_violations", fr.colour_violations);
       }
+      if (options.image_error) {
+        const analysis::ImageError& e = fr.image_error;
+        json.Key("image_error");
+        json.BeginObject();
+        json.Field("available", e.available);
+        if (e.available) {
+          json.Field("rms", e.rms);
+          json.Field("max_channel_difference", e.max_channel_difference);
+          json.Field("pixels", e.pixels);
+          json.Field("differing_pixels", e.differing_pixels);
+          json.Field("covered_pixels", e.covered_pixels);
+          json.Field("triangles_drawn", e.triangles_drawn);
+          json.Field("triangles_skipped", e.triangles_skipped);
+        } else {
+          json.Field("unavailable_reason", e.unavailable_reason);
+        }
+        json.EndObject();
+      }
       json.Key("stats");
       json.BeginObject();
       for (const auto& [name, value] : fr.all_stats) json.Field(name, value);
@@ -749,6 +836,20 @@ Status Run(const RunOptions& options, RunResult* result) {
     std::printf("bits per coordinate of the kept vertices: sent %.2f, representation-only "
                 "limit %.2f (mean over frames)\n",
                 kept_bits / frames, limit_bits / frames);
+    if (meter) {
+      if (meter->available()) {
+        double sum_rms = 0, max_rms = 0;
+        for (const FrameResult& f : result->frames) {
+          sum_rms += f.image_error.rms;
+          max_rms = std::max(max_rms, f.image_error.rms);
+        }
+        std::printf("image-space e_rms (R, G, B in [0, 1]): mean %.3e, max %.3e over %zu "
+                    "frames\n",
+                    sum_rms / frames, max_rms, result->frames.size());
+      } else {
+        std::printf("image-space e_rms unavailable: %s\n", meter->unavailable_reason().c_str());
+      }
+    }
     if (cycle) {
       std::printf("approximate vs cycle frame cycles: mean %+.3f%%, worst %+.3f%%\n",
                   sum / frames, worst);

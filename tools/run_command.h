@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "analysis/error_metrics.h"
+#include "analysis/image_error.h"
 #include "core/status.h"
 #include "vpsim/vp.h"
 
@@ -55,6 +56,10 @@ struct RunOptions {
   double specular = 0.5;                // material specular grey, 0..1
   int colour_bits = 8;                  // VP_COLOR_BITS, 1..16
   bool cull_even_if_costlier = false;  // VP_NODE_CULL_EVEN_IF_COSTLIER
+  // Image-space error (paper §8, analysis/image_error.h) per frame: the
+  // chip's output and the reference rasterised by OSMesa at width x height.
+  // Costs two rasterisations per frame; not with timing_only or a scene.
+  bool image_error = false;
 };
 
 struct FrameResult {
@@ -76,6 +81,9 @@ struct FrameResult {
   // the client's positions, in LSB of the colour bits, and vertices over 1.
   double max_colour_lsb = 0;
   uint64_t colour_violations = 0;
+  // With RunOptions::image_error: e_rms of the frame's picture (available
+  // false, with the reason, when there is no OSMesa). Otherwise unset.
+  analysis::ImageError image_error;
 };
 
 struct RunResult {
