@@ -43,6 +43,7 @@ add_subdirectory(api)
 add_subdirectory(workloads)
 add_subdirectory(analysis)
 add_subdirectory(tools)
+add_subdirectory(report)
 
 if(VPSIM_BUILD_TESTS)
   enable_testing()

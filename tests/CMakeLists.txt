@@ -72,3 +72,9 @@ else()
 endif()
 vpsim_target_defaults(oracle_tests)
 gtest_discover_tests(oracle_tests DISCOVERY_TIMEOUT 60)
+# `vpsim report` (report/): the in-process --small page and its options, and
+# the command itself as CI runs it.
+vpsim_test_suite(report vpsim_report)
+add_test(NAME vpsim_report_small
+  COMMAND vpsim report --small --quiet --out ${CMAKE_CURRENT_BINARY_DIR}/vpsim-report-small)
+set_tests_properties(vpsim_report_small PROPERTIES ENVIRONMENT "VPSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR}")

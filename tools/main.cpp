@@ -3,6 +3,7 @@
 #include <cstring>
 #include <string>
 
+#include "report/report_command.h"
 #include "tools/run_command.h"
 #include "tools/trace_commands.h"
 
@@ -19,6 +20,9 @@ commands:
            trace file (vpsim record --help)
   replay   play a trace back through any chip configuration and report the
            same statistics per frame (vpsim replay --help)
+  report   run the paper's experiments and write an HTML page with its Tables
+           1-3 and Figures 8-9 reproduced on the chip model, beside the
+           paper's numbers (vpsim report --help)
 )";
 
 }  // namespace
@@ -45,6 +49,24 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "%s\n", s.message().c_str());
       return 1;
     }
+    return 0;
+  }
+  if (command == "report") {
+    vpsim::report::ReportOptions options;
+    bool help = false;
+    vpsim::Status s = vpsim::report::ParseReportOptions(argc - 1, argv + 1, &options, &help);
+    if (help) {
+      std::fputs(vpsim::report::ReportUsage().c_str(), stdout);
+      return 0;
+    }
+    vpsim::report::ReportResult result;
+    if (s.ok()) s = vpsim::report::Report(options, &result);
+    if (!s.ok()) {
+      std::fprintf(stderr, "%s\n", s.message().c_str());
+      return 1;
+    }
+    std::printf("vpsim report: wrote %s and %s in %.1f s\n", result.index_html.c_str(),
+                result.report_json.c_str(), result.seconds);
     return 0;
   }
   if (command == "record" || command == "replay") {

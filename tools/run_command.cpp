@@ -366,8 +366,9 @@ Status Run(const RunOptions& options, RunResult* result) {
   if (cull_faces) vpEnable(VP_CULL_FACE);
   vpPrecisioni(VP_COLOR_BITS, options.colour_bits);
   vpPrecisioni(VP_TEMPORAL_COHERENCE, options.temporal ? 1 : 0);
-  if (VPenum e = vpGetError(); e != VP_NO_ERROR) {
-    const std::string message = vpGetErrorMessage();
+  // The message first: vpGetError clears it.
+  if (const std::string message = vpGetErrorMessage();
+      vpGetError() != VP_NO_ERROR) {
     vpDestroyContext(context);
     return Status::Error("vpsim run: setting up the context failed: " + message);
   }
@@ -467,8 +468,9 @@ Status Run(const RunOptions& options, RunResult* result) {
     vpMaterialf(VP_FRONT, VP_SHININESS, float(options.shininess));
     vpEnable(VP_NORMALIZE);
     vpEnable(VP_LIGHTING);
-    if (VPenum e = vpGetError(); e != VP_NO_ERROR) {
-      const std::string message = vpGetErrorMessage();
+    // The message first: vpGetError clears it.
+    if (const std::string message = vpGetErrorMessage();
+        vpGetError() != VP_NO_ERROR) {
       vpDestroyContext(context);
       return Status::Error("vpsim run: setting up the lights failed: " + message);
     }
@@ -537,8 +539,9 @@ Status Run(const RunOptions& options, RunResult* result) {
     vpSwapBuffers();
     const double simulator_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (VPenum e = vpGetError(); e != VP_NO_ERROR) {
-      const std::string message = vpGetErrorMessage();
+    // The message first: vpGetError clears it.
+    if (const std::string message = vpGetErrorMessage();
+        vpGetError() != VP_NO_ERROR) {
       vpDestroyContext(context);
       return Status::Error("vpsim run: frame " + std::to_string(frame) + ": " + message);
     }

@@ -1,0 +1,148 @@
+#include "report/measurements.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+namespace vpsim::report {
+namespace {
+
+std::string MeshName(const std::string& path) {
+  std::string name = path.substr(path.find_last_of('/') + 1);
+  const size_t dot = name.find('.');
+  return dot == std::string::npos ? name : name.substr(0, dot);
+}
+
+RunOptions Base(const std::string& mesh, const ReportSettings& s) {
+  RunOptions o;
+  o.mesh = mesh;
+  o.frames = s.frames;
+  o.width = s.width;
+  o.height = s.height;
+  o.tolerance_px = s.tolerance_px;
+  o.colour_bits = s.colour_bits;
+  o.chip = s.chip;
+  o.mode = s.mode;
+  o.out_dir = "";
+  o.quiet = true;
+  return o;
+}
+
+TimedRun Timed(const RunOptions& o, bool progress, const std::string& what) {
+  TimedRun t;
+  t.options = o;
+  const auto start = std::chrono::steady_clock::now();
+  t.status = Run(o, &t.result);
+  t.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (progress) {
+    std::fprintf(stderr, "vpsim report: %-48s %6.2f s%s\n", what.c_str(), t.seconds,
+                 t.status.ok() ? "" : (" (" + t.status.message() + ")").c_str());
+  }
+  return t;
+}
+
+}  // namespace
+
+std::vector<const FrameResult*> SteadyFrames(const RunResult& run) {
+  std::vector<const FrameResult*> frames;
+  for (const FrameResult& f : run.frames) {
+    if (run.frames.size() > 1 && f.frame == 0) continue;
+    frames.push_back(&f);
+  }
+  return frames;
+}
+
+double SumStat(const RunResult& run, const std::string& name) {
+  double sum = 0;
+  for (const FrameResult* f : SteadyFrames(run)) {
+    bool found = false;
+    for (const auto& [n, v] : f->all_stats) {
+      if (n == name) {
+        sum += v;
+        found = true;
+        break;
+      }
+    }
+    if (!found) return std::numeric_limits<double>::quiet_NaN();
+  }
+  return sum;
+}
+
+double MeanStat(const RunResult& run, const std::string& name) {
+  const size_t n = SteadyFrames(run).size();
+  if (n == 0) return std::numeric_limits<double>::quiet_NaN();
+  return SumStat(run, name) / double(n);
+}
+
+Status Measure(const std::vector<std::string>& meshes, const ReportSettings& s, bool progress,
+               Measurements* out) {
+  const auto start = std::chrono::steady_clock::now();
+  out->settings = s;
+  out->meshes.clear();
+  out->coherence.clear();
+  out->lights.clear();
+  for (const std::string& path : meshes) {
+    MeshRuns m;
+    m.path = path;
+    m.name = MeshName(path);
+    RunOptions o = Base(path, s);
+    o.lights = s.lights;
+    o.image_error = true;
+    m.fixed = Timed(o, progress, m.name + " " + s.mode + ", lit, image error");
+    if (!m.fixed.status.ok()) return m.fixed.status;
+    o.mode = "float32";
+    m.float32 = Timed(o, progress, m.name + " float32, lit, image error");
+    if (!m.float32.status.ok()) return m.float32.status;
+    RunOptions h = Base(path, s);
+    h.mode = "view-dependent";
+    m.histogram = Timed(h, progress, m.name + " view-dependent, unlit");
+    if (!m.histogram.status.ok()) return m.histogram.status;
+    out->meshes.push_back(std::move(m));
+  }
+  if (out->meshes.empty()) return Status::Error("vpsim report: no meshes to run");
+  const std::string& first = out->meshes[0].path;
+  const std::string& first_name = out->meshes[0].name;
+  for (int bits : s.output_bits) {
+    for (const char* method : {"conventional", "spatial", "spatio-temporal"}) {
+      CoherenceRun c;
+      c.output_bits = bits;
+      c.method = method;
+      // Output precision n bits: positions accurate to 1 part in 2^n of the
+      // window width, i.e. a tolerance of width / 2^n pixels.
+      c.tolerance_px = std::ldexp(double(s.width), -bits);
+      RunOptions o = Base(first, s);
+      o.tolerance_px = c.tolerance_px;
+      o.timing_only = true;  // only the operation counts are read
+      if (c.method == "conventional") {
+        o.mode = "uniform";
+      } else {
+        o.mode = "view-dependent";
+        o.spatial = true;
+        o.temporal = c.method == "spatio-temporal";
+      }
+      c.run = Timed(o, progress,
+                    first_name + " " + method + " at " + std::to_string(bits) + " output bits");
+      out->coherence.push_back(std::move(c));
+    }
+  }
+  for (const std::string& chip : s.figure8_chips) {
+    for (int lights = 1; lights <= 8; ++lights) {
+      LightsRun l;
+      l.chip = chip;
+      l.lights = lights;
+      RunOptions o = Base(first, s);
+      o.chip = chip;
+      o.lights = lights;
+      o.timing_only = true;
+      l.run = Timed(o, progress,
+                    first_name + " " + chip + ", " + std::to_string(lights) + " lights");
+      if (!l.run.status.ok()) return l.run.status;
+      out->lights.push_back(std::move(l));
+    }
+  }
+  out->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return Status::Ok();
+}
+
+}  // namespace vpsim::report

@@ -1,0 +1,84 @@
+// The runs `vpsim report` makes, all in process through vpsim::Run
+// (tools/run_command.h), once each; the sections (report/sections.h) only
+// read them. Steady-state means leave out frame 0, which also uploads the
+// index buffer (and, with temporal coherence, the kept vertices), when a
+// run has more than one frame.
+#ifndef VPSIM_REPORT_MEASUREMENTS_H_
+#define VPSIM_REPORT_MEASUREMENTS_H_
+
+#include <string>
+#include <vector>
+
+#include "core/status.h"
+#include "tools/run_command.h"
+
+namespace vpsim::report {
+
+struct ReportSettings {
+  int frames = 8;  // per orbit
+  int width = 1024, height = 1024;
+  double tolerance_px = 1;  // the paper's "pixel-level position accuracy"
+  int colour_bits = 8;      // "eight bits per R, G, and B color"
+  int lights = 1;           // Table 1's runs; the paper does not say how many
+  std::string chip = "geforce2";
+  std::string mode = "view-dependent";
+  // Figure 8: lights 1..8 on the first mesh, on these chips.
+  std::vector<std::string> figure8_chips = {"geforce2", "bit-sliced"};
+  // Tables 2 and 3: output precisions, as bits of the window width.
+  std::vector<int> output_bits = {32, 16, 8, 4};
+};
+
+// A run and what it took.
+struct TimedRun {
+  RunOptions options;
+  RunResult result;
+  double seconds = 0;
+  Status status;  // not ok: result is empty and status says why
+};
+
+struct MeshRuns {
+  std::string path, name;  // name: the file name without folder and suffixes
+  TimedRun fixed;          // settings.mode, lit, with image error
+  TimedRun float32;        // the same with mode float32
+  TimedRun histogram;      // view-dependent, unlit (Figure 9)
+};
+
+struct CoherenceRun {
+  int output_bits = 0;
+  std::string method;  // conventional | spatial | spatio-temporal
+  double tolerance_px = 0;
+  TimedRun run;
+};
+
+struct LightsRun {
+  std::string chip;
+  int lights = 0;
+  TimedRun run;
+};
+
+struct Measurements {
+  ReportSettings settings;
+  std::vector<MeshRuns> meshes;
+  std::vector<CoherenceRun> coherence;  // on meshes[0]
+  std::vector<LightsRun> lights;        // on meshes[0]
+  double seconds = 0;                   // all runs
+};
+
+// Runs everything. An error of a run that should always work (a mesh that
+// does not load, a bad chip name) is returned; a run that cannot be made for
+// a reason the page should state (an output precision beyond the chip) is
+// kept with its status.
+Status Measure(const std::vector<std::string>& meshes, const ReportSettings& settings,
+               bool progress, Measurements* out);
+
+// Mean of a statistic ("group.name", FrameResult::all_stats) over the
+// steady-state frames; NaN when the statistic is missing.
+double MeanStat(const RunResult& run, const std::string& name);
+// Sum over the steady-state frames.
+double SumStat(const RunResult& run, const std::string& name);
+// The steady-state frames: all but frame 0 when there are more than one.
+std::vector<const FrameResult*> SteadyFrames(const RunResult& run);
+
+}  // namespace vpsim::report
+
+#endif  // VPSIM_REPORT_MEASUREMENTS_H_
