@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <limits>
 
 namespace vpsim::report {
@@ -75,9 +76,22 @@ double MeanStat(const RunResult& run, const std::string& name) {
   return SumStat(run, name) / double(n);
 }
 
-Status Measure(const std::vector<std::string>& meshes, const ReportSettings& s, bool progress,
-               Measurements* out) {
+std::string RunFolder(const std::string& mesh_name, const std::string& mode) {
+  return "runs/" + mesh_name + "-" + mode;
+}
+
+int PictureFrame(const ReportSettings& settings) { return settings.frames > 1 ? 1 : 0; }
+
+Status Measure(const std::vector<std::string>& meshes, const ReportSettings& s,
+               const std::string& out_dir, bool progress, Measurements* out) {
   const auto start = std::chrono::steady_clock::now();
+  if (!out_dir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(out_dir + "/runs", ec);
+    if (ec) {
+      return Status::Error("vpsim report: cannot create " + out_dir + "/runs: " + ec.message());
+    }
+  }
   out->settings = s;
   out->meshes.clear();
   out->coherence.clear();
@@ -89,9 +103,15 @@ Status Measure(const std::vector<std::string>& meshes, const ReportSettings& s, 
     RunOptions o = Base(path, s);
     o.lights = s.lights;
     o.image_error = true;
+    if (!out_dir.empty()) {
+      o.out_dir = out_dir + "/" + RunFolder(m.name, o.mode);
+      o.picture_frame = PictureFrame(s);
+    }
     m.fixed = Timed(o, progress, m.name + " " + s.mode + ", lit, image error");
     if (!m.fixed.status.ok()) return m.fixed.status;
     o.mode = "float32";
+    if (!out_dir.empty()) o.out_dir = out_dir + "/" + RunFolder(m.name, o.mode);
+    o.picture_frame = -1;  // 3 MB per picture at 1024x1024: the fixed run's only
     m.float32 = Timed(o, progress, m.name + " float32, lit, image error");
     if (!m.float32.status.ok()) return m.float32.status;
     RunOptions h = Base(path, s);

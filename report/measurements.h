@@ -68,8 +68,15 @@ struct Measurements {
 // does not load, a bad chip name) is returned; a run that cannot be made for
 // a reason the page should state (an output precision beyond the chip) is
 // kept with its status.
+// out_dir: the report's folder; the Table 1 runs write their frames.csv,
+// frames.json and (variable precision) the image-space error's pictures of
+// the first steady-state frame into out_dir/runs/MESH-MODE/. "" writes nothing.
 Status Measure(const std::vector<std::string>& meshes, const ReportSettings& settings,
-               bool progress, Measurements* out);
+               const std::string& out_dir, bool progress, Measurements* out);
+// The folder of a Table 1 run, relative to the report's folder.
+std::string RunFolder(const std::string& mesh_name, const std::string& mode);
+// The first steady-state frame (the one whose pictures are written).
+int PictureFrame(const ReportSettings& settings);
 
 // Mean of a statistic ("group.name", FrameResult::all_stats) over the
 // steady-state frames; NaN when the statistic is missing.

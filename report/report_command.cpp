@@ -159,7 +159,7 @@ Status Report(const ReportOptions& options, ReportResult* result) {
                          ec.message());
   }
   Measurements& m = result->measurements;
-  if (Status s = Measure(meshes, options.settings, !options.quiet, &m); !s.ok()) return s;
+  if (Status s = Measure(meshes, options.settings, options.out_dir, !options.quiet, &m); !s.ok()) return s;
 
   Document d;
   d.title = "vpsim report: Variable-Precision Rendering (Hao and Varshney, I3D 2001) on the "
@@ -174,6 +174,7 @@ Status Report(const ReportOptions& options, ReportResult* result) {
   d.sections.push_back(CoherenceTablesSection(m));
   d.sections.push_back(Figure8Section(m));
   d.sections.push_back(Figure9Section(m));
+  d.sections.push_back(ImageErrorPicturesSection(m));
   d.sections.push_back(BusBytesSection(m));
   d.sections.push_back(FittedModelsSection(m));
   d.sections.push_back(PicturesSection(m, options.out_dir));

@@ -374,6 +374,36 @@ Section Figure9Section(const Measurements& m) {
   return s;
 }
 
+Section ImageErrorPicturesSection(const Measurements& m) {
+  Section s;
+  s.id = "image_error_pictures";
+  s.title = "Image-space error: the two pictures";
+  const int frame = PictureFrame(m.settings);
+  s.paragraphs.push_back(
+      "Frame " + std::to_string(frame) + " of each mesh's Table 1 orbit as the image-space "
+      "error sees it: the chip's output vertices and the double reference, drawn by the same "
+      "rasteriser (OSMesa, window-space triangles, Gouraud shading, depth test), and their "
+      "per-channel difference times 8 (clamped). Its e_rms is in the run's frames.csv.");
+  for (const MeshRuns& mr : m.meshes) {
+    const FrameResult* f = nullptr;
+    for (const FrameResult& fr : mr.fixed.result.frames) {
+      if (fr.frame == frame) f = &fr;
+    }
+    if (f == nullptr || !f->image_error.available) {
+      s.paragraphs.push_back(mr.name + ": no pictures (" +
+                             (f ? f->image_error.unavailable_reason : "frame not run") + ").");
+      continue;
+    }
+    const std::string folder = RunFolder(mr.name, mr.fixed.options.mode);
+    const std::string prefix = folder + "/frame_" + std::to_string(frame) + "_";
+    const std::string e = " (e_rms " + FormatNumber(f->image_error.rms, 3) + ")";
+    s.figures.push_back({mr.name + ", chip" + e, "", prefix + "chip.bmp"});
+    s.figures.push_back({mr.name + ", reference", "", prefix + "reference.bmp"});
+    s.figures.push_back({mr.name + ", |chip - reference| x 8", "", prefix + "difference.bmp"});
+  }
+  return s;
+}
+
 Section BusBytesSection(const Measurements& m) {
   Section s;
   s.id = "bus";

@@ -24,6 +24,9 @@ Section CoherenceTablesSection(const Measurements& m);
 Section Figure8Section(const Measurements& m);
 // Figure 9: histogram of bits per vertex (driver.vertices_at_N_bits).
 Section Figure9Section(const Measurements& m);
+// The image-space error's pictures of one frame per mesh: chip, reference
+// and their difference (files the Table 1 runs wrote).
+Section ImageErrorPicturesSection(const Measurements& m);
 // Bus bytes per frame by category, float32 vs variable precision.
 Section BusBytesSection(const Measurements& m);
 // Fitted throughput models and their held-out error (the fit module).

@@ -16,6 +16,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "analysis/bmp_image.h"
 #include "analysis/lighting_reference.h"
 #include "analysis/reference_pipeline.h"
 #include "analysis/representation_limit.h"
@@ -178,6 +179,8 @@ options:
                        frames.json. Without
                        OSMesa it says unavailable and why. Not with
                        --timing-only or a scene file
+  --picture-frame K    with --image-error: write frame K's two pictures and
+                       their difference (x8) as BMP files into --out
   --quiet              no per-frame lines
   --help               this text
 )";
@@ -283,6 +286,8 @@ Status ParseRunOptions(int argc, const char* const* argv, RunOptions* options,
       s = ParseDouble(flag, value, 0, 1, &o.specular);
     } else if (flag == "--colour-bits") {
       s = ParseInt(flag, value, 1, 16, &o.colour_bits);
+    } else if (flag == "--picture-frame") {
+      s = ParseInt(flag, value, 0, 1000000, &o.picture_frame);
     } else if (flag == "--dump-frame") {
       s = ParseInt(flag, value, 0, 1000000, &o.dump_frame);
     } else {
@@ -293,6 +298,9 @@ Status ParseRunOptions(int argc, const char* const* argv, RunOptions* options,
   if ((o.spatial || o.temporal) && o.mode != "view-dependent") {
     return Status::Error(std::string("vpsim run: ") + (o.spatial ? "--spatial" : "--temporal") +
                          " needs --mode view-dependent (mode is " + o.mode + ")");
+  }
+  if (o.picture_frame >= 0 && !o.image_error) {
+    return Status::Error("vpsim run: --picture-frame needs --image-error");
   }
   if (o.image_error && o.timing_only) {
     return Status::Error("vpsim run: --image-error needs the output vertices, which "
@@ -649,6 +657,25 @@ Status Run(const RunOptions& options, RunResult* result) {
         pictures.chip[v.vertex] = {v.x, v.y, v.z, {v.r, v.g, v.b}};
       }
       fr.image_error = meter->Measure(pictures, mesh.indices);
+      if (write && frame == options.picture_frame && meter->available()) {
+        const std::string prefix = options.out_dir + "/frame_" + std::to_string(frame) + "_";
+        Status s = analysis::WriteBmp(prefix + "chip.bmp", meter->estimate(), options.width,
+                                      options.height);
+        if (s.ok()) {
+          s = analysis::WriteBmp(prefix + "reference.bmp", meter->original(), options.width,
+                                 options.height);
+        }
+        if (s.ok()) {
+          s = analysis::WriteBmp(
+              prefix + "difference.bmp",
+              analysis::DifferencePicture(meter->estimate(), meter->original(), 8),
+              options.width, options.height);
+        }
+        if (!s.ok()) {
+          vpDestroyContext(context);
+          return Status::Error("vpsim run: " + s.message());
+        }
+      }
     }
     }
     const VPframestats& s = fr.stats;

@@ -60,6 +60,10 @@ struct RunOptions {
   // chip's output and the reference rasterised by OSMesa at width x height.
   // Costs two rasterisations per frame; not with timing_only or a scene.
   bool image_error = false;
+  // With image_error and out_dir: frame K's two pictures and their
+  // difference as BMP files (frame_K_chip.bmp, frame_K_reference.bmp,
+  // frame_K_difference.bmp, the difference x8). -1: none.
+  int picture_frame = -1;
 };
 
 struct FrameResult {

@@ -3,6 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <iterator>
+
+#include "analysis/bmp_image.h"
 
 namespace vpsim::analysis {
 namespace {
@@ -123,6 +127,52 @@ TEST(ImageErrorTest, UnavailableSaysWhyAndGivesNoNumber) {
   EXPECT_FALSE(e.available);
   e.unavailable_reason = "no OSMesa";
   EXPECT_EQ(e.BriefReport(), "image error unavailable: no OSMesa");
+}
+
+uint32_t Le32(const std::vector<uint8_t>& b, size_t at) {
+  return uint32_t(b[at]) | uint32_t(b[at + 1]) << 8 | uint32_t(b[at + 2]) << 16 |
+         uint32_t(b[at + 3]) << 24;
+}
+
+TEST(BmpImageTest, HeaderRowPaddingAndChannelOrder) {
+  // 3 x 2 pixels: rows of 9 bytes padded to 12.
+  std::vector<uint8_t> rgba = Black(3, 2);
+  rgba[0] = 10;   // bottom-left R
+  rgba[1] = 20;   // G
+  rgba[2] = 30;   // B
+  rgba[4 * 5 + 0] = 200;  // top-right R
+  const std::string path = testing::TempDir() + "/vpsim_bmp_test.bmp";
+  ASSERT_TRUE(WriteBmp(path, rgba, 3, 2).ok());
+  std::ifstream in(path, std::ios::binary);
+  const std::vector<uint8_t> b((std::istreambuf_iterator<char>(in)), {});
+  ASSERT_EQ(b.size(), 54u + 2 * 12);
+  EXPECT_EQ(b[0], 'B');
+  EXPECT_EQ(b[1], 'M');
+  EXPECT_EQ(Le32(b, 2), b.size());
+  EXPECT_EQ(Le32(b, 10), 54u);
+  EXPECT_EQ(Le32(b, 18), 3u);
+  EXPECT_EQ(Le32(b, 22), 2u);  // positive: bottom-up rows, as GL's
+  EXPECT_EQ(b[28], 24);
+  EXPECT_EQ(b[54 + 0], 30);  // B, G, R
+  EXPECT_EQ(b[54 + 1], 20);
+  EXPECT_EQ(b[54 + 2], 10);
+  EXPECT_EQ(b[54 + 12 + 6 + 2], 200);  // second row, third pixel, R
+}
+
+TEST(BmpImageTest, UnwritablePathIsAnErrorNamingIt) {
+  const Status s = WriteBmp("/nonexistent-dir/x.bmp", Black(1, 1), 1, 1);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("/nonexistent-dir/x.bmp"), std::string::npos);
+}
+
+TEST(BmpImageTest, DifferencePictureIsScaledAndClamped) {
+  std::vector<uint8_t> a = Black(2, 1), b = Black(2, 1);
+  a[0] = 3;
+  b[4 + 1] = 100;
+  const std::vector<uint8_t> d = DifferencePicture(a, b, 8);
+  EXPECT_EQ(d[0], 24);
+  EXPECT_EQ(d[4 + 1], 255);
+  EXPECT_EQ(d[3], 255);
 }
 
 }  // namespace

@@ -126,6 +126,22 @@ TEST_F(ReportSmall, TableOneHasTheMeasuredErrorsAndThePapersColumn) {
   EXPECT_NE(html.find("<td class=\"paper\">0.0085</td>"), std::string::npos);
 }
 
+TEST_F(ReportSmall, PicturesThePageLinksExist) {
+  ASSERT_TRUE(status_->ok()) << status_->message();
+  const std::string html = ReadFile(result_.index_html);
+  const std::regex img(R"re(<img src="([^"]+)")re");
+  int n = 0;
+  for (std::sregex_iterator i(html.begin(), html.end(), img), end; i != end; ++i, ++n) {
+    const std::string path = *dir_ + "/" + (*i)[1].str();
+    EXPECT_TRUE(std::filesystem::exists(path)) << path;
+    EXPECT_GT(std::filesystem::file_size(path), 54u) << path;
+  }
+  const FrameResult& f = result_.measurements.meshes[0].fixed.result.frames[1];
+  if (f.image_error.available) {
+    EXPECT_GE(n, 3);
+  }
+}
+
 TEST_F(ReportSmall, SectionsNotBuiltSaySo) {
   ASSERT_TRUE(status_->ok()) << status_->message();
   const std::string json = ReadFile(result_.report_json);
