@@ -105,13 +105,13 @@ Status Measure(const std::vector<std::string>& meshes, const ReportSettings& s,
     o.image_error = true;
     if (!out_dir.empty()) {
       o.out_dir = out_dir + "/" + RunFolder(m.name, o.mode);
-      o.picture_frame = PictureFrame(s);
+      o.image_error_picture_frame = PictureFrame(s);
     }
     m.fixed = Timed(o, progress, m.name + " " + s.mode + ", lit, image error");
     if (!m.fixed.status.ok()) return m.fixed.status;
     o.mode = "float32";
     if (!out_dir.empty()) o.out_dir = out_dir + "/" + RunFolder(m.name, o.mode);
-    o.picture_frame = -1;  // 3 MB per picture at 1024x1024: the fixed run's only
+    o.image_error_picture_frame = -1;  // 3 MB a picture at 1024x1024: the fixed run only
     m.float32 = Timed(o, progress, m.name + " float32, lit, image error");
     if (!m.float32.status.ok()) return m.float32.status;
     RunOptions h = Base(path, s);

@@ -176,11 +176,11 @@ options:
                        with the same rasteriser (OSMesa, at the window size)
                        and compared over R, G, B in [0, 1]; "img_rms" per
                        frame, image_rms in frames.csv, image_error in
-                       frames.json. Without
-                       OSMesa it says unavailable and why. Not with
-                       --timing-only or a scene file
-  --picture-frame K    with --image-error: write frame K's two pictures and
-                       their difference (x8) as BMP files into --out
+                       frames.json. Without OSMesa it says unavailable and
+                       why. Not with --timing-only or a scene file
+  --image-error-pictures K
+                       with --image-error: write frame K's two pictures
+                       and their difference (x8) as BMP files into --out
   --quiet              no per-frame lines
   --help               this text
 )";
@@ -286,8 +286,8 @@ Status ParseRunOptions(int argc, const char* const* argv, RunOptions* options,
       s = ParseDouble(flag, value, 0, 1, &o.specular);
     } else if (flag == "--colour-bits") {
       s = ParseInt(flag, value, 1, 16, &o.colour_bits);
-    } else if (flag == "--picture-frame") {
-      s = ParseInt(flag, value, 0, 1000000, &o.picture_frame);
+    } else if (flag == "--image-error-pictures") {
+      s = ParseInt(flag, value, 0, 1000000, &o.image_error_picture_frame);
     } else if (flag == "--dump-frame") {
       s = ParseInt(flag, value, 0, 1000000, &o.dump_frame);
     } else {
@@ -299,8 +299,8 @@ Status ParseRunOptions(int argc, const char* const* argv, RunOptions* options,
     return Status::Error(std::string("vpsim run: ") + (o.spatial ? "--spatial" : "--temporal") +
                          " needs --mode view-dependent (mode is " + o.mode + ")");
   }
-  if (o.picture_frame >= 0 && !o.image_error) {
-    return Status::Error("vpsim run: --picture-frame needs --image-error");
+  if (o.image_error_picture_frame >= 0 && !o.image_error) {
+    return Status::Error("vpsim run: --image-error-pictures needs --image-error");
   }
   if (o.image_error && o.timing_only) {
     return Status::Error("vpsim run: --image-error needs the output vertices, which "
@@ -657,7 +657,7 @@ Status Run(const RunOptions& options, RunResult* result) {
         pictures.chip[v.vertex] = {v.x, v.y, v.z, {v.r, v.g, v.b}};
       }
       fr.image_error = meter->Measure(pictures, mesh.indices);
-      if (write && frame == options.picture_frame && meter->available()) {
+      if (write && frame == options.image_error_picture_frame && meter->available()) {
         const std::string prefix = options.out_dir + "/frame_" + std::to_string(frame) + "_";
         Status s = analysis::WriteBmp(prefix + "chip.bmp", meter->estimate(), options.width,
                                       options.height);

@@ -63,7 +63,7 @@ struct RunOptions {
   // With image_error and out_dir: frame K's two pictures and their
   // difference as BMP files (frame_K_chip.bmp, frame_K_reference.bmp,
   // frame_K_difference.bmp, the difference x8). -1: none.
-  int picture_frame = -1;
+  int image_error_picture_frame = -1;
 };
 
 struct FrameResult {
