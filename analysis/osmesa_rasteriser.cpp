@@ -24,6 +24,15 @@
 #endif
 #endif
 
+#if VPSIM_HAVE_OSMESA_HEADERS && defined(VPSIM_ASAN)
+// Mesa keeps allocations of its own past OSMesaDestroyContext (the buffers
+// OSMesaMakeCurrent makes, llvmpipe's state) and the library is never
+// unloaded (see the header); LeakSanitizer is told about Mesa's, not
+// vpsim's. Any program that links this file rasterises with OSMesa; the
+// Mesa oracle test (tests/oracle), which does not, has its own.
+extern "C" const char* __lsan_default_suppressions() { return "leak:libOSMesa.so\n"; }
+#endif
+
 namespace vpsim::analysis {
 
 #if VPSIM_HAVE_OSMESA_HEADERS

@@ -62,6 +62,13 @@ class ReportSmall : public ::testing::Test {
     delete dir_;
     delete status_;
   }
+  // One report run for all the checks (each test is a process under ctest,
+  // and the run is the slow part, 12 s under ASan).
+  static void WritesThePageAndTheJson();
+  static void EveryTableHasMeasuredNumbers();
+  static void TableOneHasTheMeasuredErrorsAndThePapersColumn();
+  static void PicturesThePageLinksExist();
+  static void SectionsNotBuiltSaySo();
   static std::string* dir_;
   static Status* status_;
   static ReportResult result_;
@@ -70,7 +77,7 @@ std::string* ReportSmall::dir_ = nullptr;
 Status* ReportSmall::status_ = nullptr;
 ReportResult ReportSmall::result_;
 
-TEST_F(ReportSmall, WritesThePageAndTheJson) {
+void ReportSmall::WritesThePageAndTheJson() {
   ASSERT_TRUE(status_->ok()) << status_->message();
   EXPECT_EQ(result_.index_html, *dir_ + "/index.html");
   const std::string html = ReadFile(result_.index_html);
@@ -85,7 +92,7 @@ TEST_F(ReportSmall, WritesThePageAndTheJson) {
   EXPECT_NE(json.find("\"table1_stanford_bunny_bun_zipper_res3\""), std::string::npos);
 }
 
-TEST_F(ReportSmall, EveryTableHasMeasuredNumbers) {
+void ReportSmall::EveryTableHasMeasuredNumbers() {
   ASSERT_TRUE(status_->ok()) << status_->message();
   const std::string html = ReadFile(result_.index_html);
   const auto tables = Tables(html);
@@ -107,7 +114,7 @@ TEST_F(ReportSmall, EveryTableHasMeasuredNumbers) {
   }
 }
 
-TEST_F(ReportSmall, TableOneHasTheMeasuredErrorsAndThePapersColumn) {
+void ReportSmall::TableOneHasTheMeasuredErrorsAndThePapersColumn() {
   ASSERT_TRUE(status_->ok()) << status_->message();
   const Measurements& m = result_.measurements;
   ASSERT_EQ(m.meshes.size(), 1u);
@@ -126,7 +133,7 @@ TEST_F(ReportSmall, TableOneHasTheMeasuredErrorsAndThePapersColumn) {
   EXPECT_NE(html.find("<td class=\"paper\">0.0085</td>"), std::string::npos);
 }
 
-TEST_F(ReportSmall, PicturesThePageLinksExist) {
+void ReportSmall::PicturesThePageLinksExist() {
   ASSERT_TRUE(status_->ok()) << status_->message();
   const std::string html = ReadFile(result_.index_html);
   const std::regex img(R"re(<img src="([^"]+)")re");
@@ -142,7 +149,7 @@ TEST_F(ReportSmall, PicturesThePageLinksExist) {
   }
 }
 
-TEST_F(ReportSmall, SectionsNotBuiltSaySo) {
+void ReportSmall::SectionsNotBuiltSaySo() {
   ASSERT_TRUE(status_->ok()) << status_->message();
   const std::string json = ReadFile(result_.report_json);
   // Either built, or not built with the reason; never an empty section
@@ -156,6 +163,29 @@ TEST_F(ReportSmall, SectionsNotBuiltSaySo) {
   const std::regex built(R"re("built":true)re");
   EXPECT_GE(count(built), 6);
   EXPECT_EQ(count(any_not_built), count(not_built));
+}
+
+TEST_F(ReportSmall, PageTablesPicturesAndSections) {
+  {
+    SCOPED_TRACE("WritesThePageAndTheJson");
+    WritesThePageAndTheJson();
+  }
+  {
+    SCOPED_TRACE("EveryTableHasMeasuredNumbers");
+    EveryTableHasMeasuredNumbers();
+  }
+  {
+    SCOPED_TRACE("TableOneHasTheMeasuredErrorsAndThePapersColumn");
+    TableOneHasTheMeasuredErrorsAndThePapersColumn();
+  }
+  {
+    SCOPED_TRACE("PicturesThePageLinksExist");
+    PicturesThePageLinksExist();
+  }
+  {
+    SCOPED_TRACE("SectionsNotBuiltSaySo");
+    SectionsNotBuiltSaySo();
+  }
 }
 
 TEST(ReportOptionsTest, BadOptionsAreErrorsNamingThem) {
