@@ -200,6 +200,9 @@ void OsmesaRasteriser::Draw(const std::vector<RasterVertex>& vertices,
   gl.Finish();
   const GLenum e = gl.GetError();
   VPSIM_CHECK_MSG(e == GL_NO_ERROR, "Mesa raised a GL error drawing window-space triangles");
+  // Release the context: Mesa's GLX driver (VTK's windows) and OSMesa share
+  // libglapi's current dispatch, so leave no OSMesa context current behind.
+  gl.MakeCurrent(nullptr, nullptr, 0, 0, 0);
   *rgba8 = buffer_;
 }
 

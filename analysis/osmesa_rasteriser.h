@@ -22,7 +22,13 @@
 // (it would bypass its interceptors), so sanitizer builds load with
 // RTLD_LOCAL alone; Mesa's internal calls go through its own dispatch table
 // either way. The library is loaded once per process and never unloaded
-// (Mesa's worker threads outlive a context).
+// (Mesa's worker threads outlive a context). One more thing the two share:
+// Mesa's GLX driver (what VTK renders through under Xvfb) and OSMesa use the
+// same libglapi, whose "current context" is per thread; Draw() therefore
+// makes its context current only while it draws and releases it before
+// returning. A VTK window made current before a Draw() and drawn into after
+// it, on the same thread, must be made current again (VTK's windows in viz/
+// are made and drawn within one call, so they are).
 //
 // Where the model stops being accurate: Mesa snaps vertices to its sub-pixel
 // grid (8 bits in llvmpipe) and interpolates colour in float, so two
