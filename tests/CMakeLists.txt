@@ -40,6 +40,7 @@ target_compile_options(api_c_client PRIVATE -Wshadow -Wconversion)
 add_test(NAME api_c_client COMMAND api_c_client)
 vpsim_test_suite(workloads vpsim_workloads)
 vpsim_test_suite(analysis vpsim_analysis)
+vpsim_test_suite(sweep vpsim_sweep)
 # End-to-end suites need several modules.
 file(GLOB e2e_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/e2e/*_test.cpp)
 if(e2e_sources)
@@ -78,3 +79,23 @@ vpsim_test_suite(report vpsim_report)
 add_test(NAME vpsim_report_small
   COMMAND vpsim report --small --quiet --out ${CMAKE_CURRENT_BINARY_DIR}/vpsim-report-small)
 set_tests_properties(vpsim_report_small PROPERTIES ENVIRONMENT "VPSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+# `vpsim sweep` on the CI spec: 2 MPI ranks against one process byte for
+# byte, and resuming after the --stop-after test hook (with and without MPI).
+if(TARGET vpsim AND MPIEXEC_EXECUTABLE)
+  add_test(NAME sweep_mpi_and_resume
+    COMMAND ${CMAKE_COMMAND} -DVPSIM=$<TARGET_FILE:vpsim>
+      -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DSPEC=${PROJECT_SOURCE_DIR}/sweeps/ci.yaml
+      -DWORK=${CMAKE_CURRENT_BINARY_DIR}/sweep_mpi_and_resume
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/sweep/mpi_sweep_test.cmake)
+  # CI runs as root, which OpenMPI refuses without these.
+  set(sweep_mpi_env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1)
+  if(VPSIM_SANITIZE)
+    # OpenMPI never frees some of what MPI_Init allocates (libmpi's
+    # ompi_op_base_op_select and its plugins), so LeakSanitizer fails every
+    # rank at exit; vpsim's own leaks are caught by sweep_tests, which run
+    # the same sweeps in process without MPI.
+    list(APPEND sweep_mpi_env ASAN_OPTIONS=detect_leaks=0)
+  endif()
+  set_tests_properties(sweep_mpi_and_resume PROPERTIES ENVIRONMENT "${sweep_mpi_env}"
+    TIMEOUT 300)
+endif()

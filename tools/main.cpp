@@ -5,6 +5,7 @@
 
 #include "report/report_command.h"
 #include "tools/run_command.h"
+#include "tools/sweep_command.h"
 #include "tools/trace_commands.h"
 
 namespace {
@@ -23,6 +24,9 @@ commands:
   report   run the paper's experiments and write an HTML page with its Tables
            1-3 and Figures 8-9 reproduced on the chip model, beside the
            paper's numbers (vpsim report --help)
+  sweep    run a grid of workloads x chips x precision settings into one
+           results table, resumable, over MPI ranks under mpirun
+           (vpsim sweep --help, sweep/README.md)
 )";
 
 }  // namespace
@@ -69,6 +73,7 @@ int main(int argc, char** argv) {
                 result.report_json.c_str(), result.seconds);
     return 0;
   }
+  if (command == "sweep") return vpsim::SweepCommand(argc - 1, argv + 1);
   if (command == "record" || command == "replay") {
     bool help = false;
     vpsim::Status s;
