@@ -4,6 +4,7 @@
 #include <string>
 
 #include "report/report_command.h"
+#include "tools/fit_command.h"
 #include "tools/run_command.h"
 #include "tools/sweep_command.h"
 #include "tools/trace_commands.h"
@@ -27,6 +28,9 @@ commands:
   sweep    run a grid of workloads x chips x precision settings into one
            results table, resumable, over MPI ranks under mpirun
            (vpsim sweep --help, sweep/README.md)
+  fit      fit a throughput model of frame cycles (Ceres) to a sweep's
+           results table or to runs it makes itself; parameters with
+           errors, held-out error, fit.json (vpsim fit --help)
 )";
 
 }  // namespace
@@ -96,6 +100,22 @@ int main(int argc, char** argv) {
       vpsim::ReplayResult result;
       if (s.ok()) s = vpsim::ReplayCommand(options, &result);
     }
+    if (!s.ok()) {
+      std::fprintf(stderr, "%s\n", s.message().c_str());
+      return 1;
+    }
+    return 0;
+  }
+  if (command == "fit") {
+    vpsim::FitCommandOptions options;
+    bool help = false;
+    vpsim::Status s = vpsim::ParseFitOptions(argc - 1, argv + 1, &options, &help);
+    if (help) {
+      std::fputs(vpsim::FitUsage().c_str(), stdout);
+      return 0;
+    }
+    vpsim::fit::FitResult result;
+    if (s.ok()) s = vpsim::FitCommand(options, &result);
     if (!s.ok()) {
       std::fprintf(stderr, "%s\n", s.message().c_str());
       return 1;
