@@ -447,8 +447,9 @@ Section FittedModelsSection(const Measurements&) {
   s.id = "fit";
   s.title = "Fitted throughput models and their held-out error";
   s.not_built =
-      "the fitted throughput models come from the fit module (branch fit, "
-      "fit/throughput_model.h), which this build does not contain.";
+      "the fit module (fit/throughput_model.h, `vpsim fit`) is merged into this build, but "
+      "the report does not call it yet; `vpsim fit --generate` prints the fitted parameters "
+      "and the held-out error today.";
   return s;
 }
 
@@ -457,8 +458,9 @@ Section PicturesSection(const Measurements&, const std::string&) {
   s.id = "pictures";
   s.title = "Pictures: bits per vertex";
   s.not_built =
-      "the pictures come from the viz module (branch viz, viz/*.h), which this build does "
-      "not contain.";
+      "the viz module (viz/bits_picture.h, `vpsim run --picture-frame K`) is merged into this "
+      "build, but the report does not call it yet; the image-space error's own pictures are "
+      "in the section above.";
   return s;
 }
 

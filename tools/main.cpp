@@ -5,6 +5,7 @@
 
 #include "report/report_command.h"
 #include "tools/fit_command.h"
+#include "tools/plot_command.h"
 #include "tools/run_command.h"
 #include "tools/sweep_command.h"
 #include "tools/trace_commands.h"
@@ -31,6 +32,9 @@ commands:
   fit      fit a throughput model of frame cycles (Ceres) to a sweep's
            results table or to runs it makes itself; parameters with
            errors, held-out error, fit.json (vpsim fit --help)
+  plot     VTK charts to PNG: a run's bus bytes, lanes and cycles per frame,
+           error against simulator run time (vpsim plot --help); pictures
+           of the bits per vertex are vpsim run --picture-frame K
 )";
 
 }  // namespace
@@ -75,6 +79,26 @@ int main(int argc, char** argv) {
     }
     std::printf("vpsim report: wrote %s and %s in %.1f s\n", result.index_html.c_str(),
                 result.report_json.c_str(), result.seconds);
+    return 0;
+  }
+  if (command == "plot") {
+    vpsim::PlotOptions options;
+    bool help = false;
+    vpsim::Status s = vpsim::ParsePlotOptions(argc - 1, argv + 1, &options, &help);
+    if (help) {
+      std::fputs(vpsim::PlotUsage().c_str(), stdout);
+      return 0;
+    }
+    vpsim::PlotResult result;
+    if (s.ok()) s = vpsim::Plot(options, &result);
+    if (!s.ok()) {
+      std::fprintf(stderr, "%s\n", s.message().c_str());
+      return 1;
+    }
+    for (const std::string& path : result.written) std::printf("wrote %s\n", path.c_str());
+    if (!result.picture_message.empty()) {
+      std::fprintf(stderr, "%s\n", result.picture_message.c_str());
+    }
     return 0;
   }
   if (command == "sweep") return vpsim::SweepCommand(argc - 1, argv + 1);
