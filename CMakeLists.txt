@@ -48,6 +48,7 @@ add_subdirectory(fit)
 add_subdirectory(viz)
 add_subdirectory(tools)
 add_subdirectory(sweep)
+add_subdirectory(report)
 
 if(VPSIM_BUILD_TESTS)
   enable_testing()

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "analysis/error_metrics.h"
+#include "analysis/image_error.h"
 #include "core/status.h"
 #include "viz/frame_data.h"
 #include "vpsim/vp.h"
@@ -60,6 +61,14 @@ struct RunOptions {
   double specular = 0.5;                // material specular grey, 0..1
   int colour_bits = 8;                  // VP_COLOR_BITS, 1..16
   bool cull_even_if_costlier = false;  // VP_NODE_CULL_EVEN_IF_COSTLIER
+  // Image-space error (paper §8, analysis/image_error.h) per frame: the
+  // chip's output and the reference rasterised by OSMesa at width x height.
+  // Costs two rasterisations per frame; not with timing_only or a scene.
+  bool image_error = false;
+  // With image_error and out_dir: frame K's two pictures and their
+  // difference as BMP files (frame_K_chip.bmp, frame_K_reference.bmp,
+  // frame_K_difference.bmp, the difference x8). -1: none.
+  int image_error_picture_frame = -1;
   // Issue 7's VTK output (viz/), into out_dir. vtp_frame >= 0: that frame's
   // per-vertex data as DIR/frame_N.vtp (viz/frame_export.h); picture_frame
   // >= 0: that frame's .vtp and DIR/frame_N_bits.png (viz/bits_picture.h).
@@ -90,6 +99,9 @@ struct FrameResult {
   // the client's positions, in LSB of the colour bits, and vertices over 1.
   double max_colour_lsb = 0;
   uint64_t colour_violations = 0;
+  // With RunOptions::image_error: e_rms of the frame's picture (available
+  // false, with the reason, when there is no OSMesa). Otherwise unset.
+  analysis::ImageError image_error;
 };
 
 struct RunResult {
