@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <limits>
 
+#include "tools/fit_command.h"
+
 namespace vpsim::report {
 namespace {
 
@@ -116,6 +118,14 @@ Status Measure(const std::vector<std::string>& meshes, const ReportSettings& s,
     if (!m.float32.status.ok()) return m.float32.status;
     RunOptions h = Base(path, s);
     h.mode = "view-dependent";
+    if (!out_dir.empty()) {
+      // The bits-per-vertex picture (viz/bits_picture.h, with its .vtp) and
+      // the per-frame charts; without a display the run says so in
+      // RunResult::picture_message and writes the rest.
+      h.out_dir = out_dir + "/" + RunFolder(m.name, "view-dependent-unlit");
+      h.picture_frame = PictureFrame(s);
+      h.charts = true;
+    }
     m.histogram = Timed(h, progress, m.name + " view-dependent, unlit");
     if (!m.histogram.status.ok()) return m.histogram.status;
     out->meshes.push_back(std::move(m));
@@ -160,6 +170,27 @@ Status Measure(const std::vector<std::string>& meshes, const ReportSettings& s,
       if (!l.run.status.ok()) return l.run.status;
       out->lights.push_back(std::move(l));
     }
+  }
+  if (s.fit_frames > 0) {
+    const auto fit_start = std::chrono::steady_clock::now();
+    FitDataOptions data;
+    data.meshes = meshes;
+    data.frames = s.fit_frames;
+    data.progress = progress;
+    fit::ResultsTable table;
+    FitRuns& f = out->fit;
+    f.meshes = meshes.size();
+    f.chips = data.chips.size();
+    f.settings = data.settings.size();
+    f.status = GenerateFitTable(data, &table);
+    if (f.status.ok()) {
+      f.rows = table.row_count();
+      fit::FitOptions fo;
+      fo.configs_dir = ConfigsDir();
+      f.status = fit::FitThroughputModel(table, fo, &f.result);
+    }
+    f.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - fit_start).count();
   }
   out->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return Status::Ok();

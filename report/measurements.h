@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/status.h"
+#include "fit/throughput_model.h"
 #include "tools/run_command.h"
 
 namespace vpsim::report {
@@ -26,6 +27,20 @@ struct ReportSettings {
   std::vector<std::string> figure8_chips = {"geforce2", "bit-sliced"};
   // Tables 2 and 3: output precisions, as bits of the window width.
   std::vector<int> output_bits = {32, 16, 8, 4};
+  // The fitted throughput model (fit/throughput_model.h): measured at cycle
+  // fidelity over the report's meshes x the four shipped chips x the fit's
+  // default settings, fit_frames frames each; 0 skips the fit.
+  int fit_frames = 3;
+};
+
+// The throughput model fitted to the report's own runs, with its held-out
+// error per split.
+struct FitRuns {
+  Status status;  // not ok: why there is no fit
+  fit::FitResult result;
+  size_t rows = 0;
+  size_t meshes = 0, chips = 0, settings = 0;
+  double seconds = 0;  // measuring and fitting
 };
 
 // A run and what it took.
@@ -40,7 +55,8 @@ struct MeshRuns {
   std::string path, name;  // name: the file name without folder and suffixes
   TimedRun fixed;          // settings.mode, lit, with image error
   TimedRun float32;        // the same with mode float32
-  TimedRun histogram;      // view-dependent, unlit (Figure 9)
+  TimedRun histogram;      // view-dependent, unlit (Figure 9); with an
+                           // out_dir also the bits picture and charts
 };
 
 struct CoherenceRun {
@@ -61,6 +77,7 @@ struct Measurements {
   std::vector<MeshRuns> meshes;
   std::vector<CoherenceRun> coherence;  // on meshes[0]
   std::vector<LightsRun> lights;        // on meshes[0]
+  FitRuns fit;
   double seconds = 0;                   // all runs
 };
 

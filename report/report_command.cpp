@@ -143,6 +143,7 @@ Status ParseReportOptions(int argc, const char* const* argv, ReportOptions* opti
   if (o.small) {
     o.settings.width = o.settings.height = 256;
     if (!frames_given) o.settings.frames = 2;
+    o.settings.fit_frames = 2;
   }
   *options = o;
   return Status::Ok();

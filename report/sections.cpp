@@ -189,14 +189,13 @@ Section CoherenceTablesSection(const Measurements& m) {
                                FormatNumber(unreachable, 6) + ")");
     }
     const double spatial = SumStat(r, "driver.spatial_draws");
-    const double temporal = SumStat(r, "driver.temporal_draws");
+    const double spatio_temporal = SumStat(r, "driver.spatio_temporal_draws");
     if (c.method == "spatial" && !(spatial > 0)) {
       return Cell::Unavailable("the driver sent no spatial draws (driver.spatial_draws 0)");
     }
-    if (c.method == "spatio-temporal" && !(spatial > 0 && temporal > 0)) {
-      return Cell::Unavailable("the combined form is not built: with --spatial --temporal the "
-                               "driver sent " + FormatNumber(spatial, 6) + " spatial and " +
-                               FormatNumber(temporal, 6) + " temporal draws");
+    if (c.method == "spatio-temporal" && !(spatio_temporal > 0)) {
+      return Cell::Unavailable("the driver sent no spatio-temporal draws "
+                               "(driver.spatio_temporal_draws 0)");
     }
     return Cell::Measured(MeanStat(r, stat), 4);
   };
@@ -442,25 +441,96 @@ Section BusBytesSection(const Measurements& m) {
   return s;
 }
 
-Section FittedModelsSection(const Measurements&) {
+Section FittedModelsSection(const Measurements& m) {
   Section s;
   s.id = "fit";
   s.title = "Fitted throughput models and their held-out error";
-  s.not_built =
-      "the fit module (fit/throughput_model.h, `vpsim fit`) is merged into this build, but "
-      "the report does not call it yet; `vpsim fit --generate` prints the fitted parameters "
-      "and the held-out error today.";
+  const FitRuns& f = m.fit;
+  if (m.settings.fit_frames <= 0) {
+    s.not_built = "the fit was not asked for (fit frames 0)";
+    return s;
+  }
+  if (!f.status.ok()) {
+    s.paragraphs.push_back("No fitted model: " + f.status.message());
+    return s;
+  }
+  const fit::FitResult& r = f.result;
+  s.paragraphs.push_back(
+      "Frame cycles modelled as a smooth maximum of bus and compute terms plus index and draw "
+      "overheads (fit/throughput_model.h), fitted with Ceres to " + FormatNumber(double(f.rows), 6) +
+      " frames measured by this command at cycle fidelity: " + FormatNumber(double(f.meshes), 3) +
+      " mesh(es) x " + FormatNumber(double(f.chips), 3) + " chips x " +
+      FormatNumber(double(f.settings), 3) + " settings x " +
+      FormatNumber(double(m.settings.fit_frames), 3) + " frames (" + FormatNumber(f.seconds, 4) +
+      " s). Standard errors from ceres::Covariance, assuming the model is right (" +
+      (r.covariance_ok ? r.covariance_note : "covariance not computed: " + r.covariance_note) +
+      ").");
+  Table params;
+  params.id = "fit_parameters";
+  params.caption = "Fitted parameters";
+  params.columns = {"parameter", "unit", "value", "standard error"};
+  for (int k = 0; k < fit::kParameterCount; ++k) {
+    const fit::ParameterInfo& info = fit::DescribeParameter(k);
+    const double se = r.model.standard_errors[size_t(k)];
+    params.rows.push_back(
+        {Cell::Text(info.name), Cell::Text(info.unit), Cell::Measured(r.model.values[size_t(k)], 4),
+         std::isfinite(se) && se > 0 ? Cell::Measured(se, 2)
+                                     : Cell::Unavailable("no error: held fixed at its bound or "
+                                                         "not identifiable from these runs")});
+  }
+  s.tables.push_back(std::move(params));
+  Table splits;
+  splits.id = "fit_held_out";
+  splits.caption = "Error of the fitted model, percent of the cycle model's frame cycles";
+  splits.columns = {"rows predicted", "MAPE %", "worst frame %", "folds"};
+  splits.rows.push_back({Cell::Text("the fitted frames themselves"), Cell::Measured(r.mape_percent, 3),
+                         Cell::Measured(r.max_ape_percent, 3), Cell::Text("-")});
+  for (const fit::SplitResult& sp : r.splits) {
+    if (!sp.not_run.empty()) {
+      splits.rows.push_back({Cell::Text(sp.name), Cell::Unavailable(sp.not_run),
+                             Cell::Unavailable(sp.not_run), Cell::Text("-")});
+      continue;
+    }
+    std::string folds;
+    for (const fit::FoldResult& fold : sp.folds) {
+      if (!folds.empty()) folds += ", ";
+      folds += fold.held_out + " " + FormatNumber(fold.mape_percent, 3) + "%";
+    }
+    splits.rows.push_back({Cell::Text(sp.name + " (held out)"), Cell::Measured(sp.mape_percent, 3),
+                           Cell::Measured(sp.max_ape_percent, 3), Cell::Text(folds)});
+  }
+  splits.note = "Held out: each mesh (or chip) in turn is left out of the fit and predicted by "
+                "the model fitted on the others. The issue's aim is under 3% held out.";
+  s.tables.push_back(std::move(splits));
   return s;
 }
 
-Section PicturesSection(const Measurements&, const std::string&) {
+Section PicturesSection(const Measurements& m, const std::string& out_dir) {
   Section s;
   s.id = "pictures";
   s.title = "Pictures: bits per vertex";
-  s.not_built =
-      "the viz module (viz/bits_picture.h, `vpsim run --picture-frame K`) is merged into this "
-      "build, but the report does not call it yet; the image-space error's own pictures are "
-      "in the section above.";
+  if (out_dir.empty()) {
+    s.not_built = "the report was made without an output folder, so no pictures were written";
+    return s;
+  }
+  const int frame = PictureFrame(m.settings);
+  s.paragraphs.push_back(
+      "Frame " + std::to_string(frame) + " of each mesh's unlit view-dependent orbit (the Figure 9 "
+      "runs), coloured by the bits per coordinate each vertex was sent with (viz/bits_picture.h; "
+      "grey: not sent), and the run's per-frame charts. Each run folder also holds the frame's "
+      ".vtp with per-vertex bits, screen error, cull reason and octree level, for ParaView.");
+  for (const MeshRuns& mr : m.meshes) {
+    const RunResult& r = mr.histogram.result;
+    if (!r.picture_message.empty()) {
+      s.paragraphs.push_back(mr.name + ": " + r.picture_message);
+    }
+    const std::string folder = RunFolder(mr.name, "view-dependent-unlit");
+    for (const std::string& path : r.viz_files) {
+      const std::string file = path.substr(path.find_last_of('/') + 1);
+      if (file.size() < 4 || file.substr(file.size() - 4) != ".png") continue;
+      s.figures.push_back({mr.name + ": " + file, "", folder + "/" + file});
+    }
+  }
   return s;
 }
 
