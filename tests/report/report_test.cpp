@@ -25,12 +25,21 @@ std::string ReadFile(const std::string& path) {
   return s.str();
 }
 
-// The <table id="..."> ... </table> blocks of the page, by id.
+// The <table id="..."> ... </table> blocks of the page, by id. Found with
+// string search, not std::regex: libstdc++'s regex executor recurses once
+// per character of a lazy [\s\S]*? and overflows the stack on a large table
+// (seen under ASan, whose frames are bigger).
 std::vector<std::pair<std::string, std::string>> Tables(const std::string& html) {
   std::vector<std::pair<std::string, std::string>> out;
-  const std::regex table(R"re(<table id="([a-z0-9_\-]+)">([\s\S]*?)</table>)re");
-  for (std::sregex_iterator i(html.begin(), html.end(), table), end; i != end; ++i) {
-    out.emplace_back((*i)[1].str(), (*i)[2].str());
+  const std::string open = "<table id=\"", close = "</table>";
+  for (size_t at = html.find(open); at != std::string::npos; at = html.find(open, at)) {
+    const size_t id_begin = at + open.size();
+    const size_t id_end = html.find("\">", id_begin);
+    const size_t end = id_end == std::string::npos ? id_end : html.find(close, id_end);
+    if (end == std::string::npos) break;  // malformed: the checks below fail
+    out.emplace_back(html.substr(id_begin, id_end - id_begin),
+                     html.substr(id_end + 2, end - (id_end + 2)));
+    at = end + close.size();
   }
   return out;
 }
