@@ -777,48 +777,44 @@ Status Run(const RunOptions& options, RunResult* result) {
                                                         mesh.vertex_count())
                           .mean_bits;
     }
-    if (options.lights > 0 || meter) {
-      // Reference colours: lit at the client's float positions and normals
-      // (eye space through the frame's modelview), or the current colour
-      // (GL's initial white) when lighting is off.
-      ref_colour.assign(mesh.vertex_count(), {1, 1, 1, 1});
-      if (options.lights > 0) {
-        double normal_matrix[9];
-        analysis::ReferenceNormalMatrix(view, false, normal_matrix);
-        const double white[4] = {1, 1, 1, 1};
-        for (size_t i = 0; i < mesh.vertex_count(); ++i) {
-          const float* p = &mesh.positions[3 * i];
-          const float* nn = &mesh.normals[3 * i];
-          double eye[3], normal[3];
-          for (int r = 0; r < 3; ++r) {
-            eye[r] = view[r] * p[0] + view[4 + r] * p[1] + view[8 + r] * p[2] + view[12 + r];
-            normal[r] = normal_matrix[r] * nn[0] + normal_matrix[3 + r] * nn[1] +
-                        normal_matrix[6 + r] * nn[2];
-          }
-          analysis::LightVertexReference(lighting, eye, normal, white, ref_colour[i].data());
+    // Eye-space positions and normals of the client's float vertices through
+    // the frame's modelview: computed once, read by the reference colours
+    // (image error) and by the colour check.
+    std::vector<std::array<double, 6>> eye_normal;
+    if (options.lights > 0) {
+      double normal_matrix[9];
+      analysis::ReferenceNormalMatrix(view, false, normal_matrix);
+      eye_normal.resize(mesh.vertex_count());
+      for (size_t i = 0; i < mesh.vertex_count(); ++i) {
+        const float* p = &mesh.positions[3 * i];
+        const float* nn = &mesh.normals[3 * i];
+        for (int r = 0; r < 3; ++r) {
+          eye_normal[i][size_t(r)] =
+              view[r] * p[0] + view[4 + r] * p[1] + view[8 + r] * p[2] + view[12 + r];
+          eye_normal[i][size_t(3 + r)] = normal_matrix[r] * nn[0] +
+                                         normal_matrix[3 + r] * nn[1] +
+                                         normal_matrix[6 + r] * nn[2];
         }
       }
     }
+    const double white[4] = {1, 1, 1, 1};
+    if (meter) {
+      // Reference colours: lit at the client's float positions and normals,
+      // or the current colour (GL's initial white) when lighting is off.
+      ref_colour.assign(mesh.vertex_count(), {1, 1, 1, 1});
+      for (size_t i = 0; i < eye_normal.size(); ++i) {
+        analysis::LightVertexReference(lighting, eye_normal[i].data(), eye_normal[i].data() + 3,
+                                       white, ref_colour[i].data());
+      }
+    }
     if (options.lights > 0) {
-      // Colours against the reference lit at the client's float positions
-      // and normals (eye space through the frame's modelview).
-      double normal_matrix[9];
-      analysis::ReferenceNormalMatrix(view, false, normal_matrix);
-      const double white[4] = {1, 1, 1, 1};
       for (const VPoutputvertex& v : chip_out) {
-        const float* p = &mesh.positions[3 * size_t(v.vertex)];
-        const float* nn = &mesh.normals[3 * size_t(v.vertex)];
-        double eye[3], normal[3];
-        for (int r = 0; r < 3; ++r) {
-          eye[r] = view[r] * p[0] + view[4 + r] * p[1] + view[8 + r] * p[2] + view[12 + r];
-          normal[r] = normal_matrix[r] * nn[0] + normal_matrix[3 + r] * nn[1] +
-                      normal_matrix[6 + r] * nn[2];
-        }
+        const std::array<double, 6>& en = eye_normal[size_t(v.vertex)];
         // Within 1 LSB of GL's colour, either side of a switch within the
         // branch margin (analysis/lighting_reference.h, ColourErrorLsb).
         const double got[4] = {v.r, v.g, v.b, v.a};
-        const double worst = analysis::ColourErrorLsb(lighting, eye, normal, white, got,
-                                                      options.colour_bits);
+        const double worst = analysis::ColourErrorLsb(lighting, en.data(), en.data() + 3, white,
+                                                      got, options.colour_bits);
         fr.max_colour_lsb = std::max(fr.max_colour_lsb, worst);
         if (worst > 1) ++fr.colour_violations;
       }
