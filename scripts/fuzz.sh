@@ -35,6 +35,7 @@ printf '\001v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nvn 0 0 1\nf 1 3 2\nf 1 2 4\nf 1/
 printf '\002OFF\n4 4 6\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n' > $m/tetra.off
 printf '\003solid t\nfacet normal 0 0 -1\nouter loop\nvertex 0 0 0\nvertex 0 1 0\nvertex 1 0 0\nendloop\nendfacet\nendsolid t\n' > $m/tri.stl
 { printf '\004'; printf "$ply" | xz -c; } > $m/tetra.ply.xz
+seed mesh_loader fuzz/regressions/mesh_loader_*.bin
 
 # The sweep target's first byte picks the reader (fuzz_sweep_readers.cpp):
 # 0 a spec, 1 a results table, 2 a point journal.
@@ -45,14 +46,23 @@ printf '\001point,key,workload,frame,timing.frame_cycles\n0,"a,b",bundled,0,5961
 printf '\002vpsim-sweep-point 1\nindex 0\nkey k\nspec 0123456789abcdef\nrank 0\nsimulator_seconds 0.5\nwall_seconds 1\nrows 1\nframe,timing.frame_cycles\n0,5961\nend\n' > $w/point.txt
 
 for t in "${targets[@]}"; do
-  mkdir -p "build-fuzz/crashes/$t"
+  mkdir -p "build-fuzz/crashes/$t" build-fuzz/logs
   runs=()
   if [ "$seconds" -eq 0 ]; then runs=(-runs=0); fi
   echo "fuzz.sh: fuzz_$t for ${seconds} s"
+  # The fuzzer's own status decides; the log is filtered afterwards (a
+  # status read through a pipe with `|| true` after it is always 0).
+  log=build-fuzz/logs/$t.log
+  status=0
   build-fuzz/fuzz/fuzz_$t -max_total_time="$seconds" -rss_limit_mb=2048 \
     -timeout=30 -print_final_stats=1 "${runs[@]}" \
-    -artifact_prefix="build-fuzz/crashes/$t/" "build-fuzz/corpus/$t" 2>&1 |
-    grep -E '^(#[0-9]+ *DONE|stat::number_of_executed_units|==[0-9]+==|SUMMARY|INFO: (Running|Done))' || true
-  test "${PIPESTATUS[0]}" -eq 0 || { echo "fuzz.sh: fuzz_$t failed"; exit 1; }
+    -artifact_prefix="build-fuzz/crashes/$t/" "build-fuzz/corpus/$t" \
+    >"$log" 2>&1 || status=$?
+  grep -E '^(#[0-9]+ *DONE|stat::number_of_executed_units|==[0-9]+==|SUMMARY|INFO: (Running|Done))' "$log" || true
+  if [ "$status" -ne 0 ]; then
+    tail -n 60 "$log"
+    echo "fuzz.sh: fuzz_$t failed (exit $status); inputs in build-fuzz/crashes/$t/"
+    exit 1
+  fi
 done
 echo "fuzz.sh: ${targets[*]}: 0 crashes in ${seconds} s each"

@@ -523,12 +523,31 @@ Status CensusPly(std::string_view text, Census* census) {
           format != "binary_big_endian") {
         return Status::Error(where + "unknown PLY format " + Quote(format));
       }
+      // OpenMesh reads the version with operator>> into a float; a token
+      // that does not parse leaves its stream failed and its header loop
+      // spinning on the same keyword, writing a warning each time, until
+      // memory runs out (fuzz_mesh_loader, session 3). The PLY format
+      // defines only version 1.0.
+      double version = 0.0;
+      if (ParseReal(tokens[2], &version) != NumberStatus::kOk ||
+          version != 1.0) {
+        return Status::Error(where + "unsupported PLY version " +
+                             Quote(tokens[2]) +
+                             ": the format defines only 1.0");
+      }
     } else if (tokens[0] == "element" && tokens.size() == 3) {
       PlyElement element;
       element.name = std::string(tokens[1]);
       int64_t count = 0;
       if (!ParseInteger(tokens[2], &count) || count < 0) {
         return Status::Error(where + "bad element count " + Quote(tokens[2]));
+      }
+      // OpenMesh reads the count into an unsigned int; a larger one fails
+      // its stream the same way a bad version does.
+      if (count > int64_t{std::numeric_limits<uint32_t>::max()}) {
+        return Status::Error(where + "element count " + Quote(tokens[2]) +
+                             " is over 2^32 - 1, the most a PLY reader "
+                             "takes");
       }
       element.count = static_cast<uint64_t>(count);
       elements.push_back(std::move(element));

@@ -644,6 +644,60 @@ TEST_F(MeshFileTest, RejectsAsciiPlyWithNan) {
       << message;
 }
 
+// OpenMesh's header loop spins on a version or count its operator>> cannot
+// read (fuzz_mesh_loader, session 3: it ran out of memory writing the same
+// warning). The census refuses both, by line, before OpenMesh sees them.
+TEST_F(MeshFileTest, RejectsPlyVersionsOtherThanOnePointZero) {
+  const std::string cube = AsciiCubePly();
+  for (const std::string version : {"\xcf\xc9" "0", "2.0", "1.0e999", "nan",
+                                    "1.0x"}) {
+    std::string bytes = cube;
+    bytes.replace(bytes.find("1.0"), 3, version);
+    const std::string message = ExpectFailure(Write("version.ply", bytes));
+    EXPECT_NE(message.find("line 2: unsupported PLY version '"),
+              std::string::npos)
+        << message;
+  }
+  Mesh mesh;
+  std::string one = cube;
+  one.replace(one.find("1.0"), 3, "1");
+  EXPECT_TRUE(LoadMesh(Write("one.ply", one), &mesh).ok());
+}
+
+TEST_F(MeshFileTest, RejectsPlyElementCountsOverUint32) {
+  std::string bytes = AsciiCubePly();
+  bytes.replace(bytes.find("element vertex 8"), 16,
+                "element vertex 4294967296");
+  const std::string message = ExpectFailure(Write("count.ply", bytes));
+  EXPECT_NE(message.find("line 4: element count '4294967296' is over 2^32"),
+            std::string::npos)
+      << message;
+}
+
+// Every input the fuzzer has found (fuzz/regressions/mesh_loader_*.bin,
+// whose first byte picks the extension as in fuzz_mesh_loader.cpp) loads or
+// fails with a message naming the file; none may hang, crash or exhaust
+// memory (ctest's timeout and the ASan build catch those).
+TEST_F(MeshFileTest, FuzzRegressionInputsFailCleanly) {
+  static const char* const kExtensions[] = {".ply", ".obj", ".off", ".stl",
+                                            ".ply.xz"};
+  const fs::path folder = fs::path(VPSIM_SOURCE_DIR) / "fuzz" / "regressions";
+  int inputs = 0;
+  for (const fs::directory_entry& entry : fs::directory_iterator(folder)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind("mesh_loader_", 0) != 0) continue;
+    const std::string bytes = ReadBytes(entry.path().string());
+    ASSERT_FALSE(bytes.empty()) << name;
+    const std::string path = Write(
+        "input" + std::string(kExtensions[static_cast<uint8_t>(bytes[0]) % 5]),
+        bytes.substr(1));
+    SCOPED_TRACE(name);
+    ExpectFailure(path);
+    ++inputs;
+  }
+  EXPECT_GE(inputs, 1) << "no mesh_loader_* inputs in " << folder;
+}
+
 TEST_F(MeshFileTest, RejectsCorruptedXz) {
   std::string bytes =
       ReadBytes(BundledBunny());
