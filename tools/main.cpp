@@ -96,6 +96,15 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "%s\n", s.message().c_str());
       return 1;
     }
+    if (!result.levels.empty()) {
+      std::printf("%-12s %9s %14s %16s %13s %13s\n", "level", "tol px", "s/frame (med)",
+                  "max screen px", "cycle err %", "max err %");
+      for (const vpsim::FidelityLevelPoint& p : result.levels) {
+        std::printf("%-12s %9.4g %14.4g %16.4g %13.4g %13.4g\n", p.level.c_str(),
+                    p.tolerance_px, p.seconds_per_frame, p.max_screen_error_px,
+                    p.cycle_error_pct, p.max_cycle_error_pct);
+      }
+    }
     for (const std::string& path : result.written) std::printf("wrote %s\n", path.c_str());
     if (!result.picture_message.empty()) {
       std::fprintf(stderr, "%s\n", result.picture_message.c_str());

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "tools/fidelity_levels.h"
 #include "tools/run_command.h"
 #include "viz/display.h"
 
@@ -19,8 +20,8 @@ namespace vpsim {
 std::string PlotUsage() {
   return R"(usage: vpsim plot frames FRAMES.csv [--out DIR] [--title T]
        vpsim plot error-time DATA.csv --out FILE.png [--title T] [--y-title T]
-       vpsim plot fidelity [--mesh M] [--mode M] [--frames N]
-                           [--tolerances A,B,...] [--out DIR]
+       vpsim plot fidelity [--mesh M] [--chip C] [--mode M] [--frames N]
+                           [--tolerances A,B,...] [--model fit.json] [--out DIR]
 
 VTK charts to PNG, drawn off screen (viz/README.md).
 
@@ -31,20 +32,27 @@ VTK charts to PNG, drawn off screen (viz/README.md).
                columns are ignored): one series per label, a log-log scatter
                of error against simulator run time in seconds; --y-title names
                the error and its unit (default "error")
-  fidelity     runs the fidelity levels approximate and cycle at each
-               tolerance (default 0.25,1,4 px) on the mesh (default the
-               bundled bunny, --mode view-dependent, 12 frames, 1024x1024) and
-               writes DIR/error_time.csv (label = fidelity level, seconds =
-               median simulator seconds per frame, error = the run's largest
-               screen error in pixels, tolerance_px, cycle_error_pct = mean
-               |approximate - cycle| / cycle frame cycles in percent, measured
-               in the cycle run) and DIR/error_time.png (default DIR
-               vpsim-plot)
+  fidelity     runs the fidelity levels cycle, approximate and, with --model
+               (a fit.json of vpsim fit), fitted, at each tolerance (default
+               0.25,1,4 px) on the mesh (default the bundled bunny, --chip
+               geforce2, --mode view-dependent, 12 frames, 1024x1024), and
+               writes (default DIR vpsim-plot):
+                 DIR/fidelity_levels.csv: per level and tolerance, seconds =
+                   the median simulator seconds per frame, screen_error_px =
+                   the run's largest screen error (empty for fitted, which
+                   computes no vertices), cycle_error_pct and
+                   max_cycle_error_pct = mean and largest |level - cycle| /
+                   cycle frame cycles over the frames (0 for cycle, the
+                   reference), mean_frame_cycles
+                 DIR/cycle_error_time.png: cycle error against run time, a
+                   series per level other than cycle, a point per tolerance
+                 DIR/screen_error_time.png: screen error against run time,
+                   approximate and cycle
 
 Charts need an X display (VTK renders off screen through one): run under
 `xvfb-run -a vpsim plot ...`. Without one, frames and error-time fail (exit
-status 1: a chart is all they make); fidelity writes its CSV, says the chart
-needs a display and exits 0.
+status 1: a chart is all they make); fidelity writes its CSV, says the charts
+need a display and exits 0.
 )";
 }
 
@@ -120,6 +128,10 @@ Status ParsePlotOptions(int argc, const char* const* argv, PlotOptions* options,
       o.y_title = value;
     } else if (flag == "--mesh" && fidelity) {
       o.mesh = value;
+    } else if (flag == "--chip" && fidelity) {
+      o.chip = value;
+    } else if (flag == "--model" && fidelity) {
+      o.model = value;
     } else if (flag == "--mode" && fidelity) {
       if (value != "uniform" && value != "view-dependent" &&
           value != "float32") {
@@ -191,92 +203,70 @@ Status Plot(const PlotOptions& options, PlotResult* result) {
     return Status::Error("vpsim plot fidelity: cannot create " + options.out +
                          ": " + std::strerror(errno));
   }
-  struct Row {
-    std::string label;
-    double seconds, error, tolerance, cycle_error_pct;
-  };
-  std::vector<Row> rows;
-  for (const double tolerance : options.tolerances) {
-    double cycle_error_pct = 0;
-    std::vector<Row> level_rows;
-    for (const char* level : {"approximate", "cycle"}) {
-      RunOptions run;
-      run.mesh = options.mesh;
-      run.mode = options.mode;
-      run.frames = options.frames;
-      run.tolerance_px = tolerance;
-      run.fidelity = level;
-      run.out_dir = "";
-      run.quiet = true;
-      RunResult r;
-      if (Status s = Run(run, &r); !s.ok()) {
-        return Status::Error("vpsim plot fidelity: " + std::string(level) +
-                             " at " + std::to_string(tolerance) +
-                             " px: " + s.message());
-      }
-      // The median frame: frame 0 also builds the octree and uploads the
-      // indices, and the host is shared; the median is what a frame costs.
-      std::vector<double> seconds;
-      double diff = 0;
-      for (const FrameResult& f : r.frames) {
-        seconds.push_back(f.simulator_seconds);
-        if (f.stats.frame_cycles > 0 && f.approximate_frame_cycles > 0) {
-          diff += std::fabs(double(f.approximate_frame_cycles) -
-                            double(f.stats.frame_cycles)) /
-                  double(f.stats.frame_cycles);
-        }
-      }
-      const double frames = double(r.frames.size());
-      if (std::string(level) == "cycle")
-        cycle_error_pct = 100.0 * diff / frames;
-      std::sort(seconds.begin(), seconds.end());
-      const size_t m = seconds.size() / 2;
-      const double median = seconds.size() % 2 == 1
-                                ? seconds[m]
-                                : 0.5 * (seconds[m - 1] + seconds[m]);
-      level_rows.push_back({level, median, r.max_error_px(), tolerance, 0});
-    }
-    for (Row& row : level_rows) {
-      row.cycle_error_pct = row.label == "approximate" ? cycle_error_pct : 0.0;
-      rows.push_back(row);
-    }
+  FidelityLevelsSpec spec;
+  spec.mesh = options.mesh;
+  spec.chip = options.chip;
+  spec.mode = options.mode;
+  spec.frames = options.frames;
+  spec.tolerances = options.tolerances;
+  spec.model = options.model;
+  if (Status s = MeasureFidelityLevels(spec, &result->levels); !s.ok()) {
+    return Status::Error("vpsim plot fidelity: " + s.message());
   }
-  const std::string csv_path = options.out + "/error_time.csv";
-  {
-    std::ofstream csv(csv_path);
-    if (!csv)
-      return Status::Error("vpsim plot fidelity: cannot write " + csv_path);
-    csv.precision(9);
-    csv << "label,seconds,error,tolerance_px,cycle_error_pct\n";
-    for (const Row& row : rows) {
-      csv << row.label << ',' << row.seconds << ',' << row.error << ','
-          << row.tolerance << ',' << row.cycle_error_pct << '\n';
-      result->points.push_back({row.label, row.seconds, row.error});
-    }
-    if (!csv)
-      return Status::Error("vpsim plot fidelity: writing " + csv_path +
-                           " failed");
+  const std::string csv_path = options.out + "/fidelity_levels.csv";
+  if (Status s = WriteFidelityLevelsCsv(result->levels, csv_path); !s.ok()) {
+    return Status::Error("vpsim plot fidelity: " + s.message());
   }
   result->written.push_back(csv_path);
+  const std::string cycle_png = options.out + "/cycle_error_time.png";
+  const std::string screen_png = options.out + "/screen_error_time.png";
   std::string why;
-  const std::string png = options.out + "/error_time.png";
   if (!viz::DisplayAvailable(&why)) {
-    result->picture_message = "vpsim plot fidelity: " + png +
-                              " not written: " + viz::NoDisplayMessage(why) +
-                              " (" + csv_path + " was written)";
+    result->picture_message = "vpsim plot fidelity: " + cycle_png + " and " +
+                              screen_png + " not written: " +
+                              viz::NoDisplayMessage(why) + " (" + csv_path +
+                              " was written)";
     return Status::Ok();
   }
+  const std::string setting = options.mode + ", " + options.chip + ", " +
+                              std::to_string(options.frames) + " frames";
+  const std::vector<viz::ErrorTimePoint> cycle_points =
+      CycleErrorPoints(result->levels);
+  if (!cycle_points.empty()) {
+    // The reference cannot sit on a log error axis; its run time goes in
+    // the title instead.
+    double lo = 0, hi = 0;
+    for (const FidelityLevelPoint& p : result->levels) {
+      if (p.level != "cycle") continue;
+      lo = lo == 0 ? p.seconds_per_frame : std::min(lo, p.seconds_per_frame);
+      hi = std::max(hi, p.seconds_per_frame);
+    }
+    char reference[96];
+    std::snprintf(reference, sizeof reference,
+                  "; cycle level, the reference: %.3g-%.3g s", lo, hi);
+    const std::string title =
+        options.title.empty()
+            ? "Frame-cycle error against the cycle level (" + setting +
+                  reference + ")"
+            : options.title;
+    if (Status s = viz::WriteErrorTimeChart(
+            cycle_points, title, "mean |cycles - cycle level| (%)", cycle_png);
+        !s.ok()) {
+      return Status::Error("vpsim plot fidelity: " + s.message());
+    }
+    result->written.push_back(cycle_png);
+  }
   const std::string title =
-      options.title.empty()
-          ? "Screen error against simulator time per frame (" + options.mode +
-                ", tolerances as given)"
-          : options.title;
-  if (Status s = viz::WriteErrorTimeChart(result->points, title,
-                                          "max screen error (px)", png);
+      options.title.empty() ? "Screen error against simulator time per frame (" +
+                                  setting + ")"
+                            : options.title;
+  if (Status s = viz::WriteErrorTimeChart(ScreenErrorPoints(result->levels),
+                                          title, "max screen error (px)",
+                                          screen_png);
       !s.ok()) {
     return Status::Error("vpsim plot fidelity: " + s.message());
   }
-  result->written.push_back(png);
+  result->written.push_back(screen_png);
   return Status::Ok();
 }
 

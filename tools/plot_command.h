@@ -1,8 +1,8 @@
 // `vpsim plot`: VTK charts to PNG (issue 7, viz/charts.h).
 //   vpsim plot frames FRAMES.csv [--out DIR] [--title T]
 //   vpsim plot error-time DATA.csv --out FILE.png [--title T] [--y-title T]
-//   vpsim plot fidelity [--mesh M] [--mode M] [--frames N]
-//                       [--tolerances A,B,...] [--out DIR]
+//   vpsim plot fidelity [--mesh M] [--chip C] [--mode M] [--frames N]
+//                       [--tolerances A,B,...] [--model fit.json] [--out DIR]
 #ifndef VPSIM_TOOLS_PLOT_COMMAND_H_
 #define VPSIM_TOOLS_PLOT_COMMAND_H_
 
@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/status.h"
+#include "tools/fidelity_levels.h"
 #include "viz/charts.h"
 
 namespace vpsim {
@@ -22,9 +23,11 @@ struct PlotOptions {
   std::string y_title = "error";
   // fidelity:
   std::string mesh;  // empty: the bundled bunny
+  std::string chip = "geforce2";
   std::string mode = "view-dependent";
   int frames = 12;
   std::vector<double> tolerances = {0.25, 1, 4};
+  std::string model;  // fit.json: adds the fitted level
 };
 
 struct PlotResult {
@@ -32,7 +35,7 @@ struct PlotResult {
   // Without a display: what was not drawn and why (the CSV of `fidelity`
   // is still written); empty otherwise.
   std::string picture_message;
-  std::vector<viz::ErrorTimePoint> points;  // fidelity: the measured points
+  std::vector<FidelityLevelPoint> levels;  // fidelity: the measured points
 };
 
 Status ParsePlotOptions(int argc, const char* const* argv, PlotOptions* options,

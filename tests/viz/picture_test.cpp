@@ -15,6 +15,7 @@
 #include <fstream>
 #include <set>
 
+#include "fit/model_file.h"
 #include "tests/viz/viz_test_util.h"
 #include "tools/plot_command.h"
 #include "tools/run_charts.h"
@@ -216,6 +217,36 @@ TEST(Chart, ErrorTimeChartFromCsv) {
   const Png png = ReadPng(o.out);
   EXPECT_EQ(png.width, 900);
   EXPECT_GT(NonBackground(png), size_t(2000));
+}
+
+// vpsim plot fidelity with a model: the three levels measured, both charts
+// drawn, the CSV beside them.
+TEST(Chart, FidelityLevelsWithTheFittedLevel) {
+  SKIP_WITHOUT_DISPLAY();
+  fit::FitResult fitted;
+  fitted.model = fit::ThroughputModel::Initial();
+  const std::string model = TempPath("fit.json");
+  ASSERT_TRUE(fit::WriteFitJson(fitted, fit::FitProvenance(), model).ok());
+  PlotOptions o;
+  o.what = "fidelity";
+  o.frames = 2;
+  o.tolerances = {1, 4};
+  o.model = model;
+  o.out = TempPath("fidelity");
+  PlotResult result;
+  const Status s = Plot(o, &result);
+  ASSERT_TRUE(s.ok()) << s.message();
+  EXPECT_TRUE(result.picture_message.empty()) << result.picture_message;
+  ASSERT_EQ(result.levels.size(), 6u);
+  EXPECT_EQ(result.written,
+            (std::vector<std::string>{o.out + "/fidelity_levels.csv",
+                                      o.out + "/cycle_error_time.png",
+                                      o.out + "/screen_error_time.png"}));
+  for (const char* name : {"/cycle_error_time.png", "/screen_error_time.png"}) {
+    const Png png = ReadPng(o.out + name);
+    EXPECT_EQ(png.width, 900) << name;
+    EXPECT_GT(NonBackground(png), size_t(2000)) << name;
+  }
 }
 
 TEST(ChartCsv, MalformedInputNamesFileLineAndColumn) {
