@@ -1,11 +1,14 @@
 #include "report/measurements.h"
 
+#include <unistd.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <limits>
 
+#include "fit/model_file.h"
 #include "tools/fit_command.h"
 
 namespace vpsim::report {
@@ -191,6 +194,47 @@ Status Measure(const std::vector<std::string>& meshes, const ReportSettings& s,
     }
     f.seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - fit_start).count();
+  }
+  if (s.fit_frames > 0) {
+    // The fitted level beside the timing levels (issue 7): the model just
+    // fitted, read back from fit.json in the report's folder as `vpsim run
+    // --fidelity fitted --model` would read it.
+    const auto fidelity_start = std::chrono::steady_clock::now();
+    FidelityRuns& fr = out->fidelity;
+    if (!out->fit.status.ok()) {
+      fr.status = Status::Error("no fitted model: " + out->fit.status.message());
+    } else {
+      fr.model_path = out_dir.empty()
+                          ? (std::filesystem::temp_directory_path() /
+                             ("vpsim_report_fit_" + std::to_string(getpid()) + ".json"))
+                                .string()
+                          : out_dir + "/fit.json";
+      fit::FitProvenance provenance;
+      provenance.source = "vpsim report's own cycle-fidelity runs";
+      provenance.command = "vpsim report";
+      fr.status = fit::WriteFitJson(out->fit.result, provenance, fr.model_path);
+    }
+    if (fr.status.ok()) {
+      FidelityLevelsSpec spec;
+      spec.mesh = meshes[0];
+      spec.chip = s.chip;
+      spec.mode = s.mode;
+      spec.frames = s.frames;
+      spec.width = s.width;
+      spec.height = s.height;
+      spec.lights = s.lights;
+      spec.colour_bits = s.colour_bits;
+      spec.tolerances = s.fidelity_tolerances;
+      spec.model = fr.model_path;
+      if (progress) std::fprintf(stderr, "vpsim report: fidelity levels on %s\n", meshes[0].c_str());
+      fr.status = MeasureFidelityLevels(spec, &fr.points);
+    }
+    if (out_dir.empty() && !fr.model_path.empty()) {
+      std::error_code ec;
+      std::filesystem::remove(fr.model_path, ec);
+    }
+    fr.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() -
+                                               fidelity_start).count();
   }
   out->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return Status::Ok();

@@ -11,6 +11,7 @@
 
 #include "core/status.h"
 #include "fit/throughput_model.h"
+#include "tools/fidelity_levels.h"
 #include "tools/run_command.h"
 
 namespace vpsim::report {
@@ -31,6 +32,10 @@ struct ReportSettings {
   // fidelity over the report's meshes x the four shipped chips x the fit's
   // default settings, fit_frames frames each; 0 skips the fit.
   int fit_frames = 3;
+  // The fidelity levels side by side (tools/fidelity_levels.h): cycle,
+  // approximate and the fitted model above, on the first mesh with Table
+  // 1's settings, at these tolerances (px).
+  std::vector<double> fidelity_tolerances = {0.25, 1, 4};
 };
 
 // The throughput model fitted to the report's own runs, with its held-out
@@ -41,6 +46,14 @@ struct FitRuns {
   size_t rows = 0;
   size_t meshes = 0, chips = 0, settings = 0;
   double seconds = 0;  // measuring and fitting
+};
+
+// The fidelity levels' runs (tools/fidelity_levels.h), after the fit.
+struct FidelityRuns {
+  Status status;           // not ok: why there are no points
+  std::string model_path;  // the fit.json the fitted level read
+  std::vector<FidelityLevelPoint> points;
+  double seconds = 0;
 };
 
 // A run and what it took.
@@ -78,6 +91,7 @@ struct Measurements {
   std::vector<CoherenceRun> coherence;  // on meshes[0]
   std::vector<LightsRun> lights;        // on meshes[0]
   FitRuns fit;
+  FidelityRuns fidelity;                // on meshes[0]
   double seconds = 0;                   // all runs
 };
 

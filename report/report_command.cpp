@@ -178,6 +178,7 @@ Status Report(const ReportOptions& options, ReportResult* result) {
   d.sections.push_back(ImageErrorPicturesSection(m));
   d.sections.push_back(BusBytesSection(m));
   d.sections.push_back(FittedModelsSection(m));
+  d.sections.push_back(FidelityLevelsSection(m));
   d.sections.push_back(PicturesSection(m, options.out_dir));
   d.sections.push_back(RunsSection(m, options.command_line));
 

@@ -505,6 +505,74 @@ Section FittedModelsSection(const Measurements& m) {
   return s;
 }
 
+Section FidelityLevelsSection(const Measurements& m) {
+  Section s;
+  s.id = "fidelity";
+  s.title = "Fidelity levels: simulator run time against error";
+  if (m.settings.fit_frames <= 0) {
+    s.not_built = "the fit was not asked for (fit frames 0), so there is no fitted level";
+    return s;
+  }
+  const FidelityRuns& f = m.fidelity;
+  if (!f.status.ok()) {
+    s.paragraphs.push_back("Not measured: " + f.status.message());
+    return s;
+  }
+  const ReportSettings& rs = m.settings;
+  s.paragraphs.push_back(
+      "The same orbit (" + m.meshes.front().name + ", " + rs.mode + ", " + rs.chip + ", " +
+      std::to_string(rs.lights) + " light(s), " + std::to_string(rs.frames) + " frames, " +
+      std::to_string(rs.width) + "x" + std::to_string(rs.height) +
+      ") at each fidelity level and tolerance (tools/fidelity_levels.h). cycle is the "
+      "cycle-level chip model, the reference; approximate is the per-stage bottleneck model; "
+      "fitted is the throughput model of the previous section, read back from fit.json, which "
+      "predicts frame cycles from the driver's statistics and the stream's packet headers "
+      "without simulating the chip (so it computes no vertices and has no screen error). Run "
+      "time is host seconds of the driver and chip model per frame, the median over the "
+      "frames; cycle error is |level - cycle| / cycle frame cycles on the same frames. The "
+      "fitted model was fitted on cycle-level frames of these meshes, so its error here is not "
+      "a held-out one (the previous section gives those). " +
+      FormatNumber(f.seconds, 3) + " s of runs.");
+  Table t;
+  t.id = "fidelity_levels";
+  t.caption = "Run time and error of each fidelity level";
+  t.columns = {"level",          "tolerance px",      "s per frame (median)",
+               "x faster than cycle", "max screen error px", "cycle error % (mean)",
+               "cycle error % (worst frame)"};
+  std::vector<Series> series;
+  for (size_t i = 0; i < f.points.size(); ++i) {
+    const FidelityLevelPoint& p = f.points[i];
+    double cycle_seconds = 0;
+    for (const FidelityLevelPoint& q : f.points) {
+      if (q.level == "cycle" && q.tolerance_px == p.tolerance_px) cycle_seconds = q.seconds_per_frame;
+    }
+    t.rows.push_back(
+        {Cell::Text(p.level), Cell::Measured(p.tolerance_px, 3), Cell::Measured(p.seconds_per_frame, 3),
+         cycle_seconds > 0 && p.seconds_per_frame > 0
+             ? Cell::Measured(cycle_seconds / p.seconds_per_frame, 3)
+             : Cell::Unavailable("no run time"),
+         std::isnan(p.max_screen_error_px)
+             ? Cell::Unavailable("the fitted level computes no vertices")
+             : Cell::Measured(p.max_screen_error_px, 3),
+         Cell::Measured(p.cycle_error_pct, 3), Cell::Measured(p.max_cycle_error_pct, 3)});
+    auto it = std::find_if(series.begin(), series.end(),
+                           [&](const Series& x) { return x.name == p.level; });
+    if (it == series.end()) {
+      series.push_back({p.level, {}, {}});
+      it = series.end() - 1;
+    }
+    it->x.push_back(p.seconds_per_frame * 1e3);
+    it->y.push_back(p.cycle_error_pct);
+  }
+  t.note = "Each level's points are in tolerance order; the timing levels share the functional "
+           "model, so their screen errors are equal.";
+  s.tables.push_back(std::move(t));
+  s.figures.push_back({"Frame-cycle error against the cycle level, per frame of simulator run "
+                       "time (one point per tolerance)",
+                       LineChart("ms of simulator time per frame", "cycle error %", series), ""});
+  return s;
+}
+
 Section PicturesSection(const Measurements& m, const std::string& out_dir) {
   Section s;
   s.id = "pictures";

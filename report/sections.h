@@ -31,6 +31,9 @@ Section ImageErrorPicturesSection(const Measurements& m);
 Section BusBytesSection(const Measurements& m);
 // Fitted throughput models and their held-out error (the fit module).
 Section FittedModelsSection(const Measurements& m);
+// The fidelity levels side by side: run time per frame and frame-cycle
+// error against the cycle level, with the fitted model as a level.
+Section FidelityLevelsSection(const Measurements& m);
 // Pictures of the bits per vertex (the viz module).
 Section PicturesSection(const Measurements& m, const std::string& out_dir);
 // What was run, with which options, and how long each run took.

@@ -52,6 +52,7 @@ Status MeasureFidelityLevels(const FidelityLevelsSpec& spec,
       run.width = spec.width;
       run.height = spec.height;
       run.lights = spec.lights;
+      run.colour_bits = spec.colour_bits;
       run.tolerance_px = tolerance;
       run.fidelity = level;
       if (level == "fitted") run.model = spec.model;

@@ -29,6 +29,7 @@ struct FidelityLevelsSpec {
   int frames = 12;
   int width = 1024, height = 1024;
   int lights = 0;
+  int colour_bits = 8;
   std::vector<double> tolerances = {0.25, 1, 4};  // px
   // fit.json of vpsim fit: adds the fitted level; empty leaves it out.
   std::string model;

@@ -78,6 +78,7 @@ class ReportSmall : public ::testing::Test {
   static void TableOneHasTheMeasuredErrorsAndThePapersColumn();
   static void PicturesThePageLinksExist();
   static void SectionsNotBuiltSaySo();
+  static void FidelityLevelsUseTheReportsFit();
   static std::string* dir_;
   static Status* status_;
   static ReportResult result_;
@@ -118,7 +119,8 @@ void ReportSmall::EveryTableHasMeasuredNumbers() {
   }
   for (const char* want : {"table1_stanford_bunny_bun_zipper_res3", "table2_vpsim",
                            "table2_paper", "table3_vpsim", "table3_paper", "figure8", "figure9",
-                           "bus_stanford_bunny_bun_zipper_res3", "runs"}) {
+                           "bus_stanford_bunny_bun_zipper_res3", "fit_parameters",
+                           "fit_held_out", "fidelity_levels", "runs"}) {
     EXPECT_NE(std::find(ids.begin(), ids.end(), want), ids.end()) << want;
   }
 }
@@ -174,6 +176,31 @@ void ReportSmall::SectionsNotBuiltSaySo() {
   EXPECT_EQ(count(any_not_built), count(not_built));
 }
 
+void ReportSmall::FidelityLevelsUseTheReportsFit() {
+  ASSERT_TRUE(status_->ok()) << status_->message();
+  const Measurements& m = result_.measurements;
+  ASSERT_TRUE(m.fit.status.ok()) << m.fit.status.message();
+  const FidelityRuns& f = m.fidelity;
+  ASSERT_TRUE(f.status.ok()) << f.status.message();
+  // The fitted level read the model the report wrote beside the page.
+  EXPECT_EQ(f.model_path, *dir_ + "/fit.json");
+  EXPECT_TRUE(std::filesystem::exists(f.model_path));
+  ASSERT_EQ(f.points.size(), 3 * m.settings.fidelity_tolerances.size());
+  for (const FidelityLevelPoint& p : f.points) {
+    SCOPED_TRACE(p.level + " at " + std::to_string(p.tolerance_px));
+    EXPECT_GT(p.seconds_per_frame, 0);
+    if (p.level == "cycle") {
+      EXPECT_EQ(p.cycle_error_pct, 0);
+    }
+    if (p.level == "fitted") {
+      EXPECT_TRUE(std::isnan(p.max_screen_error_px));
+    } else {
+      EXPECT_LE(p.max_screen_error_px, p.tolerance_px);
+    }
+    EXPECT_TRUE(std::isfinite(p.cycle_error_pct));
+  }
+}
+
 TEST_F(ReportSmall, PageTablesPicturesAndSections) {
   {
     SCOPED_TRACE("WritesThePageAndTheJson");
@@ -194,6 +221,10 @@ TEST_F(ReportSmall, PageTablesPicturesAndSections) {
   {
     SCOPED_TRACE("SectionsNotBuiltSaySo");
     SectionsNotBuiltSaySo();
+  }
+  {
+    SCOPED_TRACE("FidelityLevelsUseTheReportsFit");
+    FidelityLevelsUseTheReportsFit();
   }
 }
 
