@@ -149,6 +149,16 @@ VPframestats Context::last_frame_stats() const {
   s.vertex_bits_max = VPuint(get("driver", "vertex_bits_max"));
   s.paper_bits_max = VPuint(get("driver", "paper_bits_max"));
   s.guard_bits_max = VPuint(get("driver", "guard_bits_max"));
+  if (driver_.has_frame_predictor()) {
+    // The fitted level (fit/fitted_level.h) ran in the chip's place: the
+    // frame's cycles are its prediction, its bus bytes the stream's, and
+    // what the chip would have counted of the vertices the driver's.
+    s.frame = driver_.frames_ended();
+    s.frame_cycles = count("fitted", "frame_cycles");
+    s.bus_bytes = count("fitted", "bus_bytes");
+    s.bits_per_coordinate = get("driver", "average_bits_per_coordinate");
+    s.vertices = count("driver", "vertices_sent");
+  }
   return s;
 }
 

@@ -235,6 +235,8 @@ class Driver {
                                               std::vector<StatValue>* stats)>;
   void set_frame_predictor(FramePredictor predictor);
   bool has_frame_predictor() const { return bool(predictor_); }
+  // Frames ended (EndFrame calls), whether the chip or the predictor ran them.
+  uint64_t frames_ended() const { return frames_ended_; }
   // The planner's answer for the last draw.
   const UniformPlan& last_plan() const { return last_plan_; }
   // Per vertex of the last successful Draw (vertex_plan.h), in array order

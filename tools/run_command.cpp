@@ -26,8 +26,7 @@
 #include "chip_model/fidelity.h"
 #include "chip_model/timing_model.h"
 #include "driver/bounding_cube.h"
-#include "fit/fitted_level.h"
-#include "fit/model_file.h"
+#include "tools/fitted_context.h"
 #include "tools/json_writer.h"
 #include "tools/run_charts.h"
 #include "tools/scene_run.h"
@@ -447,9 +446,6 @@ Status ParseRunOptions(int argc, const char* const* argv, RunOptions* options,
 
 Status Run(const RunOptions& options, RunResult* result) {
   const bool fitted = options.fidelity == "fitted";
-  if (fitted && !options.scene.empty()) {
-    return Status::Error("vpsim run: --fidelity fitted runs a mesh, not a scene file");
-  }
   if (!options.scene.empty()) return RunScene(options, result);
   const std::string mesh_path =
       options.mesh.empty() ? DataDir() + "/" + kDefaultMesh : options.mesh;
@@ -472,12 +468,6 @@ Status Run(const RunOptions& options, RunResult* result) {
   } else if (Status s = ParseFidelity(options.fidelity, &fidelity); !s.ok()) {
     return Status::Error("vpsim run: --" + s.message());
   }
-  fit::ThroughputModel model;
-  if (fitted) {
-    if (Status s = fit::ReadModelFile(options.model, &model); !s.ok()) {
-      return Status::Error("vpsim run: --model: " + s.message());
-    }
-  }
   const bool cycle = fidelity == Fidelity::kCycle;
   const char* fidelity_name = fitted ? "fitted" : ToString(fidelity);
   char error[1024] = "";
@@ -485,13 +475,10 @@ Status Run(const RunOptions& options, RunResult* result) {
   if (context == nullptr) return Status::Error(error);
   vpMakeCurrent(context);
   if (fitted) {
-    // vp.h's VPcontext is the API's Context (api/vp.cpp).
-    auto level = std::make_shared<fit::FittedLevel>(model, config);
-    reinterpret_cast<Context*>(context)->SetFramePredictor(
-        [level](std::span<const uint8_t> stream, const std::vector<StatValue>& driver_stats,
-                std::vector<StatValue>* stats) {
-          return level->PredictFrame(stream, driver_stats, stats);
-        });
+    if (Status s = UseFittedLevel(context, options.model); !s.ok()) {
+      vpDestroyContext(context);
+      return Status::Error("vpsim run: --model: " + s.message());
+    }
   }
   vpHint(VP_FIDELITY_HINT, cycle ? VP_CYCLE_FIDELITY : VP_APPROXIMATE_FIDELITY);
   vpHint(VP_OUTPUT_HINT, options.timing_only ? VP_TIMING_ONLY : VP_FULL_OUTPUT);
@@ -731,15 +718,6 @@ Status Run(const RunOptions& options, RunResult* result) {
         } else if (std::string(info.name) == "bottleneck_stage") {
           bottleneck = int(info.value);
         }
-      }
-    }
-    if (fitted) {
-      // No chip statistics: the frame's figures are the fitted level's.
-      for (const auto& [name, value] : fr.all_stats) {
-        if (name == "fitted.frame_cycles") fr.stats.frame_cycles = VPuint64(value);
-        if (name == "fitted.bus_bytes") fr.stats.bus_bytes = VPuint64(value);
-        if (name == "driver.average_bits_per_coordinate") fr.stats.bits_per_coordinate = value;
-        if (name == "driver.vertices_sent") fr.stats.vertices = VPuint64(value);
       }
     }
     if (options.timing_only || fitted) {
@@ -1036,8 +1014,14 @@ Status Run(const RunOptions& options, RunResult* result) {
                 (unsigned long long)colour_violations);
   }
   if (!options.quiet) {
-    std::printf("%zu frames, %llu violations, max error %.4f px\n", result->frames.size(),
-                (unsigned long long)result->total_violations(), result->max_error_px());
+    if (fitted) {
+      std::printf("%zu frames; screen error not measured: the fitted level computes no "
+                  "vertices\n",
+                  result->frames.size());
+    } else {
+      std::printf("%zu frames, %llu violations, max error %.4f px\n", result->frames.size(),
+                  (unsigned long long)result->total_violations(), result->max_error_px());
+    }
     double seconds = 0, cycles = 0, worst = 0, sum = 0, kept_bits = 0, limit_bits = 0;
     std::vector<double> diffs;
     for (const FrameResult& f : result->frames) {
@@ -1059,9 +1043,11 @@ Status Run(const RunOptions& options, RunResult* result) {
     std::printf("fidelity %s: mean frame cycles %.0f, simulator %.3f ms per frame (draw to "
                 "swap, arithmetic included)\n",
                 fidelity_name, cycles / frames, 1e3 * seconds / frames);
-    std::printf("bits per coordinate of the kept vertices: sent %.2f, representation-only "
-                "limit %.2f (mean over frames)\n",
-                kept_bits / frames, limit_bits / frames);
+    if (!fitted) {
+      std::printf("bits per coordinate of the kept vertices: sent %.2f, representation-only "
+                  "limit %.2f (mean over frames)\n",
+                  kept_bits / frames, limit_bits / frames);
+    }
     if (meter) {
       if (meter->available()) {
         double sum_rms = 0, max_rms = 0;

@@ -16,6 +16,7 @@
 #include "chip_model/chip_config.h"
 #include "chip_model/fidelity.h"
 #include "core/lighting_state.h"
+#include "tools/fitted_context.h"
 #include "tools/json_writer.h"
 #include "workloads/scene.h"
 
@@ -129,11 +130,11 @@ struct ContextGuard {
 Status RunScene(const RunOptions& options, RunResult* result) {
   for (const std::string& flag : options.flags_given) {
     if (flag != "--chip" && flag != "--mode" && flag != "--frames" &&
-        flag != "--out" && flag != "--fidelity") {
+        flag != "--out" && flag != "--fidelity" && flag != "--model") {
       return Status::Error("vpsim run: " + flag + " with a scene (" +
                            options.scene +
                            " sets it; only --chip, --mode, --frames, --out, "
-                           "--fidelity and --quiet apply)");
+                           "--fidelity, --model and --quiet apply)");
     }
   }
   auto given = [&](const char* flag) {
@@ -151,10 +152,16 @@ Status RunScene(const RunOptions& options, RunResult* result) {
       !s.ok()) {
     return Status::Error(scene.path + ": chip: " + s.message());
   }
+  // The fitted level (tools/fitted_context.h) runs on the approximate
+  // model's context, which it then replaces.
+  const bool fitted = options.fidelity == "fitted";
   Fidelity fidelity = Fidelity::kApproximate;
-  if (Status s = ParseFidelity(options.fidelity, &fidelity); !s.ok()) {
-    return Status::Error("vpsim run: --" + s.message());
+  if (!fitted) {
+    if (Status s = ParseFidelity(options.fidelity, &fidelity); !s.ok()) {
+      return Status::Error("vpsim run: --" + s.message());
+    }
   }
+  const char* fidelity_name = fitted ? "fitted" : ToString(fidelity);
   SceneGeometry geometry;
   if (Status s = BuildSceneGeometry(scene, &geometry); !s.ok()) return s;
   for (const std::string& note : geometry.skipped) {
@@ -172,6 +179,11 @@ Status RunScene(const RunOptions& options, RunResult* result) {
   SetDefaultFidelity(previous_fidelity);
   if (guard.context == nullptr) return Status::Error(error);
   vpMakeCurrent(guard.context);
+  if (fitted) {
+    if (Status s = UseFittedLevel(guard.context, options.model); !s.ok()) {
+      return Status::Error("vpsim run: --model: " + s.message());
+    }
+  }
 
   result->mesh = scene.path;
   result->vertices = geometry.drawn_vertices;
@@ -299,7 +311,7 @@ Status RunScene(const RunOptions& options, RunResult* result) {
         (unsigned long long)geometry.drawn_vertices,
         (unsigned long long)geometry.drawn_triangles, config.name.c_str(),
         scene.width, scene.height, scene.mode.c_str(), scene.tolerance_px,
-        ToString(fidelity));
+        fidelity_name);
     std::printf("%5s %10s %10s %6s %6s %6s %10s %10s %7s %9s %6s", "frame",
                 "bytes_f32", "bytes_fix", "ratio", "lanes", "bits",
                 "cycles_f32", "cycles_fix", "speedup", "max_px", "viol");
@@ -405,13 +417,14 @@ Status RunScene(const RunOptions& options, RunResult* result) {
       }
     }
     // The chip's output is in draw order; each draw is checked against the
-    // reference with its own modelview.
-    const VPuint n = vpGetOutputVertexCount();
+    // reference with its own modelview. The fitted level computes no
+    // vertices: nothing to check.
+    const VPuint n = fitted ? 0 : vpGetOutputVertexCount();
     chip_out.resize(n);
     if (n > 0) vpReadOutputVertices(0, n, chip_out.data());
     errors.Reset();
     size_t next = 0;
-    for (size_t d = 0; d < geometry.draws.size(); ++d) {
+    for (size_t d = 0; !fitted && d < geometry.draws.size(); ++d) {
       const SceneDraw& draw = geometry.draws[d];
       const Mesh& mesh = geometry.meshes[draw.mesh];
       const Matrix modelview = Multiply(view, draw.model);
@@ -532,11 +545,17 @@ Status RunScene(const RunOptions& options, RunResult* result) {
       cycles += double(f.stats.frame_cycles);
     }
     const double count = double(std::max<size_t>(result->frames.size(), 1));
-    std::printf("%zu frames, %llu violations, max error %.4f px\n",
-                result->frames.size(),
-                (unsigned long long)result->total_violations(),
-                result->max_error_px());
-    if (lit) {
+    if (fitted) {
+      std::printf("%zu frames; screen and colour errors not measured: the "
+                  "fitted level computes no vertices\n",
+                  result->frames.size());
+    } else {
+      std::printf("%zu frames, %llu violations, max error %.4f px\n",
+                  result->frames.size(),
+                  (unsigned long long)result->total_violations(),
+                  result->max_error_px());
+    }
+    if (lit && !fitted) {
       double worst = 0;
       uint64_t over = 0;
       for (const FrameResult& f : result->frames) {
@@ -551,7 +570,7 @@ Status RunScene(const RunOptions& options, RunResult* result) {
     std::printf(
         "fidelity %s: mean frame cycles %.0f, simulator %.3f ms per frame "
         "(draws to swap, arithmetic included)\n",
-        ToString(fidelity), cycles / count, 1e3 * seconds / count);
+        fidelity_name, cycles / count, 1e3 * seconds / count);
   }
   return Status::Ok();
 }

@@ -11,6 +11,7 @@
 #include "api/trace_recorder.h"
 #include "chip_model/chip_config.h"
 #include "chip_model/fidelity.h"
+#include "tools/fitted_context.h"
 #include "tools/json_writer.h"
 #include "workloads/trace_reader.h"
 
@@ -112,7 +113,11 @@ options:
                      trace sets (default: as recorded)
   --fidelity F       timing model: approximate or cycle, replacing the
                      trace's vpHint(VP_FIDELITY_HINT) calls (default: as
-                     recorded; approximate until the trace hints)
+                     recorded; approximate until the trace hints), or fitted:
+                     the throughput model of --model predicts each frame's
+                     cycles and the chip is not simulated (no output
+                     vertices: a trace that reads them back reads none)
+  --model FILE       fit.json of vpsim fit, for --fidelity fitted
   --out DIR          output folder for frames.csv and frames.json
                      (default vpsim-out; "" writes nothing)
   --quiet            no per-frame lines
@@ -157,10 +162,14 @@ Status ParseReplayOptions(int argc, const char* const* argv,
       o.out_dir = value;
     } else if (flag == "--fidelity") {
       Fidelity fidelity;
-      if (Status s = ParseFidelity(value, &fidelity); !s.ok()) {
-        return Status::Error("vpsim replay: --fidelity: " + s.message());
+      if (value != "fitted") {
+        if (Status s = ParseFidelity(value, &fidelity); !s.ok()) {
+          return Status::Error("vpsim replay: --fidelity: " + s.message());
+        }
       }
       o.fidelity = value;
+    } else if (flag == "--model") {
+      o.model = value;
     } else {
       return Status::Error("vpsim replay: unknown option " + flag +
                            " (see vpsim replay --help)");
@@ -168,6 +177,11 @@ Status ParseReplayOptions(int argc, const char* const* argv,
   }
   if (o.trace_path.empty())
     return Status::Error("vpsim replay: no TRACE given");
+  if ((o.fidelity == "fitted") != !o.model.empty()) {
+    return Status::Error(o.model.empty()
+                             ? "vpsim replay: --fidelity fitted needs --model FILE"
+                             : "vpsim replay: --model needs --fidelity fitted");
+  }
   *options = o;
   return Status::Ok();
 }
@@ -184,7 +198,15 @@ Status ReplayCommand(const ReplayCommandOptions& options,
     return s;
   }
   replay.mode = options.mode;
-  replay.fidelity = options.fidelity;
+  if (options.fidelity == "fitted") {
+    const std::string model = options.model;
+    replay.prepare_context = [model](VPcontext* context) {
+      Status s = UseFittedLevel(context, model);
+      return s.ok() ? s : Status::Error("vpsim replay: --model: " + s.message());
+    };
+  } else {
+    replay.fidelity = options.fidelity;
+  }
   const Status replayed = ReplayTrace(trace, replay, result);
   if (!replayed.ok()) return replayed;
 

@@ -32,9 +32,10 @@ struct ReplayCommandOptions {
   std::string trace_path;
   std::string chip = "geforce2";         // shipped name or a .cfg path
   std::string mode;                      // "" as recorded, uniform or float32
-  // Timing model: approximate | cycle; "" as the trace's vpHint calls say
-  // (approximate until one does).
+  // Timing model: approximate | cycle | fitted (with model); "" as the
+  // trace's vpHint calls say (approximate until one does).
   std::string fidelity;
+  std::string model;  // fit.json, for fidelity fitted
   std::string out_dir = "vpsim-out";     // empty: write nothing
   bool quiet = false;
 };

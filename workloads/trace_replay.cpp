@@ -154,6 +154,9 @@ Status ReplayTrace(const Trace& trace, const ReplayOptions& options,
   *result = ReplayResult();
   if (mode != 0) vpHint(VP_PRECISION_MODE, mode);
   if (fidelity != 0) vpHint(VP_FIDELITY_HINT, fidelity);
+  if (options.prepare_context) {
+    if (Status s = options.prepare_context(context); !s.ok()) return s;
+  }
 
   VPint int_scratch[16];
   VPdouble double_scratch[16];

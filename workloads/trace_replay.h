@@ -22,6 +22,7 @@
 #define VPSIM_WORKLOADS_TRACE_REPLAY_H_
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -39,6 +40,11 @@ struct ReplayOptions {
   // approximate model until one is), or "approximate" | "cycle", which
   // replaces every recorded fidelity hint.
   std::string fidelity;
+  // Called once on the fresh context, current, before the first call is
+  // replayed: e.g. to put the fitted level in the chip's place
+  // (tools/fitted_context.h), which this module does not depend on. An
+  // error ends the replay with it.
+  std::function<Status(VPcontext*)> prepare_context;
 };
 
 struct ReplayFrame {
