@@ -528,7 +528,8 @@ Section FidelityLevelsSection(const Measurements& m) {
       "fitted is the throughput model of the previous section, read back from fit.json, which "
       "predicts frame cycles from the driver's statistics and the stream's packet headers "
       "without simulating the chip (so it computes no vertices and has no screen error). Run "
-      "time is host seconds of the driver and chip model per frame, the median over the "
+      "time is CPU seconds of the driver and chip model per frame (draws to swap, on the "
+      "simulating thread, so other work on the machine does not count), the median over the "
       "frames; cycle error is |level - cycle| / cycle frame cycles on the same frames. The "
       "fitted model was fitted on cycle-level frames of these meshes, so its error here is not "
       "a held-out one (the previous section gives those). " +

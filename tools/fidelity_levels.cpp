@@ -70,7 +70,7 @@ Status MeasureFidelityLevels(const FidelityLevelsSpec& spec,
       double cycles = 0, error_sum = 0, error_max = 0;
       for (size_t f = 0; f < r.frames.size(); ++f) {
         const FrameResult& frame = r.frames[f];
-        seconds.push_back(frame.simulator_seconds);
+        seconds.push_back(frame.simulator_cpu_seconds);
         cycles += double(frame.stats.frame_cycles);
         if (level == "cycle") {
           reference.push_back(frame.stats.frame_cycles);

@@ -38,10 +38,11 @@ struct FidelityLevelsSpec {
 struct FidelityLevelPoint {
   std::string level;  // approximate | cycle | fitted
   double tolerance_px = 0;
-  // The median over frames of one frame's simulator seconds (host time of
-  // the driver and chip model, vpsim::FrameResult::simulator_seconds): the
-  // first frame also builds the octree and uploads the indices, and the
-  // host is shared, so the median is what a frame costs.
+  // The median over frames of one frame's simulator CPU seconds (the
+  // driver's and chip model's, draws to swap, on the calling thread:
+  // FrameResult::simulator_cpu_seconds, so other processes on a shared
+  // machine do not count): the first frame also builds the octree and
+  // uploads the indices, so the median is what a frame costs.
   double seconds_per_frame = 0;
   // The largest screen error of any frame, px; NaN for the fitted level.
   double max_screen_error_px = 0;

@@ -38,7 +38,8 @@ VTK charts to PNG, drawn off screen (viz/README.md).
                geforce2, --mode view-dependent, 12 frames, 1024x1024), and
                writes (default DIR vpsim-plot):
                  DIR/fidelity_levels.csv: per level and tolerance, seconds =
-                   the median simulator seconds per frame, screen_error_px =
+                   the median simulator CPU seconds per frame (draws to
+                   swap, this thread only), screen_error_px =
                    the run's largest screen error (empty for fitted, which
                    computes no vertices), cycle_error_pct and
                    max_cycle_error_pct = mean and largest |level - cycle| /

@@ -24,6 +24,7 @@
 #include "api/context.h"
 #include "chip_model/chip_config.h"
 #include "chip_model/fidelity.h"
+#include "core/cpu_clock.h"
 #include "chip_model/timing_model.h"
 #include "driver/bounding_cube.h"
 #include "tools/fitted_context.h"
@@ -691,10 +692,12 @@ Status Run(const RunOptions& options, RunResult* result) {
         options.picture_frame >= 0 ? options.picture_frame : options.vtp_frame;
     SetVertexPlanRecording(frame == vertex_frame || frame == options.vtp_frame);
     const auto start = std::chrono::steady_clock::now();
+    const double cpu_start = ThreadCpuSeconds();
     vpDrawElements(VP_TRIANGLES, VPsizei(mesh.indices.size()), VP_UNSIGNED_INT, nullptr);
     vpSwapBuffers();
     const double simulator_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double cpu_seconds = ThreadCpuSeconds() - cpu_start;
     // The message first: vpGetError clears it.
     if (const std::string message = vpGetErrorMessage();
         vpGetError() != VP_NO_ERROR) {
@@ -705,6 +708,7 @@ Status Run(const RunOptions& options, RunResult* result) {
     FrameResult fr;
     fr.frame = frame;
     fr.simulator_seconds = simulator_seconds;
+    fr.simulator_cpu_seconds = cpu_seconds;
     vpGetFrameStats(&fr.stats);
     const VPuint stat_count = vpGetStatCount();
     int bottleneck = -1;
@@ -948,6 +952,7 @@ Status Run(const RunOptions& options, RunResult* result) {
       json.Field("object_rms", fr.error.object_rms);
       json.Field("object_max", fr.error.object_max);
       json.Field("simulator_seconds", fr.simulator_seconds);
+      json.Field("simulator_cpu_seconds", fr.simulator_cpu_seconds);
       json.Field("kept_bits", fr.kept_bits);
       json.Field("limit_bits", fr.limit_bits);
       if (cycle) json.Field("approximate_frame_cycles", fr.approximate_frame_cycles);

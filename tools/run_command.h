@@ -90,6 +90,9 @@ struct FrameResult {
   // (0 in approximate mode), and the host time the frame took to simulate.
   uint64_t approximate_frame_cycles = 0;
   double simulator_seconds = 0;
+  // The same span in CPU seconds of the calling thread (core/cpu_clock.h):
+  // what the simulator cost, whatever else the machine was doing.
+  double simulator_cpu_seconds = 0;
   // Over the vertices the chip kept: the mean bits they were sent with, and
   // the mean representation-only limit (analysis/representation_limit.h) of
   // the vertices inside the view volume.

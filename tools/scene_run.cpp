@@ -15,6 +15,7 @@
 #include "analysis/reference_pipeline.h"
 #include "chip_model/chip_config.h"
 #include "chip_model/fidelity.h"
+#include "core/cpu_clock.h"
 #include "core/lighting_state.h"
 #include "tools/fitted_context.h"
 #include "tools/json_writer.h"
@@ -366,6 +367,7 @@ Status RunScene(const RunOptions& options, RunResult* result) {
     reference.MatrixMode(analysis::MatrixStack::kModelview);
 
     const auto start = std::chrono::steady_clock::now();
+    const double cpu_start = ThreadCpuSeconds();
     uint32_t bound = UINT32_MAX;
     int material = -2;  // none sent yet this frame (-1 is GL's default)
     for (const SceneDraw& draw : geometry.draws) {
@@ -396,6 +398,7 @@ Status RunScene(const RunOptions& options, RunResult* result) {
     const double simulator_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
             .count();
+    const double cpu_seconds = ThreadCpuSeconds() - cpu_start;
     if (vpGetError() != VP_NO_ERROR) {
       return Status::Error("vpsim run: " + scene.path + ": frame " +
                            std::to_string(frame) + ": " + vpGetErrorMessage());
@@ -404,6 +407,7 @@ Status RunScene(const RunOptions& options, RunResult* result) {
     FrameResult fr;
     fr.frame = frame;
     fr.simulator_seconds = simulator_seconds;
+    fr.simulator_cpu_seconds = cpu_seconds;
     vpGetFrameStats(&fr.stats);
     const VPuint stat_count = vpGetStatCount();
     for (VPuint i = 0; i < stat_count; ++i) {
@@ -522,6 +526,7 @@ Status RunScene(const RunOptions& options, RunResult* result) {
       json.Field("object_rms", fr.error.object_rms);
       json.Field("object_max", fr.error.object_max);
       json.Field("simulator_seconds", fr.simulator_seconds);
+      json.Field("simulator_cpu_seconds", fr.simulator_cpu_seconds);
       if (lit) {
         json.Field("max_colour_lsb", fr.max_colour_lsb);
         json.Field("colour_violations", fr.colour_violations);
