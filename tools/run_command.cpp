@@ -31,6 +31,7 @@
 #include "tools/json_writer.h"
 #include "tools/run_charts.h"
 #include "tools/scene_run.h"
+#include "tools/vertex_frame.h"
 #include "workloads/camera_path.h"
 #include "viz/bits_picture.h"
 #include "viz/display.h"
@@ -91,7 +92,7 @@ void WriteStatsJson(JsonWriter& json, const VPframestats& s) {
 
 // The vertex frame (RunOptions::vtp_frame / picture_frame): its per-vertex
 // data into *result (when `keep`), and when writing, the .vtp and, for the
-// picture frame, the PNG.
+// picture frame, the PNG (tools/vertex_frame.h).
 Status WriteVertexFrame(const RunOptions& options, const Mesh& mesh,
                         const std::vector<analysis::WindowVertex>& reference,
                         const std::vector<VPoutputvertex>& chip_out, int frame, bool keep,
@@ -112,41 +113,14 @@ Status WriteVertexFrame(const RunOptions& options, const Mesh& mesh,
   const viz::MeshView view{mesh.positions.data(), mesh.vertex_count(), mesh.indices.data(),
                            mesh.indices.size()};
   if (write) {
-    const std::string base = options.out_dir + "/frame_" + std::to_string(frame);
-    const auto start = std::chrono::steady_clock::now();
-    if (Status s = viz::WriteFrameVtp(view, data, base + ".vtp"); !s.ok()) {
-      return Status::Error("vpsim run: " + s.message());
-    }
-    result->vtp_write_seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    result->viz_files.push_back(base + ".vtp");
-    if (!options.quiet) {
-      struct stat st {};
-      stat((base + ".vtp").c_str(), &st);
-      std::printf("wrote %s.vtp (%lld bytes, %.1f ms)\n", base.c_str(), (long long)st.st_size,
-                  1e3 * result->vtp_write_seconds);
-    }
-    if (frame == options.picture_frame) {
-      std::string why;
-      if (!viz::DisplayAvailable(&why)) {
-        result->picture_message = "vpsim run: " + base + "_bits.png not written: " +
-                                  viz::NoDisplayMessage(why) + " (" + base +
-                                  ".vtp was written)";
-        std::fprintf(stderr, "%s\n", result->picture_message.c_str());
-      } else {
-        viz::PictureOptions picture;
-        char title[256];
-        std::snprintf(title, sizeof title, "frame %d, %s, %dx%d, tolerance %g px", frame,
-                      options.mode.c_str(), options.width, options.height,
-                      options.tolerance_px);
-        picture.title = title;
-        if (Status s = viz::RenderBitsPicture(view, data, camera, picture, base + "_bits.png");
-            !s.ok()) {
-          return Status::Error("vpsim run: " + s.message());
-        }
-        result->viz_files.push_back(base + "_bits.png");
-        if (!options.quiet) std::printf("wrote %s_bits.png\n", base.c_str());
-      }
+    char title[256];
+    std::snprintf(title, sizeof title, "frame %d, %s, %dx%d, tolerance %g px", frame,
+                  options.mode.c_str(), options.width, options.height, options.tolerance_px);
+    if (Status s = WriteVertexFrameFiles(view, data, camera, options.out_dir, frame,
+                                         frame == options.picture_frame, title, options.quiet,
+                                         result);
+        !s.ok()) {
+      return s;
     }
   }
   if (keep) {
@@ -267,7 +241,8 @@ options:
   --vtp-frame K        write frame K's mesh with per-vertex arrays (bits,
                        planned_bits, error_px, culled, cull_reason,
                        octree_level; viz/README.md) as DIR/frame_K.vtp for
-                       ParaView
+                       ParaView; with a scene, every draw's mesh in world
+                       coordinates, one after another
   --picture-frame K    also write DIR/frame_K.vtp and a PNG of frame K's mesh
                        coloured by bits per coordinate with a colour bar,
                        DIR/frame_K_bits.png, at the run's camera and window
@@ -424,7 +399,9 @@ Status ParseRunOptions(int argc, const char* const* argv, RunOptions* options,
   for (const auto& [flag, frame] : {std::pair<const char*, int>{"--vtp-frame", o.vtp_frame},
                                    {"--picture-frame", o.picture_frame}}) {
     if (frame < 0) continue;
-    if (frame >= o.frames) {
+    // A scene's frame count is in the file unless --frames says: RunScene
+    // checks its range.
+    if (o.scene.empty() && frame >= o.frames) {
       return Status::Error(std::string("vpsim run: ") + flag + " " + std::to_string(frame) +
                            ": the run has frames 0.." + std::to_string(o.frames - 1));
     }
@@ -432,9 +409,10 @@ Status ParseRunOptions(int argc, const char* const* argv, RunOptions* options,
       return Status::Error(std::string("vpsim run: ") + flag +
                            " needs the output vertices (not --timing-only)");
     }
-    if (!o.scene.empty()) {
+    if (o.fidelity == "fitted") {
       return Status::Error(std::string("vpsim run: ") + flag +
-                           " draws one mesh; not with a scene file (" + o.scene + ")");
+                           " needs the output vertices, which the fitted level does not "
+                           "compute (--fidelity fitted)");
     }
   }
   if (o.charts && !o.scene.empty()) {

@@ -13,12 +13,14 @@
 
 #include "analysis/lighting_reference.h"
 #include "analysis/reference_pipeline.h"
+#include "api/context.h"
 #include "chip_model/chip_config.h"
 #include "chip_model/fidelity.h"
 #include "core/cpu_clock.h"
 #include "core/lighting_state.h"
 #include "tools/fitted_context.h"
 #include "tools/json_writer.h"
+#include "tools/vertex_frame.h"
 #include "workloads/scene.h"
 
 namespace vpsim {
@@ -26,7 +28,7 @@ namespace {
 
 using Matrix = std::array<double, 16>;
 
-Matrix Multiply(const Matrix& a, const Matrix& b) {
+Matrix ComposeMatrices(const Matrix& a, const Matrix& b) {
   Matrix c{};
   for (int col = 0; col < 4; ++col) {
     for (int row = 0; row < 4; ++row) {
@@ -43,6 +45,53 @@ Matrix ViewMatrix(const CameraPose& pose) {
   Matrix m{};
   LookAt(pose, m.data());
   return m;
+}
+
+// One draw of the vertex frame onto the frame's world-space mesh: its
+// vertices through the object's model matrix, its triangles renumbered, and
+// its per-vertex data (viz/frame_data.h) from the draw's slice of the
+// chip's output and the driver's plan of the draw (null: none kept).
+Status AppendDrawVertexData(const Mesh& mesh, const Matrix& model,
+                            const std::vector<analysis::WindowVertex>& reference,
+                            const VPoutputvertex* output, size_t output_count,
+                            const DrawVertexPlan* plan,
+                            std::vector<float>* positions,
+                            std::vector<uint32_t>* indices,
+                            viz::FrameVertexData* data) {
+  // BuildFrameVertexData reads one draw's output: this draw's, as draw 0.
+  std::vector<VPoutputvertex> slice(output, output + output_count);
+  for (VPoutputvertex& v : slice) v.draw = 0;
+  viz::FrameVertexData draw_data;
+  if (Status s = viz::BuildFrameVertexData(mesh.vertex_count(), slice.data(),
+                                           slice.size(), reference.data(),
+                                           plan, &draw_data);
+      !s.ok()) {
+    return s;
+  }
+  const size_t base = positions->size() / 3;
+  if (base + mesh.vertex_count() > UINT32_MAX) {
+    return Status::Error("the frame's meshes have more than 2^32 - 1 vertices "
+                         "in all, more than a .vtp index holds");
+  }
+  for (size_t v = 0; v < mesh.vertex_count(); ++v) {
+    const float* p = &mesh.positions[3 * v];
+    for (int row = 0; row < 3; ++row) {
+      positions->push_back(float(model[size_t(row)] * p[0] +
+                                 model[size_t(4 + row)] * p[1] +
+                                 model[size_t(8 + row)] * p[2] +
+                                 model[size_t(12 + row)]));
+    }
+  }
+  for (const uint32_t i : mesh.indices) indices->push_back(uint32_t(base) + i);
+  auto append = [](auto* to, const auto& from) {
+    to->insert(to->end(), from.begin(), from.end());
+  };
+  append(&data->bits, draw_data.bits);
+  append(&data->planned_bits, draw_data.planned_bits);
+  append(&data->error_px, draw_data.error_px);
+  append(&data->cull_reason, draw_data.cull_reason);
+  append(&data->octree_level, draw_data.octree_level);
+  return Status::Ok();
 }
 
 // The chip configuration file the context reads: a shipped name under
@@ -131,11 +180,13 @@ struct ContextGuard {
 Status RunScene(const RunOptions& options, RunResult* result) {
   for (const std::string& flag : options.flags_given) {
     if (flag != "--chip" && flag != "--mode" && flag != "--frames" &&
-        flag != "--out" && flag != "--fidelity" && flag != "--model") {
+        flag != "--out" && flag != "--fidelity" && flag != "--model" &&
+        flag != "--vtp-frame" && flag != "--picture-frame") {
       return Status::Error("vpsim run: " + flag + " with a scene (" +
                            options.scene +
                            " sets it; only --chip, --mode, --frames, --out, "
-                           "--fidelity, --model and --quiet apply)");
+                           "--fidelity, --model, --vtp-frame, --picture-frame "
+                           "and --quiet apply)");
     }
   }
   auto given = [&](const char* flag) {
@@ -147,6 +198,17 @@ Status RunScene(const RunOptions& options, RunResult* result) {
   if (given("--chip")) scene.chip = options.chip;
   if (given("--mode")) scene.mode = options.mode;
   const int frames = given("--frames") ? options.frames : scene.camera.frames;
+  for (const auto& [flag, frame] :
+       {std::pair<const char*, int>{"--vtp-frame", options.vtp_frame},
+        {"--picture-frame", options.picture_frame}}) {
+    if (frame >= frames) {
+      return Status::Error(std::string("vpsim run: ") + flag + " " +
+                           std::to_string(frame) + ": the scene runs frames 0.." +
+                           std::to_string(frames - 1));
+    }
+  }
+  const int vertex_frame = options.picture_frame >= 0 ? options.picture_frame
+                                                      : options.vtp_frame;
 
   ChipConfig config;
   if (Status s = ResolveChipConfig(scene.chip, ConfigsDir(), &config);
@@ -190,6 +252,10 @@ Status RunScene(const RunOptions& options, RunResult* result) {
   result->vertices = geometry.drawn_vertices;
   result->triangles = geometry.drawn_triangles;
   result->frames.clear();
+  result->vertex_frame = -1;
+  result->vertex_data = viz::FrameVertexData();
+  result->viz_files.clear();
+  result->picture_message.clear();
 
   // A scene with lights is lit (§6); one without is transform-only, with
   // exactly the calls it made before lighting existed (the golden trace).
@@ -366,12 +432,14 @@ Status RunScene(const RunOptions& options, RunResult* result) {
     reference.Frustum(-right, right, -top, top, near_plane, far_plane);
     reference.MatrixMode(analysis::MatrixStack::kModelview);
 
+    const bool is_vertex_frame = frame == vertex_frame;
+    SetVertexPlanRecording(is_vertex_frame);
     const auto start = std::chrono::steady_clock::now();
     const double cpu_start = ThreadCpuSeconds();
     uint32_t bound = UINT32_MAX;
     int material = -2;  // none sent yet this frame (-1 is GL's default)
     for (const SceneDraw& draw : geometry.draws) {
-      const Matrix modelview = Multiply(view, draw.model);
+      const Matrix modelview = ComposeMatrices(view, draw.model);
       vpLoadMatrixd(modelview.data());
       if (draw.mesh != bound) {
         bound = draw.mesh;
@@ -428,10 +496,17 @@ Status RunScene(const RunOptions& options, RunResult* result) {
     if (n > 0) vpReadOutputVertices(0, n, chip_out.data());
     errors.Reset();
     size_t next = 0;
+    // The vertex frame (--vtp-frame, --picture-frame): every draw's mesh in
+    // world coordinates, one after another, with its per-vertex data.
+    const std::vector<DrawVertexPlan>* plans =
+        is_vertex_frame ? LastFrameVertexPlans() : nullptr;
+    std::vector<float> world_positions;
+    std::vector<uint32_t> world_indices;
+    viz::FrameVertexData frame_data;
     for (size_t d = 0; !fitted && d < geometry.draws.size(); ++d) {
       const SceneDraw& draw = geometry.draws[d];
       const Mesh& mesh = geometry.meshes[draw.mesh];
-      const Matrix modelview = Multiply(view, draw.model);
+      const Matrix modelview = ComposeMatrices(view, draw.model);
       reference.LoadMatrix(modelview.data());
       reference.Transform(mesh.positions.data(), mesh.vertex_count(), &ref_out);
       // Vertices the draw did not send stay flagged clipped.
@@ -446,6 +521,20 @@ Status RunScene(const RunOptions& options, RunResult* result) {
       }
       errors.Add(ref_out, aligned.data(), aligned.size(), scene.width,
                  scene.height, 0.0, 1.0, scene.tolerance_px);
+      if (is_vertex_frame) {
+        if (Status vs = AppendDrawVertexData(
+                mesh, draw.model, ref_out, chip_out.data() + first,
+                next - first,
+                plans != nullptr && plans->size() == geometry.draws.size()
+                    ? &(*plans)[d]
+                    : nullptr,
+                &world_positions, &world_indices, &frame_data);
+            !vs.ok()) {
+          return Status::Error("vpsim run: " + scene.path + ": frame " +
+                               std::to_string(frame) + ", draw " +
+                               std::to_string(d) + ": " + vs.message());
+        }
+      }
       if (lit) {
         lighting.front = ReferenceMaterial(
             draw.material < 0 ? SceneMaterial{}
@@ -455,6 +544,34 @@ Status RunScene(const RunOptions& options, RunResult* result) {
       }
     }
     fr.error = errors.Result();
+    if (is_vertex_frame) {
+      // The picture sees the world through the frame's view and projection.
+      viz::FrameCamera camera;
+      std::copy(view.begin(), view.end(), camera.modelview);
+      vpGetDoublev(VP_PROJECTION_MATRIX, camera.projection);
+      camera.width = scene.width;
+      camera.height = scene.height;
+      if (write) {
+        const viz::MeshView world{world_positions.data(),
+                                  world_positions.size() / 3,
+                                  world_indices.data(), world_indices.size()};
+        char title[256];
+        std::snprintf(title, sizeof title,
+                      "%s frame %d, %s, %dx%d, tolerance %g px",
+                      scene.name.empty() ? "scene" : scene.name.c_str(), frame,
+                      scene.mode.c_str(), scene.width, scene.height,
+                      scene.tolerance_px);
+        if (Status vs = WriteVertexFrameFiles(
+                world, frame_data, camera, options.out_dir, frame,
+                frame == options.picture_frame, title, options.quiet, result);
+            !vs.ok()) {
+          return vs;
+        }
+      }
+      result->vertex_frame = frame;
+      result->vertex_data = std::move(frame_data);
+      result->vertex_camera = camera;
+    }
     const VPframestats& s = fr.stats;
     if (!options.quiet) {
       std::printf(

@@ -12,6 +12,7 @@
 #include <vtkXMLPolyDataReader.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -129,6 +130,71 @@ TEST(FrameExport, VtpReadsBackWithEveryArray) {
   EXPECT_GT(reasons[1], 0);
   EXPECT_GT(reasons[2], 0);
   EXPECT_GT(reasons[3], 0);
+}
+
+// A scene's vertex frame: every draw's mesh one after another in world
+// coordinates, each with its own slice of the chip's output and its own plan.
+TEST(FrameExport, SceneVtpHoldsEveryDraw) {
+  RunOptions o;
+  o.scene = std::string(VPSIM_SOURCE_DIR) + "/tests/golden/scene_small.yaml";
+  o.mode = "view-dependent";
+  o.vtp_frame = 1;
+  o.out_dir = TempPath("scene_vtp");
+  o.quiet = true;
+  o.flags_given = {"--mode", "--vtp-frame", "--out"};
+  std::filesystem::create_directories(o.out_dir);
+  RunResult r;
+  const Status s = vpsim::Run(o, &r);
+  ASSERT_TRUE(s.ok()) << s.message();
+  ASSERT_EQ(r.vertex_frame, 1);
+  const viz::FrameVertexData& d = r.vertex_data;
+  ASSERT_EQ(d.size(), r.vertices);
+  size_t sent = 0, planned_per_node = 0;
+  for (size_t i = 0; i < d.size(); ++i) {
+    if (!std::isnan(d.bits[i])) ++sent;
+    if (d.octree_level[i] >= 0) ++planned_per_node;
+    if (std::isfinite(d.error_px[i])) {
+      EXPECT_LE(d.error_px[i], 1.0f) << i;  // the scene's tolerance
+    }
+  }
+  // Every vertex the chip transformed is in the picture once.
+  EXPECT_EQ(sent, r.frames[1].stats.vertices);
+  EXPECT_GT(planned_per_node, 0u);
+
+  const std::string path = o.out_dir + "/frame_1.vtp";
+  ASSERT_EQ(r.viz_files, std::vector<std::string>{path});
+  vtkNew<vtkXMLPolyDataReader> reader;
+  reader->SetFileName(path.c_str());
+  reader->Update();
+  vtkPolyData* poly = reader->GetOutput();
+  ASSERT_EQ(poly->GetNumberOfPoints(), vtkIdType(d.size()));
+  EXPECT_EQ(poly->GetNumberOfPolys(), vtkIdType(r.triangles));
+  ExpectSameValues(
+      poly->GetPointData()->GetArray("bits"), "bits", d.size(),
+      [](const viz::FrameVertexData& f, size_t i) { return double(f.bits[i]); },
+      d);
+}
+
+TEST(FrameExport, SceneVertexFrameOptionsAreChecked) {
+  RunOptions o;
+  o.scene = std::string(VPSIM_SOURCE_DIR) + "/tests/golden/scene_small.yaml";
+  o.vtp_frame = 3;  // the scene has frames 0..2
+  o.out_dir = "";
+  o.quiet = true;
+  o.flags_given = {"--vtp-frame"};
+  RunResult r;
+  Status s = vpsim::Run(o, &r);
+  ASSERT_FALSE(s.ok());
+  EXPECT_EQ(s.message(), "vpsim run: --vtp-frame 3: the scene runs frames 0..2");
+  const char* fitted[] = {"run", "--fidelity", "fitted", "--model", "fit.json",
+                          "--picture-frame", "0"};
+  RunOptions parsed;
+  bool help = false;
+  s = ParseRunOptions(7, fitted, &parsed, &help);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("--picture-frame needs the output vertices"),
+            std::string::npos)
+      << s.message();
 }
 
 TEST(FrameExport, BadInputIsAnErrorNamingIt) {
