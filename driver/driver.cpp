@@ -152,7 +152,13 @@ Status Driver::Draw(const DrawCall& call, uint32_t* sent_first,
   const uint32_t* order = nullptr;
   ranges_.clear();
   // Both switches: the spatio-temporal form (§5.2, kSpatioTemporalUpload).
-  const bool temporal = view_dependent && call.policy.temporal_coherence;
+  // The chip's temporal slots keep positions only (no normals or colours to
+  // light), so a draw that sends either cannot be kept: it is planned and
+  // sent as the non-temporal form would be, since the finer per-leaf split
+  // of the temporal plan would only add packets to it.
+  const bool wants_temporal = view_dependent && call.policy.temporal_coherence;
+  const bool temporal = wants_temporal && !SendsNormals() && !SendsColours(call);
+  if (wants_temporal && !temporal) ++stats_.temporal_declined_draws;
   const bool spatial = view_dependent && call.policy.spatial_coherence;
   int lighting_bits = 0;
   if (view_dependent) {
@@ -277,10 +283,9 @@ Status Driver::Draw(const DrawCall& call, uint32_t* sent_first,
     }
   }
   // Temporal coherence (§5.2) reuses what the chip kept per slot of the
-  // octree order; a culled draw's order changes with the view and the chip's
-  // temporal slots carry positions only (no normals or colours to light),
-  // so such draws go as plain (or spatial) blocks.
-  if (temporal && !culled && !send_normals_ && !send_colors_) {
+  // octree order; a culled draw's order changes with the view, so it goes as
+  // plain (or spatial) blocks (a lit or coloured one was declined above).
+  if (temporal && !culled) {
     EncodeTemporal(transform, call.octree->id, spatial);
   } else {
     if (temporal) ++stats_.temporal_declined_draws;
@@ -519,15 +524,21 @@ bool Driver::SpatialDeltas(int bits, bool limit, uint32_t start, uint32_t n,
   return true;
 }
 
+bool Driver::SendsNormals() const { return lighting_setup_.enabled; }
+
+bool Driver::SendsColours(const DrawCall& call) const {
+  const float* cc = call.current_color;
+  return lighting_setup_.enabled
+             ? lighting_setup_.color_material != 0
+             : (call.colors != nullptr || cc[0] != 1 || cc[1] != 1 || cc[2] != 1 || cc[3] != 1);
+}
+
 Status Driver::PrepareAttributes(const DrawCall& call, uint32_t first, uint32_t count,
                                  const uint32_t* order, bool float32) {
   const ChipLightingSetup& setup = lighting_setup_;
   const float* cc = call.current_color;
-  send_normals_ = setup.enabled;
-  send_colors_ = setup.enabled
-                     ? setup.color_material != 0
-                     : (call.colors != nullptr || cc[0] != 1 || cc[1] != 1 || cc[2] != 1 ||
-                        cc[3] != 1);
+  send_normals_ = SendsNormals();
+  send_colors_ = SendsColours(call);
   auto source = [&](uint32_t i) { return first + (order != nullptr ? order[i] : i); };
   if (send_normals_) {
     constant_normal_ = call.normals == nullptr;

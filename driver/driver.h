@@ -159,7 +159,8 @@ struct DriverStats {
       "vertices the chip retransformed from local memory (kTemporalDraw)");
   Counter& temporal_declined_draws = group.AddCounter("temporal_declined_draws",
       Unit::kCount, "draws asked for temporal coherence sent as blocks instead: culled "
-      "(the order changes with the view) or lit (slots keep positions only)");
+      "(the order changes with the view), or lit or coloured (the slots keep positions "
+      "only; planned as the form without temporal coherence)");
   Counter& temporal_uploaded = group.AddCounter("temporal_uploaded", Unit::kCount,
       "vertices sent again for temporal coherence: new, or their bits or the "
       "row exponents changed");
@@ -261,6 +262,11 @@ class Driver {
                          const double transform[16], uint32_t count);
   // Gathers and checks the draw's normals and colours in sent order (an
   // error names the vertex); decides which blocks go with the vertices.
+  // Whether a draw sends normals (lighting on) or colours (colour material,
+  // or unlit with a colour array or a current colour other than white):
+  // what PrepareAttributes prepares, known before the draw is planned.
+  bool SendsNormals() const;
+  bool SendsColours(const DrawCall& call) const;
   Status PrepareAttributes(const DrawCall& call, uint32_t first, uint32_t count,
                            const uint32_t* order, bool float32);
   void EncodeAttributes(uint32_t start, uint32_t n);

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <map>
 
 #include "tools/run_command.h"
 
@@ -184,6 +185,40 @@ TEST(RunE2E, SpatialCoherenceSendsFewerPositionBytes) {
   ASSERT_FALSE(s.ok());
   EXPECT_NE(s.message().find("--spatial needs --mode view-dependent"), std::string::npos)
       << s.message();
+}
+
+// A lit draw cannot be kept by the chip (its temporal slots hold positions
+// only), so asking for temporal coherence must cost it nothing: it is sent
+// exactly as without temporal coherence, and counted as declined. (It used
+// to be planned with the temporal form's per-leaf split and then sent as
+// blocks: 13% more bus bytes lit-temporal on the full bunny, 12% more
+// lit-spatio-temporal than lit-spatial.)
+TEST(RunE2E, LitDrawsAskedForTemporalCoherenceAreSentAsWithout) {
+  RunOptions options;
+  options.frames = 3;
+  options.mode = "view-dependent";
+  options.lights = 1;
+  for (const bool spatial : {false, true}) {
+    SCOPED_TRACE(spatial ? "spatial" : "plain");
+    options.spatial = spatial;
+    options.temporal = false;
+    const RunResult without = RunOrDie(options);
+    options.temporal = true;
+    const RunResult with = RunOrDie(options);
+    ASSERT_EQ(with.frames.size(), without.frames.size());
+    for (size_t f = 0; f < with.frames.size(); ++f) {
+      SCOPED_TRACE("frame " + std::to_string(f));
+      EXPECT_EQ(with.frames[f].stats.bus_bytes, without.frames[f].stats.bus_bytes);
+      EXPECT_EQ(with.frames[f].stats.frame_cycles, without.frames[f].stats.frame_cycles);
+      EXPECT_EQ(with.frames[f].error.over_tolerance, 0u);
+      std::map<std::string, double> stats(with.frames[f].all_stats.begin(),
+                                          with.frames[f].all_stats.end());
+      EXPECT_EQ(stats["driver.temporal_declined_draws"], 1);
+      EXPECT_EQ(stats["driver.temporal_draws"], 0);
+      EXPECT_EQ(stats["driver.spatio_temporal_draws"], 0);
+      EXPECT_EQ(stats["driver.spatial_draws"], spatial ? 1 : 0);
+    }
+  }
 }
 
 TEST(RunE2E, CullingACloseUpSendsFewerVerticesWithinTolerance) {
