@@ -28,6 +28,7 @@
 #include "chip_model/timing_model.h"
 #include "driver/bounding_cube.h"
 #include "tools/fitted_context.h"
+#include "tools/image_error_output.h"
 #include "tools/json_writer.h"
 #include "tools/run_charts.h"
 #include "tools/scene_run.h"
@@ -234,7 +235,7 @@ options:
                        and compared over R, G, B in [0, 1]; "img_rms" per
                        frame, image_rms in frames.csv, image_error in
                        frames.json. Without OSMesa it says unavailable and
-                       why. Not with --timing-only or a scene file
+                       why. Not with --timing-only or --fidelity fitted
   --image-error-pictures K
                        with --image-error: write frame K's two pictures
                        and their difference (x8) as BMP files into --out
@@ -388,9 +389,9 @@ Status ParseRunOptions(int argc, const char* const* argv, RunOptions* options,
     return Status::Error("vpsim run: --image-error needs the output vertices, which "
                          "--timing-only does not store");
   }
-  if (o.image_error && !o.scene.empty()) {
-    return Status::Error("vpsim run: --image-error is not built for scene files yet (" +
-                         o.scene + ")");
+  if (o.image_error && o.fidelity == "fitted") {
+    return Status::Error("vpsim run: --image-error needs the output vertices, which the "
+                         "fitted level does not compute (--fidelity fitted)");
   }
   if ((o.fidelity == "fitted") != !o.model.empty()) {
     return Status::Error(o.model.empty() ? "vpsim run: --fidelity fitted needs --model FILE"
@@ -797,22 +798,11 @@ Status Run(const RunOptions& options, RunResult* result) {
       }
       fr.image_error = meter->Measure(pictures, mesh.indices);
       if (write && frame == options.image_error_picture_frame && meter->available()) {
-        const std::string prefix = options.out_dir + "/frame_" + std::to_string(frame) + "_";
-        Status s = analysis::WriteBmp(prefix + "chip.bmp", meter->estimate(), options.width,
-                                      options.height);
-        if (s.ok()) {
-          s = analysis::WriteBmp(prefix + "reference.bmp", meter->original(), options.width,
-                                 options.height);
-        }
-        if (s.ok()) {
-          s = analysis::WriteBmp(
-              prefix + "difference.bmp",
-              analysis::DifferencePicture(meter->estimate(), meter->original(), 8),
-              options.width, options.height);
-        }
-        if (!s.ok()) {
+        if (Status s = WriteImageErrorPictures(*meter, options.out_dir, frame, options.width,
+                                               options.height);
+            !s.ok()) {
           vpDestroyContext(context);
-          return Status::Error("vpsim run: " + s.message());
+          return s;
         }
       }
     }
@@ -938,24 +928,7 @@ Status Run(const RunOptions& options, RunResult* result) {
         json.Field("max_colour_lsb", fr.max_colour_lsb);
         json.Field("colour_violations", fr.colour_violations);
       }
-      if (options.image_error) {
-        const analysis::ImageError& e = fr.image_error;
-        json.Key("image_error");
-        json.BeginObject();
-        json.Field("available", e.available);
-        if (e.available) {
-          json.Field("rms", e.rms);
-          json.Field("max_channel_difference", e.max_channel_difference);
-          json.Field("pixels", e.pixels);
-          json.Field("differing_pixels", e.differing_pixels);
-          json.Field("covered_pixels", e.covered_pixels);
-          json.Field("triangles_drawn", e.triangles_drawn);
-          json.Field("triangles_skipped", e.triangles_skipped);
-        } else {
-          json.Field("unavailable_reason", e.unavailable_reason);
-        }
-        json.EndObject();
-      }
+      if (options.image_error) WriteImageErrorJson(fr.image_error, &json);
       json.Key("stats");
       json.BeginObject();
       for (const auto& [name, value] : fr.all_stats) json.Field(name, value);
@@ -1031,20 +1004,7 @@ Status Run(const RunOptions& options, RunResult* result) {
                   "limit %.2f (mean over frames)\n",
                   kept_bits / frames, limit_bits / frames);
     }
-    if (meter) {
-      if (meter->available()) {
-        double sum_rms = 0, max_rms = 0;
-        for (const FrameResult& f : result->frames) {
-          sum_rms += f.image_error.rms;
-          max_rms = std::max(max_rms, f.image_error.rms);
-        }
-        std::printf("image-space e_rms (R, G, B in [0, 1]): mean %.3e, max %.3e over %zu "
-                    "frames\n",
-                    sum_rms / frames, max_rms, result->frames.size());
-      } else {
-        std::printf("image-space e_rms unavailable: %s\n", meter->unavailable_reason().c_str());
-      }
-    }
+    if (meter) PrintImageErrorSummary(*meter, result->frames);
     if (cycle) {
       std::printf("approximate vs cycle frame cycles: mean %+.3f%%, worst %+.3f%%\n",
                   sum / frames, worst);

@@ -9,8 +9,10 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <memory>
 #include <numbers>
 
+#include "analysis/image_error.h"
 #include "analysis/lighting_reference.h"
 #include "analysis/reference_pipeline.h"
 #include "api/context.h"
@@ -19,6 +21,7 @@
 #include "core/cpu_clock.h"
 #include "core/lighting_state.h"
 #include "tools/fitted_context.h"
+#include "tools/image_error_output.h"
 #include "tools/json_writer.h"
 #include "tools/vertex_frame.h"
 #include "workloads/scene.h"
@@ -139,6 +142,21 @@ MaterialState ReferenceMaterial(const SceneMaterial& m) {
 // within 1/2 LSB before the final rounding, which adds at most 1/2 LSB; the
 // reference is exact to double rounding. Counts into fr: the worst error in
 // LSB and the vertices over 1.
+// A mesh vertex's eye-space position and (untransformed-length) normal, as
+// the reference lights it.
+void EyePositionAndNormal(const Matrix& modelview, const double normal_matrix[9],
+                          const Mesh& mesh, size_t vertex, double eye[3],
+                          double normal[3]) {
+  const float* p = &mesh.positions[3 * vertex];
+  const float* nn = &mesh.normals[3 * vertex];
+  for (int r = 0; r < 3; ++r) {
+    eye[r] = modelview[size_t(r)] * p[0] + modelview[size_t(4 + r)] * p[1] +
+             modelview[size_t(8 + r)] * p[2] + modelview[size_t(12 + r)];
+    normal[r] = normal_matrix[r] * nn[0] + normal_matrix[3 + r] * nn[1] +
+                normal_matrix[6 + r] * nn[2];
+  }
+}
+
 void CheckColours(const LightingState& lighting, const Matrix& modelview,
                   const Mesh& mesh, const VPoutputvertex* out, size_t count,
                   int colour_bits, FrameResult* fr) {
@@ -148,15 +166,8 @@ void CheckColours(const LightingState& lighting, const Matrix& modelview,
   const double white[4] = {1, 1, 1, 1};  // no colour array: GL's current
   for (size_t i = 0; i < count; ++i) {
     const VPoutputvertex& v = out[i];
-    const float* p = &mesh.positions[3 * size_t(v.vertex)];
-    const float* nn = &mesh.normals[3 * size_t(v.vertex)];
     double eye[3], normal[3];
-    for (int r = 0; r < 3; ++r) {
-      eye[r] = modelview[size_t(r)] * p[0] + modelview[size_t(4 + r)] * p[1] +
-               modelview[size_t(8 + r)] * p[2] + modelview[size_t(12 + r)];
-      normal[r] = normal_matrix[r] * nn[0] + normal_matrix[3 + r] * nn[1] +
-                  normal_matrix[6 + r] * nn[2];
-    }
+    EyePositionAndNormal(modelview, normal_matrix, mesh, v.vertex, eye, normal);
     // Either side of a switch within the branch margin is accepted
     // (analysis/lighting_reference.h, ColourErrorLsb).
     const double got[4] = {v.r, v.g, v.b, v.a};
@@ -165,6 +176,49 @@ void CheckColours(const LightingState& lighting, const Matrix& modelview,
     fr->max_colour_lsb = std::max(fr->max_colour_lsb, worst);
     if (worst > 1) ++fr->colour_violations;
   }
+}
+
+// One draw's vertices for the image-space error's pictures
+// (analysis/image_error.h), appended to the frame's: the reference's window
+// positions and colours (lit by the reference at the client's positions
+// and normals with the draw's material already in *lighting, or GL's
+// current white when unlit), the chip's output vertices and colours, and
+// the draw's triangles renumbered. A vertex is drawable when inside per the
+// reference and not clipped by the chip (`aligned`, by source vertex).
+void AppendDrawPictures(const LightingState* lighting, const Matrix& modelview,
+                        const Mesh& mesh,
+                        const std::vector<analysis::WindowVertex>& reference,
+                        const std::vector<analysis::ChipVertex>& aligned,
+                        const VPoutputvertex* output, size_t output_count,
+                        analysis::FrameVertices* pictures,
+                        std::vector<uint32_t>* indices) {
+  const size_t base = pictures->reference.size();
+  const size_t n = mesh.vertex_count();
+  double normal_matrix[9];
+  if (lighting != nullptr) {
+    analysis::ReferenceNormalMatrix(modelview.data(), lighting->rescale_normal,
+                                    normal_matrix);
+  }
+  const double white[4] = {1, 1, 1, 1};
+  for (size_t i = 0; i < n; ++i) {
+    double rgba[4] = {1, 1, 1, 1};
+    if (lighting != nullptr) {
+      double eye[3], normal[3];
+      EyePositionAndNormal(modelview, normal_matrix, mesh, i, eye, normal);
+      analysis::LightVertexReference(*lighting, eye, normal, white, rgba);
+    }
+    const analysis::WindowVertex& w = reference[i];
+    pictures->reference.push_back({w.x, w.y, w.z, {rgba[0], rgba[1], rgba[2]}});
+    pictures->chip.push_back(analysis::RasterVertex{});
+    pictures->drawable.push_back(w.inside && !aligned[i].clipped ? 1 : 0);
+  }
+  for (size_t k = 0; k < output_count; ++k) {
+    const VPoutputvertex& v = output[k];
+    if (v.vertex < n) {
+      pictures->chip[base + v.vertex] = {v.x, v.y, v.z, {v.r, v.g, v.b}};
+    }
+  }
+  for (const uint32_t i : mesh.indices) indices->push_back(uint32_t(base + i));
 }
 
 // Destroys the context on every return path.
@@ -181,12 +235,14 @@ Status RunScene(const RunOptions& options, RunResult* result) {
   for (const std::string& flag : options.flags_given) {
     if (flag != "--chip" && flag != "--mode" && flag != "--frames" &&
         flag != "--out" && flag != "--fidelity" && flag != "--model" &&
-        flag != "--vtp-frame" && flag != "--picture-frame") {
+        flag != "--vtp-frame" && flag != "--picture-frame" &&
+        flag != "--image-error" && flag != "--image-error-pictures") {
       return Status::Error("vpsim run: " + flag + " with a scene (" +
                            options.scene +
                            " sets it; only --chip, --mode, --frames, --out, "
-                           "--fidelity, --model, --vtp-frame, --picture-frame "
-                           "and --quiet apply)");
+                           "--fidelity, --model, --vtp-frame, --picture-frame, "
+                           "--image-error, --image-error-pictures and --quiet "
+                           "apply)");
     }
   }
   auto given = [&](const char* flag) {
@@ -200,7 +256,8 @@ Status RunScene(const RunOptions& options, RunResult* result) {
   const int frames = given("--frames") ? options.frames : scene.camera.frames;
   for (const auto& [flag, frame] :
        {std::pair<const char*, int>{"--vtp-frame", options.vtp_frame},
-        {"--picture-frame", options.picture_frame}}) {
+        {"--picture-frame", options.picture_frame},
+        {"--image-error-pictures", options.image_error_picture_frame}}) {
     if (frame >= frames) {
       return Status::Error(std::string("vpsim run: ") + flag + " " +
                            std::to_string(frame) + ": the scene runs frames 0.." +
@@ -366,7 +423,8 @@ Status RunScene(const RunOptions& options, RunResult* result) {
            "frame_cycles,float32_frame_cycles,speedup,max_error_px,rms_error_"
            "px,"
            "violations,object_rms,object_max,max_depth_error";
-    csv << (lit ? ",max_colour_lsb,colour_violations\n" : "\n");
+    csv << (lit ? ",max_colour_lsb,colour_violations" : "");
+    csv << (options.image_error ? ",image_rms\n" : "\n");
   }
   if (!options.quiet) {
     std::printf(
@@ -386,6 +444,15 @@ Status RunScene(const RunOptions& options, RunResult* result) {
     std::printf("\n");
   }
 
+  std::unique_ptr<analysis::ImageErrorMeter> meter;
+  if (options.image_error) {
+    meter = std::make_unique<analysis::ImageErrorMeter>(scene.width,
+                                                        scene.height);
+    if (!meter->available()) {
+      std::fprintf(stderr, "vpsim run: image-space error unavailable: %s\n",
+                   meter->unavailable_reason().c_str());
+    }
+  }
   std::vector<analysis::WindowVertex> ref_out;
   std::vector<VPoutputvertex> chip_out;
   std::vector<analysis::ChipVertex> aligned;
@@ -496,6 +563,10 @@ Status RunScene(const RunOptions& options, RunResult* result) {
     if (n > 0) vpReadOutputVertices(0, n, chip_out.data());
     errors.Reset();
     size_t next = 0;
+    // The image-space error's two pictures of the whole frame (§8): every
+    // draw's vertices, chip's and reference's, one after another.
+    analysis::FrameVertices pictures;
+    std::vector<uint32_t> picture_indices;
     // The vertex frame (--vtp-frame, --picture-frame): every draw's mesh in
     // world coordinates, one after another, with its per-vertex data.
     const std::vector<DrawVertexPlan>* plans =
@@ -542,8 +613,24 @@ Status RunScene(const RunOptions& options, RunResult* result) {
         CheckColours(lighting, modelview, mesh, chip_out.data() + first,
                      next - first, colour_bits, &fr);
       }
+      if (meter) {
+        AppendDrawPictures(lit ? &lighting : nullptr, modelview, mesh, ref_out,
+                           aligned, chip_out.data() + first, next - first,
+                           &pictures, &picture_indices);
+      }
     }
     fr.error = errors.Result();
+    if (meter) {
+      fr.image_error = meter->Measure(pictures, picture_indices);
+      if (write && frame == options.image_error_picture_frame &&
+          meter->available()) {
+        if (Status is = WriteImageErrorPictures(*meter, options.out_dir, frame,
+                                                scene.width, scene.height);
+            !is.ok()) {
+          return is;
+        }
+      }
+    }
     if (is_vertex_frame) {
       // The picture sees the world through the frame's view and projection.
       viz::FrameCamera camera;
@@ -599,6 +686,11 @@ Status RunScene(const RunOptions& options, RunResult* result) {
           << fr.error.over_tolerance << ',' << fr.error.object_rms << ','
           << fr.error.object_max << ',' << fr.error.max_depth_error;
       if (lit) csv << ',' << fr.max_colour_lsb << ',' << fr.colour_violations;
+      // Empty when unavailable: never a number that was not measured.
+      if (options.image_error) {
+        csv << ',';
+        if (fr.image_error.available) csv << fr.image_error.rms;
+      }
       csv << '\n';
     }
     result->frames.push_back(std::move(fr));
@@ -651,6 +743,7 @@ Status RunScene(const RunOptions& options, RunResult* result) {
       if (fidelity == Fidelity::kCycle) {
         json.Field("approximate_frame_cycles", fr.approximate_frame_cycles);
       }
+      if (options.image_error) WriteImageErrorJson(fr.image_error, &json);
       json.Key("stats");
       json.BeginObject();
       for (const auto& [name, value] : fr.all_stats) json.Field(name, value);
@@ -689,6 +782,7 @@ Status RunScene(const RunOptions& options, RunResult* result) {
                   scene.lights.size(), colour_bits, (unsigned long long)over,
                   worst);
     }
+    if (meter) PrintImageErrorSummary(*meter, result->frames);
     std::printf(
         "fidelity %s: mean frame cycles %.0f, simulator %.3f ms per frame "
         "(draws to swap, arithmetic included)\n",

@@ -2,6 +2,9 @@
 // per frame, on the bundled bunny.
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <sstream>
+
 #include "tools/run_command.h"
 
 namespace vpsim {
@@ -77,10 +80,58 @@ TEST(ImageErrorE2E, OptionsThatCannotGiveAPictureAreErrors) {
   ASSERT_FALSE(s.ok());
   EXPECT_NE(s.message().find("--image-error"), std::string::npos) << s.message();
   EXPECT_NE(s.message().find("--timing-only"), std::string::npos) << s.message();
-  const char* scene[] = {"run", "scene.yaml", "--image-error"};
-  const Status t = ParseRunOptions(3, scene, &o, &help);
+  const char* fitted[] = {"run", "--image-error", "--fidelity", "fitted", "--model", "f.json"};
+  const Status t = ParseRunOptions(6, fitted, &o, &help);
   ASSERT_FALSE(t.ok());
-  EXPECT_NE(t.message().find("scene.yaml"), std::string::npos) << t.message();
+  EXPECT_NE(t.message().find("--fidelity fitted"), std::string::npos) << t.message();
+}
+
+// A scene's pictures hold every draw: the lit scene's 21 draws of 6 meshes
+// under 3 lights, each lit by the reference with its own material.
+RunOptions LitScene(const std::string& path) {
+  RunOptions o;
+  o.scene = path;
+  o.frames = 2;
+  o.image_error = true;
+  o.out_dir = "";
+  o.quiet = true;
+  o.flags_given = {"--frames", "--image-error"};
+  return o;
+}
+
+TEST(ImageErrorE2E, SceneFramesGetADeterministicImageErrorOfEveryDraw) {
+  const std::string path = std::string(VPSIM_SOURCE_DIR) + "/scenes/lit_small.yaml";
+  const RunResult a = RunOrFail(LitScene(path));
+  ASSERT_EQ(a.frames.size(), 2u);
+  if (!a.frames[0].image_error.available) {
+    GTEST_SKIP() << a.frames[0].image_error.unavailable_reason;
+  }
+  const RunResult b = RunOrFail(LitScene(path));
+  for (size_t i = 0; i < a.frames.size(); ++i) {
+    const analysis::ImageError& e = a.frames[i].image_error;
+    SCOPED_TRACE("frame " + std::to_string(i));
+    EXPECT_EQ(e.pixels, 512u * 512u);
+    EXPECT_GT(e.covered_pixels, e.pixels / 10);
+    EXPECT_EQ(e.triangles_drawn + e.triangles_skipped, a.triangles);
+    EXPECT_GT(e.triangles_drawn, a.triangles / 2);
+    EXPECT_EQ(e.rms, b.frames[i].image_error.rms);
+  }
+
+  // The same scene at 5 bits a coordinate: a larger e_rms, so the chip's
+  // picture is the chip's.
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string coarse = text.str();
+  const std::string policy = "precision: {mode: uniform, tolerance_px: 1.0}";
+  ASSERT_NE(coarse.find(policy), std::string::npos);
+  coarse.replace(coarse.find(policy), policy.size(),
+                 "precision: {mode: uniform, tolerance_px: 1.0, bits: 5}");
+  const std::string coarse_path = testing::TempDir() + "/vpsim_lit_small_5_bits.yaml";
+  std::ofstream(coarse_path) << coarse;
+  const RunResult bad = RunOrFail(LitScene(coarse_path));
+  EXPECT_GT(bad.max_error_px(), 1.0);
+  EXPECT_GT(MeanRms(bad), 2 * MeanRms(a));
 }
 
 }  // namespace
