@@ -269,7 +269,13 @@ Section Figure8Section(const Measurements& m) {
       "cycles / variable-precision frame cycles, frame.speedup) and the lighting unit's own "
       "(float32 SIMD issues / fixed-point issues, lighting.issue_speedup), means over the "
       "steady-state frames. The paper's Figure 8 values are only in its plot and are not "
-      "transcribed here.");
+      "transcribed here; its text (§8) says the speed-up \"goes up with the increase of scene "
+      "complexity ... and the number of light sources\". The last two columns are the "
+      "fraction bits the lighting unit plans for its narrow (diffuse, ambient) and wide "
+      "(specular, spot) paths (lighting.narrow_bits_max, lighting.wide_bits_max; "
+      "chip_model/lighting_unit.h): they grow with the lights' summed weights, and a path "
+      "whose operands no longer fit a lane width moves to the next, which is where the "
+      "speed-up steps.");
   Table t;
   t.id = "figure8";
   t.caption = "Figure 8 data, " + mesh;
@@ -278,6 +284,8 @@ Section Figure8Section(const Measurements& m) {
     t.columns.push_back(chip + " frame speed-up");
     t.columns.push_back(chip + " lighting speed-up");
   }
+  t.columns.push_back("narrow path fraction bits");
+  t.columns.push_back("wide path fraction bits");
   std::vector<Series> series;
   for (const std::string& chip : m.settings.figure8_chips) {
     series.push_back({chip + " frame", {}, {}});
@@ -304,6 +312,16 @@ Section Figure8Section(const Measurements& m) {
       series[2 * k].y.push_back(frame);
       series[2 * k + 1].x.push_back(lights);
       series[2 * k + 1].y.push_back(lighting);
+    }
+    // The plan depends on the lights, not the chip: the first chip's run.
+    const LightsRun* first = nullptr;
+    for (const LightsRun& l : m.lights) {
+      if (first == nullptr && l.lights == lights && l.run.status.ok()) first = &l;
+    }
+    for (const char* stat : {"lighting.narrow_bits_max", "lighting.wide_bits_max"}) {
+      const double bits = first ? MeanStat(first->run.result, stat) : NAN;
+      row.push_back(std::isfinite(bits) ? Cell::Measured(bits, 3)
+                                        : Cell::Unavailable("no lit run"));
     }
     t.rows.push_back(std::move(row));
   }
