@@ -50,6 +50,8 @@ Status FeaturesFromStats(const StatLookup& stat, const ChipConfig& config,
   FrameFeatures f;
   f.draws = draws;
   f.packets = packets;
+  f.packet_overhead_cycles =
+      packets * (config.bus_transaction_overhead_cycles + 0.5);
   f.packet_burst_cycles =
       packets * config.bus_burst_bytes / config.bus_bytes_per_cycle();
   f.bus_cycles =

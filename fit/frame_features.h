@@ -29,6 +29,14 @@ namespace vpsim::fit {
 struct FrameFeatures {
   double draws = 0;    // driver.draws
   double packets = 0;  // bus.packets
+  // The bus's fixed cost per packet in core cycles: packets *
+  // (bus_transaction_overhead_cycles + 0.5), the transaction overhead
+  // (arbitration, address) plus the half cycle a packet's transfer loses on
+  // average to ending on a whole cycle. In the chip's units so that one
+  // coefficient (nominally 1) carries over between chips whose overhead and
+  // burst time differ: a coefficient per packet in plain cycles cannot be
+  // told apart from bursts_per_packet on chips that share a bus.
+  double packet_overhead_cycles = 0;
   // A whole burst per packet in bus cycles: packets * bus_burst_bytes /
   // bus_bytes_per_cycle. Transfers are whole bursts, so each packet (each
   // vertex block with its attributes) loses part of one to rounding, about

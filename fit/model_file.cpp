@@ -12,7 +12,9 @@ namespace vpsim::fit {
 namespace {
 
 constexpr const char* kFormat = "vpsim-fit";
-constexpr int kVersion = 1;
+// 2: cycles_per_packet (per bus.packets) became packet_overhead_per_nominal
+// (per packet_overhead_cycles, the chip's overhead per packet).
+constexpr int kVersion = 2;
 
 std::string Quoted(const std::string& s) {
   std::string out = "\"";
@@ -49,7 +51,8 @@ const char* kModelFormula =
     "cycles = (sum_k t_k^p)^(1/p) + index_cycles_per_ideal_cycle * "
     "index_bus_cycles + cycles_per_draw * draws; t = "
     "{bus_cycles_per_ideal_cycle * bus_cycles + bursts_per_packet * "
-    "packet_burst_cycles + cycles_per_packet * packets, "
+    "packet_burst_cycles + packet_overhead_per_nominal * "
+    "packet_overhead_cycles, "
     "fetch_cycles_per_ideal_cycle * fetch_cycles, cycles_per_transform_issue "
     "* transform_issues, cycles_per_vertex_issue * vertex_issues, "
     "cycles_per_lit_vertex_issue * lit_vertex_issues + "
@@ -58,7 +61,8 @@ const char* kModelFormula =
 
 const char* kFeatures[][2] = {
     {"draws", "driver.draws"},
-    {"packets", "bus.packets"},
+    {"packet_overhead_cycles",
+     "bus.packets * (bus_transaction_overhead_cycles + 0.5)"},
     {"packet_burst_cycles",
      "bus.packets * bus_burst_bytes / bus_bytes_per_cycle"},
     {"bus_cycles", "(bus.total_bytes - bus.index_bytes) / bus_bytes_per_cycle"},
@@ -178,8 +182,11 @@ Status ReadModelFile(const std::string& path, ThroughputModel* model) {
                            std::string(kFormat) + "\"");
     }
     if (!root["version"] || root["version"].as<int>() != kVersion) {
-      return Status::Error(path + ": key version: expected " +
-                           std::to_string(kVersion));
+      return Status::Error(
+          path + ": key version: expected " + std::to_string(kVersion) +
+          (root["version"] && root["version"].as<int>() == 1
+               ? " (version 1 has cycles_per_packet; fit again with vpsim fit)"
+               : ""));
     }
     const YAML::Node params = root["parameters"];
     if (!params || !params.IsSequence()) {

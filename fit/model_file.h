@@ -1,7 +1,7 @@
 // fit.json: a fitted throughput model with what it was fitted on, read back
 // by the fitted fidelity level (vpsim run --fidelity fitted --model FILE).
 //
-// Keys: format ("vpsim-fit"), version (1), model (the formula), target,
+// Keys: format ("vpsim-fit"), version (2; 1 had cycles_per_packet), model (the formula), target,
 // parameters [{name, value, standard_error (null: held fixed), unit,
 // description}], fit {rows, mape_percent, max_ape_percent, residual_sigma,
 // covariance_ok, covariance_note, jacobian, solver}, splits [{name, column,

@@ -18,42 +18,45 @@ namespace {
 
 const ParameterInfo kParameters[kParameterCount] = {
     {"bus_cycles_per_ideal_cycle", "cycles/cycle",
-     "bus cycles per ideal bus cycle (bytes / bus_bytes_per_cycle)", 1.0, 1e-6},
+     "bus cycles per ideal bus cycle (bytes / bus_bytes_per_cycle)", 1.0, 1e-6,
+     true},
     {"bursts_per_packet", "bursts/packet",
      "bus bursts lost to rounding per packet (transfers are whole bursts)", 0.5,
-     0.0},
-    {"cycles_per_packet", "cycles/packet",
-     "bus transaction overhead per packet, added to the bus term", 2.0, 0.0},
+     0.0, true},
+    {"packet_overhead_per_nominal", "cycles/cycle",
+     "bus cycles per nominal packet overhead cycle (transaction overhead + "
+     "half a cycle of rounding), added to the bus term",
+     1.0, 0.0, true},
     {"fetch_cycles_per_ideal_cycle", "cycles/cycle",
      "unpacker cycles per ideal unpack cycle (bits / unpack_bits_per_cycle)",
-     1.0, 1e-6},
+     1.0, 1e-6, true},
     {"cycles_per_transform_issue", "cycles/issue",
      "transform cycles per lane-packed SIMD multiply-accumulate issue", 1.0,
-     1e-6},
+     1e-6, true},
     {"cycles_per_vertex_issue", "cycles/issue",
      "divide/output cycles per vertex issue (reciprocal + 3 MACs on 32-bit "
      "lanes, or output)",
-     1.0, 1e-6},
+     1.0, 1e-6, true},
     {"cycles_per_lit_vertex_issue", "cycles/issue",
      "lighting cycles per issue of a lit vertex's eye-space position and "
      "normal",
-     1.0, 0.0},
+     1.0, 0.0, false},
     {"cycles_per_wide_light_issue", "cycles/issue",
      "lighting cycles per light evaluation per wide-lane issue (specular, spot "
      "powers)",
-     4.0, 0.0},
+     4.0, 0.0, false},
     {"cycles_per_narrow_light_issue", "cycles/issue",
      "lighting cycles per light evaluation per narrow-lane issue (diffuse, "
      "ambient)",
-     4.0, 0.0},
+     4.0, 0.0, false},
     {"index_cycles_per_ideal_cycle", "cycles/cycle",
      "cycles per ideal bus cycle of index packets (timed on their own)", 1.0,
-     0.0},
+     0.0, true},
     {"cycles_per_draw", "cycles/draw", "per-draw overhead: the pipeline's fill",
-     60.0, 0.0},
+     60.0, 0.0, false},
     {"sharpness", "-",
      "p of the smooth maximum (sum t^p)^(1/p) over the pipelined terms", 8.0,
-     1.0},
+     1.0, false},
 };
 
 template <typename T>
@@ -62,7 +65,7 @@ T Predict(const T* a, const FrameFeatures& f) {
   const T terms[5] = {
       a[kBusCyclesPerIdealCycle] * f.bus_cycles +
           a[kBurstsPerPacket] * f.packet_burst_cycles +
-          a[kCyclesPerPacket] * f.packets,
+          a[kPacketOverheadPerNominal] * f.packet_overhead_cycles,
       a[kFetchCyclesPerIdealCycle] * f.fetch_cycles,
       a[kCyclesPerTransformIssue] * f.transform_issues,
       a[kCyclesPerVertexIssue] * f.vertex_issues,
@@ -98,6 +101,21 @@ struct RelativeError {
   }
   FrameFeatures features_;
   double cycles_;
+};
+
+// The prior of FitOptions::prior_weight on parameter k: w * (a_k - a0) / a0.
+struct NominalPrior {
+  NominalPrior(int parameter, double weight)
+      : parameter_(parameter),
+        weight_(weight),
+        nominal_(kParameters[parameter].initial) {}
+  template <typename T>
+  bool operator()(const T* a, T* residual) const {
+    residual[0] = T(weight_) * (a[parameter_] - T(nominal_)) / T(nominal_);
+    return true;
+  }
+  int parameter_;
+  double weight_, nominal_;
 };
 
 // Columns of the Jacobian this small against the largest (each scaled by
@@ -145,6 +163,20 @@ Status Solve(const std::vector<FrameFeatures>& features,
                                     : nullptr;
     problem.AddResidualBlock(cost, loss, a);
   }
+  if (!(options.prior_weight >= 0) || !std::isfinite(options.prior_weight)) {
+    return Status::Error("fit: prior weight " +
+                         std::to_string(options.prior_weight) +
+                         ": expected a finite number >= 0");
+  }
+  if (options.prior_weight > 0) {
+    for (int k = 0; k < kParameterCount; ++k) {
+      if (!kParameters[k].nominal_prior) continue;
+      problem.AddResidualBlock(
+          new ceres::AutoDiffCostFunction<NominalPrior, 1, kParameterCount>(
+              new NominalPrior(k, options.prior_weight)),
+          nullptr, a);
+    }
+  }
   for (int k = 0; k < kParameterCount; ++k) {
     problem.SetParameterLowerBound(a, k, kParameters[k].lower);
   }
@@ -181,7 +213,10 @@ Status Solve(const std::vector<FrameFeatures>& features,
     return Status::Ok();
   }
   std::array<double, kParameterCount> column_norm{};
-  for (int row = 0; row < jacobian.num_rows; ++row) {
+  // The frames' rows only (the prior's come after them): whether the data
+  // constrains a parameter.
+  const int data_rows = int(features.size());
+  for (int row = 0; row < data_rows; ++row) {
     for (int j = jacobian.rows[size_t(row)]; j < jacobian.rows[size_t(row) + 1];
          ++j) {
       const double v = jacobian.values[size_t(j)];
@@ -205,7 +240,11 @@ Status Solve(const std::vector<FrameFeatures>& features,
     if (sensitivity[size_t(k)] <= kUnidentifiable * largest || at_bound) {
       fixed.push_back(k);
       note += std::string(note.empty() ? "" : ", ") + kParameters[k].name +
-              (at_bound ? " (at its bound)" : " (not constrained by the data)");
+              (at_bound ? " (at its bound)"
+               : kParameters[k].nominal_prior && options.prior_weight > 0
+                   ? " (not constrained by the data: its nominal value, by "
+                     "the prior)"
+                   : " (not constrained by the data)");
     }
   }
   const int free = kParameterCount - int(fixed.size());

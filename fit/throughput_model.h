@@ -4,7 +4,7 @@
 //
 //   cycles = || bus, fetch, transform, vertex, lighting ||_p + index + draw
 //     bus       = a_bus * bus_cycles + b_burst * packet_burst_cycles
-//                 + c_packet * packets
+//                 + c_packet * packet_overhead_cycles
 //     fetch     = a_fetch * fetch_cycles
 //     transform = c_transform * transform_issues
 //     vertex    = c_vertex * vertex_issues
@@ -21,8 +21,11 @@
 // packets and a draw's pipeline fill are timed on their own, hence the sums.
 //
 // Parameters are per-unit costs: cycles per ideal bus cycle, bursts lost to
-// rounding per packet, cycles per packet (arbitration), cycles per SIMD issue,
-// cycles per draw. The fit minimises squared relative errors (pred - y) / y,
+// rounding per packet, cycles per nominal packet overhead cycle (arbitration),
+// cycles per SIMD issue, cycles per draw. Those the chip's configuration
+// gives (every multiplier of a feature in the chip's own units, nominally 1;
+// half a burst lost per packet) are held to their nominal value by a weak
+// prior (FitOptions::prior_weight) where the frames do not decide them. The fit minimises squared relative errors (pred - y) / y,
 // the quantity MAPE averages. Standard errors come from ceres::Covariance over
 // the Jacobian of those residuals at the optimum (J^T J)^-1, scaled by the
 // residual variance s^2 = sum r^2 / (n - k): they assume the model is right
@@ -49,7 +52,7 @@ namespace vpsim::fit {
 enum Parameter : int {
   kBusCyclesPerIdealCycle,
   kBurstsPerPacket,
-  kCyclesPerPacket,
+  kPacketOverheadPerNominal,
   kFetchCyclesPerIdealCycle,
   kCyclesPerTransformIssue,
   kCyclesPerVertexIssue,
@@ -68,6 +71,11 @@ struct ParameterInfo {
   const char* description;
   double initial;  // the fit's starting point (the chip's nominal cost)
   double lower;    // bound the fit keeps to
+  // The chip's configuration gives this cost (a multiplier of a feature in
+  // the chip's own units, nominally `initial`): the fit holds it to that
+  // nominal value by a weak prior (FitOptions::prior_weight), which decides
+  // only what the frames leave undecided.
+  bool nominal_prior;
 };
 const ParameterInfo& DescribeParameter(int parameter);
 
@@ -114,6 +122,19 @@ struct FitOptions {
   // frames of a regime the model lacks weigh linearly, not quadratically.
   bool robust_loss = false;
   double huber_scale = 0.05;
+  // Weight w of the prior that holds each cost the chip's configuration
+  // gives (ParameterInfo::nominal_prior) to its nominal value a0: one extra
+  // residual w * (a - a0) / a0 per such parameter beside the frames' relative
+  // residuals, i.e. a cost twice its nominal counts as much as one frame
+  // missed by w. It decides directions the frames do not: on chips that
+  // share a bus and an unpacker the bus, unpack and per-packet terms are
+  // (nearly) proportional, so without it a fit that holds a chip out trades
+  // them freely and extrapolates wrongly to a chip whose bus differs
+  // (leave-one-chip-out, pci-bus-starved). A parameter the frames do decide
+  // moves by far less than its standard error: the prior's curvature, w^2 /
+  // a0^2, is small against the frames' (hundreds of residuals each of
+  // sensitivity ~1 / a0). 0 turns the prior off.
+  double prior_weight = 0.05;
   int max_iterations = 200;
 };
 

@@ -204,6 +204,11 @@ options:
                        leave-one-mesh-out (column workload),
                        leave-one-chip-out (column chip), leave-one-out:COLUMN
   --robust             Huber loss (scale 5%) on the relative residuals
+  --prior-weight W     weight of the prior holding the costs the chip's
+                       configuration gives (bus, unpack, transform, divide,
+                       index multipliers; half a burst and the transaction
+                       overhead per packet) to their nominal values, where the
+                       frames leave them undecided (default 0.05; 0: none)
   --out DIR            output folder (default vpsim-fit)
   --quiet              only errors
   --help               this text
@@ -272,6 +277,16 @@ Status ParseFitOptions(int argc, const char* const* argv,
                              ": expected cycle or approximate");
       }
       o.data.fidelity = value;
+    } else if (flag == "--prior-weight") {
+      double w = 0;
+      const auto r =
+          std::from_chars(value.data(), value.data() + value.size(), w);
+      if (r.ec != std::errc() || r.ptr != value.data() + value.size() ||
+          !(w >= 0) || !std::isfinite(w)) {
+        return Status::Error("vpsim fit: --prior-weight " + value +
+                             ": expected a finite number >= 0");
+      }
+      o.fit.prior_weight = w;
     } else if (flag == "--target") {
       o.fit.target = value;
     } else if (flag == "--split") {

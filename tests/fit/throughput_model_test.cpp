@@ -15,7 +15,7 @@ ThroughputModel TrueModel() {
   ThroughputModel m;
   m.values[kBusCyclesPerIdealCycle] = 1.04;
   m.values[kBurstsPerPacket] = 0.6;
-  m.values[kCyclesPerPacket] = 5.0;
+  m.values[kPacketOverheadPerNominal] = 1.8;
   m.values[kFetchCyclesPerIdealCycle] = 0.9;
   m.values[kCyclesPerTransformIssue] = 1.03;
   m.values[kCyclesPerVertexIssue] = 1.05;
@@ -39,6 +39,8 @@ std::vector<FrameFeatures> SyntheticFrames(size_t n, std::mt19937_64* rng) {
     auto around = [&] { return scale * (0.2 + 1.3 * u(*rng)); };
     f.bus_cycles = around();
     f.packets = std::floor(10 + 200 * u(*rng));
+    // 0 to 4 cycles of transaction overhead.
+    f.packet_overhead_cycles = f.packets * (std::floor(5 * u(*rng)) + 0.5);
     // Bursts of 32 bytes at 0.6 to 6 bytes per cycle.
     f.packet_burst_cycles = f.packets * 32 / (0.6 + 5.4 * u(*rng));
     f.fetch_cycles = around();
@@ -96,7 +98,11 @@ TEST(ThroughputModelTest, NoiselessFramesAreFittedExactly) {
   for (const FrameFeatures& f : frames)
     cycles.push_back(truth.PredictCycles(f));
   FitResult result;
-  ASSERT_TRUE(FitFeatures(frames, cycles, FitOptions(), &result).ok());
+  // Without the prior toward the nominal costs, which pulls an estimate off
+  // the truth by a little when the truth is not nominal.
+  FitOptions options;
+  options.prior_weight = 0;
+  ASSERT_TRUE(FitFeatures(frames, cycles, options, &result).ok());
   // The solver stops at function_tolerance 1e-12 of the cost (half the sum of
   // squared relative residuals), so relative errors well under 1e-4.
   EXPECT_LT(result.max_ape_percent, 1e-2);
