@@ -13,7 +13,9 @@ namespace {
 
 constexpr const char* kFormat = "vpsim-fit";
 // 2: cycles_per_packet (per bus.packets) became packet_overhead_per_nominal
-// (per packet_overhead_cycles, the chip's overhead per packet).
+// (per packet_overhead_cycles, the chip's overhead per packet), and the bus
+// term meets the compute terms' maximum in a smooth maximum of its own
+// (bus_sharpness).
 constexpr int kVersion = 2;
 
 std::string Quoted(const std::string& s) {
@@ -48,16 +50,17 @@ std::string List(const std::vector<std::string>& items) {
 }
 
 const char* kModelFormula =
-    "cycles = (sum_k t_k^p)^(1/p) + index_cycles_per_ideal_cycle * "
-    "index_bus_cycles + cycles_per_draw * draws; t = "
-    "{bus_cycles_per_ideal_cycle * bus_cycles + bursts_per_packet * "
+    "cycles = (bus^q + compute^q)^(1/q) + index_cycles_per_ideal_cycle * "
+    "index_bus_cycles + cycles_per_draw * draws; bus = "
+    "bus_cycles_per_ideal_cycle * bus_cycles + bursts_per_packet * "
     "packet_burst_cycles + packet_overhead_per_nominal * "
-    "packet_overhead_cycles, "
-    "fetch_cycles_per_ideal_cycle * fetch_cycles, cycles_per_transform_issue "
+    "packet_overhead_cycles; compute = (sum_k t_k^p)^(1/p), t = "
+    "{fetch_cycles_per_ideal_cycle * fetch_cycles, cycles_per_transform_issue "
     "* transform_issues, cycles_per_vertex_issue * vertex_issues, "
     "cycles_per_lit_vertex_issue * lit_vertex_issues + "
     "cycles_per_wide_light_issue * wide_light_issues + "
-    "cycles_per_narrow_light_issue * narrow_light_issues}; p = sharpness";
+    "cycles_per_narrow_light_issue * narrow_light_issues}; p = sharpness, q "
+    "= bus_sharpness";
 
 const char* kFeatures[][2] = {
     {"draws", "driver.draws"},
@@ -112,14 +115,16 @@ std::string FitJsonText(const FitResult& result,
     << ", \"mape_percent\": " << Number(result.mape_percent)
     << ", \"max_ape_percent\": " << Number(result.max_ape_percent)
     << ", \"residual_sigma\": " << Number(result.residual_sigma)
+    << ", \"prior_weight\": " << Number(result.prior_weight)
     << ", \"covariance_ok\": " << (result.covariance_ok ? "true" : "false")
     << ", \"covariance_note\": " << Quoted(result.covariance_note)
     << ", \"jacobian\": "
     << Quoted(
            "ceres::Covariance (DENSE_SVD) of the relative residuals (pred - y) "
            "/ y at the "
-           "optimum, parameters held fixed excluded, scaled by "
-           "residual_sigma^2; assumes "
+           "optimum, with the prior's residuals (weight prior_weight, the "
+           "costs the chip's configuration gives) beside them, parameters "
+           "held fixed excluded, scaled by residual_sigma^2; assumes "
            "the model is right and the residuals independent with one variance")
     << ", \"solver\": " << Quoted(result.solver_report)
     << "},\n  \"splits\": [\n";
@@ -185,7 +190,8 @@ Status ReadModelFile(const std::string& path, ThroughputModel* model) {
       return Status::Error(
           path + ": key version: expected " + std::to_string(kVersion) +
           (root["version"] && root["version"].as<int>() == 1
-               ? " (version 1 has cycles_per_packet; fit again with vpsim fit)"
+               ? " (version 1 is the model before bus_sharpness and "
+                 "packet_overhead_per_nominal; fit again with vpsim fit)"
                : ""));
     }
     const YAML::Node params = root["parameters"];

@@ -3,7 +3,7 @@
 //
 // Keys: format ("vpsim-fit"), version (2; 1 had cycles_per_packet), model (the formula), target,
 // parameters [{name, value, standard_error (null: held fixed), unit,
-// description}], fit {rows, mape_percent, max_ape_percent, residual_sigma,
+// description}], fit {rows, mape_percent, max_ape_percent, residual_sigma, prior_weight,
 // covariance_ok, covariance_note, jacobian, solver}, splits [{name, column,
 // mape_percent, max_ape_percent, folds [{held_out, train_rows, test_rows,
 // mape_percent, max_ape_percent}]}], features [{name, definition}], data

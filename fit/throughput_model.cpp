@@ -55,38 +55,49 @@ const ParameterInfo kParameters[kParameterCount] = {
     {"cycles_per_draw", "cycles/draw", "per-draw overhead: the pipeline's fill",
      60.0, 0.0, false},
     {"sharpness", "-",
-     "p of the smooth maximum (sum t^p)^(1/p) over the pipelined terms", 8.0,
-     1.0, false},
+     "p of the smooth maximum (sum t^p)^(1/p) over the pipelined compute "
+     "terms",
+     8.0, 1.0, false},
+    {"bus_sharpness", "-",
+     "q of the smooth maximum (bus^q + compute^q)^(1/q) of the bus term and "
+     "the compute terms' maximum",
+     8.0, 1.0, false},
 };
+
+// ||t||_p = (sum t_k^p)^(1/p), scaled by the largest term so that (t/m)^p
+// stays in [0, 1] for any p; a zero term is left out (d/dp 0^p would be
+// 0 * log 0).
+template <typename T>
+T SmoothMax(const T* terms, int n, const T& p) {
+  using std::pow;
+  T largest = T(0);
+  for (int i = 0; i < n; ++i) {
+    if (terms[i] > largest) largest = terms[i];
+  }
+  if (!(largest > T(0))) return T(0);
+  T sum = T(0);
+  for (int i = 0; i < n; ++i) {
+    if (terms[i] > T(0)) sum += pow(terms[i] / largest, p);
+  }
+  return largest * pow(sum, T(1) / p);
+}
 
 template <typename T>
 T Predict(const T* a, const FrameFeatures& f) {
-  using std::pow;
-  const T terms[5] = {
-      a[kBusCyclesPerIdealCycle] * f.bus_cycles +
-          a[kBurstsPerPacket] * f.packet_burst_cycles +
-          a[kPacketOverheadPerNominal] * f.packet_overhead_cycles,
+  const T compute_terms[4] = {
       a[kFetchCyclesPerIdealCycle] * f.fetch_cycles,
       a[kCyclesPerTransformIssue] * f.transform_issues,
       a[kCyclesPerVertexIssue] * f.vertex_issues,
       a[kCyclesPerLitVertexIssue] * f.lit_vertex_issues +
           a[kCyclesPerWideLightIssue] * f.wide_light_issues +
           a[kCyclesPerNarrowLightIssue] * f.narrow_light_issues};
-  // Scaled by the largest term: (t/m)^p stays in [0, 1] for any p.
-  T largest = T(0);
-  for (const T& t : terms) {
-    if (t > largest) largest = t;
-  }
-  T peak = T(0);
-  if (largest > T(0)) {
-    T sum = T(0);
-    // A zero term is left out: d/dp 0^p would be 0 * log 0.
-    for (const T& t : terms) {
-      if (t > T(0)) sum += pow(t / largest, a[kSharpness]);
-    }
-    peak = largest * pow(sum, T(1) / a[kSharpness]);
-  }
-  return peak + a[kIndexCyclesPerIdealCycle] * f.index_bus_cycles +
+  const T outer[2] = {
+      a[kBusCyclesPerIdealCycle] * f.bus_cycles +
+          a[kBurstsPerPacket] * f.packet_burst_cycles +
+          a[kPacketOverheadPerNominal] * f.packet_overhead_cycles,
+      SmoothMax(compute_terms, 4, a[kSharpness])};
+  return SmoothMax(outer, 2, a[kBusSharpness]) +
+         a[kIndexCyclesPerIdealCycle] * f.index_bus_cycles +
          a[kCyclesPerDraw] * f.draws;
 }
 
@@ -354,6 +365,7 @@ Status FitFeatures(const std::vector<FrameFeatures>& features,
   result->model = solved.model;
   result->rows = features.size();
   result->residual_sigma = solved.sigma;
+  result->prior_weight = options.prior_weight;
   result->covariance_ok = solved.covariance_ok;
   result->covariance_note = solved.covariance_note;
   result->solver_report = solved.report;
@@ -432,6 +444,7 @@ Status FitThroughputModel(const ResultsTable& table, const FitOptions& options,
     }
     double sum = 0;
     size_t count = 0;
+    split.predictions.assign(values.size(), 0.0);
     for (const std::string& held : distinct) {
       std::vector<FrameFeatures> train_f, test_f;
       std::vector<double> train_y, test_y;
@@ -451,6 +464,10 @@ Status FitThroughputModel(const ResultsTable& table, const FitOptions& options,
       fold.test_rows = test_f.size();
       PercentageErrors(solved.model, test_f, test_y, &fold.mape_percent,
                        &fold.max_ape_percent);
+      for (size_t r = 0; r < values.size(); ++r) {
+        if (values[r] == held)
+          split.predictions[r] = solved.model.PredictCycles(features[r]);
+      }
       sum += fold.mape_percent * double(fold.test_rows);
       count += fold.test_rows;
       split.max_ape_percent =

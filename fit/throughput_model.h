@@ -2,7 +2,8 @@
 // fitted with Ceres to measured runs: a roofline-like smooth maximum of the
 // bus and compute terms plus what does not overlap with them,
 //
-//   cycles = || bus, fetch, transform, vertex, lighting ||_p + index + draw
+//   cycles = || bus, || fetch, transform, vertex, lighting ||_p ||_q
+//            + index + draw
 //     bus       = a_bus * bus_cycles + b_burst * packet_burst_cycles
 //                 + c_packet * packet_overhead_cycles
 //     fetch     = a_fetch * fetch_cycles
@@ -14,7 +15,13 @@
 //     draw      = c_draw * draws
 //
 // over the features of frame_features.h, with ||t||_p = (sum t_k^p)^(1/p)
-// a smooth maximum whose sharpness p (>= 1) is fitted with the rest: Ceres
+// a smooth maximum whose sharpnesses p and q (>= 1) are fitted with the rest:
+// the compute stages pass vertices through FIFOs of fifo_depth_vertices, the
+// bus fills an input buffer of InputBufferBytes that a lit batch's normals
+// and positions overflow, so the bus overlaps the compute stages less well
+// than they overlap each other (q < p: on pci-bus-starved a lit frame whose
+// bus and lighting times are within 25% takes 10-20% longer than either).
+// Ceres
 // needs derivatives, and a frame's batches are not all bound by the same
 // stage, which a hard maximum of the frame's totals cannot express. The
 // stages are pipelined (the chip overlaps them), hence the maximum; index
@@ -62,6 +69,7 @@ enum Parameter : int {
   kIndexCyclesPerIdealCycle,
   kCyclesPerDraw,
   kSharpness,
+  kBusSharpness,
   kParameterCount
 };
 
@@ -106,6 +114,9 @@ struct SplitResult {
   std::vector<FoldResult> folds;
   double mape_percent = 0;  // over every held-out row of every fold
   double max_ape_percent = 0;
+  // Per row of the table, the held-out prediction of the fold that held it
+  // out (cycles): which frames miss.
+  std::vector<double> predictions;
   // Empty when it ran; else why not (the column has one value: nothing to
   // hold out), and folds is empty.
   std::string not_run;
@@ -144,6 +155,7 @@ struct FitResult {
   double mape_percent = 0;  // on the rows it was fitted on
   double max_ape_percent = 0;
   double residual_sigma = 0;  // s: rms relative residual, n - k dof
+  double prior_weight = 0;    // FitOptions::prior_weight of the fit
   bool covariance_ok = false;
   std::string covariance_note;  // why not, or "rank k of K"
   std::string solver_report;    // ceres::Solver::Summary::BriefReport()

@@ -177,11 +177,21 @@ Status Measure(const std::vector<std::string>& meshes, const ReportSettings& s,
     data.meshes = meshes;
     data.frames = s.fit_frames;
     data.progress = progress;
+    // Few meshes and frames: settings chosen so that each chip's frames decide
+    // every parameter, so that a held-out chip is still predicted.
+    data.settings = ReportFitSettings();
     fit::ResultsTable table;
     FitRuns& f = out->fit;
     f.meshes = meshes.size();
     f.chips = data.chips.size();
     f.settings = data.settings.size();
+    for (const FitSetting& setting : data.settings) f.grid.push_back(DescribeFitSetting(setting));
+    f.grid_rationale =
+        "Client-set 6 and 3 bits reach the 8- and 4-bit lanes and 3 colour bits put the wide "
+        "lighting operands on 16-bit lanes, so that chips with fixed lane widths, not only "
+        "bit-sliced and wide-simd, tell the transform, output and lighting terms apart; the "
+        "costs the chip's configuration gives are held to their nominal values where the frames "
+        "leave them undecided (three of the four chips share one bus).";
     f.status = GenerateFitTable(data, &table);
     if (f.status.ok()) {
       f.rows = table.row_count();

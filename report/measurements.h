@@ -28,8 +28,9 @@ struct ReportSettings {
   // Tables 2 and 3: output precisions, as bits of the window width.
   std::vector<int> output_bits = {32, 16, 8, 4};
   // The fitted throughput model (fit/throughput_model.h): measured at cycle
-  // fidelity over the report's meshes x the four shipped chips x the fit's
-  // default settings, fit_frames frames each; 0 skips the fit.
+  // fidelity over the report's meshes x the four shipped chips x the
+  // report's grid (ReportFitSettings, tools/fit_command.h), fit_frames frames
+  // each; 0 skips the fit.
   int fit_frames = 3;
 };
 
@@ -40,6 +41,10 @@ struct FitRuns {
   fit::FitResult result;
   size_t rows = 0;
   size_t meshes = 0, chips = 0, settings = 0;
+  // The grid's settings in words (DescribeFitSetting), and why it is what
+  // it is (one sentence for the page).
+  std::vector<std::string> grid;
+  std::string grid_rationale;
   double seconds = 0;  // measuring and fitting
 };
 

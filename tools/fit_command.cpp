@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
@@ -42,7 +43,52 @@ std::vector<std::string> SplitList(const std::string& value) {
 const char* const kAxisColumns[] = {
     "point",        "workload",    "chip",      "mode",
     "tolerance_px", "colour_bits", "coherence", "lights",
-    "cull",         "fidelity",    "frame",     "distance_scale"};
+    "cull",         "fidelity",    "frame",     "distance_scale",
+    "bits",         "light_type"};
+
+// Per frame: the axes, the measured target, the model's prediction fitted on
+// every frame and each split's held-out prediction, with their percentage
+// errors: which frames, chips and settings a fold misses.
+Status WriteHeldOutCsv(const fit::ResultsTable& table,
+                       const fit::FitOptions& options,
+                       const fit::FitResult& result, const std::string& path) {
+  std::vector<fit::FrameFeatures> features;
+  std::vector<double> cycles;
+  if (Status s = fit::TableFeatures(table, options, &features, &cycles);
+      !s.ok())
+    return s;
+  std::vector<std::string> axes;
+  for (const char* column : kAxisColumns) {
+    if (table.HasColumn(column)) axes.push_back(column);
+  }
+  std::ofstream out(path, std::ios::binary);
+  if (!out) return Status::Error(path + ": cannot write");
+  for (const std::string& a : axes) out << a << ",";
+  out << options.target << ",fitted,fitted_ape_percent";
+  for (const fit::SplitResult& split : result.splits) {
+    if (split.not_run.empty())
+      out << "," << split.name << "," << split.name << "_ape_percent";
+  }
+  out << "\n";
+  auto ape = [](double predicted, double measured) {
+    return Text(100.0 * std::fabs(predicted - measured) / measured);
+  };
+  for (size_t r = 0; r < table.row_count(); ++r) {
+    for (const std::string& a : axes)
+      out << table.Cell(r, table.ColumnIndex(a)) << ",";
+    const double fitted = result.model.PredictCycles(features[r]);
+    out << Text(cycles[r]) << "," << Text(fitted) << ","
+        << ape(fitted, cycles[r]);
+    for (const fit::SplitResult& split : result.splits) {
+      if (!split.not_run.empty()) continue;
+      out << "," << Text(split.predictions[r]) << ","
+          << ape(split.predictions[r], cycles[r]);
+    }
+    out << "\n";
+  }
+  if (!out) return Status::Error(path + ": write failed");
+  return Status::Ok();
+}
 
 }  // namespace
 
@@ -61,6 +107,46 @@ std::vector<FitSetting> DefaultFitSettings() {
   s.push_back({.lights = 3});
   s.push_back({.lights = 2, .colour_bits = 5});
   return s;
+}
+
+std::vector<FitSetting> ReportFitSettings() {
+  std::vector<FitSetting> s;
+  s.push_back({});                      // uniform, 1 px: 15 bits
+  s.push_back({.tolerance_px = 0.25});  // 17 bits: 32-bit lanes
+  s.push_back({.bits = 6});             // 8-bit lanes
+  s.push_back({.bits = 3});             // 4-bit lanes
+  s.push_back({.mode = "view-dependent"});
+  s.push_back({.mode = "view-dependent", .distance_scale = 3.0});
+  s.push_back({.mode = "view-dependent", .coherence = "spatial"});
+  s.push_back({.mode = "view-dependent", .coherence = "temporal"});
+  s.push_back({.mode = "float32"});
+  s.push_back({.lights = 1});
+  s.push_back({.lights = 3});
+  s.push_back({.lights = 2, .colour_bits = 5});
+  s.push_back({.lights = 2, .colour_bits = 3});  // wide operands: 16 bits
+  s.push_back({.mode = "view-dependent", .lights = 2});
+  s.push_back({.mode = "float32", .lights = 1});
+  return s;
+}
+
+std::string DescribeFitSetting(const FitSetting& setting) {
+  std::string out = setting.mode;
+  if (setting.mode != "float32") {
+    out += setting.bits > 0 ? " " + std::to_string(setting.bits) + " bits"
+                            : " " + Text(setting.tolerance_px) + " px";
+  }
+  if (setting.distance_scale != 1.0)
+    out += ", far (distance x" + Text(setting.distance_scale) + ")";
+  if (setting.coherence != "none") out += ", " + setting.coherence;
+  if (setting.cull != "none") out += ", culled (" + setting.cull + ")";
+  if (setting.lights > 0) {
+    out += ", " + std::to_string(setting.lights) + " " +
+           (setting.light_type == "directional" ? "" : setting.light_type + " ") +
+           (setting.lights == 1 ? "light" : "lights");
+    if (setting.colour_bits != 8)
+      out += " at " + std::to_string(setting.colour_bits) + " colour bits";
+  }
+  return out;
 }
 
 std::vector<std::string> SharedFitMeshes(const std::string& shared_dir) {
@@ -112,6 +198,8 @@ Status GenerateFitTable(const FitDataOptions& options,
         run.temporal = setting.coherence == "temporal";
         run.cull = setting.cull;
         run.distance_scale = setting.distance_scale;
+        run.bits = setting.bits;
+        run.light_type = setting.light_type;
         run.out_dir = "";
         run.quiet = true;
         run.timing_only = true;  // statistics only: the same bit for bit
@@ -141,7 +229,9 @@ Status GenerateFitTable(const FitDataOptions& options,
                       setting.cull,
                       options.fidelity,
                       std::to_string(frame.frame),
-                      Text(setting.distance_scale)};
+                      Text(setting.distance_scale),
+                      std::to_string(setting.bits),
+                      setting.light_type};
           row.stats = frame.all_stats;
           for (const auto& [name, value] : frame.all_stats) {
             if (stat_column.emplace(name, columns.size()).second)
@@ -191,6 +281,11 @@ options:
                        spatial, culled, temporal; float32; 1, 3 lights and 2 at 5 colour bits),
                        and write it to OUT/results.csv
   --meshes A,B,...     meshes for --generate (default: the bundled bunny)
+  --grid G             settings for --generate: default (above) or report
+                       (the grid vpsim report fits on: uniform at 1 and
+                       0.25 px and at 6 and 3 bits; view-dependent near, far,
+                       spatial, temporal; float32; 1, 3 lights, 2 at 5 and at
+                       3 colour bits, 2 view-dependent, 1 float32)
   --shared-meshes      --generate on the shared meshes in ../shared/data/meshes
                        (bunny, fandisk, spot, dragon, teapot, cow, rocker-arm,
                        mechpart, dhfr; those present)
@@ -277,6 +372,15 @@ Status ParseFitOptions(int argc, const char* const* argv,
                              ": expected cycle or approximate");
       }
       o.data.fidelity = value;
+    } else if (flag == "--grid") {
+      if (value == "default") {
+        o.data.settings = DefaultFitSettings();
+      } else if (value == "report") {
+        o.data.settings = ReportFitSettings();
+      } else {
+        return Status::Error("vpsim fit: --grid " + value +
+                             ": expected default or report");
+      }
     } else if (flag == "--prior-weight") {
       double w = 0;
       const auto r =
@@ -369,6 +473,11 @@ Status FitCommand(const FitCommandOptions& options, fit::FitResult* result) {
   if (Status s = fit::FitThroughputModel(table, fit_options, result); !s.ok())
     return s;
   if (!options.out_dir.empty()) {
+    if (Status s = WriteHeldOutCsv(table, fit_options, *result,
+                                   options.out_dir + "/held_out.csv");
+        !s.ok()) {
+      return s;
+    }
     if (Status s = fit::WriteFitJson(*result, provenance,
                                      options.out_dir + "/fit.json");
         !s.ok()) {

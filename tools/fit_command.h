@@ -26,11 +26,29 @@ struct FitSetting {
   std::string coherence = "none";  // none | spatial | temporal
   std::string cull = "none";
   double distance_scale = 1.0;
+  int bits = 0;  // > 0: client-set bits per coordinate (mode uniform)
+  std::string light_type = "directional";  // directional | point | spot
 };
 // The default grid: uniform at 1, 0.25 and 4 px, view-dependent (near and
 // far, spatial, culled, temporal), float32, 1 and 3 lights at 8 colour bits
 // and 2 lights at 5.
 std::vector<FitSetting> DefaultFitSettings();
+// The grid `vpsim report` fits on (few meshes, few frames): chosen so that
+// every parameter is decided on each chip, not only on the one chip whose
+// configuration sets it apart, so that holding a chip out still identifies
+// it. On chips with lanes of 4, 8, 16 and 32 bits the default grid's unlit
+// frames use only 16- and 32-bit lanes (uniform 1 and 4 px plan the same 15
+// bits, view-dependent 9 to 11) and its lit frames put the wide and the
+// narrow lighting terms on the same two lane widths, so only bit-sliced
+// (any lane width) and wide-simd tell those terms apart. Here client-set 6
+// and 3 bits reach the 8- and 4-bit lanes (and the output-bound regime),
+// 3 colour bits put the wide lighting operands on 16-bit lanes, and lit
+// view-dependent and float32 frames vary the lit widths again; the default
+// grid's duplicates (uniform 4 px, culled) are left out.
+std::vector<FitSetting> ReportFitSettings();
+// One setting in words, e.g. "uniform 6 bits", "view-dependent 1 px, far
+// (distance x3)", "uniform 1 px, 2 lights at 3 colour bits".
+std::string DescribeFitSetting(const FitSetting& setting);
 
 struct FitDataOptions {
   std::vector<std::string> meshes;  // empty: the bundled bunny

@@ -62,6 +62,68 @@ TEST(BunnyFitTest, FitsTheShippedChipsAndHoldsOutEachChip) {
   }
 }
 
+// The rows of a table whose chip is not `chip`.
+fit::ResultsTable Without(const fit::ResultsTable& table,
+                          const std::string& chip) {
+  fit::ResultsTable out(table.columns(), "without-" + chip);
+  const int column = table.ColumnIndex("chip");
+  for (size_t r = 0; r < table.row_count(); ++r) {
+    if (table.Cell(r, column) == chip) continue;
+    std::vector<std::string> cells;
+    for (size_t c = 0; c < table.columns().size(); ++c)
+      cells.push_back(table.Cell(r, int(c)));
+    out.AddRow(std::move(cells));
+  }
+  return out;
+}
+
+// geforce2, wide-simd and bit-sliced share one bus (32-byte bursts at
+// 5.33 bytes a cycle) and one unpacker: on their frames a packet's lost half
+// burst and its transaction overhead are the same multiple of the packet
+// count, so the frames cannot split the per-packet cost between them (the
+// Jacobian is rank-deficient), and the unpacker never binds. Holding out
+// pci-bus-starved, whose bus differs, is where that split and the unpack
+// cost are extrapolated; the prior keeps them at the costs the chips'
+// configurations give instead of wherever the solver wanders.
+TEST(BunnyFitTest, PriorDecidesWhatChipsSharingABusLeaveOpen) {
+  const fit::ResultsTable table = Without(BunnyTable(), "pci-bus-starved");
+  fit::FitOptions options = Options();
+  options.splits.clear();
+  options.prior_weight = 0;
+  fit::FitResult without;
+  ASSERT_TRUE(fit::FitThroughputModel(table, options, &without).ok());
+  EXPECT_FALSE(without.covariance_ok) << without.covariance_note;
+  options.prior_weight = fit::FitOptions().prior_weight;
+  fit::FitResult with;
+  ASSERT_TRUE(fit::FitThroughputModel(table, options, &with).ok());
+  std::printf("%s", with.Summary().c_str());
+  EXPECT_TRUE(with.covariance_ok) << with.covariance_note;
+  // Not seen by the frames: its nominal value to the solver's tolerance.
+  EXPECT_NEAR(with.model.values[fit::kFetchCyclesPerIdealCycle], 1.0, 1e-4);
+}
+
+// What `vpsim report --small` fits: the bundled bunny, 2 frames, the
+// report's grid. Held out, each chip is predicted from the other three
+// within the aim.
+TEST(BunnyFitTest, ReportGridMeetsTheAimHoldingOutEachChip) {
+  FitDataOptions data;
+  data.frames = 2;
+  data.settings = ReportFitSettings();
+  fit::ResultsTable table;
+  Status s = GenerateFitTable(data, &table);
+  ASSERT_TRUE(s.ok()) << s.message();
+  fit::FitOptions options = Options();
+  options.splits = {"leave-one-chip-out"};
+  fit::FitResult result;
+  s = fit::FitThroughputModel(table, options, &result);
+  ASSERT_TRUE(s.ok()) << s.message();
+  std::printf("%s", result.Summary().c_str());
+  ASSERT_EQ(result.splits.size(), 1u);
+  EXPECT_LT(result.splits[0].mape_percent, 3.0);
+  ASSERT_EQ(result.splits[0].folds.size(), 4u);
+  EXPECT_EQ(result.splits[0].predictions.size(), table.row_count());
+}
+
 TEST(BunnyFitTest, TableAndFitAreDeterministicThroughTheCsvFile) {
   const fit::ResultsTable& table = BunnyTable();
   const std::string path = testing::TempDir() + "/vpsim_bunny_results.csv";
@@ -203,6 +265,16 @@ TEST(ModelFileTest, BadModelFilesNameFileAndKey) {
                              "/m4.json: parameters[10]: key value of "
                              "cycles_per_draw: not a finite number");
 
+  text = good;
+  text.replace(text.find("\"version\": 2"), 12, "\"version\": 1");
+  WriteFile(dir + "/m5.json", text);
+  s = fit::ReadModelFile(dir + "/m5.json", &m);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find(dir + "/m5.json: key version: expected 2 "
+                                   "(version 1 is the model before"),
+            std::string::npos)
+      << s.message();
+
   s = fit::ReadModelFile(dir + "/none.json", &m);
   ASSERT_FALSE(s.ok());
   EXPECT_EQ(s.message(), dir + "/none.json: cannot open");
@@ -230,6 +302,12 @@ TEST(FitCommandTest, BadOptionsAreErrors) {
                 .message()
                 .find("need --generate"),
             std::string::npos);
+  EXPECT_EQ(parse({"fit", "--generate", "--grid", "big"}).message(),
+            "vpsim fit: --grid big: expected default or report");
+  EXPECT_EQ(parse({"fit", "r.csv", "--prior-weight", "-1"}).message(),
+            "vpsim fit: --prior-weight -1: expected a finite number >= 0");
+  EXPECT_TRUE(parse({"fit", "--generate", "--grid", "report"}).ok());
+  EXPECT_EQ(o.data.settings.size(), ReportFitSettings().size());
   EXPECT_TRUE(parse({"fit", "r.csv", "--split", "leave-one-chip-out"}).ok());
   EXPECT_EQ(o.fit.splits, std::vector<std::string>{"leave-one-chip-out"});
 

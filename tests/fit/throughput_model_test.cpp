@@ -25,6 +25,7 @@ ThroughputModel TrueModel() {
   m.values[kIndexCyclesPerIdealCycle] = 0.99;
   m.values[kCyclesPerDraw] = 60.0;
   m.values[kSharpness] = 10.0;
+  m.values[kBusSharpness] = 4.0;  // the bus overlaps compute less well
   return m;
 }
 
@@ -81,7 +82,7 @@ TEST(ThroughputModelTest, RecoversKnownParametersWithinFourSigma) {
     const double se = result.model.standard_errors[size_t(k)];
     ASSERT_TRUE(std::isfinite(se) && se > 0) << "standard error " << se;
     // 4 sigma: if the covariance is right, each estimate misses by more with
-    // probability 6e-5, any of the 12 with 8e-4 (and the seed is fixed).
+    // probability 6e-5, any of the 13 with 8e-4 (and the seed is fixed).
     EXPECT_LE(
         std::fabs(result.model.values[size_t(k)] - truth.values[size_t(k)]),
         4 * se)
@@ -125,13 +126,71 @@ TEST(ThroughputModelTest, SmoothMaximumLiesBetweenMaximumAndSum) {
   EXPECT_DOUBLE_EQ(m.PredictCycles(f), tie + 120);
 }
 
+TEST(ThroughputModelTest, BusMeetsTheComputeMaximumWithItsOwnSharpness) {
+  ThroughputModel m = TrueModel();
+  m.values[kCyclesPerDraw] = 0;
+  FrameFeatures f;
+  f.transform_issues = 1000;  // compute: 1030
+  f.vertex_issues = 500;      // compute: 525, well below
+  f.bus_cycles = 900;         // bus: 936
+  const double c = 1030 * std::pow(1 + std::pow(525.0 / 1030, 10), 0.1);
+  const double expected =
+      c * std::pow(1 + std::pow(936.0 / c, 4), 0.25);  // q = 4 between them
+  EXPECT_NEAR(m.PredictCycles(f), expected, 1e-9 * expected);
+}
+
+// Frames in which the unpacker never binds (its term a tenth of the
+// others'): the frames say nothing of fetch_cycles_per_ideal_cycle. Without
+// the prior the fit leaves it wherever the solver's path takes it; with it,
+// it stays at its nominal 1, reported as held by the prior, and the
+// parameters the frames decide are recovered as before.
+TEST(ThroughputModelTest, PriorHoldsWhatTheFramesLeaveOpenAtItsNominalValue) {
+  std::mt19937_64 rng(99);
+  std::vector<FrameFeatures> frames = SyntheticFrames(300, &rng);
+  for (FrameFeatures& f : frames) f.fetch_cycles = f.transform_issues / 10;
+  const ThroughputModel truth = TrueModel();
+  std::normal_distribution<double> noise(0.0, 0.01);
+  std::vector<double> cycles;
+  for (const FrameFeatures& f : frames)
+    cycles.push_back(truth.PredictCycles(f) * (1 + noise(rng)));
+  FitResult with;
+  ASSERT_TRUE(FitFeatures(frames, cycles, FitOptions(), &with).ok());
+  // The prior's pull on a parameter the frames do not see is all there is:
+  // the solver's tolerance (1e-12 of the cost) leaves it within 1e-4.
+  EXPECT_NEAR(with.model.values[kFetchCyclesPerIdealCycle], 1.0, 1e-4);
+  EXPECT_NE(with.covariance_note.find("fetch_cycles_per_ideal_cycle (not "
+                                      "constrained by the data: its nominal "
+                                      "value, by the prior)"),
+            std::string::npos)
+      << with.covariance_note;
+  ASSERT_TRUE(with.covariance_ok) << with.covariance_note;
+  for (int k : {int(kBusCyclesPerIdealCycle), int(kCyclesPerTransformIssue),
+                int(kCyclesPerVertexIssue), int(kBusSharpness)}) {
+    SCOPED_TRACE(DescribeParameter(k).name);
+    const double se = with.model.standard_errors[size_t(k)];
+    // 4 sigma, as in RecoversKnownParametersWithinFourSigma.
+    EXPECT_LE(std::fabs(with.model.values[size_t(k)] - truth.values[size_t(k)]),
+              4 * se);
+  }
+  FitOptions no_prior;
+  no_prior.prior_weight = 0;
+  FitResult without;
+  ASSERT_TRUE(FitFeatures(frames, cycles, no_prior, &without).ok());
+  EXPECT_EQ(without.covariance_note.find("by the prior"), std::string::npos);
+  FitOptions bad;
+  bad.prior_weight = -1;
+  const Status s = FitFeatures(frames, cycles, bad, &without);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("prior weight"), std::string::npos);
+}
+
 TEST(ThroughputModelTest, TooFewRowsOrBadTargetsAreErrors) {
   std::vector<FrameFeatures> frames(5);
   std::vector<double> cycles(5, 100.0);
   FitResult result;
   Status s = FitFeatures(frames, cycles, FitOptions(), &result);
   ASSERT_FALSE(s.ok());
-  EXPECT_NE(s.message().find("at least 13"), std::string::npos) << s.message();
+  EXPECT_NE(s.message().find("at least 14"), std::string::npos) << s.message();
   std::mt19937_64 rng(1);
   frames = SyntheticFrames(30, &rng);
   cycles.assign(30, 100.0);
