@@ -1,10 +1,11 @@
 // fit.json: a fitted throughput model with what it was fitted on, read back
 // by the fitted fidelity level (vpsim run --fidelity fitted --model FILE).
 //
-// Keys: format ("vpsim-fit"), version (2; 1 had cycles_per_packet), model (the formula), target,
-// parameters [{name, value, standard_error (null: held fixed), unit,
-// description}], fit {rows, mape_percent, max_ape_percent, residual_sigma, prior_weight,
-// covariance_ok, covariance_note, jacobian, solver}, splits [{name, column,
+// Keys: format ("vpsim-fit"), version (2; version 1 had cycles_per_packet
+// and no bus_sharpness), model (the formula), target, parameters [{name,
+// value, standard_error (null: held fixed), unit, description}], fit {rows,
+// mape_percent, max_ape_percent, residual_sigma, prior_weight, covariance_ok,
+// covariance_note, jacobian, solver}, splits [{name, column,
 // mape_percent, max_ape_percent, folds [{held_out, train_rows, test_rows,
 // mape_percent, max_ape_percent}]}], features [{name, definition}], data
 // {source, rows, workloads, chips, command}.

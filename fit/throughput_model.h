@@ -17,11 +17,11 @@
 // over the features of frame_features.h, with ||t||_p = (sum t_k^p)^(1/p)
 // a smooth maximum whose sharpnesses p and q (>= 1) are fitted with the rest:
 // the compute stages pass vertices through FIFOs of fifo_depth_vertices, the
-// bus fills an input buffer of InputBufferBytes that a lit batch's normals
-// and positions overflow, so the bus overlaps the compute stages less well
-// than they overlap each other (q < p: on pci-bus-starved a lit frame whose
-// bus and lighting times are within 25% takes 10-20% longer than either).
-// Ceres
+// bus fills an input buffer of InputBufferBytes (384 bytes on the shipped
+// chips, less than a batch's positions, let alone its normals), so the bus
+// overlaps the compute stages less well than they overlap each other (fitted
+// q is about 6, p about 16: on pci-bus-starved a lit frame whose bus and
+// lighting times are within 25% takes 10-20% longer than either). Ceres
 // needs derivatives, and a frame's batches are not all bound by the same
 // stage, which a hard maximum of the frame's totals cannot express. The
 // stages are pipelined (the chip overlaps them), hence the maximum; index
@@ -32,16 +32,20 @@
 // cycles per SIMD issue, cycles per draw. Those the chip's configuration
 // gives (every multiplier of a feature in the chip's own units, nominally 1;
 // half a burst lost per packet) are held to their nominal value by a weak
-// prior (FitOptions::prior_weight) where the frames do not decide them. The fit minimises squared relative errors (pred - y) / y,
-// the quantity MAPE averages. Standard errors come from ceres::Covariance over
-// the Jacobian of those residuals at the optimum (J^T J)^-1, scaled by the
-// residual variance s^2 = sum r^2 / (n - k): they assume the model is right
-// and the relative errors are independent with one variance; where the model
-// is wrong (a regime it lacks) they understate the real uncertainty.
+// prior (FitOptions::prior_weight) where the frames do not decide them. The fit
+// minimises squared relative errors (pred - y) / y, the quantity MAPE averages.
+// Standard errors come from ceres::Covariance over the Jacobian of those
+// residuals at the optimum (J^T J)^-1, scaled by the residual variance s^2 =
+// sum r^2 / (n - k): they assume the model is right and the relative errors are
+// independent with one variance; where the model is wrong (a regime it lacks)
+// they understate the real uncertainty.
 //
 // Where the model stops being accurate: what the features omit
 // (frame_features.h), and frames whose batches alternate between stages in
-// ways the cycle model overlaps only as far as its FIFOs allow.
+// ways the cycle model overlaps only as far as its FIFOs allow; one q does
+// not fit every such tie (lit frames on pci-bus-starved, where bus and
+// lighting tie, are still under-predicted by 5-15% when that chip is held
+// out).
 #ifndef VPSIM_FIT_THROUGHPUT_MODEL_H_
 #define VPSIM_FIT_THROUGHPUT_MODEL_H_
 

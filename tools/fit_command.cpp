@@ -41,10 +41,9 @@ std::vector<std::string> SplitList(const std::string& value) {
 }
 
 const char* const kAxisColumns[] = {
-    "point",        "workload",    "chip",      "mode",
-    "tolerance_px", "colour_bits", "coherence", "lights",
-    "cull",         "fidelity",    "frame",     "distance_scale",
-    "bits",         "light_type"};
+    "point",       "workload",       "chip",   "mode",      "tolerance_px",
+    "colour_bits", "coherence",      "lights", "cull",      "fidelity",
+    "frame",       "distance_scale", "bits",   "light_type"};
 
 // Per frame: the axes, the measured target, the model's prediction fitted on
 // every frame and each split's held-out prediction, with their percentage
@@ -140,9 +139,10 @@ std::string DescribeFitSetting(const FitSetting& setting) {
   if (setting.coherence != "none") out += ", " + setting.coherence;
   if (setting.cull != "none") out += ", culled (" + setting.cull + ")";
   if (setting.lights > 0) {
-    out += ", " + std::to_string(setting.lights) + " " +
-           (setting.light_type == "directional" ? "" : setting.light_type + " ") +
-           (setting.lights == 1 ? "light" : "lights");
+    out +=
+        ", " + std::to_string(setting.lights) + " " +
+        (setting.light_type == "directional" ? "" : setting.light_type + " ") +
+        (setting.lights == 1 ? "light" : "lights");
     if (setting.colour_bits != 8)
       out += " at " + std::to_string(setting.colour_bits) + " colour bits";
   }
