@@ -38,10 +38,11 @@ std::vector<FitSetting> DefaultFitSettings();
 // configuration sets it apart, so that holding a chip out still identifies
 // it. On chips with lanes of 4, 8, 16 and 32 bits the default grid's unlit
 // frames use only 16- and 32-bit lanes (uniform 1 and 4 px plan the same 15
-// bits, view-dependent 9 to 11) and its lit frames put the wide and the
+// bits, view-dependent 9 to 12) and its lit frames put the wide and the
 // narrow lighting terms on the same two lane widths, so only bit-sliced
 // (any lane width) and wide-simd tell those terms apart. Here client-set 6
-// and 3 bits reach the 8- and 4-bit lanes (and the output-bound regime),
+// and 3 bits reach the 8- and 4-bit lanes and make geforce2 and bit-sliced
+// divide-bound (under 1% of the default grid's batches on those chips),
 // 3 colour bits put the wide lighting operands on 16-bit lanes, and lit
 // view-dependent and float32 frames vary the lit widths again; the default
 // grid's duplicates (uniform 4 px, culled) are left out.
