@@ -12,7 +12,11 @@ namespace vpsim::fit {
 namespace {
 
 constexpr const char* kFormat = "vpsim-fit";
-constexpr int kVersion = 1;
+// 2: cycles_per_packet (per bus.packets) became packet_overhead_per_nominal
+// (per packet_overhead_cycles, the chip's overhead per packet), and the bus
+// term meets the compute terms' maximum in a smooth maximum of its own
+// (bus_sharpness).
+constexpr int kVersion = 2;
 
 std::string Quoted(const std::string& s) {
   std::string out = "\"";
@@ -46,19 +50,22 @@ std::string List(const std::vector<std::string>& items) {
 }
 
 const char* kModelFormula =
-    "cycles = (sum_k t_k^p)^(1/p) + index_cycles_per_ideal_cycle * "
-    "index_bus_cycles + cycles_per_draw * draws; t = "
-    "{bus_cycles_per_ideal_cycle * bus_cycles + bursts_per_packet * "
-    "packet_burst_cycles + cycles_per_packet * packets, "
-    "fetch_cycles_per_ideal_cycle * fetch_cycles, cycles_per_transform_issue "
+    "cycles = (bus^q + compute^q)^(1/q) + index_cycles_per_ideal_cycle * "
+    "index_bus_cycles + cycles_per_draw * draws; bus = "
+    "bus_cycles_per_ideal_cycle * bus_cycles + bursts_per_packet * "
+    "packet_burst_cycles + packet_overhead_per_nominal * "
+    "packet_overhead_cycles; compute = (sum_k t_k^p)^(1/p), t = "
+    "{fetch_cycles_per_ideal_cycle * fetch_cycles, cycles_per_transform_issue "
     "* transform_issues, cycles_per_vertex_issue * vertex_issues, "
     "cycles_per_lit_vertex_issue * lit_vertex_issues + "
     "cycles_per_wide_light_issue * wide_light_issues + "
-    "cycles_per_narrow_light_issue * narrow_light_issues}; p = sharpness";
+    "cycles_per_narrow_light_issue * narrow_light_issues}; p = sharpness, q "
+    "= bus_sharpness";
 
 const char* kFeatures[][2] = {
     {"draws", "driver.draws"},
-    {"packets", "bus.packets"},
+    {"packet_overhead_cycles",
+     "bus.packets * (bus_transaction_overhead_cycles + 0.5)"},
     {"packet_burst_cycles",
      "bus.packets * bus_burst_bytes / bus_bytes_per_cycle"},
     {"bus_cycles", "(bus.total_bytes - bus.index_bytes) / bus_bytes_per_cycle"},
@@ -108,14 +115,16 @@ std::string FitJsonText(const FitResult& result,
     << ", \"mape_percent\": " << Number(result.mape_percent)
     << ", \"max_ape_percent\": " << Number(result.max_ape_percent)
     << ", \"residual_sigma\": " << Number(result.residual_sigma)
+    << ", \"prior_weight\": " << Number(result.prior_weight)
     << ", \"covariance_ok\": " << (result.covariance_ok ? "true" : "false")
     << ", \"covariance_note\": " << Quoted(result.covariance_note)
     << ", \"jacobian\": "
     << Quoted(
            "ceres::Covariance (DENSE_SVD) of the relative residuals (pred - y) "
            "/ y at the "
-           "optimum, parameters held fixed excluded, scaled by "
-           "residual_sigma^2; assumes "
+           "optimum, with the prior's residuals (weight prior_weight, the "
+           "costs the chip's configuration gives) beside them, parameters "
+           "held fixed excluded, scaled by residual_sigma^2; assumes "
            "the model is right and the residuals independent with one variance")
     << ", \"solver\": " << Quoted(result.solver_report)
     << "},\n  \"splits\": [\n";
@@ -178,8 +187,12 @@ Status ReadModelFile(const std::string& path, ThroughputModel* model) {
                            std::string(kFormat) + "\"");
     }
     if (!root["version"] || root["version"].as<int>() != kVersion) {
-      return Status::Error(path + ": key version: expected " +
-                           std::to_string(kVersion));
+      return Status::Error(
+          path + ": key version: expected " + std::to_string(kVersion) +
+          (root["version"] && root["version"].as<int>() == 1
+               ? " (version 1 is the model before bus_sharpness and "
+                 "packet_overhead_per_nominal; fit again with vpsim fit)"
+               : ""));
     }
     const YAML::Node params = root["parameters"];
     if (!params || !params.IsSequence()) {

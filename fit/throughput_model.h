@@ -2,9 +2,10 @@
 // fitted with Ceres to measured runs: a roofline-like smooth maximum of the
 // bus and compute terms plus what does not overlap with them,
 //
-//   cycles = || bus, fetch, transform, vertex, lighting ||_p + index + draw
+//   cycles = || bus, || fetch, transform, vertex, lighting ||_p ||_q
+//            + index + draw
 //     bus       = a_bus * bus_cycles + b_burst * packet_burst_cycles
-//                 + c_packet * packets
+//                 + c_packet * packet_overhead_cycles
 //     fetch     = a_fetch * fetch_cycles
 //     transform = c_transform * transform_issues
 //     vertex    = c_vertex * vertex_issues
@@ -14,24 +15,37 @@
 //     draw      = c_draw * draws
 //
 // over the features of frame_features.h, with ||t||_p = (sum t_k^p)^(1/p)
-// a smooth maximum whose sharpness p (>= 1) is fitted with the rest: Ceres
+// a smooth maximum whose sharpnesses p and q (>= 1) are fitted with the rest:
+// the compute stages pass vertices through FIFOs of fifo_depth_vertices, the
+// bus fills an input buffer of InputBufferBytes (384 bytes on the shipped
+// chips, less than a batch's positions, let alone its normals), so the bus
+// overlaps the compute stages less well than they overlap each other (fitted
+// q is about 6, p about 16: on pci-bus-starved a lit frame whose bus and
+// lighting times are within 25% takes 10-20% longer than either). Ceres
 // needs derivatives, and a frame's batches are not all bound by the same
 // stage, which a hard maximum of the frame's totals cannot express. The
 // stages are pipelined (the chip overlaps them), hence the maximum; index
 // packets and a draw's pipeline fill are timed on their own, hence the sums.
 //
 // Parameters are per-unit costs: cycles per ideal bus cycle, bursts lost to
-// rounding per packet, cycles per packet (arbitration), cycles per SIMD issue,
-// cycles per draw. The fit minimises squared relative errors (pred - y) / y,
-// the quantity MAPE averages. Standard errors come from ceres::Covariance over
-// the Jacobian of those residuals at the optimum (J^T J)^-1, scaled by the
-// residual variance s^2 = sum r^2 / (n - k): they assume the model is right
-// and the relative errors are independent with one variance; where the model
-// is wrong (a regime it lacks) they understate the real uncertainty.
+// rounding per packet, cycles per nominal packet overhead cycle (arbitration),
+// cycles per SIMD issue, cycles per draw. Those the chip's configuration
+// gives (every multiplier of a feature in the chip's own units, nominally 1;
+// half a burst lost per packet) are held to their nominal value by a weak
+// prior (FitOptions::prior_weight) where the frames do not decide them. The fit
+// minimises squared relative errors (pred - y) / y, the quantity MAPE averages.
+// Standard errors come from ceres::Covariance over the Jacobian of those
+// residuals at the optimum (J^T J)^-1, scaled by the residual variance s^2 =
+// sum r^2 / (n - k): they assume the model is right and the relative errors are
+// independent with one variance; where the model is wrong (a regime it lacks)
+// they understate the real uncertainty.
 //
 // Where the model stops being accurate: what the features omit
 // (frame_features.h), and frames whose batches alternate between stages in
-// ways the cycle model overlaps only as far as its FIFOs allow.
+// ways the cycle model overlaps only as far as its FIFOs allow; one q does
+// not fit every such tie (lit frames on pci-bus-starved, where bus and
+// lighting tie, are still under-predicted by 5-15% when that chip is held
+// out).
 #ifndef VPSIM_FIT_THROUGHPUT_MODEL_H_
 #define VPSIM_FIT_THROUGHPUT_MODEL_H_
 
@@ -49,7 +63,7 @@ namespace vpsim::fit {
 enum Parameter : int {
   kBusCyclesPerIdealCycle,
   kBurstsPerPacket,
-  kCyclesPerPacket,
+  kPacketOverheadPerNominal,
   kFetchCyclesPerIdealCycle,
   kCyclesPerTransformIssue,
   kCyclesPerVertexIssue,
@@ -59,6 +73,7 @@ enum Parameter : int {
   kIndexCyclesPerIdealCycle,
   kCyclesPerDraw,
   kSharpness,
+  kBusSharpness,
   kParameterCount
 };
 
@@ -68,6 +83,11 @@ struct ParameterInfo {
   const char* description;
   double initial;  // the fit's starting point (the chip's nominal cost)
   double lower;    // bound the fit keeps to
+  // The chip's configuration gives this cost (a multiplier of a feature in
+  // the chip's own units, nominally `initial`): the fit holds it to that
+  // nominal value by a weak prior (FitOptions::prior_weight), which decides
+  // only what the frames leave undecided.
+  bool nominal_prior;
 };
 const ParameterInfo& DescribeParameter(int parameter);
 
@@ -98,6 +118,9 @@ struct SplitResult {
   std::vector<FoldResult> folds;
   double mape_percent = 0;  // over every held-out row of every fold
   double max_ape_percent = 0;
+  // Per row of the table, the held-out prediction of the fold that held it
+  // out (cycles): which frames miss.
+  std::vector<double> predictions;
   // Empty when it ran; else why not (the column has one value: nothing to
   // hold out), and folds is empty.
   std::string not_run;
@@ -114,6 +137,19 @@ struct FitOptions {
   // frames of a regime the model lacks weigh linearly, not quadratically.
   bool robust_loss = false;
   double huber_scale = 0.05;
+  // Weight w of the prior that holds each cost the chip's configuration
+  // gives (ParameterInfo::nominal_prior) to its nominal value a0: one extra
+  // residual w * (a - a0) / a0 per such parameter beside the frames' relative
+  // residuals, i.e. a cost twice its nominal counts as much as one frame
+  // missed by w. It decides directions the frames do not: on chips that
+  // share a bus and an unpacker the bus, unpack and per-packet terms are
+  // (nearly) proportional, so without it a fit that holds a chip out trades
+  // them freely and extrapolates wrongly to a chip whose bus differs
+  // (leave-one-chip-out, pci-bus-starved). A parameter the frames do decide
+  // moves by far less than its standard error: the prior's curvature, w^2 /
+  // a0^2, is small against the frames' (hundreds of residuals each of
+  // sensitivity ~1 / a0). 0 turns the prior off.
+  double prior_weight = 0.05;
   int max_iterations = 200;
 };
 
@@ -123,6 +159,7 @@ struct FitResult {
   double mape_percent = 0;  // on the rows it was fitted on
   double max_ape_percent = 0;
   double residual_sigma = 0;  // s: rms relative residual, n - k dof
+  double prior_weight = 0;    // FitOptions::prior_weight of the fit
   bool covariance_ok = false;
   std::string covariance_note;  // why not, or "rank k of K"
   std::string solver_report;    // ceres::Solver::Summary::BriefReport()
