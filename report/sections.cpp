@@ -482,7 +482,13 @@ Section FittedModelsSection(const Measurements& m) {
       FormatNumber(double(m.settings.fit_frames), 3) + " frames (" + FormatNumber(f.seconds, 4) +
       " s). Standard errors from ceres::Covariance, assuming the model is right (" +
       (r.covariance_ok ? r.covariance_note : "covariance not computed: " + r.covariance_note) +
-      ").");
+      "). Prior weight toward the configuration's nominal costs: " +
+      FormatNumber(r.prior_weight, 3) + ".");
+  if (!f.grid.empty()) {
+    std::string grid;
+    for (const std::string& setting : f.grid) grid += (grid.empty() ? "" : "; ") + setting;
+    s.paragraphs.push_back("The settings: " + grid + ". " + f.grid_rationale);
+  }
   Table params;
   params.id = "fit_parameters";
   params.caption = "Fitted parameters";
