@@ -9,6 +9,7 @@
 #include <cstring>
 #include <new>
 #include <string>
+#include <type_traits>
 
 #include "api/context.h"
 #include "api/trace_recorder.h"
@@ -77,6 +78,82 @@ void Error(Context* c, VPenum code, const std::string& message) {
   c->SetError(code, message);
 }
 
+// A pointer argument that is an offset into the buffer bound to `target`
+// when one is bound, client memory otherwise (vpVertexPointer, vpDrawElements).
+struct BoundOffset {
+  const void* pointer;
+  VPenum target;
+};
+
+// What every traced entry point does first: find the current context (none:
+// the orphan error "<name>: no current context" is set and the call does
+// nothing) and open its trace block with the arguments. The name comes from
+// the trace format's call table, so that an error message and a trace dump
+// name a call alike; Fail prefixes it to the message.
+class Call {
+ public:
+  template <typename... Args>
+  explicit Call(CallId id, Args... args)
+      : id_(id),
+        name_(trace::Signature(uint32_t(id))->name),
+        c_(Current(name_)),
+        t_(id) {
+    Trace(args...);
+  }
+
+  explicit operator bool() const { return c_ != nullptr; }
+  Context* context() const { return c_; }
+  CallId id() const { return id_; }
+  const char* name() const { return name_; }
+  TraceCall& trace() { return t_; }
+
+  // Sets the context's sticky error to "<name>: <message>".
+  void Fail(VPenum code, const std::string& message) const {
+    Error(c_, code, std::string(name_) + ": " + message);
+  }
+
+  // Appends fields to the trace block, each in the width of its C type
+  // (vp.h: VPenum/VPuint u32, VPint/VPsizei i32, VPsizeiptr/VPintptr i64,
+  // VPfloat f32, VPdouble f64, a pointer as workloads/trace_format.h says).
+  template <typename... Args>
+  void Trace(Args... args) {
+    if (t_) (Field(args), ...);
+  }
+  // The `bytes` of client memory at p the call read, if p is not null.
+  void Section(const void* p, size_t bytes) {
+    if (t_ && p != nullptr) t_->Section(trace::Section::kData, p, bytes);
+  }
+
+ private:
+  template <typename T>
+  void Field(T v) {
+    if constexpr (std::is_same_v<T, BoundOffset>) {
+      t_.BufferPointer(v.pointer, v.target == VP_ARRAY_BUFFER
+                                      ? c_->array_buffer
+                                      : c_->element_buffer);
+    } else if constexpr (std::is_pointer_v<T>) {
+      t_.ClientPointer(v);
+    } else if constexpr (std::is_same_v<T, float>) {
+      t_->F32(v);
+    } else if constexpr (std::is_same_v<T, double>) {
+      t_->F64(v);
+    } else if constexpr (std::is_same_v<T, int32_t>) {
+      t_->I32(v);
+    } else if constexpr (std::is_same_v<T, uint32_t>) {
+      t_->U32(v);
+    } else {
+      static_assert(std::is_same_v<T, int64_t>,
+                    "a field type the trace format has no code for");
+      t_->I64(v);
+    }
+  }
+
+  CallId id_;
+  const char* name_;
+  Context* c_;
+  TraceCall t_;
+};
+
 std::string Hex(VPenum e) {
   char text[16];
   std::snprintf(text, sizeof text, "0x%04X", e);
@@ -94,30 +171,32 @@ std::string Number(double v) {
 // the client made. The value is checked as given (a float VP_VERTEX_BITS must
 // be an integer: converting NaN or 1e20 to int is undefined, and 8.5 would
 // be silently truncated).
-void SetPrecision(Context* c, const char* call, VPenum pname, double value) {
+void SetPrecision(const Call& call, VPenum pname, double value) {
+  Context* c = call.context();
   if (pname == VP_SCREEN_TOLERANCE) {
     // Below 2^-16 px the tolerance needs more than 32 bits on any screen.
     if (!(value >= 1.0 / 65536.0) || !std::isfinite(value)) {
-      return Error(c, VP_INVALID_VALUE, std::string(call) + ": VP_SCREEN_TOLERANCE " +
-                                            Number(value) +
-                                            " (must be a finite >= 2^-16 px)");
+      return call.Fail(VP_INVALID_VALUE, "VP_SCREEN_TOLERANCE " +
+                                             Number(value) +
+                                             " (must be a finite >= 2^-16 px)");
     }
     c->precision.tolerance_px = value;
     return;
   }
   if (pname == VP_VERTEX_BITS) {
     if (!(value == 0 || (value >= 2 && value <= 32)) || value != std::floor(value)) {
-      return Error(c, VP_INVALID_VALUE, std::string(call) + ": VP_VERTEX_BITS " +
-                                            Number(value) +
-                                            " (0 = planned, or an integer 2..32)");
+      return call.Fail(VP_INVALID_VALUE,
+                       "VP_VERTEX_BITS " + Number(value) +
+                           " (0 = planned, or an integer 2..32)");
     }
     c->precision.fixed_bits = int(value);
     return;
   }
   if (pname == VP_SPATIAL_COHERENCE) {
     if (value != 0 && value != 1) {
-      return Error(c, VP_INVALID_VALUE, std::string(call) + ": VP_SPATIAL_COHERENCE " +
-                                            Number(value) + " (must be 0 or 1)");
+      return call.Fail(
+          VP_INVALID_VALUE,
+          "VP_SPATIAL_COHERENCE " + Number(value) + " (must be 0 or 1)");
     }
     c->precision.spatial_coherence = value == 1;
     return;
@@ -126,31 +205,33 @@ void SetPrecision(Context* c, const char* call, VPenum pname, double value) {
     const double all =
         VP_NODE_CULL_FRUSTUM | VP_NODE_CULL_BACK_FACE | VP_NODE_CULL_EVEN_IF_COSTLIER;
     if (!(value >= 0 && value <= all) || value != std::floor(value)) {
-      return Error(c, VP_INVALID_VALUE,
-                   std::string(call) + ": VP_NODE_CULLING " + Number(value) +
-                       " (a mask of VP_NODE_CULL_FRUSTUM 0x1, VP_NODE_CULL_BACK_FACE 0x2 "
-                       "and VP_NODE_CULL_EVEN_IF_COSTLIER 0x4)");
+      return call.Fail(VP_INVALID_VALUE,
+                       "VP_NODE_CULLING " + Number(value) +
+                           " (a mask of VP_NODE_CULL_FRUSTUM 0x1, "
+                           "VP_NODE_CULL_BACK_FACE 0x2 "
+                           "and VP_NODE_CULL_EVEN_IF_COSTLIER 0x4)");
     }
     c->node_culling = VPint(value);
     return;
   }
   if (pname == VP_COLOR_BITS) {
     if (!(value >= 1 && value <= 16) || value != std::floor(value)) {
-      return Error(c, VP_INVALID_VALUE, std::string(call) + ": VP_COLOR_BITS " + Number(value) +
-                                            " (an integer 1..16)");
+      return call.Fail(VP_INVALID_VALUE, "VP_COLOR_BITS " + Number(value) +
+                                             " (an integer 1..16)");
     }
     c->colour_bits = int(value);
     return;
   }
   if (pname == VP_TEMPORAL_COHERENCE) {
     if (value != 0 && value != 1) {
-      return Error(c, VP_INVALID_VALUE, std::string(call) + ": VP_TEMPORAL_COHERENCE " +
-                                            Number(value) + " (must be 0 or 1)");
+      return call.Fail(
+          VP_INVALID_VALUE,
+          "VP_TEMPORAL_COHERENCE " + Number(value) + " (must be 0 or 1)");
     }
     c->precision.temporal_coherence = value == 1;
     return;
   }
-  Error(c, VP_INVALID_ENUM, std::string(call) + ": pname " + Hex(pname));
+  call.Fail(VP_INVALID_ENUM, "pname " + Hex(pname));
 }
 
 template <typename T>
@@ -195,17 +276,18 @@ struct PositionSource {
   size_t offset = 0, stride_bytes = 12;
 };
 
-bool ResolvePositions(Context* c, const char* call, PositionSource* out) {
+bool ResolvePositions(const Call& call, PositionSource* out) {
+  Context* c = call.context();
   const VertexArrayState& va = c->vertex_array;
   if (!va.enabled) {
-    Error(c, VP_INVALID_OPERATION, std::string(call) + ": VP_VERTEX_ARRAY is not enabled");
+    call.Fail(VP_INVALID_OPERATION, "VP_VERTEX_ARRAY is not enabled");
     return false;
   }
   const size_t stride_bytes = va.stride == 0 ? 12 : size_t(va.stride);
   out->stride_floats = stride_bytes / 4;
   if (va.buffer == 0) {
     if (va.pointer == nullptr) {
-      Error(c, VP_INVALID_OPERATION, std::string(call) + ": vertex pointer is null");
+      call.Fail(VP_INVALID_OPERATION, "vertex pointer is null");
       return false;
     }
     out->base = static_cast<const float*>(va.pointer);
@@ -214,16 +296,16 @@ bool ResolvePositions(Context* c, const char* call, PositionSource* out) {
   }
   auto it = c->buffers.find(va.buffer);
   if (it == c->buffers.end()) {
-    Error(c, VP_INVALID_OPERATION, std::string(call) + ": vertex buffer " +
-                                       std::to_string(va.buffer) + " was deleted");
+    call.Fail(VP_INVALID_OPERATION,
+              "vertex buffer " + std::to_string(va.buffer) + " was deleted");
     return false;
   }
   BufferObject& buffer = *it->second;
   const size_t offset = reinterpret_cast<size_t>(va.pointer);
   if (offset % 4 != 0 || offset > buffer.data.size()) {
-    Error(c, VP_INVALID_OPERATION, std::string(call) + ": vertex pointer offset " +
-                                       std::to_string(offset) +
-                                       " is outside the buffer or unaligned");
+    call.Fail(VP_INVALID_OPERATION, "vertex pointer offset " +
+                                        std::to_string(offset) +
+                                        " is outside the buffer or unaligned");
     return false;
   }
   const size_t bytes = buffer.data.size() - offset;
@@ -295,7 +377,8 @@ DrawCall BaseCall(Context* c, const PositionSource& source) {
 // The enabled normal and colour arrays of a draw that reads vertices
 // [0, vertices) of them: client memory or a buffer (checked to hold them).
 // *normals / *colors: the arrays' bases (null: disabled), for the trace.
-bool ResolveAttributes(Context* c, const char* call, size_t vertices, DrawCall* out) {
+bool ResolveAttributes(const Call& call, size_t vertices, DrawCall* out) {
+  Context* c = call.context();
   struct Slot {
     VertexArrayState* array;
     const char* name;
@@ -314,7 +397,8 @@ bool ResolveAttributes(Context* c, const char* call, size_t vertices, DrawCall* 
     *slot.stride = stride / 4;
     if (a.buffer == 0) {
       if (a.pointer == nullptr) {
-        Error(c, VP_INVALID_OPERATION, std::string(call) + ": " + slot.name + " pointer is null");
+        call.Fail(VP_INVALID_OPERATION,
+                  std::string(slot.name) + " pointer is null");
         return false;
       }
       *slot.base = static_cast<const float*>(a.pointer);
@@ -322,8 +406,9 @@ bool ResolveAttributes(Context* c, const char* call, size_t vertices, DrawCall* 
     }
     auto it = c->buffers.find(a.buffer);
     if (it == c->buffers.end() || it->second == nullptr) {
-      Error(c, VP_INVALID_OPERATION, std::string(call) + ": " + slot.name + " buffer " +
-                                         std::to_string(a.buffer) + " was deleted");
+      call.Fail(VP_INVALID_OPERATION, std::string(slot.name) + " buffer " +
+                                          std::to_string(a.buffer) +
+                                          " was deleted");
       return false;
     }
     const std::vector<uint8_t>& data = it->second->data;
@@ -333,9 +418,10 @@ bool ResolveAttributes(Context* c, const char* call, size_t vertices, DrawCall* 
             ? 0
             : (data.size() - offset - element) / stride + 1;
     if (vertices > available) {
-      Error(c, VP_INVALID_OPERATION, std::string(call) + ": " + slot.name + " array holds " +
-                                         std::to_string(available) + " of the " +
-                                         std::to_string(vertices) + " vertices drawn");
+      call.Fail(VP_INVALID_OPERATION,
+                std::string(slot.name) + " array holds " +
+                    std::to_string(available) + " of the " +
+                    std::to_string(vertices) + " vertices drawn");
       return false;
     }
     *slot.base = reinterpret_cast<const float*>(data.data() + offset);
@@ -356,6 +442,61 @@ void TraceAttributes(TraceRecorder* r, Context* c, const DrawCall& call, size_t 
     r->ArraySection(trace::Section::kColors, call.colors, call.color_stride_floats,
                     call.color_size, 4, first, count);
   }
+}
+
+// m becomes the current matrix (`mult`: right-multiplies it, GL's rule).
+void LoadMatrix(const Call& call, const Matrix4& m, bool mult) {
+  Context* c = call.context();
+  if (!AllFinite(m)) {
+    return call.Fail(VP_INVALID_VALUE, "matrix has a non-finite entry");
+  }
+  if (!mult) {
+    c->current_stack().top() = m;
+    return;
+  }
+  // Finite factors can still overflow; an infinite matrix would reach the
+  // chip, which CHECKs its transform.
+  const Matrix4 product = Multiply(c->current_stack().top(), m);
+  if (!AllFinite(product)) {
+    return call.Fail(VP_INVALID_VALUE,
+                     "the product with the current matrix overflows");
+  }
+  c->current_stack().top() = product;
+}
+
+// vpLoadMatrix{f,d} and vpMultMatrix{f,d}: 16 column-major values at m.
+template <typename T>
+void LoadMatrixCall(CallId id, const T* m, bool mult) {
+  Call call(id, m);
+  call.Section(m, 16 * sizeof(T));
+  if (!call) return;
+  if (m == nullptr) return call.Fail(VP_INVALID_VALUE, "m is null");
+  LoadMatrix(call, ToMatrix(m), mult);
+}
+
+// vpTranslate*, vpRotate*, vpScale*: the arguments traced as given (f32 or
+// f64), the matrix multiplied onto the current one.
+template <typename... Args>
+void MultTransform(CallId id, const Matrix4& m, Args... args) {
+  Call call(id, args...);
+  if (call) LoadMatrix(call, m, true);
+}
+
+// vpEnableClientState and vpDisableClientState.
+void SetClientState(CallId id, VPenum array, bool enabled) {
+  Call call(id, array);
+  if (!call) return;
+  VertexArrayState* a = ClientArray(call.context(), array);
+  if (a == nullptr) return call.Fail(VP_INVALID_ENUM, "array " + Hex(array));
+  a->enabled = enabled;
+}
+
+// vpFinish and vpSwapBuffers: the trace notes the frame's ordinal.
+void EndFrame(CallId id) {
+  Call call(id);
+  if (!call) return;
+  if (TraceCall& t = call.trace()) t->I64(int64_t(t->next_frame()));
+  call.context()->EndFrame();
 }
 
 }  // namespace
@@ -480,228 +621,117 @@ const char* vpGetErrorMessage(void) {
 // ------------------------------------------------------------- matrices --
 
 void vpMatrixMode(VPenum mode) {
-  Context* c = Current("vpMatrixMode");
+  Call call(CallId::kMatrixMode, mode);
+  Context* c = call.context();
   if (!c) return;
-  TraceCall t(CallId::kMatrixMode);
-  if (t) t->U32(mode);
   if (mode != VP_MODELVIEW && mode != VP_PROJECTION) {
-    return Error(c, VP_INVALID_ENUM, "vpMatrixMode: mode " + Hex(mode));
+    return call.Fail(VP_INVALID_ENUM, "mode " + Hex(mode));
   }
   c->matrix_mode = mode;
 }
 
 void vpLoadIdentity(void) {
-  Context* c = Current("vpLoadIdentity");
+  Call call(CallId::kLoadIdentity);
+  Context* c = call.context();
   if (!c) return;
-  TraceCall t(CallId::kLoadIdentity);
   c->current_stack().top() = IdentityMatrix();
 }
 
-static void LoadMatrix(const char* call, const Matrix4& m, bool mult) {
-  Context* c = Current(call);
-  if (!c) return;
-  if (!AllFinite(m)) {
-    return Error(c, VP_INVALID_VALUE, std::string(call) + ": matrix has a non-finite entry");
-  }
-  if (!mult) {
-    c->current_stack().top() = m;
-    return;
-  }
-  // Right-multiplication (GL's rule). Finite factors can still overflow; an
-  // infinite matrix would reach the chip, which CHECKs its transform.
-  const Matrix4 product = Multiply(c->current_stack().top(), m);
-  if (!AllFinite(product)) {
-    return Error(c, VP_INVALID_VALUE,
-                 std::string(call) + ": the product with the current matrix overflows");
-  }
-  c->current_stack().top() = product;
-}
-
 void vpLoadMatrixf(const VPfloat* m) {
-  TraceCall t(CallId::kLoadMatrixf);
-  if (t) {
-    t.ClientPointer(m);
-    if (m != nullptr) t->Section(trace::Section::kData, m, 64);
-  }
-  if (m == nullptr) {
-    if (Context* c = Current("vpLoadMatrixf")) Error(c, VP_INVALID_VALUE, "vpLoadMatrixf: m is null");
-    return;
-  }
-  LoadMatrix("vpLoadMatrixf", ToMatrix(m), false);
+  LoadMatrixCall(CallId::kLoadMatrixf, m, false);
 }
 void vpLoadMatrixd(const VPdouble* m) {
-  TraceCall t(CallId::kLoadMatrixd);
-  if (t) {
-    t.ClientPointer(m);
-    if (m != nullptr) t->Section(trace::Section::kData, m, 128);
-  }
-  if (m == nullptr) {
-    if (Context* c = Current("vpLoadMatrixd")) Error(c, VP_INVALID_VALUE, "vpLoadMatrixd: m is null");
-    return;
-  }
-  LoadMatrix("vpLoadMatrixd", ToMatrix(m), false);
+  LoadMatrixCall(CallId::kLoadMatrixd, m, false);
 }
 void vpMultMatrixf(const VPfloat* m) {
-  TraceCall t(CallId::kMultMatrixf);
-  if (t) {
-    t.ClientPointer(m);
-    if (m != nullptr) t->Section(trace::Section::kData, m, 64);
-  }
-  if (m == nullptr) {
-    if (Context* c = Current("vpMultMatrixf")) Error(c, VP_INVALID_VALUE, "vpMultMatrixf: m is null");
-    return;
-  }
-  LoadMatrix("vpMultMatrixf", ToMatrix(m), true);
+  LoadMatrixCall(CallId::kMultMatrixf, m, true);
 }
 void vpMultMatrixd(const VPdouble* m) {
-  TraceCall t(CallId::kMultMatrixd);
-  if (t) {
-    t.ClientPointer(m);
-    if (m != nullptr) t->Section(trace::Section::kData, m, 128);
-  }
-  if (m == nullptr) {
-    if (Context* c = Current("vpMultMatrixd")) Error(c, VP_INVALID_VALUE, "vpMultMatrixd: m is null");
-    return;
-  }
-  LoadMatrix("vpMultMatrixd", ToMatrix(m), true);
+  LoadMatrixCall(CallId::kMultMatrixd, m, true);
 }
 
 void vpPushMatrix(void) {
-  Context* c = Current("vpPushMatrix");
+  Call call(CallId::kPushMatrix);
+  Context* c = call.context();
   if (!c) return;
-  TraceCall t(CallId::kPushMatrix);
   if (!c->current_stack().Push()) {
-    Error(c, VP_STACK_OVERFLOW, "vpPushMatrix: stack full at depth " +
-                                    std::to_string(c->current_stack().max_depth()));
+    call.Fail(VP_STACK_OVERFLOW,
+              "stack full at depth " +
+                  std::to_string(c->current_stack().max_depth()));
   }
 }
 
 void vpPopMatrix(void) {
-  Context* c = Current("vpPopMatrix");
+  Call call(CallId::kPopMatrix);
+  Context* c = call.context();
   if (!c) return;
-  TraceCall t(CallId::kPopMatrix);
   if (!c->current_stack().Pop()) {
-    Error(c, VP_STACK_UNDERFLOW, "vpPopMatrix: only one matrix on the stack");
+    call.Fail(VP_STACK_UNDERFLOW, "only one matrix on the stack");
   }
-}
-
-static void Transformd(const char* call, const Matrix4& m) {
-  LoadMatrix(call, m, true);
 }
 
 void vpTranslatef(VPfloat x, VPfloat y, VPfloat z) {
-  TraceCall t(CallId::kTranslatef);
-  if (t) {
-    t->F32(x);
-    t->F32(y);
-    t->F32(z);
-  }
-  Transformd("vpTranslatef", TranslationMatrix(x, y, z));
+  MultTransform(CallId::kTranslatef, TranslationMatrix(x, y, z), x, y, z);
 }
 void vpTranslated(VPdouble x, VPdouble y, VPdouble z) {
-  TraceCall t(CallId::kTranslated);
-  if (t) {
-    t->F64(x);
-    t->F64(y);
-    t->F64(z);
-  }
-  Transformd("vpTranslated", TranslationMatrix(x, y, z));
+  MultTransform(CallId::kTranslated, TranslationMatrix(x, y, z), x, y, z);
 }
 void vpRotatef(VPfloat angle, VPfloat x, VPfloat y, VPfloat z) {
-  TraceCall t(CallId::kRotatef);
-  if (t) {
-    t->F32(angle);
-    t->F32(x);
-    t->F32(y);
-    t->F32(z);
-  }
-  Transformd("vpRotatef", RotationMatrix(angle, x, y, z));
+  MultTransform(CallId::kRotatef, RotationMatrix(angle, x, y, z), angle, x, y,
+                z);
 }
 void vpRotated(VPdouble angle, VPdouble x, VPdouble y, VPdouble z) {
-  TraceCall t(CallId::kRotated);
-  if (t) {
-    t->F64(angle);
-    t->F64(x);
-    t->F64(y);
-    t->F64(z);
-  }
-  Transformd("vpRotated", RotationMatrix(angle, x, y, z));
+  MultTransform(CallId::kRotated, RotationMatrix(angle, x, y, z), angle, x, y,
+                z);
 }
 void vpScalef(VPfloat x, VPfloat y, VPfloat z) {
-  TraceCall t(CallId::kScalef);
-  if (t) {
-    t->F32(x);
-    t->F32(y);
-    t->F32(z);
-  }
-  Transformd("vpScalef", ScaleMatrix(x, y, z));
+  MultTransform(CallId::kScalef, ScaleMatrix(x, y, z), x, y, z);
 }
 void vpScaled(VPdouble x, VPdouble y, VPdouble z) {
-  TraceCall t(CallId::kScaled);
-  if (t) {
-    t->F64(x);
-    t->F64(y);
-    t->F64(z);
-  }
-  Transformd("vpScaled", ScaleMatrix(x, y, z));
+  MultTransform(CallId::kScaled, ScaleMatrix(x, y, z), x, y, z);
 }
 
+// `t` is the top plane in vpFrustum and vpOrtho.
 void vpFrustum(VPdouble l, VPdouble r, VPdouble b, VPdouble t, VPdouble n,
                VPdouble f) {
-  Context* c = Current("vpFrustum");
-  if (!c) return;
-  // `t` is the top plane here.
-  TraceCall tc(CallId::kFrustum);
-  if (tc) {
-    for (double v : {l, r, b, t, n, f}) tc->F64(v);
-  }
+  Call call(CallId::kFrustum, l, r, b, t, n, f);
+  if (!call) return;
   // GL: near or far <= 0, left == right, bottom == top or near == far.
   if (!(n > 0) || !(f > 0) || l == r || b == t || n == f) {
-    return Error(c, VP_INVALID_VALUE,
-                 "vpFrustum: needs near > 0, far > 0, near != far, left != right, "
-                 "bottom != top");
+    return call.Fail(
+        VP_INVALID_VALUE,
+        "needs near > 0, far > 0, near != far, left != right, bottom != top");
   }
-  LoadMatrix("vpFrustum", FrustumMatrix(l, r, b, t, n, f), true);
+  LoadMatrix(call, FrustumMatrix(l, r, b, t, n, f), true);
 }
 
 void vpOrtho(VPdouble l, VPdouble r, VPdouble b, VPdouble t, VPdouble n,
              VPdouble f) {
-  Context* c = Current("vpOrtho");
-  if (!c) return;
-  // `t` is the top plane here.
-  TraceCall tc(CallId::kOrtho);
-  if (tc) {
-    for (double v : {l, r, b, t, n, f}) tc->F64(v);
-  }
+  Call call(CallId::kOrtho, l, r, b, t, n, f);
+  if (!call) return;
   if (l == r || b == t || n == f) {
-    return Error(c, VP_INVALID_VALUE,
-                 "vpOrtho: left == right, bottom == top or near == far");
+    return call.Fail(VP_INVALID_VALUE,
+                     "left == right, bottom == top or near == far");
   }
-  LoadMatrix("vpOrtho", OrthoMatrix(l, r, b, t, n, f), true);
+  LoadMatrix(call, OrthoMatrix(l, r, b, t, n, f), true);
 }
 
 void vpViewport(VPint x, VPint y, VPsizei width, VPsizei height) {
-  Context* c = Current("vpViewport");
+  Call call(CallId::kViewport, x, y, width, height);
+  Context* c = call.context();
   if (!c) return;
-  TraceCall t(CallId::kViewport);
-  if (t) {
-    t->I32(x);
-    t->I32(y);
-    t->I32(width);
-    t->I32(height);
-  }
   if (width <= 0 || height <= 0 || width > VP_MAX_VIEWPORT_DIM ||
       height > VP_MAX_VIEWPORT_DIM) {
-    return Error(c, VP_INVALID_VALUE,
-                 "vpViewport: width " + std::to_string(width) + ", height " +
-                     std::to_string(height) + " outside [1, " +
-                     std::to_string(VP_MAX_VIEWPORT_DIM) + "]");
+    return call.Fail(VP_INVALID_VALUE,
+                     "width " + std::to_string(width) + ", height " +
+                         std::to_string(height) + " outside [1, " +
+                         std::to_string(VP_MAX_VIEWPORT_DIM) + "]");
   }
   // Not std::abs: abs(INT_MIN) is undefined (in practice negative, and passed).
   if (x < -VP_MAX_VIEWPORT_DIM || x > VP_MAX_VIEWPORT_DIM || y < -VP_MAX_VIEWPORT_DIM ||
       y > VP_MAX_VIEWPORT_DIM) {
-    return Error(c, VP_INVALID_VALUE, "vpViewport: x or y beyond +-" +
-                                          std::to_string(VP_MAX_VIEWPORT_DIM));
+    return call.Fail(VP_INVALID_VALUE,
+                     "x or y beyond +-" + std::to_string(VP_MAX_VIEWPORT_DIM));
   }
   c->viewport.x = x;
   c->viewport.y = y;
@@ -710,19 +740,14 @@ void vpViewport(VPint x, VPint y, VPsizei width, VPsizei height) {
 }
 
 void vpDepthRange(VPdouble n, VPdouble f) {
-  Context* c = Current("vpDepthRange");
+  Call call(CallId::kDepthRange, n, f);
+  Context* c = call.context();
   if (!c) return;
-  TraceCall t(CallId::kDepthRange);
-  if (t) {
-    t->F64(n);
-    t->F64(f);
-  }
   const bool near_ok = n >= 0 && n <= 1;
   if (!near_ok || !(f >= 0 && f <= 1)) {
-    return Error(c, VP_INVALID_VALUE,
-                 std::string("vpDepthRange: ") +
-                     (near_ok ? "far_val " + Number(f) : "near_val " + Number(n)) +
-                     " outside [0, 1]");
+    return call.Fail(VP_INVALID_VALUE, (near_ok ? "far_val " + Number(f)
+                                                : "near_val " + Number(n)) +
+                                           " outside [0, 1]");
   }
   c->viewport.depth_near = n;
   c->viewport.depth_far = f;
@@ -731,51 +756,28 @@ void vpDepthRange(VPdouble n, VPdouble f) {
 // --------------------------------------------------- arrays and buffers --
 
 void vpEnableClientState(VPenum array) {
-  Context* c = Current("vpEnableClientState");
-  if (!c) return;
-  TraceCall t(CallId::kEnableClientState);
-  if (t) t->U32(array);
-  VertexArrayState* a = ClientArray(c, array);
-  if (a == nullptr) {
-    return Error(c, VP_INVALID_ENUM, "vpEnableClientState: array " + Hex(array));
-  }
-  a->enabled = true;
+  SetClientState(CallId::kEnableClientState, array, true);
 }
 
 void vpDisableClientState(VPenum array) {
-  Context* c = Current("vpDisableClientState");
-  if (!c) return;
-  TraceCall t(CallId::kDisableClientState);
-  if (t) t->U32(array);
-  VertexArrayState* a = ClientArray(c, array);
-  if (a == nullptr) {
-    return Error(c, VP_INVALID_ENUM, "vpDisableClientState: array " + Hex(array));
-  }
-  a->enabled = false;
+  SetClientState(CallId::kDisableClientState, array, false);
 }
 
 void vpVertexPointer(VPint size, VPenum type, VPsizei stride, const void* pointer) {
-  Context* c = Current("vpVertexPointer");
+  Call call(CallId::kVertexPointer, size, type, stride,
+            BoundOffset{pointer, VP_ARRAY_BUFFER});
+  Context* c = call.context();
   if (!c) return;
-  TraceCall t(CallId::kVertexPointer);
-  if (t) {
-    t->I32(size);
-    t->U32(type);
-    t->I32(stride);
-    t.BufferPointer(pointer, c->array_buffer);
-  }
   if (type != VP_FLOAT) {
-    return Error(c, VP_INVALID_ENUM, "vpVertexPointer: type " + Hex(type) +
-                                         " (only VP_FLOAT)");
+    return call.Fail(VP_INVALID_ENUM, "type " + Hex(type) + " (only VP_FLOAT)");
   }
   if (size != 3) {
-    return Error(c, VP_INVALID_VALUE, "vpVertexPointer: size " +
-                                          std::to_string(size) + " (only 3)");
+    return call.Fail(VP_INVALID_VALUE,
+                     "size " + std::to_string(size) + " (only 3)");
   }
   if (stride < 0 || stride % 4 != 0 || (stride != 0 && stride < 12)) {
-    return Error(c, VP_INVALID_VALUE, "vpVertexPointer: stride " +
-                                          std::to_string(stride) +
-                                          " (0 or a multiple of 4 >= 12)");
+    return call.Fail(VP_INVALID_VALUE, "stride " + std::to_string(stride) +
+                                           " (0 or a multiple of 4 >= 12)");
   }
   c->vertex_array.size = size;
   c->vertex_array.type = type;
@@ -785,16 +787,12 @@ void vpVertexPointer(VPint size, VPenum type, VPsizei stride, const void* pointe
 }
 
 void vpGenBuffers(VPsizei n, VPuint* buffers) {
-  Context* c = Current("vpGenBuffers");
+  Call call(CallId::kGenBuffers, n, buffers);
+  Context* c = call.context();
   if (!c) return;
-  TraceCall t(CallId::kGenBuffers);
-  if (t) {
-    t->I32(n);
-    t.ClientPointer(buffers);
-  }
-  if (n < 0) return Error(c, VP_INVALID_VALUE, "vpGenBuffers: n < 0");
+  if (n < 0) return call.Fail(VP_INVALID_VALUE, "n < 0");
   if (n > 0 && buffers == nullptr) {
-    return Error(c, VP_INVALID_VALUE, "vpGenBuffers: buffers is null");
+    return call.Fail(VP_INVALID_VALUE, "buffers is null");
   }
   try {
     std::vector<VPuint> ids;
@@ -807,26 +805,20 @@ void vpGenBuffers(VPsizei n, VPuint* buffers) {
     }
     std::memcpy(buffers, ids.data(), ids.size() * sizeof(VPuint));
   } catch (const std::bad_alloc&) {
-    Error(c, VP_OUT_OF_MEMORY, "vpGenBuffers: out of memory");
+    call.Fail(VP_OUT_OF_MEMORY, "out of memory");
   }
 }
 
 void vpDeleteBuffers(VPsizei n, const VPuint* buffers) {
-  Context* c = Current("vpDeleteBuffers");
+  Call call(CallId::kDeleteBuffers, n, buffers);
+  // The names are read only when the call is valid (it checks n and the
+  // pointer before it reads).
+  if (n > 0) call.Section(buffers, size_t(n) * sizeof(VPuint));
+  Context* c = call.context();
   if (!c) return;
-  TraceCall t(CallId::kDeleteBuffers);
-  if (t) {
-    t->I32(n);
-    t.ClientPointer(buffers);
-    // The names are read only when the call is valid (it checks n and the
-    // pointer before it reads).
-    if (n > 0 && buffers != nullptr) {
-      t->Section(trace::Section::kData, buffers, size_t(n) * sizeof(VPuint));
-    }
-  }
-  if (n < 0) return Error(c, VP_INVALID_VALUE, "vpDeleteBuffers: n < 0");
+  if (n < 0) return call.Fail(VP_INVALID_VALUE, "n < 0");
   if (n > 0 && buffers == nullptr) {
-    return Error(c, VP_INVALID_VALUE, "vpDeleteBuffers: buffers is null");
+    return call.Fail(VP_INVALID_VALUE, "buffers is null");
   }
   for (VPsizei i = 0; i < n; ++i) {
     const VPuint id = buffers[i];
@@ -848,63 +840,53 @@ void vpDeleteBuffers(VPsizei n, const VPuint* buffers) {
 }
 
 void vpBindBuffer(VPenum target, VPuint buffer) {
-  Context* c = Current("vpBindBuffer");
+  Call call(CallId::kBindBuffer, target, buffer);
+  Context* c = call.context();
   if (!c) return;
-  TraceCall t(CallId::kBindBuffer);
-  if (t) {
-    t->U32(target);
-    t->U32(buffer);
-  }
   if (!ValidBufferTarget(target)) {
-    return Error(c, VP_INVALID_ENUM, "vpBindBuffer: target " + Hex(target));
+    return call.Fail(VP_INVALID_ENUM, "target " + Hex(target));
   }
   if (buffer != 0) {
     try {
       std::unique_ptr<BufferObject>& slot = c->buffers[buffer];
       if (!slot) slot = std::make_unique<BufferObject>();
     } catch (const std::bad_alloc&) {
-      return Error(c, VP_OUT_OF_MEMORY, "vpBindBuffer: out of memory");
+      return call.Fail(VP_OUT_OF_MEMORY, "out of memory");
     }
   }
   (target == VP_ARRAY_BUFFER ? c->array_buffer : c->element_buffer) = buffer;
 }
 
 void vpBufferData(VPenum target, VPsizeiptr size, const void* data, VPenum usage) {
-  Context* c = Current("vpBufferData");
+  Call call(CallId::kBufferData, target, size, data, usage);
+  Context* c = call.context();
   if (!c) return;
-  TraceCall t(CallId::kBufferData);
-  if (t) {
-    t->U32(target);
-    t->I64(size);
-    t.ClientPointer(data);
-    t->U32(usage);
-  }
   if (!ValidBufferTarget(target)) {
-    return Error(c, VP_INVALID_ENUM, "vpBufferData: target " + Hex(target));
+    return call.Fail(VP_INVALID_ENUM, "target " + Hex(target));
   }
   if (usage != VP_STATIC_DRAW && usage != VP_DYNAMIC_DRAW && usage != VP_STREAM_DRAW) {
-    return Error(c, VP_INVALID_ENUM, "vpBufferData: usage " + Hex(usage));
+    return call.Fail(VP_INVALID_ENUM, "usage " + Hex(usage));
   }
-  if (size < 0) return Error(c, VP_INVALID_VALUE, "vpBufferData: size < 0");
+  if (size < 0) return call.Fail(VP_INVALID_VALUE, "size < 0");
   BufferObject* buffer = Bound(c, target);
   if (buffer == nullptr) {
-    return Error(c, VP_INVALID_OPERATION, "vpBufferData: no buffer bound to the target");
+    return call.Fail(VP_INVALID_OPERATION, "no buffer bound to the target");
   }
   if (size > kMaxBufferBytes) {
-    return Error(c, VP_OUT_OF_MEMORY, "vpBufferData: size " + std::to_string(size) +
-                                          " exceeds the " +
-                                          std::to_string(kMaxBufferBytes) +
-                                          "-byte buffer limit");
+    return call.Fail(VP_OUT_OF_MEMORY, "size " + std::to_string(size) +
+                                           " exceeds the " +
+                                           std::to_string(kMaxBufferBytes) +
+                                           "-byte buffer limit");
   }
   try {
     std::vector<uint8_t> bytes(static_cast<size_t>(size));
     if (data != nullptr && size > 0) {
-      if (t) t->Section(trace::Section::kData, data, size_t(size));
+      call.Section(data, size_t(size));
       std::memcpy(bytes.data(), data, size_t(size));
     }
     buffer->data = std::move(bytes);
   } catch (const std::bad_alloc&) {
-    return Error(c, VP_OUT_OF_MEMORY, "vpBufferData: out of memory");
+    return call.Fail(VP_OUT_OF_MEMORY, "out of memory");
   }
   buffer->usage = usage;
   buffer->cubes.clear();
@@ -913,39 +895,33 @@ void vpBufferData(VPenum target, VPsizeiptr size, const void* data, VPenum usage
 }
 
 void vpBufferSubData(VPenum target, VPintptr offset, VPsizeiptr size, const void* data) {
-  Context* c = Current("vpBufferSubData");
+  Call call(CallId::kBufferSubData, target, offset, size, data);
+  Context* c = call.context();
   if (!c) return;
-  TraceCall t(CallId::kBufferSubData);
-  if (t) {
-    t->U32(target);
-    t->I64(offset);
-    t->I64(size);
-    t.ClientPointer(data);
-  }
   if (!ValidBufferTarget(target)) {
-    return Error(c, VP_INVALID_ENUM, "vpBufferSubData: target " + Hex(target));
+    return call.Fail(VP_INVALID_ENUM, "target " + Hex(target));
   }
   if (offset < 0 || size < 0) {
-    return Error(c, VP_INVALID_VALUE, "vpBufferSubData: offset or size < 0");
+    return call.Fail(VP_INVALID_VALUE, "offset or size < 0");
   }
   BufferObject* buffer = Bound(c, target);
   if (buffer == nullptr) {
-    return Error(c, VP_INVALID_OPERATION, "vpBufferSubData: no buffer bound to the target");
+    return call.Fail(VP_INVALID_OPERATION, "no buffer bound to the target");
   }
   if (size_t(offset) > buffer->data.size() ||
       size_t(size) > buffer->data.size() - size_t(offset)) {
     // The end in size_t: offset + size can overflow VPintptr (undefined).
-    return Error(c, VP_INVALID_VALUE, "vpBufferSubData: range [" + std::to_string(offset) +
-                                          ", " +
-                                          std::to_string(size_t(offset) + size_t(size)) +
-                                          ") beyond the buffer's " +
-                                          std::to_string(buffer->data.size()) + " bytes");
+    return call.Fail(VP_INVALID_VALUE,
+                     "range [" + std::to_string(offset) + ", " +
+                         std::to_string(size_t(offset) + size_t(size)) +
+                         ") beyond the buffer's " +
+                         std::to_string(buffer->data.size()) + " bytes");
   }
   if (size > 0 && data == nullptr) {
-    return Error(c, VP_INVALID_VALUE, "vpBufferSubData: data is null");
+    return call.Fail(VP_INVALID_VALUE, "data is null");
   }
   if (size > 0) {
-    if (t) t->Section(trace::Section::kData, data, size_t(size));
+    call.Section(data, size_t(size));
     std::memcpy(buffer->data.data() + offset, data, size_t(size));
   }
   buffer->cubes.clear();
@@ -954,75 +930,70 @@ void vpBufferSubData(VPenum target, VPintptr offset, VPsizeiptr size, const void
 }
 
 VPboolean vpIsBuffer(VPuint buffer) {
-  Context* c = Current("vpIsBuffer");
+  Call call(CallId::kIsBuffer, buffer);
+  Context* c = call.context();
   if (!c) return VP_FALSE;
-  TraceCall t(CallId::kIsBuffer);
   auto it = c->buffers.find(buffer);
   const VPboolean result = it != c->buffers.end() && it->second != nullptr ? VP_TRUE : VP_FALSE;
-  if (t) {
-    t->U32(buffer);
-    t->U32(result);
-  }
+  call.Trace(uint32_t(result));
   return result;
 }
 
 // --------------------------------------------------------------- draws --
 
 void vpDrawArrays(VPenum mode, VPint first, VPsizei count) {
-  Context* c = Current("vpDrawArrays");
+  Call call(CallId::kDrawArrays, mode, first, count);
+  Context* c = call.context();
   if (!c) return;
-  TraceCall t(CallId::kDrawArrays);
-  if (t) {
-    t->U32(mode);
-    t->I32(first);
-    t->I32(count);
-  }
+  TraceCall& t = call.trace();
   if (mode != VP_TRIANGLES) {
-    return Error(c, VP_INVALID_ENUM, "vpDrawArrays: mode " + Hex(mode) + " (only VP_TRIANGLES)");
+    return call.Fail(VP_INVALID_ENUM,
+                     "mode " + Hex(mode) + " (only VP_TRIANGLES)");
   }
   if (first < 0 || count < 0) {
-    return Error(c, VP_INVALID_VALUE, "vpDrawArrays: first or count < 0");
+    return call.Fail(VP_INVALID_VALUE, "first or count < 0");
   }
   PositionSource source;
-  if (!ResolvePositions(c, "vpDrawArrays", &source)) return;
+  if (!ResolvePositions(call, &source)) return;
   if (size_t(first) + size_t(count) > source.available) {
-    return Error(c, VP_INVALID_OPERATION,
-                 "vpDrawArrays: vertices [" + std::to_string(first) + ", " +
-                     std::to_string(size_t(first) + size_t(count)) +
-                     ") beyond the buffer's " + std::to_string(source.available));
+    return call.Fail(VP_INVALID_OPERATION,
+                     "vertices [" + std::to_string(first) + ", " +
+                         std::to_string(size_t(first) + size_t(count)) +
+                         ") beyond the buffer's " +
+                         std::to_string(source.available));
   }
   // Client memory is gone at replay: the vertices the draw reads go along.
   if (t && c->vertex_array.buffer == 0) {
     t->VertexSection(source.base, source.stride_floats, size_t(first), size_t(count));
   }
   StaticCube(&source, size_t(first), size_t(count));
-  DrawCall call = BaseCall(c, source);
-  if (!ResolveAttributes(c, "vpDrawArrays", size_t(first) + size_t(count), &call)) return;
-  if (t) TraceAttributes(current_recorder, c, call, size_t(first), size_t(count));
-  call.positions = source.base + size_t(first) * source.stride_floats;
-  if (call.normals != nullptr) call.normals += size_t(first) * call.normal_stride_floats;
-  if (call.colors != nullptr) call.colors += size_t(first) * call.color_stride_floats;
-  call.vertex_count = size_t(count);
-  c->Draw(call, uint32_t(first), "vpDrawArrays");
+  DrawCall draw = BaseCall(c, source);
+  if (!ResolveAttributes(call, size_t(first) + size_t(count), &draw)) return;
+  if (t)
+    TraceAttributes(current_recorder, c, draw, size_t(first), size_t(count));
+  draw.positions = source.base + size_t(first) * source.stride_floats;
+  if (draw.normals != nullptr)
+    draw.normals += size_t(first) * draw.normal_stride_floats;
+  if (draw.colors != nullptr)
+    draw.colors += size_t(first) * draw.color_stride_floats;
+  draw.vertex_count = size_t(count);
+  c->Draw(draw, uint32_t(first), call.name());
 }
 
 void vpDrawElements(VPenum mode, VPsizei count, VPenum type, const void* indices) {
-  Context* c = Current("vpDrawElements");
+  Call call(CallId::kDrawElements, mode, count, type,
+            BoundOffset{indices, VP_ELEMENT_ARRAY_BUFFER});
+  Context* c = call.context();
   if (!c) return;
-  TraceCall t(CallId::kDrawElements);
-  if (t) {
-    t->U32(mode);
-    t->I32(count);
-    t->U32(type);
-    t.BufferPointer(indices, c->element_buffer);
-  }
+  TraceCall& t = call.trace();
   if (mode != VP_TRIANGLES) {
-    return Error(c, VP_INVALID_ENUM, "vpDrawElements: mode " + Hex(mode) + " (only VP_TRIANGLES)");
+    return call.Fail(VP_INVALID_ENUM,
+                     "mode " + Hex(mode) + " (only VP_TRIANGLES)");
   }
   if (type != VP_UNSIGNED_BYTE && type != VP_UNSIGNED_SHORT && type != VP_UNSIGNED_INT) {
-    return Error(c, VP_INVALID_ENUM, "vpDrawElements: type " + Hex(type));
+    return call.Fail(VP_INVALID_ENUM, "type " + Hex(type));
   }
-  if (count < 0) return Error(c, VP_INVALID_VALUE, "vpDrawElements: count < 0");
+  if (count < 0) return call.Fail(VP_INVALID_VALUE, "count < 0");
   const size_t index_size = type == VP_UNSIGNED_BYTE ? 1 : type == VP_UNSIGNED_SHORT ? 2 : 4;
   const uint8_t* index_bytes = static_cast<const uint8_t*>(indices);
   if (c->element_buffer != 0) {
@@ -1030,30 +1001,31 @@ void vpDrawElements(VPenum mode, VPsizei count, VPenum type, const void* indices
     const size_t offset = reinterpret_cast<size_t>(indices);
     if (buffer == nullptr || offset > buffer->data.size() ||
         size_t(count) * index_size > buffer->data.size() - offset) {
-      return Error(c, VP_INVALID_OPERATION,
-                   "vpDrawElements: indices beyond the element buffer");
+      return call.Fail(VP_INVALID_OPERATION,
+                       "indices beyond the element buffer");
     }
     index_bytes = buffer->data.data() + offset;
   } else if (indices == nullptr && count > 0) {
-    return Error(c, VP_INVALID_OPERATION, "vpDrawElements: indices is null");
+    return call.Fail(VP_INVALID_OPERATION, "indices is null");
   }
   PositionSource source;
-  if (!ResolvePositions(c, "vpDrawElements", &source)) return;
-  DrawCall call = BaseCall(c, source);
+  if (!ResolvePositions(call, &source)) return;
+  DrawCall draw = BaseCall(c, source);
   std::vector<uint32_t> widened;
   uint32_t largest = 0, smallest = 0;
   BufferObject* element = c->element_buffer != 0 ? Bound(c, VP_ELEMENT_ARRAY_BUFFER) : nullptr;
   if (element != nullptr && element->usage == VP_STATIC_DRAW && count > 0) {
     const size_t offset = reinterpret_cast<size_t>(indices);
     if (offset % index_size != 0) {
-      return Error(c, VP_INVALID_OPERATION, "vpDrawElements: offset " +
-                                                std::to_string(offset) +
-                                                " is not a multiple of the index size");
+      return call.Fail(VP_INVALID_OPERATION,
+                       "offset " + std::to_string(offset) +
+                           " is not a multiple of the index size");
     }
     if (c->element_buffer >= (VPuint{1} << 30)) {
-      return Error(c, VP_OUT_OF_MEMORY, "vpDrawElements: element buffer name " +
-                                            std::to_string(c->element_buffer) +
-                                            " beyond the chip's resident buffer ids");
+      return call.Fail(VP_OUT_OF_MEMORY,
+                       "element buffer name " +
+                           std::to_string(c->element_buffer) +
+                           " beyond the chip's resident buffer ids");
     }
     BufferObject::WidenedIndices* w = nullptr;
     for (auto& candidate : element->widened) {
@@ -1077,7 +1049,7 @@ void vpDrawElements(VPenum mode, VPsizei count, VPenum type, const void* indices
         fresh.resident.max_index = max_all;
         element->widened.push_back(std::move(fresh));
       } catch (const std::bad_alloc&) {
-        return Error(c, VP_OUT_OF_MEMORY, "vpDrawElements: out of memory");
+        return call.Fail(VP_OUT_OF_MEMORY, "out of memory");
       }
       w = &element->widened.back();
       w->resident.indices = w->values.data();
@@ -1098,24 +1070,24 @@ void vpDrawElements(VPenum mode, VPsizei count, VPenum type, const void* indices
     }
     largest = range->max;
     smallest = range->min;
-    call.resident = &w->resident;
-    call.first_index = uint32_t(first);
-    call.index_min = range->min;
-    call.index_max = range->max;
-    call.index_count = size_t(count);
+    draw.resident = &w->resident;
+    draw.first_index = uint32_t(first);
+    draw.index_min = range->min;
+    draw.index_max = range->max;
+    draw.index_count = size_t(count);
   } else {
     try {
       widened.resize(size_t(count));
     } catch (const std::bad_alloc&) {
-      return Error(c, VP_OUT_OF_MEMORY, "vpDrawElements: out of memory");
+      return call.Fail(VP_OUT_OF_MEMORY, "out of memory");
     }
     for (size_t i = 0; i < size_t(count); ++i) {
       widened[i] = ReadIndex(index_bytes, index_size, i);
       largest = std::max(largest, widened[i]);
       smallest = i == 0 ? widened[i] : std::min(smallest, widened[i]);
     }
-    call.indices = widened.data();
-    call.index_count = widened.size();
+    draw.indices = widened.data();
+    draw.index_count = widened.size();
   }
   // The indices have been read; with client vertices they go along even from
   // an element buffer, so that replay can check them against the vertices.
@@ -1126,50 +1098,47 @@ void vpDrawElements(VPenum mode, VPsizei count, VPenum type, const void* indices
     t->Section(trace::Section::kIndices, index_bytes, size_t(count) * index_size);
   }
   if (count > 0 && size_t(largest) >= source.available) {
-    return Error(c, VP_INVALID_OPERATION,
-                 "vpDrawElements: index " + std::to_string(largest) +
-                     " beyond the vertex buffer's " + std::to_string(source.available) +
-                     " vertices");
+    return call.Fail(VP_INVALID_OPERATION,
+                     "index " + std::to_string(largest) +
+                         " beyond the vertex buffer's " +
+                         std::to_string(source.available) + " vertices");
   }
-  call.vertex_count = count > 0 ? size_t(largest) + 1 : 0;
+  draw.vertex_count = count > 0 ? size_t(largest) + 1 : 0;
   if (count > 0) {
     StaticCube(&source, smallest, size_t(largest) - smallest + 1);
-    call.static_cube = source.cube;
+    draw.static_cube = source.cube;
   }
-  if (!ResolveAttributes(c, "vpDrawElements", call.vertex_count, &call)) return;
+  if (!ResolveAttributes(call, draw.vertex_count, &draw)) return;
   if (t && c->vertex_array.buffer == 0) {
-    t->VertexSection(source.base, source.stride_floats, 0, call.vertex_count);
+    t->VertexSection(source.base, source.stride_floats, 0, draw.vertex_count);
   }
-  if (t) TraceAttributes(current_recorder, c, call, 0, call.vertex_count);
-  c->Draw(call, 0, "vpDrawElements");
+  if (t) TraceAttributes(current_recorder, c, draw, 0, draw.vertex_count);
+  c->Draw(draw, 0, call.name());
 }
 
 // ------------------------------------------------------------ precision --
 
 void vpHint(VPenum target, VPenum mode) {
-  Context* c = Current("vpHint");
+  Call call(CallId::kHint, target, mode);
+  Context* c = call.context();
   if (!c) return;
-  TraceCall t(CallId::kHint);
-  if (t) {
-    t->U32(target);
-    t->U32(mode);
-  }
   if (target == VP_FIDELITY_HINT) {
     if (mode == VP_APPROXIMATE_FIDELITY) return c->SetFidelity(Fidelity::kApproximate);
     if (mode == VP_CYCLE_FIDELITY) return c->SetFidelity(Fidelity::kCycle);
-    return Error(c, VP_INVALID_ENUM,
-                 "vpHint: VP_FIDELITY_HINT mode " + Hex(mode) +
-                     " (expected VP_APPROXIMATE_FIDELITY or VP_CYCLE_FIDELITY)");
+    return call.Fail(
+        VP_INVALID_ENUM,
+        "VP_FIDELITY_HINT mode " + Hex(mode) +
+            " (expected VP_APPROXIMATE_FIDELITY or VP_CYCLE_FIDELITY)");
   }
   if (target == VP_OUTPUT_HINT) {
     if (mode == VP_FULL_OUTPUT) return c->SetTimingOnly(false);
     if (mode == VP_TIMING_ONLY) return c->SetTimingOnly(true);
-    return Error(c, VP_INVALID_ENUM,
-                 "vpHint: VP_OUTPUT_HINT mode " + Hex(mode) +
-                     " (expected VP_FULL_OUTPUT or VP_TIMING_ONLY)");
+    return call.Fail(VP_INVALID_ENUM,
+                     "VP_OUTPUT_HINT mode " + Hex(mode) +
+                         " (expected VP_FULL_OUTPUT or VP_TIMING_ONLY)");
   }
   if (target != VP_PRECISION_MODE) {
-    return Error(c, VP_INVALID_ENUM, "vpHint: target " + Hex(target));
+    return call.Fail(VP_INVALID_ENUM, "target " + Hex(target));
   }
   if (mode == VP_FLOAT32) {
     c->precision.mode = PrecisionMode::kFloat32;
@@ -1178,53 +1147,41 @@ void vpHint(VPenum target, VPenum mode) {
   } else if (mode == VP_VIEW_DEPENDENT) {
     c->precision.mode = PrecisionMode::kViewDependent;
   } else {
-    Error(c, VP_INVALID_ENUM, "vpHint: precision mode " + Hex(mode));
+    call.Fail(VP_INVALID_ENUM, "precision mode " + Hex(mode));
   }
 }
 
 void vpPrecisionf(VPenum pname, VPfloat value) {
-  Context* c = Current("vpPrecisionf");
-  if (!c) return;
-  TraceCall t(CallId::kPrecisionf);
-  if (t) {
-    t->U32(pname);
-    t->F32(value);
-  }
-  SetPrecision(c, "vpPrecisionf", pname, value);
+  Call call(CallId::kPrecisionf, pname, value);
+  if (call) SetPrecision(call, pname, value);
 }
 
 void vpPrecisioni(VPenum pname, VPint value) {
-  Context* c = Current("vpPrecisioni");
-  if (!c) return;
-  TraceCall t(CallId::kPrecisioni);
-  if (t) {
-    t->U32(pname);
-    t->I32(value);
-  }
-  SetPrecision(c, "vpPrecisioni", pname, value);
+  Call call(CallId::kPrecisioni, pname, value);
+  if (call) SetPrecision(call, pname, value);
 }
 
 // -------------------------------------------------------------- culling --
 
 void vpCullFace(VPenum mode) {
-  Context* c = Current("vpCullFace");
+  Call call(CallId::kCullFace, mode);
+  Context* c = call.context();
   if (!c) return;
-  TraceCall t(CallId::kCullFace);
-  if (t) t->U32(mode);
   if (mode != VP_FRONT && mode != VP_BACK && mode != VP_FRONT_AND_BACK) {
-    return Error(c, VP_INVALID_ENUM,
-                 "vpCullFace: mode " + Hex(mode) + " (VP_FRONT, VP_BACK or VP_FRONT_AND_BACK)");
+    return call.Fail(
+        VP_INVALID_ENUM,
+        "mode " + Hex(mode) + " (VP_FRONT, VP_BACK or VP_FRONT_AND_BACK)");
   }
   c->cull_face_mode = mode;
 }
 
 void vpFrontFace(VPenum mode) {
-  Context* c = Current("vpFrontFace");
+  Call call(CallId::kFrontFace, mode);
+  Context* c = call.context();
   if (!c) return;
-  TraceCall t(CallId::kFrontFace);
-  if (t) t->U32(mode);
   if (mode != VP_CW && mode != VP_CCW) {
-    return Error(c, VP_INVALID_ENUM, "vpFrontFace: mode " + Hex(mode) + " (VP_CW or VP_CCW)");
+    return call.Fail(VP_INVALID_ENUM,
+                     "mode " + Hex(mode) + " (VP_CW or VP_CCW)");
   }
   c->front_face = mode;
 }
@@ -1232,14 +1189,10 @@ void vpFrontFace(VPenum mode) {
 // -------------------------------------------------------------- queries --
 
 void vpGetDoublev(VPenum pname, VPdouble* params) {
-  Context* c = Current("vpGetDoublev");
+  Call call(CallId::kGetDoublev, pname, params);
+  Context* c = call.context();
   if (!c) return;
-  TraceCall t(CallId::kGetDoublev);
-  if (t) {
-    t->U32(pname);
-    t.ClientPointer(params);
-  }
-  if (params == nullptr) return Error(c, VP_INVALID_VALUE, "vpGetDoublev: params is null");
+  if (params == nullptr) return call.Fail(VP_INVALID_VALUE, "params is null");
   switch (pname) {
     case VP_MODELVIEW_MATRIX:
       std::memcpy(params, c->modelview.top().data(), 16 * sizeof(double));
@@ -1261,19 +1214,15 @@ void vpGetDoublev(VPenum pname, VPdouble* params) {
       params[3] = c->viewport.height;
       return;
     default:
-      return Error(c, VP_INVALID_ENUM, "vpGetDoublev: pname " + Hex(pname));
+      return call.Fail(VP_INVALID_ENUM, "pname " + Hex(pname));
   }
 }
 
 void vpGetIntegerv(VPenum pname, VPint* params) {
-  Context* c = Current("vpGetIntegerv");
+  Call call(CallId::kGetIntegerv, pname, params);
+  Context* c = call.context();
   if (!c) return;
-  TraceCall t(CallId::kGetIntegerv);
-  if (t) {
-    t->U32(pname);
-    t.ClientPointer(params);
-  }
-  if (params == nullptr) return Error(c, VP_INVALID_VALUE, "vpGetIntegerv: params is null");
+  if (params == nullptr) return call.Fail(VP_INVALID_VALUE, "params is null");
   switch (pname) {
     case VP_MATRIX_MODE: params[0] = VPint(c->matrix_mode); return;
     case VP_MODELVIEW_STACK_DEPTH: params[0] = VPint(c->modelview.depth()); return;
@@ -1313,59 +1262,43 @@ void vpGetIntegerv(VPenum pname, VPint* params) {
     case VP_SHADE_MODEL: params[0] = VPint(c->lighting.flat_shading ? VP_FLAT : VP_SMOOTH); return;
     case VP_TEMPORAL_COHERENCE: params[0] = c->precision.temporal_coherence ? 1 : 0; return;
     default:
-      return Error(c, VP_INVALID_ENUM, "vpGetIntegerv: pname " + Hex(pname));
+      return call.Fail(VP_INVALID_ENUM, "pname " + Hex(pname));
   }
 }
 
 // --------------------------------------------------------------- frames --
 
-void vpFinish(void) {
-  Context* c = Current("vpFinish");
-  if (!c) return;
-  TraceCall t(CallId::kFinish);
-  if (t) t->I64(int64_t(t->next_frame()));
-  c->EndFrame();
-}
+void vpFinish(void) { EndFrame(CallId::kFinish); }
 
-void vpSwapBuffers(void) {
-  Context* c = Current("vpSwapBuffers");
-  if (!c) return;
-  TraceCall t(CallId::kSwapBuffers);
-  if (t) t->I64(int64_t(t->next_frame()));
-  c->EndFrame();
-}
+void vpSwapBuffers(void) { EndFrame(CallId::kSwapBuffers); }
 
 void vpGetFrameStats(VPframestats* stats) {
-  Context* c = Current("vpGetFrameStats");
+  Call call(CallId::kGetFrameStats, stats);
+  Context* c = call.context();
   if (!c) return;
-  TraceCall t(CallId::kGetFrameStats);
-  t.ClientPointer(stats);
-  if (stats == nullptr) return Error(c, VP_INVALID_VALUE, "vpGetFrameStats: stats is null");
+  if (stats == nullptr) return call.Fail(VP_INVALID_VALUE, "stats is null");
   *stats = c->last_frame_stats();
 }
 
 VPuint vpGetStatCount(void) {
-  Context* c = Current("vpGetStatCount");
+  Call call(CallId::kGetStatCount);
+  Context* c = call.context();
   if (!c) return 0;
-  TraceCall t(CallId::kGetStatCount);
   const VPuint n = VPuint(c->driver().last_frame_stats().size());
-  if (t) t->U32(n);
+  call.Trace(n);
   return n;
 }
 
 void vpGetStat(VPuint index, VPstatinfo* info) {
-  Context* c = Current("vpGetStat");
+  Call call(CallId::kGetStat, index, info);
+  Context* c = call.context();
   if (!c) return;
-  TraceCall t(CallId::kGetStat);
-  if (t) {
-    t->U32(index);
-    t.ClientPointer(info);
-  }
   const std::vector<StatValue>& rows = c->driver().last_frame_stats();
-  if (info == nullptr) return Error(c, VP_INVALID_VALUE, "vpGetStat: info is null");
+  if (info == nullptr) return call.Fail(VP_INVALID_VALUE, "info is null");
   if (index >= rows.size()) {
-    return Error(c, VP_INVALID_VALUE, "vpGetStat: index " + std::to_string(index) +
-                                          " >= " + std::to_string(rows.size()));
+    return call.Fail(VP_INVALID_VALUE,
+                     "index " + std::to_string(index) +
+                         " >= " + std::to_string(rows.size()));
   }
   const StatValue& row = rows[index];
   info->group = row.group.c_str();
@@ -1376,37 +1309,33 @@ void vpGetStat(VPuint index, VPstatinfo* info) {
 }
 
 VPuint vpGetOutputVertexCount(void) {
-  Context* c = Current("vpGetOutputVertexCount");
+  Call call(CallId::kGetOutputVertexCount);
+  Context* c = call.context();
   if (!c) return 0;
-  TraceCall t(CallId::kGetOutputVertexCount);
   const VPuint n = VPuint(c->driver().chip().last_frame_output().vertex_count());
-  if (t) t->U32(n);
+  call.Trace(n);
   return n;
 }
 
 void vpReadOutputVertices(VPuint first, VPuint count, VPoutputvertex* out) {
-  Context* c = Current("vpReadOutputVertices");
+  Call call(CallId::kReadOutputVertices, first, count, out);
+  Context* c = call.context();
   if (!c) return;
-  TraceCall t(CallId::kReadOutputVertices);
-  if (t) {
-    t->U32(first);
-    t->U32(count);
-    t.ClientPointer(out);
-  }
   const FrameOutput& output = c->driver().chip().last_frame_output();
   if (output.timing_only) {
-    return Error(c, VP_INVALID_OPERATION,
-                 "vpReadOutputVertices: the last frame ran with vpHint(VP_OUTPUT_HINT, "
-                 "VP_TIMING_ONLY): it has no output vertices");
+    return call.Fail(VP_INVALID_OPERATION,
+                     "the last frame ran with vpHint(VP_OUTPUT_HINT, "
+                     "VP_TIMING_ONLY): it has no output vertices");
   }
   if (size_t(first) + size_t(count) > output.vertex_count()) {
-    return Error(c, VP_INVALID_VALUE,
-                 "vpReadOutputVertices: [" + std::to_string(first) + ", " +
-                     std::to_string(size_t(first) + count) + ") beyond the " +
-                     std::to_string(output.vertex_count()) + " output vertices");
+    return call.Fail(
+        VP_INVALID_VALUE,
+        "[" + std::to_string(first) + ", " +
+            std::to_string(size_t(first) + count) + ") beyond the " +
+            std::to_string(output.vertex_count()) + " output vertices");
   }
   if (count > 0 && out == nullptr) {
-    return Error(c, VP_INVALID_VALUE, "vpReadOutputVertices: out is null");
+    return call.Fail(VP_INVALID_VALUE, "out is null");
   }
   const std::vector<FrameDraw>& draws = c->last_frame_draws();
   size_t draw = 0;
@@ -1473,11 +1402,10 @@ bool* CapabilityState(Context* c, VPenum cap) {
   return nullptr;
 }
 
-void SetCapability(const char* call, VPenum cap, bool on) {
-  Context* c = Current(call);
-  if (!c) return;
+void SetCapability(const Call& call, VPenum cap, bool on) {
+  Context* c = call.context();
   bool* state = CapabilityState(c, cap);
-  if (state == nullptr) return Error(c, VP_INVALID_ENUM, std::string(call) + ": cap " + Hex(cap));
+  if (state == nullptr) return call.Fail(VP_INVALID_ENUM, "cap " + Hex(cap));
   *state = on;
 }
 
@@ -1486,57 +1414,55 @@ double IntColor(VPint v) { return (2.0 * double(v) + 1.0) / 4294967295.0; }
 
 bool IsColorPname(VPenum p) { return p == VP_AMBIENT || p == VP_DIFFUSE || p == VP_SPECULAR; }
 
-// How many values the vector forms read for a pname (0: an unknown pname,
-// nothing is read).
-int LightValues(VPenum p) {
-  if (IsColorPname(p) || p == VP_POSITION) return 4;
-  if (p == VP_SPOT_DIRECTION) return 3;
-  if (p == VP_SPOT_EXPONENT || p == VP_SPOT_CUTOFF || p == VP_CONSTANT_ATTENUATION ||
-      p == VP_LINEAR_ATTENUATION || p == VP_QUADRATIC_ATTENUATION) {
-    return 1;
+// The values vector form call.id() reads at params: trace::VectorValues of
+// its pname (the trace reader's count too, so a replay reads what was
+// recorded), traced, and as doubles in v, the rest 0; null when params is.
+// `int_colors`: GL maps integer colour components to [-1, 1].
+template <typename T>
+const double* ReadVector(Call& call, VPenum pname, const T* params,
+                         bool int_colors, double v[4]) {
+  const int n = trace::VectorValues(call.id(), pname);
+  call.Section(params, 4 * size_t(n));
+  if (params == nullptr) return nullptr;
+  std::fill(v, v + 4, 0.0);
+  for (int i = 0; i < n; ++i) {
+    if constexpr (std::is_integral_v<T>) {
+      v[i] = int_colors ? IntColor(params[i]) : params[i];
+    } else {
+      v[i] = params[i];
+    }
   }
-  return 0;
-}
-int LightModelValues(VPenum p) {
-  return p == VP_LIGHT_MODEL_AMBIENT ? 4
-         : p == VP_LIGHT_MODEL_LOCAL_VIEWER || p == VP_LIGHT_MODEL_TWO_SIDE ? 1
-                                                                           : 0;
-}
-int MaterialValues(VPenum p) {
-  return p == VP_SHININESS ? 1
-         : p == VP_AMBIENT || p == VP_DIFFUSE || p == VP_SPECULAR || p == VP_EMISSION ||
-                 p == VP_AMBIENT_AND_DIFFUSE
-             ? 4
-             : 0;
+  return v;
 }
 
 // vpLight*: `values` as doubles (integer colours already mapped); `count`
 // how many the call supplies (1 for the scalar forms).
-void SetLight(const char* call, VPenum light, VPenum pname, const double* values, int count) {
-  Context* c = Current(call);
-  if (!c) return;
+void SetLight(const Call& call, VPenum light, VPenum pname,
+              const double* values, int count) {
+  Context* c = call.context();
   if (light < VP_LIGHT0 || light >= VP_LIGHT0 + VP_MAX_LIGHTS_COUNT) {
-    return Error(c, VP_INVALID_ENUM, std::string(call) + ": light " + Hex(light));
+    return call.Fail(VP_INVALID_ENUM, "light " + Hex(light));
   }
   const bool vector_pname = IsColorPname(pname) || pname == VP_POSITION || pname == VP_SPOT_DIRECTION;
   const bool scalar_pname = pname == VP_SPOT_EXPONENT || pname == VP_SPOT_CUTOFF ||
                             pname == VP_CONSTANT_ATTENUATION || pname == VP_LINEAR_ATTENUATION ||
                             pname == VP_QUADRATIC_ATTENUATION;
   if (!scalar_pname && !(vector_pname && count > 1)) {
-    return Error(c, VP_INVALID_ENUM, std::string(call) + ": pname " + Hex(pname) +
-                                         (vector_pname ? " needs the vector form" : ""));
+    return call.Fail(
+        VP_INVALID_ENUM,
+        "pname " + Hex(pname) + (vector_pname ? " needs the vector form" : ""));
   }
-  if (values == nullptr) return Error(c, VP_INVALID_VALUE, std::string(call) + ": params is null");
+  if (values == nullptr) return call.Fail(VP_INVALID_VALUE, "params is null");
   const int n = pname == VP_SPOT_DIRECTION ? 3 : vector_pname ? 4 : 1;
   for (int i = 0; i < n; ++i) {
     if (!std::isfinite(values[i])) {
-      return Error(c, VP_INVALID_VALUE, std::string(call) + ": " + Hex(pname) + " value " +
-                                            std::to_string(i) + " is not finite");
+      return call.Fail(
+          VP_INVALID_VALUE,
+          Hex(pname) + " value " + std::to_string(i) + " is not finite");
     }
   }
   const double v = values[0];
   LightSourceState& l = c->lighting.lights[light - VP_LIGHT0];
-  const std::string what = std::string(call) + ": ";
   const Matrix4& mv = c->modelview.top();
   switch (pname) {
     case VP_AMBIENT: std::copy(values, values + 4, l.ambient.begin()); return;
@@ -1556,20 +1482,22 @@ void SetLight(const char* call, VPenum light, VPenum pname, const double* values
       return;
     case VP_SPOT_EXPONENT:
       if (!(v >= 0 && v <= 128)) {
-        return Error(c, VP_INVALID_VALUE, what + "VP_SPOT_EXPONENT " + Number(v) + " outside [0, 128]");
+        return call.Fail(VP_INVALID_VALUE,
+                         "VP_SPOT_EXPONENT " + Number(v) + " outside [0, 128]");
       }
       l.spot_exponent = v;
       return;
     case VP_SPOT_CUTOFF:
       if (!((v >= 0 && v <= 90) || v == 180)) {
-        return Error(c, VP_INVALID_VALUE,
-                     what + "VP_SPOT_CUTOFF " + Number(v) + " outside [0, 90] and not 180");
+        return call.Fail(VP_INVALID_VALUE, "VP_SPOT_CUTOFF " + Number(v) +
+                                               " outside [0, 90] and not 180");
       }
       l.spot_cutoff = v;
       return;
     default:
       if (v < 0) {
-        return Error(c, VP_INVALID_VALUE, what + "attenuation " + Hex(pname) + " " + Number(v) + " < 0");
+        return call.Fail(VP_INVALID_VALUE, "attenuation " + Hex(pname) + " " +
+                                               Number(v) + " < 0");
       }
       (pname == VP_CONSTANT_ATTENUATION ? l.constant_attenuation
        : pname == VP_LINEAR_ATTENUATION ? l.linear_attenuation
@@ -1578,23 +1506,23 @@ void SetLight(const char* call, VPenum light, VPenum pname, const double* values
   }
 }
 
-void SetLightModel(const char* call, VPenum pname, const double* values, int count) {
-  Context* c = Current(call);
-  if (!c) return;
+void SetLightModel(const Call& call, VPenum pname, const double* values,
+                   int count) {
+  Context* c = call.context();
   if (pname != VP_LIGHT_MODEL_AMBIENT && pname != VP_LIGHT_MODEL_LOCAL_VIEWER &&
       pname != VP_LIGHT_MODEL_TWO_SIDE) {
-    return Error(c, VP_INVALID_ENUM, std::string(call) + ": pname " + Hex(pname));
+    return call.Fail(VP_INVALID_ENUM, "pname " + Hex(pname));
   }
   if (pname == VP_LIGHT_MODEL_AMBIENT && count == 1) {
-    return Error(c, VP_INVALID_ENUM,
-                 std::string(call) + ": VP_LIGHT_MODEL_AMBIENT needs the vector form");
+    return call.Fail(VP_INVALID_ENUM,
+                     "VP_LIGHT_MODEL_AMBIENT needs the vector form");
   }
-  if (values == nullptr) return Error(c, VP_INVALID_VALUE, std::string(call) + ": params is null");
+  if (values == nullptr) return call.Fail(VP_INVALID_VALUE, "params is null");
   const int n = pname == VP_LIGHT_MODEL_AMBIENT ? 4 : 1;
   for (int i = 0; i < n; ++i) {
     if (!std::isfinite(values[i])) {
-      return Error(c, VP_INVALID_VALUE, std::string(call) + ": value " + std::to_string(i) +
-                                            " is not finite");
+      return call.Fail(VP_INVALID_VALUE,
+                       "value " + std::to_string(i) + " is not finite");
     }
   }
   if (pname == VP_LIGHT_MODEL_AMBIENT) {
@@ -1603,12 +1531,12 @@ void SetLightModel(const char* call, VPenum pname, const double* values, int cou
     c->lighting.local_viewer = values[0] != 0;
   } else {
     if (values[0] != 0) {
-      return Error(c, VP_INVALID_VALUE, std::string(call) +
-                                            ": VP_LIGHT_MODEL_TWO_SIDE: two-sided lighting is "
-                                            "not modelled (the chip lights front faces only and "
-                                            "outputs one colour per vertex; GL's per-polygon "
-                                            "choice of the back colour is triangle setup, "
-                                            "outside the model); set it to 0");
+      return call.Fail(VP_INVALID_VALUE,
+                       "VP_LIGHT_MODEL_TWO_SIDE: two-sided lighting is "
+                       "not modelled (the chip lights front faces only and "
+                       "outputs one colour per vertex; GL's per-polygon "
+                       "choice of the back colour is triangle setup, "
+                       "outside the model); set it to 0");
     }
     c->lighting.two_side = false;
   }
@@ -1618,27 +1546,28 @@ bool ValidFace(VPenum face) {
   return face == VP_FRONT || face == VP_BACK || face == VP_FRONT_AND_BACK;
 }
 
-void SetMaterial(const char* call, VPenum face, VPenum pname, const double* values, int count) {
-  Context* c = Current(call);
-  if (!c) return;
-  if (!ValidFace(face)) return Error(c, VP_INVALID_ENUM, std::string(call) + ": face " + Hex(face));
+void SetMaterial(const Call& call, VPenum face, VPenum pname,
+                 const double* values, int count) {
+  Context* c = call.context();
+  if (!ValidFace(face)) return call.Fail(VP_INVALID_ENUM, "face " + Hex(face));
   const bool vector_pname = pname == VP_AMBIENT || pname == VP_DIFFUSE || pname == VP_SPECULAR ||
                             pname == VP_EMISSION || pname == VP_AMBIENT_AND_DIFFUSE;
   if (pname != VP_SHININESS && !(vector_pname && count > 1)) {
-    return Error(c, VP_INVALID_ENUM, std::string(call) + ": pname " + Hex(pname) +
-                                         (vector_pname ? " needs the vector form" : ""));
+    return call.Fail(
+        VP_INVALID_ENUM,
+        "pname " + Hex(pname) + (vector_pname ? " needs the vector form" : ""));
   }
-  if (values == nullptr) return Error(c, VP_INVALID_VALUE, std::string(call) + ": params is null");
+  if (values == nullptr) return call.Fail(VP_INVALID_VALUE, "params is null");
   const int n = vector_pname ? 4 : 1;
   for (int i = 0; i < n; ++i) {
     if (!std::isfinite(values[i])) {
-      return Error(c, VP_INVALID_VALUE, std::string(call) + ": value " + std::to_string(i) +
-                                            " is not finite");
+      return call.Fail(VP_INVALID_VALUE,
+                       "value " + std::to_string(i) + " is not finite");
     }
   }
   if (pname == VP_SHININESS && !(values[0] >= 0 && values[0] <= 128)) {
-    return Error(c, VP_INVALID_VALUE,
-                 std::string(call) + ": VP_SHININESS " + Number(values[0]) + " outside [0, 128]");
+    return call.Fail(VP_INVALID_VALUE,
+                     "VP_SHININESS " + Number(values[0]) + " outside [0, 128]");
   }
   for (MaterialState* m : {&c->lighting.front, &c->lighting.back}) {
     if ((m == &c->lighting.front && face == VP_BACK) ||
@@ -1658,17 +1587,16 @@ void SetMaterial(const char* call, VPenum face, VPenum pname, const double* valu
   }
 }
 
-void SetArrayPointer(const char* call, VertexArrayState* array, VPint size, VPenum type,
-                     VPsizei stride, const void* pointer) {
-  Context* c = Current(call);
-  if (!c) return;
+void SetArrayPointer(const Call& call, VertexArrayState* array, VPint size,
+                     VPenum type, VPsizei stride, const void* pointer) {
+  Context* c = call.context();
   if (type != VP_FLOAT) {
-    return Error(c, VP_INVALID_ENUM, std::string(call) + ": type " + Hex(type) + " (only VP_FLOAT)");
+    return call.Fail(VP_INVALID_ENUM, "type " + Hex(type) + " (only VP_FLOAT)");
   }
   if (stride < 0 || stride % 4 != 0 || (stride != 0 && stride < 4 * size)) {
-    return Error(c, VP_INVALID_VALUE, std::string(call) + ": stride " + std::to_string(stride) +
-                                          " (0 or a multiple of 4 >= " +
-                                          std::to_string(4 * size) + ")");
+    return call.Fail(VP_INVALID_VALUE, "stride " + std::to_string(stride) +
+                                           " (0 or a multiple of 4 >= " +
+                                           std::to_string(4 * size) + ")");
   }
   array->size = size;
   array->type = type;
@@ -1677,183 +1605,107 @@ void SetArrayPointer(const char* call, VertexArrayState* array, VPint size, VPen
   array->buffer = c->array_buffer;
 }
 
+// vpEnable and vpDisable.
+void SetCapabilityCall(CallId id, VPenum cap, bool on) {
+  Call call(id, cap);
+  if (call) SetCapability(call, cap, on);
+}
+
 }  // namespace
 }  // namespace vpsim
 
 extern "C" {
 
-void vpEnable(VPenum cap) {
-  TraceCall t(CallId::kEnable);
-  if (t) t->U32(cap);
-  SetCapability("vpEnable", cap, true);
-}
+void vpEnable(VPenum cap) { SetCapabilityCall(CallId::kEnable, cap, true); }
 
-void vpDisable(VPenum cap) {
-  TraceCall t(CallId::kDisable);
-  if (t) t->U32(cap);
-  SetCapability("vpDisable", cap, false);
-}
+void vpDisable(VPenum cap) { SetCapabilityCall(CallId::kDisable, cap, false); }
 
 VPboolean vpIsEnabled(VPenum cap) {
-  Context* c = Current("vpIsEnabled");
+  Call call(CallId::kIsEnabled, cap);
+  Context* c = call.context();
   if (!c) return VP_FALSE;
-  TraceCall t(CallId::kIsEnabled);
   const bool* state = CapabilityState(c, cap);
   const VPboolean result = state != nullptr && *state ? VP_TRUE : VP_FALSE;
-  if (t) {
-    t->U32(cap);
-    t->U32(result);
-  }
-  if (state == nullptr) Error(c, VP_INVALID_ENUM, "vpIsEnabled: cap " + Hex(cap));
+  call.Trace(uint32_t(result));
+  if (state == nullptr) call.Fail(VP_INVALID_ENUM, "cap " + Hex(cap));
   return result;
 }
 
+// The scalar forms pass their one value as a double, the vector forms the
+// values ReadVector read (count 4: the vector form).
+
 void vpLightf(VPenum light, VPenum pname, VPfloat param) {
-  TraceCall t(CallId::kLightf);
-  if (t) {
-    t->U32(light);
-    t->U32(pname);
-    t->F32(param);
-  }
+  Call call(CallId::kLightf, light, pname, param);
   const double v = param;
-  SetLight("vpLightf", light, pname, &v, 1);
+  if (call) SetLight(call, light, pname, &v, 1);
 }
 
 void vpLightfv(VPenum light, VPenum pname, const VPfloat* params) {
-  TraceCall t(CallId::kLightfv);
-  if (t) {
-    t->U32(light);
-    t->U32(pname);
-    t.ClientPointer(params);
-    if (params != nullptr) t->Section(trace::Section::kData, params, 4 * size_t(LightValues(pname)));
-  }
-  double v[4] = {0, 0, 0, 0};
-  if (params != nullptr) {
-    for (int i = 0; i < LightValues(pname); ++i) v[i] = params[i];
-  }
-  SetLight("vpLightfv", light, pname, params != nullptr ? v : nullptr, 4);
+  Call call(CallId::kLightfv, light, pname, params);
+  double v[4];
+  const double* values = ReadVector(call, pname, params, false, v);
+  if (call) SetLight(call, light, pname, values, 4);
 }
 
 void vpLighti(VPenum light, VPenum pname, VPint param) {
-  TraceCall t(CallId::kLighti);
-  if (t) {
-    t->U32(light);
-    t->U32(pname);
-    t->I32(param);
-  }
+  Call call(CallId::kLighti, light, pname, param);
   const double v = param;
-  SetLight("vpLighti", light, pname, &v, 1);
+  if (call) SetLight(call, light, pname, &v, 1);
 }
 
 void vpLightiv(VPenum light, VPenum pname, const VPint* params) {
-  TraceCall t(CallId::kLightiv);
-  if (t) {
-    t->U32(light);
-    t->U32(pname);
-    t.ClientPointer(params);
-    if (params != nullptr) t->Section(trace::Section::kData, params, 4 * size_t(LightValues(pname)));
-  }
-  double v[4] = {0, 0, 0, 0};
-  if (params != nullptr) {
-    for (int i = 0; i < LightValues(pname); ++i) {
-      v[i] = IsColorPname(pname) ? IntColor(params[i]) : params[i];
-    }
-  }
-  SetLight("vpLightiv", light, pname, params != nullptr ? v : nullptr, 4);
+  Call call(CallId::kLightiv, light, pname, params);
+  double v[4];
+  const double* values =
+      ReadVector(call, pname, params, IsColorPname(pname), v);
+  if (call) SetLight(call, light, pname, values, 4);
 }
 
 void vpLightModelf(VPenum pname, VPfloat param) {
-  TraceCall t(CallId::kLightModelf);
-  if (t) {
-    t->U32(pname);
-    t->F32(param);
-  }
+  Call call(CallId::kLightModelf, pname, param);
   const double v = param;
-  SetLightModel("vpLightModelf", pname, &v, 1);
+  if (call) SetLightModel(call, pname, &v, 1);
 }
 
 void vpLightModelfv(VPenum pname, const VPfloat* params) {
-  TraceCall t(CallId::kLightModelfv);
-  if (t) {
-    t->U32(pname);
-    t.ClientPointer(params);
-    if (params != nullptr) {
-      t->Section(trace::Section::kData, params, 4 * size_t(LightModelValues(pname)));
-    }
-  }
-  double v[4] = {0, 0, 0, 0};
-  if (params != nullptr) {
-    for (int i = 0; i < LightModelValues(pname); ++i) v[i] = params[i];
-  }
-  SetLightModel("vpLightModelfv", pname, params != nullptr ? v : nullptr, 4);
+  Call call(CallId::kLightModelfv, pname, params);
+  double v[4];
+  const double* values = ReadVector(call, pname, params, false, v);
+  if (call) SetLightModel(call, pname, values, 4);
 }
 
 void vpLightModeli(VPenum pname, VPint param) {
-  TraceCall t(CallId::kLightModeli);
-  if (t) {
-    t->U32(pname);
-    t->I32(param);
-  }
+  Call call(CallId::kLightModeli, pname, param);
   const double v = param;
-  SetLightModel("vpLightModeli", pname, &v, 1);
+  if (call) SetLightModel(call, pname, &v, 1);
 }
 
 void vpLightModeliv(VPenum pname, const VPint* params) {
-  TraceCall t(CallId::kLightModeliv);
-  if (t) {
-    t->U32(pname);
-    t.ClientPointer(params);
-    if (params != nullptr) {
-      t->Section(trace::Section::kData, params, 4 * size_t(LightModelValues(pname)));
-    }
-  }
-  double v[4] = {0, 0, 0, 0};
-  if (params != nullptr) {
-    const bool ambient = pname == VP_LIGHT_MODEL_AMBIENT;
-    for (int i = 0; i < LightModelValues(pname); ++i) {
-      v[i] = ambient ? IntColor(params[i]) : params[i];
-    }
-  }
-  SetLightModel("vpLightModeliv", pname, params != nullptr ? v : nullptr, 4);
+  Call call(CallId::kLightModeliv, pname, params);
+  double v[4];
+  const double* values =
+      ReadVector(call, pname, params, pname == VP_LIGHT_MODEL_AMBIENT, v);
+  if (call) SetLightModel(call, pname, values, 4);
 }
 
 void vpMaterialf(VPenum face, VPenum pname, VPfloat param) {
-  TraceCall t(CallId::kMaterialf);
-  if (t) {
-    t->U32(face);
-    t->U32(pname);
-    t->F32(param);
-  }
+  Call call(CallId::kMaterialf, face, pname, param);
   const double v = param;
-  SetMaterial("vpMaterialf", face, pname, &v, 1);
+  if (call) SetMaterial(call, face, pname, &v, 1);
 }
 
 void vpMaterialfv(VPenum face, VPenum pname, const VPfloat* params) {
-  TraceCall t(CallId::kMaterialfv);
-  if (t) {
-    t->U32(face);
-    t->U32(pname);
-    t.ClientPointer(params);
-    if (params != nullptr) {
-      t->Section(trace::Section::kData, params, 4 * size_t(MaterialValues(pname)));
-    }
-  }
-  double v[4] = {0, 0, 0, 0};
-  if (params != nullptr) {
-    for (int i = 0; i < MaterialValues(pname); ++i) v[i] = params[i];
-  }
-  SetMaterial("vpMaterialfv", face, pname, params != nullptr ? v : nullptr, 4);
+  Call call(CallId::kMaterialfv, face, pname, params);
+  double v[4];
+  const double* values = ReadVector(call, pname, params, false, v);
+  if (call) SetMaterial(call, face, pname, values, 4);
 }
 
 void vpColorMaterial(VPenum face, VPenum mode) {
-  Context* c = Current("vpColorMaterial");
+  Call call(CallId::kColorMaterial, face, mode);
+  Context* c = call.context();
   if (!c) return;
-  TraceCall t(CallId::kColorMaterial);
-  if (t) {
-    t->U32(face);
-    t->U32(mode);
-  }
-  if (!ValidFace(face)) return Error(c, VP_INVALID_ENUM, "vpColorMaterial: face " + Hex(face));
+  if (!ValidFace(face)) return call.Fail(VP_INVALID_ENUM, "face " + Hex(face));
   ColorMaterialMode m;
   switch (mode) {
     case VP_EMISSION: m = ColorMaterialMode::kEmission; break;
@@ -1861,100 +1713,75 @@ void vpColorMaterial(VPenum face, VPenum mode) {
     case VP_DIFFUSE: m = ColorMaterialMode::kDiffuse; break;
     case VP_SPECULAR: m = ColorMaterialMode::kSpecular; break;
     case VP_AMBIENT_AND_DIFFUSE: m = ColorMaterialMode::kAmbientAndDiffuse; break;
-    default: return Error(c, VP_INVALID_ENUM, "vpColorMaterial: mode " + Hex(mode));
+    default:
+      return call.Fail(VP_INVALID_ENUM, "mode " + Hex(mode));
   }
   c->lighting.color_material_mode = m;
 }
 
 void vpShadeModel(VPenum mode) {
-  Context* c = Current("vpShadeModel");
+  Call call(CallId::kShadeModel, mode);
+  Context* c = call.context();
   if (!c) return;
-  TraceCall t(CallId::kShadeModel);
-  if (t) t->U32(mode);
   if (mode != VP_FLAT && mode != VP_SMOOTH) {
-    return Error(c, VP_INVALID_ENUM, "vpShadeModel: mode " + Hex(mode));
+    return call.Fail(VP_INVALID_ENUM, "mode " + Hex(mode));
   }
   c->lighting.flat_shading = mode == VP_FLAT;
 }
 
 void vpNormal3f(VPfloat nx, VPfloat ny, VPfloat nz) {
-  Context* c = Current("vpNormal3f");
+  Call call(CallId::kNormal3f, nx, ny, nz);
+  Context* c = call.context();
   if (!c) return;
-  TraceCall t(CallId::kNormal3f);
-  if (t) {
-    t->F32(nx);
-    t->F32(ny);
-    t->F32(nz);
-  }
   if (!std::isfinite(nx) || !std::isfinite(ny) || !std::isfinite(nz)) {
-    return Error(c, VP_INVALID_VALUE, "vpNormal3f: a component is not finite");
+    return call.Fail(VP_INVALID_VALUE, "a component is not finite");
   }
   c->current_normal[0] = nx;
   c->current_normal[1] = ny;
   c->current_normal[2] = nz;
 }
 
-static void SetColor(const char* call, const float v[4]) {
-  Context* c = Current(call);
-  if (!c) return;
+// vpColor3f (alpha 1) and vpColor4f.
+static void SetColor(const Call& call, const float v[4]) {
+  if (!call) return;
   for (int i = 0; i < 4; ++i) {
     if (!(v[i] >= 0 && v[i] <= 1)) {
-      return Error(c, VP_INVALID_VALUE, std::string(call) + ": component " + std::to_string(i) +
-                                            " " + Number(v[i]) + " outside [0, 1]");
+      return call.Fail(VP_INVALID_VALUE, "component " + std::to_string(i) +
+                                             " " + Number(v[i]) +
+                                             " outside [0, 1]");
     }
   }
-  std::copy(v, v + 4, c->current_color);
+  std::copy(v, v + 4, call.context()->current_color);
 }
 
 void vpColor3f(VPfloat r, VPfloat g, VPfloat b) {
-  TraceCall t(CallId::kColor3f);
-  if (t) {
-    t->F32(r);
-    t->F32(g);
-    t->F32(b);
-  }
   const float v[4] = {r, g, b, 1};
-  SetColor("vpColor3f", v);
+  SetColor(Call(CallId::kColor3f, r, g, b), v);
 }
 
 void vpColor4f(VPfloat r, VPfloat g, VPfloat b, VPfloat a) {
-  TraceCall t(CallId::kColor4f);
-  if (t) {
-    t->F32(r);
-    t->F32(g);
-    t->F32(b);
-    t->F32(a);
-  }
   const float v[4] = {r, g, b, a};
-  SetColor("vpColor4f", v);
+  SetColor(Call(CallId::kColor4f, r, g, b, a), v);
 }
 
 void vpNormalPointer(VPenum type, VPsizei stride, const void* pointer) {
-  Context* c = Current("vpNormalPointer");
+  Call call(CallId::kNormalPointer, type, stride,
+            BoundOffset{pointer, VP_ARRAY_BUFFER});
+  Context* c = call.context();
   if (!c) return;
-  TraceCall t(CallId::kNormalPointer);
-  if (t) {
-    t->U32(type);
-    t->I32(stride);
-    t.BufferPointer(pointer, c->array_buffer);
-  }
-  SetArrayPointer("vpNormalPointer", &c->normal_array, 3, type, stride, pointer);
+  SetArrayPointer(call, &c->normal_array, 3, type, stride, pointer);
 }
 
 void vpColorPointer(VPint size, VPenum type, VPsizei stride, const void* pointer) {
-  Context* c = Current("vpColorPointer");
+  Call call(CallId::kColorPointer, size, type, stride,
+            BoundOffset{pointer, VP_ARRAY_BUFFER});
+  Context* c = call.context();
   if (!c) return;
-  TraceCall t(CallId::kColorPointer);
-  if (t) {
-    t->I32(size);
-    t->U32(type);
-    t->I32(stride);
-    t.BufferPointer(pointer, c->array_buffer);
-  }
   if (size != 3 && size != 4) {
-    return Error(c, VP_INVALID_VALUE, "vpColorPointer: size " + std::to_string(size) + " (3 or 4)");
+    return call.Fail(VP_INVALID_VALUE,
+                     "size " + std::to_string(size) + " (3 or 4)");
   }
-  SetArrayPointer("vpColorPointer", &c->color_array, size, type, stride, pointer);
+  SetArrayPointer(call, &c->color_array, size, type, stride, pointer);
 }
 
 }  // extern "C"
