@@ -83,6 +83,19 @@ void FrameOutput::Resize(size_t vertices, bool positions) {
   count_ = vertices;
 }
 
+size_t FrameOutput::Append(size_t count, int bits, bool positions,
+                           WindowBatch* window) {
+  const size_t first = count_;
+  Resize(first + count, positions);
+  *window = {};
+  if (positions) {
+    *window = {x.data() + first, y.data() + first, z.data() + first,
+               w.data() + first, clipped.data() + first};
+  }
+  for (size_t i = 0; i < count; ++i) this->bits[first + i] = uint8_t(bits);
+  return first;
+}
+
 Chip::Chip(const ChipConfig& config) : Chip(config, DefaultFidelity()) {}
 
 Chip::Chip(const ChipConfig& config, Fidelity fidelity)
@@ -103,91 +116,88 @@ Status Chip::Execute(const uint8_t* data, size_t size) {
     Packet packet;
     if (Status s = decoder.Next(&packet); !s.ok()) return s;
     frame_started_ = true;
-    switch (packet.opcode) {
-      case stream::Opcode::kStreamBegin:
-        CountPacket(packet, packet.payload_bytes, stats_.bus.command_bytes);
-        AddPacketTiming(packet, 0);
-        break;
-      case stream::Opcode::kSetTransform:
-        if (Status s = DecodeTransform(packet, clip_from_normalized_); !s.ok()) {
-          return s;
-        }
-        have_transform_ = true;
-        for (auto& t : fixed_transforms_) t.reset();
-        float_transform_ = ToFloatTransform(clip_from_normalized_);
-        CountPacket(packet, packet.payload_bytes, stats_.bus.command_bytes);
-        AddPacketTiming(packet, 0);
-        break;
-      case stream::Opcode::kSetViewport: {
-        double v[6];
-        if (Status s = DecodeViewport(packet, v); !s.ok()) return s;
-        for (int i = 0; i < 4; ++i) {
-          if (v[i] != std::floor(v[i]) || std::fabs(v[i]) > kMaxViewportDim) {
-            return Status::Error(At(packet, "viewport value " +
-                                                std::to_string(v[i]) +
-                                                " is not an integer in range"));
-          }
-        }
-        if (v[2] < 1 || v[3] < 1 || !(v[4] >= 0 && v[4] <= 1) ||
-            !(v[5] >= 0 && v[5] <= 1)) {
-          return Status::Error(At(packet, "viewport size or depth range out of range"));
-        }
-        viewport_ = {int(v[0]), int(v[1]), int(v[2]), int(v[3]), v[4], v[5]};
-        have_viewport_ = true;
-        CountPacket(packet, packet.payload_bytes, stats_.bus.command_bytes);
-        AddPacketTiming(packet, 0);
-        break;
-      }
-      case stream::Opcode::kVertexBlock:
-        if (Status s = ExecuteVertexBlock(packet); !s.ok()) return s;
-        break;
-      case stream::Opcode::kIndexBlock:
-        if (Status s = ExecuteIndexBlock(packet); !s.ok()) return s;
-        break;
-      case stream::Opcode::kDraw:
-        if (Status s = ExecuteDraw(packet); !s.ok()) return s;
-        break;
-      case stream::Opcode::kEndFrame:
-        for (const PendingAttribute* p : {&normals_, &colours_}) {
-          if (p->count != 0) {
-            return Status::Error(At(packet, "frame ends with the attribute block at offset " +
-                                                std::to_string(p->offset) +
-                                                " not followed by a vertex block"));
-          }
-        }
-        CountPacket(packet, packet.payload_bytes, stats_.bus.command_bytes);
-        AddPacketTiming(packet, 0);
-        EndFrame();
-        break;
-      case stream::Opcode::kIndexBuffer:
-        if (Status s = ExecuteIndexBuffer(packet); !s.ok()) return s;
-        break;
-      case stream::Opcode::kDrawResident:
-        if (Status s = ExecuteDrawResident(packet); !s.ok()) return s;
-        break;
-      case stream::Opcode::kSpatialBlock:
-        if (Status s = ExecuteSpatialBlock(packet); !s.ok()) return s;
-        break;
-      case stream::Opcode::kTemporalUpload:
-      case stream::Opcode::kTemporalDraw:
-        if (Status s = ExecuteTemporal(packet); !s.ok()) return s;
-        break;
-      case stream::Opcode::kSpatioTemporalUpload:
-        if (Status s = ExecuteSpatioTemporalUpload(packet); !s.ok()) return s;
-        break;
-      case stream::Opcode::kTemporalDrawList:
-        if (Status s = ExecuteTemporalDrawList(packet); !s.ok()) return s;
-        break;
-      case stream::Opcode::kSetLighting:
-        if (Status s = ExecuteLighting(packet); !s.ok()) return s;
-        break;
-      case stream::Opcode::kNormalBlock:
-      case stream::Opcode::kColorBlock:
-        if (Status s = ExecuteAttributeBlock(packet); !s.ok()) return s;
-        break;
-    }
+    if (Status s = ExecutePacket(packet); !s.ok()) return s;
   }
   return Status::Ok();
+}
+
+Status Chip::ExecutePacket(const Packet& packet) {
+  switch (packet.opcode) {
+    case stream::Opcode::kStreamBegin:
+      CountCommand(packet);
+      break;
+    case stream::Opcode::kSetTransform:
+      if (Status s = DecodeTransform(packet, clip_from_normalized_); !s.ok()) {
+        return s;
+      }
+      have_transform_ = true;
+      for (auto& t : fixed_transforms_) t.reset();
+      float_transform_ = ToFloatTransform(clip_from_normalized_);
+      CountCommand(packet);
+      break;
+    case stream::Opcode::kSetViewport: {
+      double v[6];
+      if (Status s = DecodeViewport(packet, v); !s.ok()) return s;
+      for (int i = 0; i < 4; ++i) {
+        if (v[i] != std::floor(v[i]) || std::fabs(v[i]) > kMaxViewportDim) {
+          return Status::Error(At(packet, "viewport value " +
+                                              std::to_string(v[i]) +
+                                              " is not an integer in range"));
+        }
+      }
+      if (v[2] < 1 || v[3] < 1 || !(v[4] >= 0 && v[4] <= 1) ||
+          !(v[5] >= 0 && v[5] <= 1)) {
+        return Status::Error(
+            At(packet, "viewport size or depth range out of range"));
+      }
+      viewport_ = {int(v[0]), int(v[1]), int(v[2]), int(v[3]), v[4], v[5]};
+      have_viewport_ = true;
+      CountCommand(packet);
+      break;
+    }
+    case stream::Opcode::kEndFrame:
+      for (const PendingAttribute* p : {&normals_, &colours_}) {
+        if (p->count != 0) {
+          return Status::Error(
+              At(packet, "frame ends with the attribute block at offset " +
+                             std::to_string(p->offset) +
+                             " not followed by a vertex block"));
+        }
+      }
+      CountCommand(packet);
+      EndFrame();
+      break;
+    case stream::Opcode::kVertexBlock:
+      return ExecuteVertexBlock(packet);
+    case stream::Opcode::kIndexBlock:
+      return ExecuteIndexBlock(packet);
+    case stream::Opcode::kDraw:
+      return ExecuteDraw(packet);
+    case stream::Opcode::kIndexBuffer:
+      return ExecuteIndexBuffer(packet);
+    case stream::Opcode::kDrawResident:
+      return ExecuteDrawResident(packet);
+    case stream::Opcode::kSpatialBlock:
+      return ExecuteSpatialBlock(packet);
+    case stream::Opcode::kTemporalUpload:
+    case stream::Opcode::kTemporalDraw:
+      return ExecuteTemporal(packet);
+    case stream::Opcode::kSpatioTemporalUpload:
+      return ExecuteSpatioTemporalUpload(packet);
+    case stream::Opcode::kTemporalDrawList:
+      return ExecuteTemporalDrawList(packet);
+    case stream::Opcode::kSetLighting:
+      return ExecuteLighting(packet);
+    case stream::Opcode::kNormalBlock:
+    case stream::Opcode::kColorBlock:
+      return ExecuteAttributeBlock(packet);
+  }
+  return Status::Ok();
+}
+
+void Chip::CountCommand(const Packet& packet) {
+  CountPacket(packet, packet.payload_bytes, stats_.bus.command_bytes);
+  AddPacketTiming(packet, 0);
 }
 
 void Chip::CountPacket(const Packet& packet, uint64_t data_bytes,
@@ -229,15 +239,9 @@ Status Chip::ExecuteVertexBlock(const Packet& packet) {
     return Status::Error(At(packet, "vertex block before the transform and viewport"));
   }
   const size_t count = view.count;
-  const size_t first = output_.vertex_count();
-  output_.Resize(first + count, !timing_only_);
+  WindowBatch out;
+  const size_t first = output_.Append(count, view.bits, !timing_only_, &out);
   uint8_t* const clip_flags = output_.clipped.data() + first;
-  WindowBatch out{};
-  if (!timing_only_) {
-    out = {output_.x.data() + first, output_.y.data() + first, output_.z.data() + first,
-           output_.w.data() + first, clip_flags};
-  }
-  for (size_t i = 0; i < count; ++i) output_.bits[first + i] = uint8_t(view.bits);
 
   size_t clipped = 0;
   uint64_t data_bits = 32;  // the count
@@ -381,15 +385,9 @@ Status Chip::ExecuteSpatialBlock(const Packet& packet) {
       !s.ok()) {
     return s;
   }
-  const size_t first = output_.vertex_count();
-  output_.Resize(first + count, !timing_only_);
+  WindowBatch out;
+  const size_t first = output_.Append(count, view.bits, !timing_only_, &out);
   uint8_t* const clip_flags = output_.clipped.data() + first;
-  WindowBatch out{};
-  if (!timing_only_) {
-    out = {output_.x.data() + first, output_.y.data() + first, output_.z.data() + first,
-           output_.w.data() + first, clip_flags};
-  }
-  for (size_t i = 0; i < count; ++i) output_.bits[first + i] = uint8_t(view.bits);
   const FixedTransform& t = TransformFor(view.bits);
   const FixedClipBatch clip{cx_.data(), cy_.data(), cz_.data(), cw_.data()};
   const int64_t largest = TransformFixedFromCentre(t, view.centre, count, qx_.data(),
@@ -654,13 +652,8 @@ void Chip::FinishTemporal(const Packet& packet, TemporalSlot& slot, bool upload,
   if (cx_.size() < count) {
     for (auto* v : {&cx_, &cy_, &cz_, &cw_}) v->resize(count);
   }
-  const size_t first = output_.vertex_count();
-  output_.Resize(first + count);
-  const WindowBatch out{output_.x.data() + first, output_.y.data() + first,
-                        output_.z.data() + first, output_.w.data() + first,
-                        output_.clipped.data() + first};
-  for (size_t i = 0; i < count; ++i)
-    output_.bits[first + i] = uint8_t(slot.bits);
+  WindowBatch out;
+  const size_t first = output_.Append(count, slot.bits, true, &out);
   const FixedClipBatch clip{cx_.data(), cy_.data(), cz_.data(), cw_.data()};
   const int64_t* const sums[4] = {slot.sums[0].data(), slot.sums[1].data(),
                                   slot.sums[2].data(), slot.sums[3].data()};
@@ -885,8 +878,7 @@ Status Chip::CloseDraw(const Packet& packet, uint32_t vertex_count,
   output_.draws.push_back(r);
   draw_first_vertex_ = uint32_t(output_.vertex_count());
   draw_first_index_ = uint32_t(output_.indices.size());
-  CountPacket(packet, packet.payload_bytes, stats_.bus.command_bytes);
-  AddPacketTiming(packet, 0);
+  CountCommand(packet);
   work_.back().kind = FrameWorkItem::Kind::kDraw;
   if (config_.indexed_fetch() && r.index_count > 0) {
     FrameWorkItem draw_item = work_.back();
@@ -918,16 +910,8 @@ Status Chip::CloseDraw(const Packet& packet, uint32_t vertex_count,
 // batch). The transform and divide SIMD counters are recharged to match;
 // the frame's approximate timing is recomputed at EndFrame.
 void Chip::WalkIndexedDraw(const DrawRecord& record, FrameWorkItem* draw_item) {
-  const uint32_t* indices = nullptr;
-  uint32_t base = 0;
-  if (record.index_buffer == 0) {
-    indices = output_.indices.data() + record.first_index;
-  } else {
-    const std::vector<uint32_t>* resident = ResidentIndices(record.index_buffer);
-    VPSIM_CHECK(resident != nullptr);
-    indices = resident->data() + record.first_index;
-    base = record.index_base;
-  }
+  const uint32_t* indices = DrawIndices(record);
+  const uint32_t base = record.index_buffer == 0 ? 0 : record.index_base;
   // Which block each of the draw's vertices came in; take back the blocks'
   // charged work.
   block_of_.assign(record.vertex_count, 0);
@@ -1036,6 +1020,14 @@ const std::vector<uint32_t>* Chip::ResidentIndices(uint32_t buffer_id) const {
   return it == resident_.end() ? nullptr : &it->second.indices;
 }
 
+const uint32_t* Chip::DrawIndices(const DrawRecord& record) const {
+  if (record.index_buffer == 0)
+    return output_.indices.data() + record.first_index;
+  const std::vector<uint32_t>* resident = ResidentIndices(record.index_buffer);
+  VPSIM_CHECK(resident != nullptr);
+  return resident->data() + record.first_index;
+}
+
 // Replaces the frame's timing counters with the cycle model's and appends its
 // own figures. The approximate figures it reports are the counters the chip
 // accumulated while executing (TimeFrameApproximate over the same items gives
@@ -1091,14 +1083,7 @@ void Chip::ApplyCycleModel() {
   VertexCacheCounts cache;
   for (const DrawRecord& d : output_.draws) {
     if (d.index_count == 0) continue;
-    const uint32_t* indices = nullptr;
-    if (d.index_buffer == 0) {
-      indices = output_.indices.data() + d.first_index;
-    } else {
-      const std::vector<uint32_t>* resident = ResidentIndices(d.index_buffer);
-      VPSIM_CHECK(resident != nullptr);
-      indices = resident->data() + d.first_index;
-    }
+    const uint32_t* indices = DrawIndices(d);
     const VertexCacheCounts c = CountVertexCache(
         std::span<const uint32_t>(indices, d.index_count), config_.vertex_cache_entries);
     cache.hits += c.hits;

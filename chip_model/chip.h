@@ -78,6 +78,10 @@ struct FrameOutput {
   void Clear();
   // positions = false: grows only clipped and bits (a timing-only frame).
   void Resize(size_t vertices, bool positions = true);
+  // Appends `count` vertices sent with `bits` bits and returns the first.
+  // *window points at their window coordinates and clip flags when
+  // `positions`, and is all null otherwise (a timing-only frame).
+  size_t Append(size_t count, int bits, bool positions, WindowBatch* window);
   size_t vertex_count() const { return count_; }
 
  private:
@@ -136,6 +140,13 @@ class Chip {
   const std::vector<uint32_t>* ResidentIndices(uint32_t buffer_id) const;
 
  private:
+  // The indices of an indexed draw: the frame's or a resident buffer's.
+  const uint32_t* DrawIndices(const DrawRecord& record) const;
+  // One decoded packet; the command packets (stream begin, transform,
+  // viewport, end of frame) here, the others in their Execute* below.
+  Status ExecutePacket(const Packet& packet);
+  // A command packet: all its payload is command bytes, no vertices.
+  void CountCommand(const Packet& packet);
   Status ExecuteVertexBlock(const Packet& packet);
   Status ExecuteSpatialBlock(const Packet& packet);
   Status ExecuteTemporal(const Packet& packet);
