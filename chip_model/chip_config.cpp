@@ -213,31 +213,31 @@ std::string Parse(std::string_view text, std::string* out) {
   return "";
 }
 
-std::string Parse(std::string_view text, double* out) {
+// The whole text as a T by std::from_chars; `out_of_range` says why a
+// number too large for T is not one, `not_a` what other text is not.
+template <typename T>
+std::string ParseNumber(std::string_view text, T* out,
+                        const std::string& out_of_range, const char* not_a) {
   const char* end = text.data() + text.size();
   const auto result = std::from_chars(text.data(), end, *out);
-  if (result.ec == std::errc::result_out_of_range) {
-    return Quoted(text) + " is out of the range of a double";
-  }
+  if (result.ec == std::errc::result_out_of_range)
+    return Quoted(text) + out_of_range;
   if (result.ec != std::errc() || result.ptr != end) {
-    return Quoted(text) + " is not a number" +
+    return Quoted(text) + " is not " + not_a +
            (result.ec == std::errc() ? TrailingNote(text, result.ptr) : "");
   }
   return "";
 }
 
+std::string Parse(std::string_view text, double* out) {
+  return ParseNumber(text, out, " is out of the range of a double", "a number");
+}
+
 std::string Parse(std::string_view text, int* out) {
-  const char* end = text.data() + text.size();
-  const auto result = std::from_chars(text.data(), end, *out);
-  if (result.ec == std::errc::result_out_of_range) {
-    return Quoted(text) + " does not fit in an int (" +
-           std::to_string(INT_MIN) + ".." + std::to_string(INT_MAX) + ")";
-  }
-  if (result.ec != std::errc() || result.ptr != end) {
-    return Quoted(text) + " is not an integer" +
-           (result.ec == std::errc() ? TrailingNote(text, result.ptr) : "");
-  }
-  return "";
+  return ParseNumber(text, out,
+                     " does not fit in an int (" + std::to_string(INT_MIN) +
+                         ".." + std::to_string(INT_MAX) + ")",
+                     "an integer");
 }
 
 std::string Parse(std::string_view text, bool* out) {
