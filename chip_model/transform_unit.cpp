@@ -1,5 +1,6 @@
 #include "chip_model/transform_unit.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 
@@ -7,6 +8,31 @@
 #include "core/fixed_point.h"
 
 namespace vpsim {
+namespace {
+
+// The output stage every fixed-point transform below ends in: a row's sum,
+// which has 2(n-1) fraction bits, rounded to the clip coordinate's
+// F = n - 1 + X (for n - 1 < X the shift is to the left, and exact), plus
+// the translation raw, which is already at the output resolution.
+class ClipOutput {
+ public:
+  explicit ClipOutput(const FixedTransform& t) {
+    const int shift = t.bits - 1 - kClipExtraFractionBits;
+    left_ = shift < 0 ? -shift : 0;
+    right_ = shift > 0 ? shift : 0;
+  }
+  int64_t operator()(int64_t sum, int64_t translation) const {
+    return RoundShift(sum * (int64_t{1} << left_), right_) + translation;
+  }
+
+ private:
+  int left_;
+  int right_;
+};
+
+int64_t Magnitude(int64_t c) { return c < 0 ? -c : c; }
+
+}  // namespace
 
 FixedTransform QuantizeTransform(const double clip_from_normalized[16],
                                  int bits) {
@@ -49,11 +75,7 @@ FixedTransform QuantizeTransform(const double clip_from_normalized[16],
 int64_t TransformFixed(const FixedTransform& t, size_t count, const int32_t* qx,
                        const int32_t* qy, const int32_t* qz,
                        const FixedClipBatch& out) {
-  // The sum has 2(n-1) fraction bits; C keeps F = n - 1 + X. For n - 1 < X
-  // the shift is to the left, and exact.
-  const int shift = t.bits - 1 - kClipExtraFractionBits;
-  const int left = shift < 0 ? -shift : 0;
-  const int right = shift > 0 ? shift : 0;
+  const ClipOutput clip(t);
   int64_t* const dst[4] = {out.x, out.y, out.z, out.w};
   int64_t largest = 0;
   // |sum| <= 2^(n-1) * sum |m_ij| <= 2^(2n-2) + 2^n < 2^63 for n <= 32, so
@@ -66,12 +88,11 @@ int64_t TransformFixed(const FixedTransform& t, size_t count, const int32_t* qx,
     int64_t row_largest = 0;
     for (size_t i = 0; i < count; ++i) {
       const int64_t sum = m0 * qx[i] + m1 * qy[i] + m2 * qz[i];
-      const int64_t c = RoundShift(sum * (int64_t{1} << left), right) + translation;
+      const int64_t c = clip(sum, translation);
       d[i] = c;
-      const int64_t magnitude = c < 0 ? -c : c;
-      row_largest = magnitude > row_largest ? magnitude : row_largest;
+      row_largest = std::max(row_largest, Magnitude(c));
     }
-    largest = row_largest > largest ? row_largest : largest;
+    largest = std::max(largest, row_largest);
   }
   return largest;
 }
@@ -79,9 +100,7 @@ int64_t TransformFixed(const FixedTransform& t, size_t count, const int32_t* qx,
 int64_t TransformFixedFromCentre(const FixedTransform& t, const int32_t centre[3],
                                  size_t count, const int32_t* dx, const int32_t* dy,
                                  const int32_t* dz, const FixedClipBatch& out) {
-  const int shift = t.bits - 1 - kClipExtraFractionBits;
-  const int left = shift < 0 ? -shift : 0;
-  const int right = shift > 0 ? shift : 0;
+  const ClipOutput clip(t);
   int64_t* const dst[4] = {out.x, out.y, out.z, out.w};
   int64_t largest = 0;
   for (int row = 0; row < 4; ++row) {
@@ -99,12 +118,11 @@ int64_t TransformFixedFromCentre(const FixedTransform& t, const int32_t centre[3
                                m1 * uint64_t(int64_t(dy[i])) +
                                m2 * uint64_t(int64_t(dz[i]));
       const int64_t sum = int64_t(wrapped);  // C++20: modular conversion
-      const int64_t c = RoundShift(sum * (int64_t{1} << left), right) + translation;
+      const int64_t c = clip(sum, translation);
       d[i] = c;
-      const int64_t magnitude = c < 0 ? -c : c;
-      row_largest = magnitude > row_largest ? magnitude : row_largest;
+      row_largest = std::max(row_largest, Magnitude(c));
     }
-    largest = row_largest > largest ? row_largest : largest;
+    largest = std::max(largest, row_largest);
   }
   return largest;
 }
@@ -137,9 +155,7 @@ void UpdateRowSums(const FixedTransform& t, const int64_t previous[4][3], size_t
 
 int64_t ClipFromRowSums(const FixedTransform& t, size_t count, const int64_t* const sums[4],
                         const FixedClipBatch& out) {
-  const int shift = t.bits - 1 - kClipExtraFractionBits;
-  const int left = shift < 0 ? -shift : 0;
-  const int right = shift > 0 ? shift : 0;
+  const ClipOutput clip(t);
   int64_t* const dst[4] = {out.x, out.y, out.z, out.w};
   int64_t largest = 0;
   for (int row = 0; row < 4; ++row) {
@@ -147,10 +163,9 @@ int64_t ClipFromRowSums(const FixedTransform& t, size_t count, const int64_t* co
     const int64_t* s = sums[row];
     int64_t* d = dst[row];
     for (size_t i = 0; i < count; ++i) {
-      const int64_t c = RoundShift(s[i] * (int64_t{1} << left), right) + translation;
+      const int64_t c = clip(s[i], translation);
       d[i] = c;
-      const int64_t magnitude = c < 0 ? -c : c;
-      largest = magnitude > largest ? magnitude : largest;
+      largest = std::max(largest, Magnitude(c));
     }
   }
   return largest;
@@ -160,9 +175,7 @@ int64_t ClipFromCentreRowSums(const FixedTransform& t,
                               const int64_t centre_sums[4], size_t count,
                               const int64_t* const delta_sums[4],
                               const FixedClipBatch& out) {
-  const int shift = t.bits - 1 - kClipExtraFractionBits;
-  const int left = shift < 0 ? -shift : 0;
-  const int right = shift > 0 ? shift : 0;
+  const ClipOutput clip(t);
   int64_t* const dst[4] = {out.x, out.y, out.z, out.w};
   int64_t largest = 0;
   for (int row = 0; row < 4; ++row) {
@@ -173,11 +186,9 @@ int64_t ClipFromCentreRowSums(const FixedTransform& t,
     for (size_t i = 0; i < count; ++i) {
       const int64_t sum =
           int64_t(centre + uint64_t(s[i]));  // C++20: modular conversion
-      const int64_t c =
-          RoundShift(sum * (int64_t{1} << left), right) + translation;
+      const int64_t c = clip(sum, translation);
       d[i] = c;
-      const int64_t magnitude = c < 0 ? -c : c;
-      largest = magnitude > largest ? magnitude : largest;
+      largest = std::max(largest, Magnitude(c));
     }
   }
   return largest;
