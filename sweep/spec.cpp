@@ -20,74 +20,22 @@
 #include "tools/run_command.h"
 #include "vpsim/vp.h"
 #include "workloads/scene.h"
+#include "workloads/yaml_reader.h"
 
 namespace vpsim::sweep {
 namespace {
 
 constexpr uint64_t kMaxSpecFileBytes = 1 << 20;
 
-// Thrown inside the reader only; ParseSpec turns it into a Status (as the
-// scene reader does: many small checks, one exit).
-struct SpecError {
-  std::string message;
-};
-
-class Reader {
+// The sweep schema's value checks, beyond the shared ones
+// (workloads/yaml_reader.h).
+class Reader : public YamlReader {
  public:
-  explicit Reader(const std::string& path) : path_(path) {}
-
-  [[noreturn]] void Fail(const YAML::Node& node, const std::string& key,
-                         const std::string& reason) const {
-    std::string message = path_;
-    if (node.IsDefined() && node.Mark().line >= 0) {
-      message += ":" + std::to_string(node.Mark().line + 1);
-    }
-    message += ": ";
-    if (!key.empty()) message += key + ": ";
-    throw SpecError{message + reason};
-  }
-
-  // A plain (unquoted) scalar: a quoted "12" is a string in JSON and YAML.
-  std::string Plain(const YAML::Node& node, const std::string& key,
-                    const char* what) const {
-    if (!node.IsScalar() || node.Tag() == "!") {
-      Fail(node, key, std::string("expected ") + what + Got(node));
-    }
-    return node.Scalar();
-  }
+  using YamlReader::YamlReader;
 
   std::string Text(const YAML::Node& node, const std::string& key) const {
     if (!node.IsScalar()) Fail(node, key, "expected a string" + Got(node));
     return node.Scalar();
-  }
-
-  double Number(const YAML::Node& node, const std::string& key, double lo,
-                double hi) const {
-    const std::string text = Plain(node, key, "a number");
-    char* end = nullptr;
-    errno = 0;
-    const double v = std::strtod(text.c_str(), &end);
-    if (text.empty() || *end != '\0' || errno != 0 || !std::isfinite(v) ||
-        v < lo || v > hi) {
-      Fail(node, key,
-           "expected a number in [" + Format(lo) + ", " + Format(hi) +
-               "], got '" + text + "'");
-    }
-    return v;
-  }
-
-  int64_t Integer(const YAML::Node& node, const std::string& key, int64_t lo,
-                  int64_t hi) const {
-    const std::string text = Plain(node, key, "an integer");
-    char* end = nullptr;
-    errno = 0;
-    const long long v = std::strtoll(text.c_str(), &end, 10);
-    if (text.empty() || *end != '\0' || errno != 0 || v < lo || v > hi) {
-      Fail(node, key,
-           "expected an integer in [" + std::to_string(lo) + ", " +
-               std::to_string(hi) + "], got '" + text + "'");
-    }
-    return v;
   }
 
   // One value or a non-empty list of them, each read by `one`, none twice.
@@ -122,34 +70,7 @@ class Reader {
     }
     Fail(node, key, "expected one of " + list + ", got '" + v + "'");
   }
-
-  static std::string Format(double v) {
-    char text[32];
-    std::snprintf(text, sizeof text, "%g", v);
-    return text;
-  }
-
- private:
-  static std::string Got(const YAML::Node& node) {
-    if (node.IsScalar()) return ", got '" + node.Scalar() + "'";
-    if (node.IsSequence())
-      return ", got a list of " + std::to_string(node.size());
-    if (node.IsMap()) return ", got a map";
-    return ", got nothing";
-  }
-
-  std::string path_;
 };
-
-std::string Folder(const std::string& path) {
-  const size_t slash = path.rfind('/');
-  return slash == std::string::npos ? "" : path.substr(0, slash + 1);
-}
-
-std::string Resolve(const std::string& folder, const std::string& file) {
-  if (file.empty() || file[0] == '/') return file;
-  return folder + file;
-}
 
 bool IsSceneFile(const std::string& path) {
   return path.ends_with(".yaml") || path.ends_with(".yml") ||
@@ -173,24 +94,7 @@ const char* const kKeys[] = {
 void ParseDocument(const Reader& r, const YAML::Node& root,
                    const std::string& path, Spec* spec) {
   if (!root.IsMap()) r.Fail(root, "", "expected a map of sweep keys");
-  std::vector<std::string> seen;
-  for (const auto& entry : root) {
-    if (!entry.first.IsScalar())
-      r.Fail(entry.first, "", "a key must be a plain name");
-    const std::string name = entry.first.Scalar();
-    bool known = false;
-    for (const char* k : kKeys) known = known || name == k;
-    if (!known) {
-      std::string list;
-      for (const char* k : kKeys)
-        list += std::string(list.empty() ? "" : ", ") + k;
-      r.Fail(entry.first, name, "unknown key (expected one of: " + list + ")");
-    }
-    if (std::find(seen.begin(), seen.end(), name) != seen.end()) {
-      r.Fail(entry.first, name, "duplicate key");
-    }
-    seen.push_back(name);
-  }
+  r.CheckMap(root, "", kKeys);
   const std::string folder = Folder(path);
 
   if (!root["workloads"]) {
@@ -347,49 +251,22 @@ Status ParseSpec(const std::string& text, const std::string& path, Spec* spec) {
   parsed.height = {1024};
   parsed.distance_scale = {1.0};
   const Reader reader(path);
-  try {
-    YAML::Node root;
-    try {
-      root = YAML::Load(text);
-    } catch (const YAML::Exception& e) {
-      const std::string where =
-          e.mark.line >= 0 ? ":" + std::to_string(e.mark.line + 1) + ":" +
-                                 std::to_string(e.mark.column + 1)
-                           : "";
-      return Status::Error(path + where + ": YAML syntax: " + e.msg);
-    }
-    if (!root.IsDefined() || root.IsNull()) {
-      return Status::Error(path + ": empty sweep spec (needs workloads)");
-    }
-    ParseDocument(reader, root, path, &parsed);
-  } catch (const SpecError& e) {
-    return Status::Error(e.message);
-  } catch (const YAML::Exception& e) {
-    const std::string where =
-        e.mark.line >= 0 ? ":" + std::to_string(e.mark.line + 1) : "";
-    return Status::Error(path + where + ": " + e.msg);
-  }
+  const Status status =
+      ParseYaml(text, path, "empty sweep spec (needs workloads)",
+                [&](const YAML::Node& root) {
+                  ParseDocument(reader, root, path, &parsed);
+                });
+  if (!status.ok()) return status;
   *spec = std::move(parsed);
   return Status::Ok();
 }
 
 Status ReadSpec(const std::string& path, Spec* spec) {
-  struct stat st;
-  if (stat(path.c_str(), &st) != 0) {
-    return Status::Error(path +
-                         ": cannot read sweep spec: " + std::strerror(errno));
+  std::string text;
+  if (Status s = ReadTextFile(path, "sweep spec", kMaxSpecFileBytes, &text);
+      !s.ok()) {
+    return s;
   }
-  if (!S_ISREG(st.st_mode)) return Status::Error(path + ": not a regular file");
-  if (uint64_t(st.st_size) > kMaxSpecFileBytes) {
-    return Status::Error(path + ": " + std::to_string(st.st_size) +
-                         " bytes, above the sweep spec limit of " +
-                         std::to_string(kMaxSpecFileBytes));
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    return Status::Error(path +
-                         ": cannot read sweep spec: " + std::strerror(errno));
-  const std::string text((std::istreambuf_iterator<char>(in)), {});
   return ParseSpec(text, path, spec);
 }
 

@@ -16,26 +16,10 @@
 #include "core/check.h"
 #include "vpsim/vp.h"
 #include "workloads/mesh_loader.h"
+#include "workloads/yaml_reader.h"
 
 namespace vpsim {
 namespace {
-
-// Thrown inside the reader only; ParseScene turns it into a Status. The
-// schema's checks are many small ones, and an early return from each level
-// of the walk would bury them.
-struct SceneError {
-  std::string message;
-};
-
-std::string Folder(const std::string& path) {
-  const size_t slash = path.rfind('/');
-  return slash == std::string::npos ? "" : path.substr(0, slash + 1);
-}
-
-std::string Resolve(const std::string& folder, const std::string& file) {
-  if (file.empty() || file[0] == '/') return file;
-  return folder + file;
-}
 
 Matrix4 Identity() {
   Matrix4 m{};
@@ -55,97 +39,14 @@ Matrix4 Multiply(const Matrix4& a, const Matrix4& b) {
   return c;
 }
 
-class Reader {
+// The scene schema's value checks, beyond the shared ones (yaml_reader.h).
+class Reader : public YamlReader {
  public:
-  explicit Reader(const std::string& path) : path_(path) {}
-
-  [[noreturn]] void Fail(const YAML::Node& node, const std::string& key,
-                         const std::string& reason,
-                         int fallback_line = 0) const {
-    const int line = Line(node, fallback_line);
-    std::string message = path_;
-    if (line > 0) message += ":" + std::to_string(line);
-    message += ": ";
-    if (!key.empty()) message += key + ": ";
-    throw SceneError{message + reason};
-  }
-
-  static int Line(const YAML::Node& node, int fallback = 0) {
-    if (!node.IsDefined()) return fallback;
-    const YAML::Mark mark = node.Mark();
-    return mark.line >= 0 ? mark.line + 1 : fallback;
-  }
-
-  // A map whose keys are all in `allowed`, each once.
-  void CheckMap(const YAML::Node& node, const std::string& key,
-                std::initializer_list<const char*> allowed) const {
-    if (!node.IsMap()) Fail(node, key, "expected a map of keys");
-    std::vector<std::string> seen;
-    for (const auto& entry : node) {
-      const YAML::Node k = entry.first;
-      if (!k.IsScalar()) Fail(k, key, "a key must be a plain name");
-      const std::string name = k.Scalar();
-      const std::string full = key.empty() ? name : key + "." + name;
-      bool known = false;
-      for (const char* a : allowed) known = known || name == a;
-      if (!known) {
-        std::string list;
-        for (const char* a : allowed)
-          list += std::string(list.empty() ? "" : ", ") + a;
-        Fail(k, full, "unknown key (expected one of: " + list + ")");
-      }
-      if (std::find(seen.begin(), seen.end(), name) != seen.end()) {
-        Fail(k, full, "duplicate key");
-      }
-      seen.push_back(name);
-    }
-  }
+  using YamlReader::YamlReader;
 
   std::string Text(const YAML::Node& node, const std::string& key) const {
     if (!node.IsScalar()) Fail(node, key, "expected a string");
     return node.Scalar();
-  }
-
-  // A plain (unquoted) scalar: a quoted "12" is a string in JSON and YAML.
-  std::string Plain(const YAML::Node& node, const std::string& key,
-                    const char* what) const {
-    if (!node.IsScalar() || node.Tag() == "!") {
-      Fail(node, key, std::string("expected ") + what + Got(node));
-    }
-    return node.Scalar();
-  }
-
-  double Number(const YAML::Node& node, const std::string& key, double lo,
-                double hi, bool lo_open = false, bool hi_open = false) const {
-    const std::string text = Plain(node, key, "a number");
-    char* end = nullptr;
-    errno = 0;
-    const double v = std::strtod(text.c_str(), &end);
-    const bool parsed =
-        !text.empty() && *end == '\0' && errno == 0 && std::isfinite(v);
-    const bool in_range =
-        (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
-    if (!parsed || !in_range) {
-      Fail(node, key,
-           "expected a number in " + std::string(lo_open ? "(" : "[") +
-               Format(lo) + ", " + Format(hi) + (hi_open ? ")" : "]") +
-               ", got '" + text + "'");
-    }
-    return v;
-  }
-
-  int64_t Integer(const YAML::Node& node, const std::string& key, int64_t lo,
-                  int64_t hi) const {
-    const std::string text = Plain(node, key, "an integer");
-    char* end = nullptr;
-    errno = 0;
-    const long long v = std::strtoll(text.c_str(), &end, 10);
-    if (text.empty() || *end != '\0' || errno != 0 || v < lo || v > hi) {
-      Fail(node, key,
-           "expected an integer in [" + std::to_string(lo) + ", " +
-               std::to_string(hi) + "], got '" + text + "'");
-    }
-    return v;
   }
 
   uint64_t Seed(const YAML::Node& node, const std::string& key) const {
@@ -195,24 +96,6 @@ class Reader {
                                const std::string& key) const {
     return Vector<4>(node, key, 0.0, 1.0, true);
   }
-
-  const std::string& path() const { return path_; }
-
- private:
-  static std::string Format(double v) {
-    char text[32];
-    std::snprintf(text, sizeof text, "%g", v);
-    return text;
-  }
-  static std::string Got(const YAML::Node& node) {
-    if (node.IsScalar()) return ", got '" + node.Scalar() + "'";
-    if (node.IsSequence())
-      return ", got a list of " + std::to_string(node.size());
-    if (node.IsMap()) return ", got a map";
-    return ", got nothing";
-  }
-
-  std::string path_;
 };
 
 const double kBig = 1e30;  // coordinates: finite and far from overflow
@@ -836,49 +719,20 @@ Status ParseScene(const std::string& text, const std::string& path,
   Scene parsed;
   parsed.path = path;
   const Reader reader(path);
-  try {
-    YAML::Node root;
-    try {
-      root = YAML::Load(text);
-    } catch (const YAML::Exception& e) {
-      const std::string where =
-          e.mark.line >= 0 ? ":" + std::to_string(e.mark.line + 1) + ":" +
-                                 std::to_string(e.mark.column + 1)
-                           : "";
-      return Status::Error(path + where + ": YAML syntax: " + e.msg);
-    }
-    if (!root.IsDefined() || root.IsNull()) {
-      return Status::Error(path + ": empty scene (needs camera and objects)");
-    }
-    ParseDocument(reader, root, &parsed);
-  } catch (const SceneError& e) {
-    return Status::Error(e.message);
-  } catch (const YAML::Exception& e) {
-    // A conversion the reader did not foresee: still the file's fault.
-    const std::string where =
-        e.mark.line >= 0 ? ":" + std::to_string(e.mark.line + 1) : "";
-    return Status::Error(path + where + ": " + e.msg);
-  }
+  const Status status = ParseYaml(
+      text, path, "empty scene (needs camera and objects)",
+      [&](const YAML::Node& root) { ParseDocument(reader, root, &parsed); });
+  if (!status.ok()) return status;
   *scene = std::move(parsed);
   return Status::Ok();
 }
 
 Status ReadScene(const std::string& path, Scene* scene) {
-  struct stat st;
-  if (stat(path.c_str(), &st) != 0) {
-    return Status::Error(path + ": cannot read scene: " + std::strerror(errno));
+  std::string text;
+  if (Status s = ReadTextFile(path, "scene", kMaxSceneFileBytes, &text);
+      !s.ok()) {
+    return s;
   }
-  if (!S_ISREG(st.st_mode)) return Status::Error(path + ": not a regular file");
-  if (uint64_t(st.st_size) > kMaxSceneFileBytes) {
-    return Status::Error(path + ": " + std::to_string(st.st_size) +
-                         " bytes, above the scene limit of " +
-                         std::to_string(kMaxSceneFileBytes));
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    return Status::Error(path + ": cannot read scene: " + std::strerror(errno));
-  }
-  const std::string text((std::istreambuf_iterator<char>(in)), {});
   return ParseScene(text, path, scene);
 }
 
