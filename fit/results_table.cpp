@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "core/check.h"
+#include "core/csv.h"
 
 namespace vpsim::fit {
 namespace {
@@ -70,16 +71,6 @@ bool ParseDouble(const std::string& text, double* value) {
   if (*begin == '+') ++begin;
   const auto r = std::from_chars(begin, end, *value);
   return r.ec == std::errc() && r.ptr == end && std::isfinite(*value);
-}
-
-std::string Quote(const std::string& cell) {
-  if (cell.find_first_of(",\"\n\r") == std::string::npos) return cell;
-  std::string out = "\"";
-  for (char c : cell) {
-    if (c == '"') out += '"';
-    out += c;
-  }
-  return out + '"';
 }
 
 }  // namespace
@@ -203,13 +194,13 @@ std::string ResultsCsvText(const ResultsTable& table) {
   std::string out;
   for (size_t i = 0; i < table.columns().size(); ++i) {
     if (i > 0) out += ',';
-    out += Quote(table.columns()[i]);
+    out += CsvCell(table.columns()[i]);
   }
   out += '\n';
   for (size_t r = 0; r < table.row_count(); ++r) {
     for (size_t i = 0; i < table.columns().size(); ++i) {
       if (i > 0) out += ',';
-      out += Quote(table.Cell(r, int(i)));
+      out += CsvCell(table.Cell(r, int(i)));
     }
     out += '\n';
   }

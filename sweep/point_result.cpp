@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <sstream>
 
+#include "core/csv.h"
 #include "sweep/results_table.h"
 
 namespace vpsim::sweep {

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "core/check.h"
+#include "core/csv.h"
 #include "tools/json_writer.h"
 
 namespace vpsim::sweep {
@@ -59,25 +60,6 @@ double ResultsTable::Value(size_t row, const std::string& column) const {
   double v = std::numeric_limits<double>::quiet_NaN();
   Number(row, column, &v);
   return v;
-}
-
-std::string CsvLine(const std::vector<std::string>& cells) {
-  std::string line;
-  for (size_t i = 0; i < cells.size(); ++i) {
-    if (i > 0) line += ',';
-    const std::string& c = cells[i];
-    if (c.find_first_of(",\"\n\r") == std::string::npos) {
-      line += c;
-      continue;
-    }
-    line += '"';
-    for (char ch : c) {
-      if (ch == '"') line += '"';
-      line += ch;
-    }
-    line += '"';
-  }
-  return line;
 }
 
 std::string ResultsTable::ToCsv() const {

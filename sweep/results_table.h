@@ -55,9 +55,6 @@ Status ParseResultsCsv(const std::string& text, const std::string& path,
                        ResultsTable* table);
 Status ReadResultsCsv(const std::string& path, ResultsTable* table);
 
-// One CSV line (no newline) with RFC 4180 quoting where a cell needs it.
-std::string CsvLine(const std::vector<std::string>& cells);
-
 }  // namespace vpsim::sweep
 
 #endif  // VPSIM_SWEEP_RESULTS_TABLE_H_

@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <map>
 
+#include "core/csv.h"
 #include "sweep/journal.h"
 
 namespace vpsim::sweep {
