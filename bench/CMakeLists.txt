@@ -1,10 +1,17 @@
 # Google Benchmark programs: simulator speed as ratios against a baseline
 # measured in the same run.
+# bench_fixtures.cpp: what the programs share (bench_fixtures.h).
+add_library(vpsim_bench_fixtures STATIC bench_fixtures.cpp)
+target_link_libraries(vpsim_bench_fixtures PUBLIC vpsim_api vpsim_workloads
+  benchmark::benchmark)
+target_include_directories(vpsim_bench_fixtures PUBLIC ${PROJECT_SOURCE_DIR})
+vpsim_target_defaults(vpsim_bench_fixtures)
 file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
 foreach(source ${bench_sources})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
-  target_link_libraries(${name} PRIVATE vpsim_tool_lib benchmark::benchmark)
+  target_link_libraries(${name} PRIVATE vpsim_tool_lib vpsim_bench_fixtures
+    benchmark::benchmark)
   target_compile_definitions(${name} PRIVATE
     VPSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     VPSIM_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/data/meshes")

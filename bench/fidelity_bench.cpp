@@ -28,6 +28,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/bench_fixtures.h"
 #include "bench/bench_view.h"
 #include "chip_model/chip.h"
 #include "chip_model/chip_config.h"
@@ -131,9 +132,7 @@ bool AddSyntheticLighting(const Recorded& r, uint64_t issues_per_vertex, Recorde
 
 void SetCounters(benchmark::State& state, const Recorded& r, uint64_t cycles) {
   state.counters["frame_cycles"] = double(cycles);
-  state.counters["ns_per_vertex"] = benchmark::Counter(
-      double(r.vertices) * double(state.iterations()),
-      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  vpsim::bench::SetNsPerVertex(state, r.vertices);
 }
 
 void BM_Approximate(benchmark::State& state, const Recorded* r) {
@@ -156,19 +155,10 @@ void BM_Cycle(benchmark::State& state, const Recorded* r) {
 
 // Collects the median time of each benchmark and prints, per recorded frame,
 // both fidelities' cycles and the speed ratio.
-class RatioReporter : public benchmark::ConsoleReporter {
+class RatioReporter : public vpsim::bench::MedianReporter {
  public:
-  explicit RatioReporter(const std::vector<Recorded>* recorded) : recorded_(recorded) {}
-  void ReportRuns(const std::vector<Run>& runs) override {
-    ConsoleReporter::ReportRuns(runs);
-    for (const Run& run : runs) {
-      if (run.run_type == Run::RT_Aggregate && run.aggregate_name != "median") continue;
-      // CPU time: on a shared host the wall clock also counts the time the
-      // benchmark was not scheduled, which is noise in a ratio.
-      seconds_[run.run_name.function_name] = run.GetAdjustedCPUTime() /
-                                             benchmark::GetTimeUnitMultiplier(run.time_unit);
-    }
-  }
+  explicit RatioReporter(const std::vector<Recorded>* recorded)
+      : recorded_(recorded) {}
   void Finalize() override {
     ConsoleReporter::Finalize();
     std::printf("\n%-44s %12s %12s %8s %13s %13s %8s %10s\n", "frame", "approx_cyc", "cycle_cyc",
@@ -187,6 +177,12 @@ class RatioReporter : public benchmark::ConsoleReporter {
   }
 
  private:
+  // CPU time: on a shared host the wall clock also counts the time the
+  // benchmark was not scheduled, which is noise in a ratio.
+  void Keep(const Run& run) override {
+    seconds_[run.run_name.function_name] = CpuSeconds(run);
+  }
+
   const std::vector<Recorded>* recorded_;
   std::map<std::string, double> seconds_;
 };
@@ -236,7 +232,5 @@ int main(int argc, char** argv) {
         ->Unit(benchmark::kMicrosecond);
   }
   RatioReporter reporter(&recorded);
-  benchmark::RunSpecifiedBenchmarks(&reporter);
-  benchmark::Shutdown();
-  return 0;
+  return vpsim::bench::RunBenchmarks(&reporter);
 }

@@ -12,58 +12,26 @@
 #include <string>
 #include <vector>
 
+#include "bench/bench_fixtures.h"
 #include "bench/bench_view.h"
-#include "vpsim/vp.h"
 #include "driver/bounding_cube.h"
 #include "driver/octree.h"
 #include "driver/view_planner.h"
-#include "workloads/mesh_loader.h"
+#include "vpsim/vp.h"
 
 namespace {
 
 const vpsim::Mesh& BenchMesh() {
-  static vpsim::Mesh mesh = [] {
-    const std::string path = vpsim::bench::DefaultBenchMesh();
-    vpsim::Mesh m;
-    const vpsim::Status s = vpsim::LoadMesh(path, &m);
-    if (!s.ok()) {
-      std::fprintf(stderr, "%s\n", s.message().c_str());
-      std::abort();
-    }
-    return m;
-  }();
+  static const vpsim::Mesh mesh =
+      vpsim::bench::LoadBenchMesh(vpsim::bench::DefaultBenchMesh());
   return mesh;
 }
-
 
 void BM_PlainFloatTransform(benchmark::State& state) {
   const vpsim::Mesh& mesh = BenchMesh();
   double p[16], mv[16];
   vpsim::bench::ViewMatrices(mesh, p, mv);
-  float m[16];
-  for (int col = 0; col < 4; ++col) {
-    for (int row = 0; row < 4; ++row) {
-      double s = 0;
-      for (int k = 0; k < 4; ++k) s += p[k * 4 + row] * mv[col * 4 + k];
-      m[col * 4 + row] = float(s);
-    }
-  }
-  const size_t n = mesh.vertex_count();
-  std::vector<float> out(4 * n);
-  const float* v = mesh.positions.data();
-  for (auto _ : state) {
-    for (size_t i = 0; i < n; ++i) {
-      const float x = v[3 * i], y = v[3 * i + 1], z = v[3 * i + 2];
-      for (int row = 0; row < 4; ++row) {
-        out[4 * i + row] = m[row] * x + m[4 + row] * y + m[8 + row] * z + m[12 + row];
-      }
-    }
-    benchmark::DoNotOptimize(out.data());
-    benchmark::ClobberMemory();
-  }
-  state.counters["ns_per_vertex"] = benchmark::Counter(
-      double(n) * double(state.iterations()),
-      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  vpsim::bench::FloatTransformLoop(state, mesh, p, mv);
 }
 
 // spatial: VP_SPATIAL_COHERENCE (§5.1), temporal: VP_TEMPORAL_COHERENCE
@@ -75,37 +43,16 @@ void BM_SimulatedFrame(benchmark::State& state, VPenum mode, bool spatial = fals
   const vpsim::Mesh& mesh = BenchMesh();
   double p[16], mv[16];
   vpsim::bench::ViewMatrices(mesh, p, mv);
-  VPcontext* context = vpCreateContext();
-  vpMakeCurrent(context);
-  VPuint buffers[2];
-  vpGenBuffers(2, buffers);
-  vpBindBuffer(VP_ARRAY_BUFFER, buffers[0]);
-  vpBufferData(VP_ARRAY_BUFFER, VPsizeiptr(mesh.positions.size() * 4), mesh.positions.data(),
-               VP_STATIC_DRAW);
-  vpBindBuffer(VP_ELEMENT_ARRAY_BUFFER, buffers[1]);
-  vpBufferData(VP_ELEMENT_ARRAY_BUFFER, VPsizeiptr(mesh.indices.size() * 4),
-               mesh.indices.data(), VP_STATIC_DRAW);
-  vpEnableClientState(VP_VERTEX_ARRAY);
-  vpVertexPointer(3, VP_FLOAT, 0, nullptr);
-  vpViewport(0, 0, 1024, 1024);
+  VPcontext* context = vpsim::bench::CreateMeshContext(mesh);
   vpHint(VP_PRECISION_MODE, mode);
   vpPrecisioni(VP_SPATIAL_COHERENCE, spatial ? 1 : 0);
   vpPrecisioni(VP_TEMPORAL_COHERENCE, temporal ? 1 : 0);
-  vpMatrixMode(VP_PROJECTION);
-  vpLoadMatrixd(p);
-  vpMatrixMode(VP_MODELVIEW);
-  vpLoadMatrixd(mv);
-  for (auto _ : state) {
-    vpDrawElements(VP_TRIANGLES, VPsizei(mesh.indices.size()), VP_UNSIGNED_INT, nullptr);
-    vpSwapBuffers();
-  }
-  if (vpGetError() != VP_NO_ERROR) state.SkipWithError(vpGetErrorMessage());
+  vpsim::bench::LoadMatrices(p, mv);
+  vpsim::bench::DrawFrames(state, mesh);
   VPframestats s;
   vpGetFrameStats(&s);
   state.counters["bits"] = s.bits_per_coordinate;
-  state.counters["ns_per_vertex"] = benchmark::Counter(
-      double(mesh.vertex_count()) * double(state.iterations()),
-      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  vpsim::bench::SetNsPerVertex(state, mesh.vertex_count());
   vpDestroyContext(context);
 }
 
@@ -154,25 +101,13 @@ void BM_ViewDependentPlanner(benchmark::State& state) {
   }
   state.counters["nodes_visited"] = plan.nodes_visited;
   state.counters["ranges"] = double(plan.ranges.size());
-  state.counters["ns_per_vertex"] = benchmark::Counter(
-      double(mesh.vertex_count()) * double(state.iterations()),
-      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  vpsim::bench::SetNsPerVertex(state, mesh.vertex_count());
 }
 BENCHMARK(BM_ViewDependentPlanner)->Unit(benchmark::kMicrosecond);
 
 // Collects the median ns/vertex of each benchmark and prints the ratios.
-class RatioReporter : public benchmark::ConsoleReporter {
+class RatioReporter : public vpsim::bench::MedianReporter {
  public:
-  void ReportRuns(const std::vector<Run>& runs) override {
-    ConsoleReporter::ReportRuns(runs);
-    for (const Run& run : runs) {
-      if (run.run_type == Run::RT_Aggregate && run.aggregate_name != "median") continue;
-      auto it = run.counters.find("ns_per_vertex");
-      if (it != run.counters.end()) {
-        medians_[run.run_name.str()] = it->second.value * 1e9;
-      }
-    }
-  }
   void Finalize() override {
     ConsoleReporter::Finalize();
     const auto base = medians_.find("BM_PlainFloatTransform");
@@ -184,6 +119,12 @@ class RatioReporter : public benchmark::ConsoleReporter {
   }
 
  private:
+  void Keep(const Run& run) override {
+    auto it = run.counters.find("ns_per_vertex");
+    if (it != run.counters.end())
+      medians_[run.run_name.str()] = it->second.value * 1e9;
+  }
+
   std::map<std::string, double> medians_;
 };
 
@@ -192,7 +133,5 @@ class RatioReporter : public benchmark::ConsoleReporter {
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   RatioReporter reporter;
-  benchmark::RunSpecifiedBenchmarks(&reporter);
-  benchmark::Shutdown();
-  return 0;
+  return vpsim::bench::RunBenchmarks(&reporter);
 }

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/bench_fixtures.h"
 #include "bench/bench_view.h"
 #include "tools/run_command.h"
 
@@ -49,16 +50,8 @@ void BM_Run(benchmark::State& state, bool image_error) {
   state.counters["frame0_e_rms"] = rms;
 }
 
-class RatioReporter : public benchmark::ConsoleReporter {
+class RatioReporter : public vpsim::bench::MedianReporter {
  public:
-  void ReportRuns(const std::vector<Run>& runs) override {
-    ConsoleReporter::ReportRuns(runs);
-    for (const Run& run : runs) {
-      if (run.run_type == Run::RT_Aggregate && run.aggregate_name != "median") continue;
-      seconds_[run.run_name.function_name] =
-          run.GetAdjustedRealTime() / benchmark::GetTimeUnitMultiplier(run.time_unit);
-    }
-  }
   void Finalize() override {
     ConsoleReporter::Finalize();
     const auto with = seconds_.find("BM_Run/with_image_error");
@@ -72,6 +65,10 @@ class RatioReporter : public benchmark::ConsoleReporter {
   }
 
  private:
+  void Keep(const Run& run) override {
+    seconds_[run.run_name.function_name] = RealSeconds(run);
+  }
+
   std::map<std::string, double> seconds_;
 };
 
@@ -87,7 +84,5 @@ int main(int argc, char** argv) {
       ->Unit(benchmark::kMillisecond)
       ->UseRealTime();
   RatioReporter reporter;
-  benchmark::RunSpecifiedBenchmarks(&reporter);
-  benchmark::Shutdown();
-  return 0;
+  return vpsim::bench::RunBenchmarks(&reporter);
 }

@@ -13,9 +13,9 @@
 #include <string>
 #include <vector>
 
+#include "bench/bench_fixtures.h"
 #include "bench/bench_view.h"
 #include "vpsim/vp.h"
-#include "workloads/mesh_loader.h"
 
 #if VPSIM_HAVE_OSMESA
 #include <GL/osmesa.h>
@@ -25,15 +25,8 @@
 namespace {
 
 const vpsim::Mesh& BenchMesh() {
-  static vpsim::Mesh mesh = [] {
-    vpsim::Mesh m;
-    const vpsim::Status s = vpsim::LoadMesh(vpsim::bench::DefaultBenchMesh(), &m);
-    if (!s.ok()) {
-      std::fprintf(stderr, "%s\n", s.message().c_str());
-      std::abort();
-    }
-    return m;
-  }();
+  static const vpsim::Mesh mesh =
+      vpsim::bench::LoadBenchMesh(vpsim::bench::DefaultBenchMesh());
   return mesh;
 }
 
@@ -56,22 +49,7 @@ void BM_SimulatedLitFrame(benchmark::State& state, VPenum mode) {
   const vpsim::Mesh& mesh = BenchMesh();
   double p[16], mv[16];
   vpsim::bench::ViewMatrices(mesh, p, mv);
-  VPcontext* context = vpCreateContext();
-  vpMakeCurrent(context);
-  VPuint buffers[2];
-  vpGenBuffers(2, buffers);
-  std::vector<float> both(mesh.positions);
-  both.insert(both.end(), mesh.normals.begin(), mesh.normals.end());
-  vpBindBuffer(VP_ARRAY_BUFFER, buffers[0]);
-  vpBufferData(VP_ARRAY_BUFFER, VPsizeiptr(both.size() * 4), both.data(), VP_STATIC_DRAW);
-  vpBindBuffer(VP_ELEMENT_ARRAY_BUFFER, buffers[1]);
-  vpBufferData(VP_ELEMENT_ARRAY_BUFFER, VPsizeiptr(mesh.indices.size() * 4),
-               mesh.indices.data(), VP_STATIC_DRAW);
-  vpEnableClientState(VP_VERTEX_ARRAY);
-  vpEnableClientState(VP_NORMAL_ARRAY);
-  vpVertexPointer(3, VP_FLOAT, 0, nullptr);
-  vpNormalPointer(VP_FLOAT, 0, reinterpret_cast<const void*>(mesh.positions.size() * 4));
-  vpViewport(0, 0, 1024, 1024);
+  VPcontext* context = vpsim::bench::CreateMeshContext(mesh, true);
   vpHint(VP_PRECISION_MODE, mode);
   for (int i = 0; i < lights; ++i) {
     float pos[4], colour[4];
@@ -85,22 +63,13 @@ void BM_SimulatedLitFrame(benchmark::State& state, VPenum mode) {
   vpMaterialf(VP_FRONT, VP_SHININESS, kShininess);
   vpEnable(VP_LIGHTING);
   vpEnable(VP_NORMALIZE);
-  vpMatrixMode(VP_PROJECTION);
-  vpLoadMatrixd(p);
-  vpMatrixMode(VP_MODELVIEW);
-  vpLoadMatrixd(mv);
-  for (auto _ : state) {
-    vpDrawElements(VP_TRIANGLES, VPsizei(mesh.indices.size()), VP_UNSIGNED_INT, nullptr);
-    vpSwapBuffers();
-  }
-  if (vpGetError() != VP_NO_ERROR) state.SkipWithError(vpGetErrorMessage());
+  vpsim::bench::LoadMatrices(p, mv);
+  vpsim::bench::DrawFrames(state, mesh);
   VPframestats s;
   vpGetFrameStats(&s);
   state.counters["lighting_issue_ratio"] =
       s.lighting_issues == 0 ? 0.0 : double(s.float32_lighting_issues) / double(s.lighting_issues);
-  state.counters["ns_per_vertex"] = benchmark::Counter(
-      double(mesh.vertex_count()) * double(state.iterations()),
-      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  vpsim::bench::SetNsPerVertex(state, mesh.vertex_count());
   vpDestroyContext(context);
 }
 
@@ -155,9 +124,7 @@ void BM_MesaLlvmpipeLit(benchmark::State& state) {
     glFinish();
   }
   state.SetLabel(discard ? "rasterizer discard" : "feedback");
-  state.counters["ns_per_vertex"] = benchmark::Counter(
-      double(mesh.vertex_count()) * double(state.iterations()),
-      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  vpsim::bench::SetNsPerVertex(state, mesh.vertex_count());
   OSMesaDestroyContext(ctx);
 }
 BENCHMARK(BM_MesaLlvmpipeLit)->Arg(1)->Arg(8)->UseRealTime()->Unit(benchmark::kMicrosecond);
@@ -176,21 +143,8 @@ BENCHMARK_CAPTURE(BM_SimulatedLitFrame, float32, VPenum(VP_FLOAT32))
 
 // Median ns/vertex of each benchmark, and each simulated one against Mesa's
 // with the same number of lights.
-class RatioReporter : public benchmark::ConsoleReporter {
+class RatioReporter : public vpsim::bench::MedianReporter {
  public:
-  void ReportRuns(const std::vector<Run>& runs) override {
-    ConsoleReporter::ReportRuns(runs);
-    for (const Run& run : runs) {
-      if (run.run_type == Run::RT_Aggregate && run.aggregate_name != "median") continue;
-      // Wall-clock time per iteration (microseconds) over the vertices.
-      if (run.counters.count("ns_per_vertex") != 0) {
-        std::string name = run.run_name.str();
-        if (name.ends_with("/real_time")) name.resize(name.size() - 10);
-        medians_[name] =
-            run.GetAdjustedRealTime() * 1e3 / double(BenchMesh().vertex_count());
-      }
-    }
-  }
   void Finalize() override {
     ConsoleReporter::Finalize();
     std::printf("\nns per vertex (median wall clock, %zu vertices); simulated / Mesa llvmpipe "
@@ -208,6 +162,16 @@ class RatioReporter : public benchmark::ConsoleReporter {
   }
 
  private:
+  void Keep(const Run& run) override {
+    // Wall-clock time per iteration (microseconds) over the vertices.
+    if (run.counters.count("ns_per_vertex") != 0) {
+      std::string name = run.run_name.str();
+      if (name.ends_with("/real_time")) name.resize(name.size() - 10);
+      medians_[name] =
+          run.GetAdjustedRealTime() * 1e3 / double(BenchMesh().vertex_count());
+    }
+  }
+
   std::map<std::string, double> medians_;
 };
 
@@ -216,7 +180,5 @@ class RatioReporter : public benchmark::ConsoleReporter {
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   RatioReporter reporter;
-  benchmark::RunSpecifiedBenchmarks(&reporter);
-  benchmark::Shutdown();
-  return 0;
+  return vpsim::bench::RunBenchmarks(&reporter);
 }

@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "api/context.h"
+#include "bench/bench_fixtures.h"
 #include "bench/bench_view.h"
 #include "driver/bounding_cube.h"
 #include "driver/node_culling.h"
@@ -101,36 +102,12 @@ void Multiply(const double* a, const double* b, double* c) {
   }
 }
 
-void PerVertex(benchmark::State& state, size_t vertices) {
-  state.counters["ns_per_vertex"] = benchmark::Counter(
-      double(vertices) * double(state.iterations()),
-      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-}
-
 void BM_FloatLoop(benchmark::State& state, std::string path) {
   const vpsim::Mesh* mesh = LoadCached(path);
   if (mesh == nullptr) return state.SkipWithError(("no mesh " + path).c_str());
   double p[16], mv[16];
   vpsim::bench::ViewMatrices(*mesh, p, mv);
-  double pm[16];
-  Multiply(p, mv, pm);
-  float m[16];
-  for (int i = 0; i < 16; ++i) m[i] = float(pm[i]);
-  const size_t n = mesh->vertex_count();
-  std::vector<float> out(4 * n);
-  const float* v = mesh->positions.data();
-  for (auto _ : state) {
-    for (size_t i = 0; i < n; ++i) {
-      const float x = v[3 * i], y = v[3 * i + 1], z = v[3 * i + 2];
-      for (int row = 0; row < 4; ++row) {
-        out[4 * i + row] =
-            m[row] * x + m[4 + row] * y + m[8 + row] * z + m[12 + row];
-      }
-    }
-    benchmark::DoNotOptimize(out.data());
-    benchmark::ClobberMemory();
-  }
-  PerVertex(state, n);
+  vpsim::bench::FloatTransformLoop(state, *mesh, p, mv);
 }
 
 // A whole view-dependent frame through the API (static buffers, resident
@@ -141,43 +118,23 @@ void BM_Frame(benchmark::State& state, std::string path, bool close,
   if (mesh == nullptr) return state.SkipWithError(("no mesh " + path).c_str());
   double p[16], mv[16];
   View(*mesh, close, p, mv);
-  VPcontext* context = vpCreateContext();
-  vpMakeCurrent(context);
-  VPuint buffers[2];
-  vpGenBuffers(2, buffers);
-  vpBindBuffer(VP_ARRAY_BUFFER, buffers[0]);
-  vpBufferData(VP_ARRAY_BUFFER, VPsizeiptr(mesh->positions.size() * 4),
-               mesh->positions.data(), VP_STATIC_DRAW);
-  vpBindBuffer(VP_ELEMENT_ARRAY_BUFFER, buffers[1]);
-  vpBufferData(VP_ELEMENT_ARRAY_BUFFER, VPsizeiptr(mesh->indices.size() * 4),
-               mesh->indices.data(), VP_STATIC_DRAW);
-  vpEnableClientState(VP_VERTEX_ARRAY);
-  vpVertexPointer(3, VP_FLOAT, 0, nullptr);
-  vpViewport(0, 0, 1024, 1024);
+  VPcontext* context = vpsim::bench::CreateMeshContext(*mesh);
   vpHint(VP_PRECISION_MODE, VP_VIEW_DEPENDENT);
   vpPrecisioni(VP_NODE_CULLING,
                cull ? VP_NODE_CULL_FRUSTUM | VP_NODE_CULL_BACK_FACE : 0);
   if (cull) vpEnable(VP_CULL_FACE);
-  vpMatrixMode(VP_PROJECTION);
-  vpLoadMatrixd(p);
-  vpMatrixMode(VP_MODELVIEW);
-  vpLoadMatrixd(mv);
+  vpsim::bench::LoadMatrices(p, mv);
   // One frame outside the timing: the octree and culling mesh are built
   // once per buffer (§4.1), not per frame.
   vpDrawElements(VP_TRIANGLES, VPsizei(mesh->indices.size()), VP_UNSIGNED_INT,
                  nullptr);
   vpSwapBuffers();
-  for (auto _ : state) {
-    vpDrawElements(VP_TRIANGLES, VPsizei(mesh->indices.size()), VP_UNSIGNED_INT,
-                   nullptr);
-    vpSwapBuffers();
-  }
-  if (vpGetError() != VP_NO_ERROR) state.SkipWithError(vpGetErrorMessage());
+  vpsim::bench::DrawFrames(state, *mesh);
   VPframestats s;
   vpGetFrameStats(&s);
   state.counters["sent"] = double(s.vertices);
   state.counters["bus_bytes"] = double(s.bus_bytes);
-  PerVertex(state, mesh->vertex_count());
+  vpsim::bench::SetNsPerVertex(state, mesh->vertex_count());
   vpDestroyContext(context);
 }
 
@@ -242,24 +199,12 @@ void BM_Planner(benchmark::State& state, std::string path, bool close,
     state.counters["kept_triangles"] =
         double(culler.last_result().triangles_kept);
   }
-  PerVertex(state, mesh->vertex_count());
+  vpsim::bench::SetNsPerVertex(state, mesh->vertex_count());
 }
 
 // Medians of ns_per_vertex by benchmark name, and the shares at the end.
-class ShareReporter : public benchmark::ConsoleReporter {
+class ShareReporter : public vpsim::bench::MedianReporter {
  public:
-  void ReportRuns(const std::vector<Run>& runs) override {
-    ConsoleReporter::ReportRuns(runs);
-    for (const Run& run : runs) {
-      if (run.run_type == Run::RT_Aggregate && run.aggregate_name != "median")
-        continue;
-      if (run.error_occurred) continue;
-      auto it = run.counters.find("ns_per_vertex");
-      if (it == run.counters.end()) continue;
-      std::string name = run.run_name.str();
-      medians_[name] = it->second.value * 1e9;
-    }
-  }
   void Finalize() override {
     ConsoleReporter::Finalize();
     std::printf(
@@ -287,6 +232,12 @@ class ShareReporter : public benchmark::ConsoleReporter {
   }
 
  private:
+  void Keep(const Run& run) override {
+    if (run.error_occurred) return;
+    auto it = run.counters.find("ns_per_vertex");
+    if (it != run.counters.end())
+      medians_[run.run_name.str()] = it->second.value * 1e9;
+  }
   double Get(const std::string& name) const {
     auto it = medians_.find(name);
     return it == medians_.end() ? 0 : it->second;
@@ -322,7 +273,5 @@ int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   RegisterAll();
   ShareReporter reporter;
-  benchmark::RunSpecifiedBenchmarks(&reporter);
-  benchmark::Shutdown();
-  return 0;
+  return vpsim::bench::RunBenchmarks(&reporter);
 }

@@ -17,24 +17,16 @@
 #include <string>
 #include <vector>
 
+#include "bench/bench_fixtures.h"
 #include "bench/bench_view.h"
 #include "vpsim/vp.h"
-#include "workloads/mesh_loader.h"
 
 namespace {
 
 std::string g_mesh_path;
 
 const vpsim::Mesh& BenchMesh() {
-  static vpsim::Mesh mesh = [] {
-    vpsim::Mesh m;
-    const vpsim::Status s = vpsim::LoadMesh(g_mesh_path, &m);
-    if (!s.ok()) {
-      std::fprintf(stderr, "%s\n", s.message().c_str());
-      std::abort();
-    }
-    return m;
-  }();
+  static const vpsim::Mesh mesh = vpsim::bench::LoadBenchMesh(g_mesh_path);
   return mesh;
 }
 
@@ -50,51 +42,22 @@ void BM_Frame(benchmark::State& state, Case k) {
   const vpsim::Mesh& mesh = BenchMesh();
   double p[16], mv[16];
   vpsim::bench::ViewMatrices(mesh, p, mv);
-  VPcontext* context = vpCreateContext();
-  vpMakeCurrent(context);
-  VPuint buffers[2];
-  vpGenBuffers(2, buffers);
-  vpBindBuffer(VP_ARRAY_BUFFER, buffers[0]);
-  vpBufferData(VP_ARRAY_BUFFER, VPsizeiptr(mesh.positions.size() * 4), mesh.positions.data(),
-               VP_STATIC_DRAW);
-  vpBindBuffer(VP_ELEMENT_ARRAY_BUFFER, buffers[1]);
-  vpBufferData(VP_ELEMENT_ARRAY_BUFFER, VPsizeiptr(mesh.indices.size() * 4),
-               mesh.indices.data(), VP_STATIC_DRAW);
-  vpEnableClientState(VP_VERTEX_ARRAY);
-  vpVertexPointer(3, VP_FLOAT, 0, nullptr);
-  vpViewport(0, 0, 1024, 1024);
+  VPcontext* context = vpsim::bench::CreateMeshContext(mesh);
   vpHint(VP_PRECISION_MODE, k.mode);
   vpHint(VP_FIDELITY_HINT, k.fidelity);
   vpHint(VP_OUTPUT_HINT, k.output);
-  vpMatrixMode(VP_PROJECTION);
-  vpLoadMatrixd(p);
-  vpMatrixMode(VP_MODELVIEW);
-  vpLoadMatrixd(mv);
-  for (auto _ : state) {
-    vpDrawElements(VP_TRIANGLES, VPsizei(mesh.indices.size()), VP_UNSIGNED_INT, nullptr);
-    vpSwapBuffers();
-  }
-  if (vpGetError() != VP_NO_ERROR) state.SkipWithError(vpGetErrorMessage());
+  vpsim::bench::LoadMatrices(p, mv);
+  vpsim::bench::DrawFrames(state, mesh);
   VPframestats s;
   vpGetFrameStats(&s);
   g_results[k.name] = {s.frame_cycles, s.bus_bytes};
   state.counters["frame_cycles"] = double(s.frame_cycles);
-  state.counters["ns_per_vertex"] = benchmark::Counter(
-      double(mesh.vertex_count()) * double(state.iterations()),
-      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  vpsim::bench::SetNsPerVertex(state, mesh.vertex_count());
   vpDestroyContext(context);
 }
 
-class RatioReporter : public benchmark::ConsoleReporter {
+class RatioReporter : public vpsim::bench::MedianReporter {
  public:
-  void ReportRuns(const std::vector<Run>& runs) override {
-    ConsoleReporter::ReportRuns(runs);
-    for (const Run& run : runs) {
-      if (run.run_type == Run::RT_Aggregate && run.aggregate_name != "median") continue;
-      seconds_[run.run_name.function_name] =
-          run.GetAdjustedCPUTime() / benchmark::GetTimeUnitMultiplier(run.time_unit);
-    }
-  }
   void Finalize() override {
     ConsoleReporter::Finalize();
     std::printf("\n%-34s %12s %14s %8s %s\n", "case", "full_cpu_us", "timing_cpu_us",
@@ -113,6 +76,10 @@ class RatioReporter : public benchmark::ConsoleReporter {
   }
 
  private:
+  void Keep(const Run& run) override {
+    seconds_[run.run_name.function_name] = CpuSeconds(run);
+  }
+
   std::map<std::string, double> seconds_;
 };
 
@@ -135,7 +102,5 @@ int main(int argc, char** argv) {
         ->Unit(benchmark::kMicrosecond);
   }
   RatioReporter reporter;
-  benchmark::RunSpecifiedBenchmarks(&reporter);
-  benchmark::Shutdown();
-  return 0;
+  return vpsim::bench::RunBenchmarks(&reporter);
 }

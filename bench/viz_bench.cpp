@@ -13,6 +13,7 @@
 #include <string>
 #include <utility>
 
+#include "bench/bench_fixtures.h"
 #include "bench/bench_view.h"
 #include "tools/run_command.h"
 #include "viz/frame_export.h"
@@ -108,17 +109,8 @@ void BM_SimulateTheFrame(benchmark::State& state) {
 }
 BENCHMARK(BM_SimulateTheFrame)->Unit(benchmark::kMillisecond);
 
-class RatioReporter : public benchmark::ConsoleReporter {
+class RatioReporter : public vpsim::bench::MedianReporter {
  public:
-  void ReportRuns(const std::vector<Run>& runs) override {
-    ConsoleReporter::ReportRuns(runs);
-    for (const Run& run : runs) {
-      if (run.run_type == Run::RT_Aggregate && run.aggregate_name != "median")
-        continue;
-      medians_[run.run_name.function_name] = {run.GetAdjustedRealTime(),
-                                              run.GetAdjustedCPUTime()};
-    }
-  }
   void Finalize() override {
     ConsoleReporter::Finalize();
     const auto base = medians_.find("BM_RawArraysFwrite");
@@ -135,6 +127,11 @@ class RatioReporter : public benchmark::ConsoleReporter {
   }
 
  private:
+  void Keep(const Run& run) override {
+    medians_[run.run_name.function_name] = {run.GetAdjustedRealTime(),
+                                            run.GetAdjustedCPUTime()};
+  }
+
   std::map<std::string, std::pair<double, double>> medians_;  // real, cpu
 };
 
@@ -143,7 +140,5 @@ class RatioReporter : public benchmark::ConsoleReporter {
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   RatioReporter reporter;
-  benchmark::RunSpecifiedBenchmarks(&reporter);
-  benchmark::Shutdown();
-  return 0;
+  return vpsim::bench::RunBenchmarks(&reporter);
 }
