@@ -3,19 +3,20 @@
 // bus bytes by category add up to the stream; the float32 baseline equals the
 // same frame sent as float32; counters reset at kEndFrame; the same stream
 // gives the same statistics bit for bit; semantic errors name the offset.
+#include "chip_model/chip.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <bit>
-#include <cstddef>
 #include <cmath>
-#include <numbers>
+#include <cstddef>
 #include <cstdint>
+#include <numbers>
 #include <random>
 #include <string>
 #include <vector>
 
-#include "chip_model/chip.h"
 #include "chip_model/chip_config.h"
 #include "chip_model/clip_divide_unit.h"
 #include "chip_model/stream_format.h"
@@ -24,20 +25,15 @@
 #include "core/fixed_point.h"
 #include "core/stats.h"
 #include "driver/stream_encoder.h"
+#include "tests/chip_model/chip_test_util.h"
 
 namespace vpsim {
 namespace {
 
-// ------------------------------------------------------------- helpers --
+using chip_test::Stat;
+using chip_test::ViewMatrix;
 
-double Stat(const std::vector<StatValue>& stats, const std::string& group,
-            const std::string& name) {
-  for (const StatValue& s : stats) {
-    if (s.group == group && s.name == name) return s.value;
-  }
-  ADD_FAILURE() << "no statistic " << group << "." << name;
-  return -1;
-}
+// ------------------------------------------------------------- helpers --
 
 uint64_t U(double v) { return uint64_t(v); }
 
@@ -47,20 +43,6 @@ template <typename T>
 std::vector<T> Head(const std::vector<T>& v, size_t count) {
   EXPECT_LE(count, v.size());
   return std::vector<T>(v.begin(), v.begin() + std::ptrdiff_t(count));
-}
-
-// clip_from_normalized of a 50-degree perspective view (near 1, far 10) of
-// the cube [-1, 1]^3 placed at (offset_x, 0, -4): column-major.
-void ViewMatrix(double offset_x, double m[16]) {
-  const double f = 1.0 / std::tan(25.0 * std::numbers::pi / 180.0), n = 1, fa = 10;
-  for (int i = 0; i < 16; ++i) m[i] = 0;
-  m[0] = f;
-  m[5] = f;
-  m[10] = -(fa + n) / (fa - n);
-  m[11] = -1;
-  m[12] = f * offset_x;
-  m[14] = -(fa + n) / (fa - n) * -4.0 - 2 * fa * n / (fa - n);
-  m[15] = 4.0;
 }
 
 struct Vertices {

@@ -24,9 +24,13 @@
 // The encoder's definitions are compiled into chip_model_tests by
 // chip_test.cpp (see there); this file needs only its declarations.
 #include "driver/stream_encoder.h"
+#include "tests/chip_model/chip_test_util.h"
 
 namespace vpsim {
 namespace {
+
+using chip_test::Stat;
+using chip_test::ViewMatrix;
 
 uint64_t CeilDiv(uint64_t a, uint64_t b) { return (a + b - 1) / b; }
 
@@ -500,29 +504,6 @@ TEST(CycleModelLighting, PartlyLitBatchesAndAlternatingLitUnlitStreams) {
 }
 
 // ------------------------------------------------------------ Chip --
-
-double Stat(const std::vector<StatValue>& stats, const std::string& group,
-            const std::string& name) {
-  for (const StatValue& s : stats) {
-    if (s.group == group && s.name == name) return s.value;
-  }
-  ADD_FAILURE() << "no statistic " << group << "." << name;
-  return -1;
-}
-
-// A perspective view of the normalised cube at (offset_x, 0, -4), so that
-// some vertices fall outside the volume.
-void ViewMatrix(double offset_x, double m[16]) {
-  const double f = 1.0 / std::tan(25.0 * std::numbers::pi / 180.0), n = 1, fa = 10;
-  for (int i = 0; i < 16; ++i) m[i] = 0;
-  m[0] = f;
-  m[5] = f;
-  m[10] = -(fa + n) / (fa - n);
-  m[11] = -1;
-  m[12] = f * offset_x;
-  m[14] = -(fa + n) / (fa - n) * -4.0 - 2 * fa * n / (fa - n);
-  m[15] = 4.0;
-}
 
 // Two frames: indexed blocks of several widths, a float32 block, partly
 // outside the view volume.

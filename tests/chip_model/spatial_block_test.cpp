@@ -20,18 +20,12 @@
 #include "core/fixed_point.h"
 #include "core/stats.h"
 #include "driver/stream_encoder.h"
+#include "tests/chip_model/chip_test_util.h"
 
 namespace vpsim {
 namespace {
 
-double Stat(const std::vector<StatValue>& stats, const std::string& group,
-            const std::string& name) {
-  for (const StatValue& s : stats) {
-    if (s.group == group && s.name == name) return s.value;
-  }
-  ADD_FAILURE() << "no statistic " << group << "." << name;
-  return -1;
-}
+using chip_test::Stat;
 
 // A random perspective view of the cube [-1, 1]^3 (column-major).
 void RandomView(std::mt19937_64& rng, double m[16]) {

@@ -26,56 +26,15 @@
 #include "core/fixed_point.h"
 #include "core/stats.h"
 #include "driver/stream_encoder.h"
+#include "tests/chip_model/chip_test_util.h"
 
 namespace vpsim {
 namespace {
 
-double Stat(const std::vector<StatValue>& stats, const std::string& group,
-            const std::string& name) {
-  for (const StatValue& s : stats) {
-    if (s.group == group && s.name == name) return s.value;
-  }
-  ADD_FAILURE() << "no statistic " << group << "." << name;
-  return -1;
-}
-
-// A perspective view of the cube turned by `angle` about y.
-void View(double angle, double m[16]) {
-  const double f = 1.0 / std::tan(30.0 * std::numbers::pi / 180.0), n = 0.5,
-               fa = 50;
-  const double c = std::cos(angle), s = std::sin(angle), distance = 4;
-  const double r[3][3] = {{c, 0, s}, {0, 1, 0}, {-s, 0, c}};
-  for (int i = 0; i < 16; ++i) m[i] = 0;
-  for (int col = 0; col < 3; ++col) {
-    m[4 * col + 0] = f * r[0][col];
-    m[4 * col + 1] = f * r[1][col];
-    m[4 * col + 2] = -(fa + n) / (fa - n) * r[2][col];
-    m[4 * col + 3] = -r[2][col];
-  }
-  m[14] = (fa + n) / (fa - n) * distance - 2 * fa * n / (fa - n);
-  m[15] = distance;
-}
-
-void Frame(StreamEncoder& e, const double m[16]) {
-  e.Clear();
-  e.Begin();
-  e.SetTransform(m);
-  e.SetViewport(0, 0, 1024, 1024, 0, 1);
-}
-
-void ExpectSameOutput(const Chip& a, const Chip& b, int frame) {
-  const FrameOutput& x = a.last_frame_output();
-  const FrameOutput& y = b.last_frame_output();
-  ASSERT_EQ(x.vertex_count(), y.vertex_count());
-  for (size_t i = 0; i < x.vertex_count(); ++i) {
-    ASSERT_EQ(x.clipped[i], y.clipped[i])
-        << "frame " << frame << " vertex " << i;
-    ASSERT_EQ(x.x[i], y.x[i]) << "frame " << frame << " vertex " << i;
-    ASSERT_EQ(x.y[i], y.y[i]) << "frame " << frame << " vertex " << i;
-    ASSERT_EQ(x.z[i], y.z[i]) << "frame " << frame << " vertex " << i;
-    ASSERT_EQ(x.w[i], y.w[i]) << "frame " << frame << " vertex " << i;
-  }
-}
+using chip_test::BeginFrame;
+using chip_test::ExpectSameOutput;
+using chip_test::Stat;
+using chip_test::TurnedView;
 
 // A node of `count` n-bit raws: a random centre and deltas of exactly
 // delta_bits (0: every vertex is the centre), each centre + delta within n
@@ -134,10 +93,10 @@ TEST_P(SpatioTemporalWidth, KeptNodeEqualsAFreshTransformEveryFrame) {
   int uploads = 0, draws = 0;
   for (int frame = 0; frame < 200; ++frame) {
     double m[16];
-    View(0.003 * frame, m);
+    TurnedView(0.003 * frame, m);
     const FixedTransform t = QuantizeTransform(m, n);
-    Frame(a, m);
-    Frame(b, m);
+    BeginFrame(a, m);
+    BeginFrame(b, m);
     // As the driver: upload when the row exponents change, else draw (twice
     // in one frame too: the second draw's dM is 0).
     if (frame == 0 || !std::equal(exponents, exponents + 4, t.exponent)) {
@@ -212,8 +171,8 @@ DrawCost CostOfDraw(bool spatio, int n, int dbits, double turn) {
   Chip chip{ChipConfig()};
   StreamEncoder e;
   double m[16];
-  View(0.5, m);
-  Frame(e, m);
+  TurnedView(0.5, m);
+  BeginFrame(e, m);
   if (spatio) {
     e.SpatioTemporalUpload(n, 1, dbits, node.centre, kCount, node.d[0].data(),
                            node.d[1].data(), node.d[2].data());
@@ -225,8 +184,8 @@ DrawCost CostOfDraw(bool spatio, int n, int dbits, double turn) {
   e.EndFrame();
   EXPECT_TRUE(chip.Execute(e.bytes().data(), e.bytes().size()).ok());
   const FixedTransform before = QuantizeTransform(m, n);
-  View(0.5 + turn, m);
-  Frame(e, m);
+  TurnedView(0.5 + turn, m);
+  BeginFrame(e, m);
   e.TemporalDraw(n, 1, kCount);
   e.Draw(kCount, 0);
   e.EndFrame();
@@ -290,8 +249,8 @@ TEST(SpatioTemporalTiming, CycleModelAgreesWithTheApproximateModel) {
       StreamEncoder e;
       double m[16];
       for (int frame = 0; frame < 2; ++frame) {
-        View(0.5 + frame * turn, m);
-        Frame(e, m);
+        TurnedView(0.5 + frame * turn, m);
+        BeginFrame(e, m);
         for (uint32_t k = 0; k < 8; ++k) {
           if (frame == 0) {
             e.SpatioTemporalUpload(13, k + 1, 6, node.centre, 256,
@@ -329,11 +288,11 @@ TEST(ChipSpatialBlock, LitBlockShadesLikeThePlainBlockOfTheSameRaws) {
   const Node node = RandomNode(12, 9, kCount, rng);
   std::vector<float> nx(kCount, 0.0f), ny(kCount, 0.0f), nz(kCount, 1.0f);
   double m[16];
-  View(0.2, m);
+  TurnedView(0.2, m);
   Chip spatial{ChipConfig()}, plain{ChipConfig()};
   for (bool use_spatial : {true, false}) {
     StreamEncoder e;
-    Frame(e, m);
+    BeginFrame(e, m);
     e.SetLighting(setup);
     e.NormalBlockFloat(kCount, nx.data(), ny.data(), nz.data());
     if (use_spatial) {
@@ -451,7 +410,7 @@ TEST(SpatioTemporalDecoder, RejectsMalformedPacketsNamingTheOffset) {
     StreamEncoder f;
     f.Begin();
     double m[16];
-    View(0, m);
+    TurnedView(0, m);
     f.SetTransform(m);
     f.SetViewport(0, 0, 64, 64, 0, 1);
     const int32_t edge[3] = {127, 0, 0};
@@ -490,9 +449,9 @@ TEST(TemporalDrawList, EqualsOneDrawPerSlotBitForBitInFewerBytes) {
   StreamEncoder a, b;
   for (int frame = 0; frame < 3; ++frame) {
     double m[16];
-    View(0.4 + 0.001 * frame, m);
-    Frame(a, m);
-    Frame(b, m);
+    TurnedView(0.4 + 0.001 * frame, m);
+    BeginFrame(a, m);
+    BeginFrame(b, m);
     std::vector<uint32_t> slots;
     for (uint32_t k = 0; k < kSlots; ++k) {
       const Node& node = nodes[k];
@@ -598,7 +557,7 @@ TEST(TemporalDrawList, RejectsMalformedListsNamingTheOffset) {
     StreamEncoder f;
     f.Begin();
     double m[16];
-    View(0, m);
+    TurnedView(0, m);
     f.SetTransform(m);
     f.SetViewport(0, 0, 64, 64, 0, 1);
     const int32_t q[1] = {1};

@@ -21,56 +21,15 @@
 #include "core/fixed_point.h"
 #include "core/stats.h"
 #include "driver/stream_encoder.h"
+#include "tests/chip_model/chip_test_util.h"
 
 namespace vpsim {
 namespace {
 
-double Stat(const std::vector<StatValue>& stats, const std::string& group,
-            const std::string& name) {
-  for (const StatValue& s : stats) {
-    if (s.group == group && s.name == name) return s.value;
-  }
-  ADD_FAILURE() << "no statistic " << group << "." << name;
-  return -1;
-}
-
-// A perspective view of the cube turned by `angle` about y.
-void View(double angle, double m[16]) {
-  const double f = 1.0 / std::tan(30.0 * std::numbers::pi / 180.0), n = 0.5,
-               fa = 50;
-  const double c = std::cos(angle), s = std::sin(angle), distance = 4;
-  const double r[3][3] = {{c, 0, s}, {0, 1, 0}, {-s, 0, c}};
-  for (int i = 0; i < 16; ++i) m[i] = 0;
-  for (int col = 0; col < 3; ++col) {
-    m[4 * col + 0] = f * r[0][col];
-    m[4 * col + 1] = f * r[1][col];
-    m[4 * col + 2] = -(fa + n) / (fa - n) * r[2][col];
-    m[4 * col + 3] = -r[2][col];
-  }
-  m[14] = (fa + n) / (fa - n) * distance - 2 * fa * n / (fa - n);
-  m[15] = distance;
-}
-
-void Frame(StreamEncoder& e, const double m[16]) {
-  e.Clear();
-  e.Begin();
-  e.SetTransform(m);
-  e.SetViewport(0, 0, 1024, 1024, 0, 1);
-}
-
-void ExpectSameOutput(const Chip& a, const Chip& b, int frame) {
-  const FrameOutput& x = a.last_frame_output();
-  const FrameOutput& y = b.last_frame_output();
-  ASSERT_EQ(x.vertex_count(), y.vertex_count());
-  for (size_t i = 0; i < x.vertex_count(); ++i) {
-    ASSERT_EQ(x.clipped[i], y.clipped[i])
-        << "frame " << frame << " vertex " << i;
-    ASSERT_EQ(x.x[i], y.x[i]) << "frame " << frame << " vertex " << i;
-    ASSERT_EQ(x.y[i], y.y[i]) << "frame " << frame << " vertex " << i;
-    ASSERT_EQ(x.z[i], y.z[i]) << "frame " << frame << " vertex " << i;
-    ASSERT_EQ(x.w[i], y.w[i]) << "frame " << frame << " vertex " << i;
-  }
-}
+using chip_test::BeginFrame;
+using chip_test::ExpectSameOutput;
+using chip_test::Stat;
+using chip_test::TurnedView;
 
 class TemporalWidth : public ::testing::TestWithParam<int> {};
 
@@ -91,10 +50,10 @@ TEST_P(TemporalWidth, KeptVerticesEqualAFreshTransformEveryFrame) {
   int uploads = 0, draws = 0;
   for (int frame = 0; frame < 400; ++frame) {
     double m[16];
-    View(0.002 * frame, m);
+    TurnedView(0.002 * frame, m);
     const FixedTransform t = QuantizeTransform(m, n);
-    Frame(a, m);
-    Frame(b, m);
+    BeginFrame(a, m);
+    BeginFrame(b, m);
     // As the driver: upload when the row exponents change, else draw.
     if (frame == 0 || !std::equal(exponents, exponents + 4, t.exponent)) {
       a.TemporalUpload(n, 7, kCount, q[0].data(), q[1].data(), q[2].data());
@@ -133,12 +92,12 @@ INSTANTIATE_TEST_SUITE_P(Bits, TemporalWidth,
 
 TEST(ChipTemporal, BadDrawsAreErrorsNamingTheOffset) {
   double m[16];
-  View(0, m);
+  TurnedView(0, m);
   const int32_t q[2] = {1, -1};
   Chip chip{ChipConfig()};
   StreamEncoder e;
   auto run = [&](auto add) {
-    Frame(e, m);
+    BeginFrame(e, m);
     const size_t at = e.bytes().size();
     add();
     e.EndFrame();
@@ -165,7 +124,7 @@ TEST(ChipTemporal, BadDrawsAreErrorsNamingTheOffset) {
       std::string::npos)
       << wrong_count.message();
   // A quarter turn changes the x row's exponent: dM would be meaningless.
-  View(std::numbers::pi / 4, m);
+  TurnedView(std::numbers::pi / 4, m);
   auto [rescaled, at4] = run([&] { e.TemporalDraw(12, 3, 2); });
   ASSERT_FALSE(rescaled.ok());
   EXPECT_NE(

@@ -5,6 +5,8 @@
 // outputs bit-identical to stream fetch, hits skipping transform, misses
 // charged in kIndexedBatch items that both timing models time, resident
 // index buffers, and a timing event at N-1 and N cycles.
+#include "chip_model/vertex_cache.h"
+
 #include <gtest/gtest.h>
 
 #include <bit>
@@ -20,12 +22,15 @@
 #include "chip_model/chip_config.h"
 #include "chip_model/cycle_model.h"
 #include "chip_model/timing_model.h"
-#include "chip_model/vertex_cache.h"
 #include "core/stats.h"
 #include "driver/stream_encoder.h"
+#include "tests/chip_model/chip_test_util.h"
 
 namespace vpsim {
 namespace {
+
+using chip_test::Stat;
+using chip_test::ViewMatrix;
 
 // ------------------------------------------------------- VertexCache --
 
@@ -88,28 +93,6 @@ TEST(VertexCache, FifoNotLruAndCounts) {
 }
 
 // ------------------------------------------------- Chip, indexed fetch --
-
-double Stat(const std::vector<StatValue>& stats, const std::string& group,
-            const std::string& name) {
-  for (const StatValue& s : stats) {
-    if (s.group == group && s.name == name) return s.value;
-  }
-  ADD_FAILURE() << "no statistic " << group << "." << name;
-  return -1;
-}
-
-// A perspective view of the normalised cube at (offset_x, 0, -4).
-void ViewMatrix(double offset_x, double m[16]) {
-  const double f = 1.0 / std::tan(25.0 * std::numbers::pi / 180.0), n = 1, fa = 10;
-  for (int i = 0; i < 16; ++i) m[i] = 0;
-  m[0] = f;
-  m[5] = f;
-  m[10] = -(fa + n) / (fa - n);
-  m[11] = -1;
-  m[12] = f * offset_x;
-  m[14] = -(fa + n) / (fa - n) * -4.0 - 2 * fa * n / (fa - n);
-  m[15] = 4.0;
-}
 
 // One frame, one indexed draw of `count` random vertices at each width in
 // `widths` (one block each), drawn with `indices`; partly outside the view.
