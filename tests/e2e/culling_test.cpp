@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "api/context.h"
+#include "tests/e2e/e2e_test_util.h"
 #include "vpsim/vp.h"
 #include "workloads/camera_path.h"
 #include "workloads/mesh_loader.h"
@@ -150,19 +151,7 @@ class CullingTest : public testing::Test {
     if (!std::filesystem::exists(path)) return false;
     const Status s = LoadMesh(path, &mesh_);
     EXPECT_TRUE(s.ok()) << s.message();
-    context_ = vpCreateContext();
-    vpMakeCurrent(context_);
-    VPuint buffers[2];
-    vpGenBuffers(2, buffers);
-    element_ = buffers[1];
-    vpBindBuffer(VP_ARRAY_BUFFER, buffers[0]);
-    vpBufferData(VP_ARRAY_BUFFER, VPsizeiptr(mesh_.positions.size() * 4),
-                 mesh_.positions.data(), VP_STATIC_DRAW);
-    vpBindBuffer(VP_ELEMENT_ARRAY_BUFFER, element_);
-    vpBufferData(VP_ELEMENT_ARRAY_BUFFER, VPsizeiptr(mesh_.indices.size() * 4),
-                 mesh_.indices.data(), VP_STATIC_DRAW);
-    vpEnableClientState(VP_VERTEX_ARRAY);
-    vpVertexPointer(3, VP_FLOAT, 0, nullptr);
+    context_ = e2e_test::CreateMeshContext(mesh_, &element_);
     vpHint(VP_PRECISION_MODE, VP_VIEW_DEPENDENT);
     EXPECT_EQ(vpGetError(), VP_NO_ERROR) << vpGetErrorMessage();
     radius_ = BoundingRadius(mesh_, center_);

@@ -15,6 +15,7 @@
 
 #include "analysis/error_metrics.h"
 #include "analysis/reference_pipeline.h"
+#include "tests/e2e/e2e_test_util.h"
 #include "vpsim/vp.h"
 #include "workloads/camera_path.h"
 #include "workloads/mesh_loader.h"
@@ -58,18 +59,7 @@ TEST_P(GuaranteeTest, EveryKeptVertexWithinTolerance) {
   const Status loaded = LoadMesh(param.path, &mesh);
   ASSERT_TRUE(loaded.ok()) << loaded.message();
 
-  VPcontext* context = vpCreateContext();
-  vpMakeCurrent(context);
-  VPuint buffers[2];
-  vpGenBuffers(2, buffers);
-  vpBindBuffer(VP_ARRAY_BUFFER, buffers[0]);
-  vpBufferData(VP_ARRAY_BUFFER, VPsizeiptr(mesh.positions.size() * 4), mesh.positions.data(),
-               VP_STATIC_DRAW);
-  vpBindBuffer(VP_ELEMENT_ARRAY_BUFFER, buffers[1]);
-  vpBufferData(VP_ELEMENT_ARRAY_BUFFER, VPsizeiptr(mesh.indices.size() * 4),
-               mesh.indices.data(), VP_STATIC_DRAW);
-  vpEnableClientState(VP_VERTEX_ARRAY);
-  vpVertexPointer(3, VP_FLOAT, 0, nullptr);
+  VPcontext* context = e2e_test::CreateMeshContext(mesh);
   vpHint(VP_PRECISION_MODE, param.mode);
   vpPrecisioni(VP_SPATIAL_COHERENCE, param.spatial ? 1 : 0);
   vpPrecisioni(VP_TEMPORAL_COHERENCE, param.temporal ? 1 : 0);
@@ -113,24 +103,8 @@ TEST_P(GuaranteeTest, EveryKeptVertexWithinTolerance) {
     const CameraPose pose = OrbitPose(center, distance, (unit(rng) - 0.5) * 2.8,
                                       int(rng() % 360), 360);
     // gluLookAt, then a non-uniform scale about the centre.
-    double f[3], s[3], u[3];
-    for (int i = 0; i < 3; ++i) f[i] = pose.target[i] - pose.eye[i];
-    const double fl = std::hypot(f[0], f[1], f[2]);
-    for (double& v : f) v /= fl;
-    s[0] = f[1] * pose.up[2] - f[2] * pose.up[1];
-    s[1] = f[2] * pose.up[0] - f[0] * pose.up[2];
-    s[2] = f[0] * pose.up[1] - f[1] * pose.up[0];
-    const double sl = std::hypot(s[0], s[1], s[2]);
-    for (double& v : s) v /= sl;
-    u[0] = s[1] * f[2] - s[2] * f[1];
-    u[1] = s[2] * f[0] - s[0] * f[2];
-    u[2] = s[0] * f[1] - s[1] * f[0];
-    double look[16] = {s[0], u[0], -f[0], 0, s[1], u[1], -f[1], 0,
-                       s[2], u[2], -f[2], 0, 0,    0,    0,     1};
-    for (int r = 0; r < 3; ++r) {
-      look[12 + r] = -(look[r] * pose.eye[0] + look[4 + r] * pose.eye[1] +
-                       look[8 + r] * pose.eye[2]);
-    }
+    double look[16];
+    LookAt(pose, look);
     const double sx = std::exp((unit(rng) - 0.5) * 2), sy = std::exp((unit(rng) - 0.5) * 2),
                  sz = std::exp((unit(rng) - 0.5) * 2);
 

@@ -20,6 +20,7 @@
 
 #include "analysis/error_metrics.h"
 #include "analysis/reference_pipeline.h"
+#include "tests/e2e/e2e_test_util.h"
 #include "vpsim/vp.h"
 #include "workloads/camera_path.h"
 #include "workloads/mesh_loader.h"
@@ -43,18 +44,7 @@ struct Scene {
 };
 
 VPcontext* MakeContext(const Scene& s, bool spatial) {
-  VPcontext* context = vpCreateContext();
-  vpMakeCurrent(context);
-  VPuint buffers[2];
-  vpGenBuffers(2, buffers);
-  vpBindBuffer(VP_ARRAY_BUFFER, buffers[0]);
-  vpBufferData(VP_ARRAY_BUFFER, VPsizeiptr(s.mesh.positions.size() * 4),
-               s.mesh.positions.data(), VP_STATIC_DRAW);
-  vpBindBuffer(VP_ELEMENT_ARRAY_BUFFER, buffers[1]);
-  vpBufferData(VP_ELEMENT_ARRAY_BUFFER, VPsizeiptr(s.mesh.indices.size() * 4),
-               s.mesh.indices.data(), VP_STATIC_DRAW);
-  vpEnableClientState(VP_VERTEX_ARRAY);
-  vpVertexPointer(3, VP_FLOAT, 0, nullptr);
+  VPcontext* context = e2e_test::CreateMeshContext(s.mesh);
   vpViewport(0, 0, 1024, 1024);
   vpHint(VP_PRECISION_MODE, VP_VIEW_DEPENDENT);
   vpPrecisioni(VP_TEMPORAL_COHERENCE, 1);
@@ -67,25 +57,7 @@ VPcontext* MakeContext(const Scene& s, bool spatial) {
 void View(const Scene& s, int frame, double projection[16], double look[16]) {
   const double distance = s.radius * (3.0 + 0.5 * std::sin(frame * 1e-3));
   const CameraPose pose = OrbitPose(s.center, distance, 0.3, frame, kPathFrames);
-  double f[3], side[3], u[3];
-  for (int i = 0; i < 3; ++i) f[i] = pose.target[i] - pose.eye[i];
-  const double fl = std::hypot(f[0], f[1], f[2]);
-  for (double& v : f) v /= fl;
-  side[0] = f[1] * pose.up[2] - f[2] * pose.up[1];
-  side[1] = f[2] * pose.up[0] - f[0] * pose.up[2];
-  side[2] = f[0] * pose.up[1] - f[1] * pose.up[0];
-  const double sl = std::hypot(side[0], side[1], side[2]);
-  for (double& v : side) v /= sl;
-  u[0] = side[1] * f[2] - side[2] * f[1];
-  u[1] = side[2] * f[0] - side[0] * f[2];
-  u[2] = side[0] * f[1] - side[1] * f[0];
-  const double m[16] = {side[0], u[0], -f[0], 0, side[1], u[1], -f[1], 0,
-                        side[2], u[2], -f[2], 0, 0,       0,    0,     1};
-  std::memcpy(look, m, sizeof m);
-  for (int r = 0; r < 3; ++r) {
-    look[12 + r] = -(look[r] * pose.eye[0] + look[4 + r] * pose.eye[1] +
-                     look[8 + r] * pose.eye[2]);
-  }
+  LookAt(pose, look);
   // glFrustum(-t, t, -t, t, n, f): 60 degrees, far / near = 100.
   const double n = distance - s.radius, fa = 100 * n,
                t = n * std::tan(M_PI / 6);
