@@ -98,18 +98,12 @@ void MedianReporter::ReportRuns(const std::vector<Run>& runs) {
   for (const Run& run : runs) {
     if (run.run_type == Run::RT_Aggregate && run.aggregate_name != "median")
       continue;
+    const double unit = benchmark::GetTimeUnitMultiplier(run.time_unit);
+    cpu_seconds_[run.run_name.function_name] = run.GetAdjustedCPUTime() / unit;
+    real_seconds_[run.run_name.function_name] =
+        run.GetAdjustedRealTime() / unit;
     Keep(run);
   }
-}
-
-double MedianReporter::CpuSeconds(const Run& run) {
-  return run.GetAdjustedCPUTime() /
-         benchmark::GetTimeUnitMultiplier(run.time_unit);
-}
-
-double MedianReporter::RealSeconds(const Run& run) {
-  return run.GetAdjustedRealTime() /
-         benchmark::GetTimeUnitMultiplier(run.time_unit);
 }
 
 int RunBenchmarks(benchmark::BenchmarkReporter* reporter) {

@@ -10,6 +10,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cstddef>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -45,17 +46,19 @@ void FloatTransformLoop(benchmark::State& state, const Mesh& mesh,
                         const double modelview[16]);
 
 // Keeps, of each benchmark, the run a ratio is taken of: the median of its
-// repetitions, or its one run without them. Subclasses store what they need
-// of it in Keep and print the ratios in Finalize.
+// repetitions, or its one run without them: its CPU and wall-clock seconds
+// per iteration by function name ("BM_Frame/full_uniform_cycle"), and
+// whatever else a subclass stores in Keep. Subclasses print the ratios in
+// Finalize.
 class MedianReporter : public benchmark::ConsoleReporter {
  public:
   void ReportRuns(const std::vector<Run>& runs) override;
 
  protected:
-  virtual void Keep(const Run& run) = 0;
-  // Per iteration, in seconds.
-  static double CpuSeconds(const Run& run);
-  static double RealSeconds(const Run& run);
+  virtual void Keep(const Run& /*run*/) {}
+
+  std::map<std::string, double> cpu_seconds_;
+  std::map<std::string, double> real_seconds_;
 };
 
 // Runs the benchmarks with `reporter` and shuts the library down; main's

@@ -163,10 +163,12 @@ class RatioReporter : public vpsim::bench::MedianReporter {
     ConsoleReporter::Finalize();
     std::printf("\n%-44s %12s %12s %8s %13s %13s %8s %10s\n", "frame", "approx_cyc", "cycle_cyc",
                 "diff_%", "approx_cpu_us", "cycle_cpu_us", "ratio", "bottleneck");
+    // CPU time: on a shared host the wall clock also counts the time the
+    // benchmark was not scheduled, which is noise in a ratio.
     for (const Recorded& r : *recorded_) {
-      const auto a = seconds_.find("BM_Approximate/" + r.label);
-      const auto c = seconds_.find("BM_Cycle/" + r.label);
-      if (a == seconds_.end() || c == seconds_.end()) continue;
+      const auto a = cpu_seconds_.find("BM_Approximate/" + r.label);
+      const auto c = cpu_seconds_.find("BM_Cycle/" + r.label);
+      if (a == cpu_seconds_.end() || c == cpu_seconds_.end()) continue;
       const double diff = 100.0 * (double(r.approximate_cycles) - double(r.cycle_cycles)) /
                           double(r.cycle_cycles);
       std::printf("%-44s %12llu %12llu %+8.3f %13.2f %13.2f %7.0fx %10s\n", r.label.c_str(),
@@ -177,14 +179,7 @@ class RatioReporter : public vpsim::bench::MedianReporter {
   }
 
  private:
-  // CPU time: on a shared host the wall clock also counts the time the
-  // benchmark was not scheduled, which is noise in a ratio.
-  void Keep(const Run& run) override {
-    seconds_[run.run_name.function_name] = CpuSeconds(run);
-  }
-
   const std::vector<Recorded>* recorded_;
-  std::map<std::string, double> seconds_;
 };
 
 }  // namespace

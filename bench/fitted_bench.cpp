@@ -149,9 +149,9 @@ class RatioReporter : public vpsim::bench::MedianReporter {
                 "fitted MAPE (max) %", "approx MAPE (max) %");
     for (const char* mode : {"uniform", "view-dependent"}) {
       const std::string m = mode;
-      const double a = seconds_["BM_Frame/approximate_" + m];
-      const double c = seconds_["BM_Frame/cycle_" + m];
-      const double f = seconds_["BM_Frame/fitted_" + m];
+      const double a = cpu_seconds_["BM_Frame/approximate_" + m];
+      const double c = cpu_seconds_["BM_Frame/cycle_" + m];
+      const double f = cpu_seconds_["BM_Frame/fitted_" + m];
       if (f <= 0) continue;
       const OrbitError& e = g_orbit[m];
       std::printf(
@@ -166,13 +166,6 @@ class RatioReporter : public vpsim::bench::MedianReporter {
           (unsigned long long)g_frame_cycles["fitted_" + m]);
     }
   }
-
- private:
-  void Keep(const Run& run) override {
-    seconds_[run.run_name.function_name] = CpuSeconds(run);
-  }
-
-  std::map<std::string, double> seconds_;
 };
 
 }  // namespace

@@ -54,22 +54,15 @@ class RatioReporter : public vpsim::bench::MedianReporter {
  public:
   void Finalize() override {
     ConsoleReporter::Finalize();
-    const auto with = seconds_.find("BM_Run/with_image_error");
-    const auto without = seconds_.find("BM_Run/without_image_error");
-    if (with == seconds_.end() || without == seconds_.end()) return;
+    const auto with = real_seconds_.find("BM_Run/with_image_error");
+    const auto without = real_seconds_.find("BM_Run/without_image_error");
+    if (with == real_seconds_.end() || without == real_seconds_.end()) return;
     std::printf("\n%d-frame lit run, wall clock: without %.1f ms, with image error %.1f ms, "
                 "ratio %.2fx, +%.1f ms per frame\n",
                 kFrames, without->second * 1e3, with->second * 1e3,
                 with->second / without->second,
                 (with->second - without->second) * 1e3 / kFrames);
   }
-
- private:
-  void Keep(const Run& run) override {
-    seconds_[run.run_name.function_name] = RealSeconds(run);
-  }
-
-  std::map<std::string, double> seconds_;
 };
 
 }  // namespace

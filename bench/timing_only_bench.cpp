@@ -62,25 +62,18 @@ class RatioReporter : public vpsim::bench::MedianReporter {
     ConsoleReporter::Finalize();
     std::printf("\n%-34s %12s %14s %8s %s\n", "case", "full_cpu_us", "timing_cpu_us",
                 "ratio", "same cycles and bytes");
-    for (const auto& [name, full] : seconds_) {
+    for (const auto& [name, full] : cpu_seconds_) {
       const std::string prefix = "BM_Frame/full_";
       if (name.rfind(prefix, 0) != 0) continue;
       const std::string rest = name.substr(prefix.size());
-      const auto timing = seconds_.find("BM_Frame/timing_only_" + rest);
-      if (timing == seconds_.end()) continue;
+      const auto timing = cpu_seconds_.find("BM_Frame/timing_only_" + rest);
+      if (timing == cpu_seconds_.end()) continue;
       const bool same =
           g_results["full_" + rest] == g_results["timing_only_" + rest];
       std::printf("%-34s %12.1f %14.1f %7.2fx %s\n", rest.c_str(), full * 1e6,
                   timing->second * 1e6, full / timing->second, same ? "yes" : "NO");
     }
   }
-
- private:
-  void Keep(const Run& run) override {
-    seconds_[run.run_name.function_name] = CpuSeconds(run);
-  }
-
-  std::map<std::string, double> seconds_;
 };
 
 }  // namespace
