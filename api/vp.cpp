@@ -167,69 +167,60 @@ std::string Number(double v) {
   return text;
 }
 
-// vpPrecisionf and vpPrecisioni: both take either pname; `call` names the one
-// the client made. The value is checked as given (a float VP_VERTEX_BITS must
-// be an integer: converting NaN or 1e20 to int is undefined, and 8.5 would
-// be silently truncated).
-void SetPrecision(const Call& call, VPenum pname, double value) {
-  Context* c = call.context();
-  if (pname == VP_SCREEN_TOLERANCE) {
+bool IsInteger(double v) { return v == std::floor(v); }
+bool IsBoolean(double v) { return v == 0 || v == 1; }
+
+// The pnames of vpPrecisionf and vpPrecisioni: one row each, with the rule
+// a value must meet (checked as given: a float VP_VERTEX_BITS must be an
+// integer, since converting NaN or 1e20 to int is undefined and 8.5 would
+// be silently truncated), the rule's text for the error, and the state it
+// sets.
+struct PrecisionParam {
+  VPenum pname;
+  const char* name;
+  bool (*valid)(double);
+  const char* rule;
+  void (*set)(Context*, double);
+};
+const PrecisionParam kPrecisionParams[] = {
     // Below 2^-16 px the tolerance needs more than 32 bits on any screen.
-    if (!(value >= 1.0 / 65536.0) || !std::isfinite(value)) {
-      return call.Fail(VP_INVALID_VALUE, "VP_SCREEN_TOLERANCE " +
-                                             Number(value) +
-                                             " (must be a finite >= 2^-16 px)");
-    }
-    c->precision.tolerance_px = value;
-    return;
-  }
-  if (pname == VP_VERTEX_BITS) {
-    if (!(value == 0 || (value >= 2 && value <= 32)) || value != std::floor(value)) {
-      return call.Fail(VP_INVALID_VALUE,
-                       "VP_VERTEX_BITS " + Number(value) +
-                           " (0 = planned, or an integer 2..32)");
-    }
-    c->precision.fixed_bits = int(value);
-    return;
-  }
-  if (pname == VP_SPATIAL_COHERENCE) {
-    if (value != 0 && value != 1) {
+    {VP_SCREEN_TOLERANCE, "VP_SCREEN_TOLERANCE",
+     [](double v) { return v >= 1.0 / 65536.0 && std::isfinite(v); },
+     "must be a finite >= 2^-16 px",
+     [](Context* c, double v) { c->precision.tolerance_px = v; }},
+    {VP_VERTEX_BITS, "VP_VERTEX_BITS",
+     [](double v) { return (v == 0 || (v >= 2 && v <= 32)) && IsInteger(v); },
+     "0 = planned, or an integer 2..32",
+     [](Context* c, double v) { c->precision.fixed_bits = int(v); }},
+    {VP_SPATIAL_COHERENCE, "VP_SPATIAL_COHERENCE", IsBoolean, "must be 0 or 1",
+     [](Context* c, double v) { c->precision.spatial_coherence = v == 1; }},
+    {VP_NODE_CULLING, "VP_NODE_CULLING",
+     [](double v) {
+       const double all = VP_NODE_CULL_FRUSTUM | VP_NODE_CULL_BACK_FACE |
+                          VP_NODE_CULL_EVEN_IF_COSTLIER;
+       return v >= 0 && v <= all && IsInteger(v);
+     },
+     "a mask of VP_NODE_CULL_FRUSTUM 0x1, VP_NODE_CULL_BACK_FACE 0x2 and "
+     "VP_NODE_CULL_EVEN_IF_COSTLIER 0x4",
+     [](Context* c, double v) { c->node_culling = VPint(v); }},
+    {VP_COLOR_BITS, "VP_COLOR_BITS",
+     [](double v) { return v >= 1 && v <= 16 && IsInteger(v); },
+     "an integer 1..16", [](Context* c, double v) { c->colour_bits = int(v); }},
+    {VP_TEMPORAL_COHERENCE, "VP_TEMPORAL_COHERENCE", IsBoolean,
+     "must be 0 or 1",
+     [](Context* c, double v) { c->precision.temporal_coherence = v == 1; }},
+};
+
+// vpPrecisionf and vpPrecisioni: both take every pname of the table.
+void SetPrecision(const Call& call, VPenum pname, double value) {
+  for (const PrecisionParam& p : kPrecisionParams) {
+    if (p.pname != pname) continue;
+    if (!p.valid(value)) {
       return call.Fail(
           VP_INVALID_VALUE,
-          "VP_SPATIAL_COHERENCE " + Number(value) + " (must be 0 or 1)");
+          std::string(p.name) + " " + Number(value) + " (" + p.rule + ")");
     }
-    c->precision.spatial_coherence = value == 1;
-    return;
-  }
-  if (pname == VP_NODE_CULLING) {
-    const double all =
-        VP_NODE_CULL_FRUSTUM | VP_NODE_CULL_BACK_FACE | VP_NODE_CULL_EVEN_IF_COSTLIER;
-    if (!(value >= 0 && value <= all) || value != std::floor(value)) {
-      return call.Fail(VP_INVALID_VALUE,
-                       "VP_NODE_CULLING " + Number(value) +
-                           " (a mask of VP_NODE_CULL_FRUSTUM 0x1, "
-                           "VP_NODE_CULL_BACK_FACE 0x2 "
-                           "and VP_NODE_CULL_EVEN_IF_COSTLIER 0x4)");
-    }
-    c->node_culling = VPint(value);
-    return;
-  }
-  if (pname == VP_COLOR_BITS) {
-    if (!(value >= 1 && value <= 16) || value != std::floor(value)) {
-      return call.Fail(VP_INVALID_VALUE, "VP_COLOR_BITS " + Number(value) +
-                                             " (an integer 1..16)");
-    }
-    c->colour_bits = int(value);
-    return;
-  }
-  if (pname == VP_TEMPORAL_COHERENCE) {
-    if (value != 0 && value != 1) {
-      return call.Fail(
-          VP_INVALID_VALUE,
-          "VP_TEMPORAL_COHERENCE " + Number(value) + " (must be 0 or 1)");
-    }
-    c->precision.temporal_coherence = value == 1;
-    return;
+    return p.set(call.context(), value);
   }
   call.Fail(VP_INVALID_ENUM, "pname " + Hex(pname));
 }
