@@ -189,6 +189,22 @@ void ExpectSameStatistics(const RunResult& live, const ReplayResult& replay) {
   }
 }
 
+// Replays the trace at trace_path (then removes it) on the chip it was
+// recorded on: no output vertex differs from the recording's, and every
+// statistic is the recorded run's bit for bit.
+void ReplayAndCompare(const std::string& trace_path, const RunResult& recorded,
+                      ReplayResult* result) {
+  Trace trace;
+  ASSERT_TRUE(ReadTrace(trace_path, &trace).ok());
+  std::remove(trace_path.c_str());
+  ReplayOptions replay;
+  replay.chip_config_path = Source("configs/geforce2.cfg");
+  const Status r = ReplayTrace(trace, replay, result);
+  ASSERT_TRUE(r.ok()) << r.message();
+  EXPECT_EQ(result->error_mismatches, 0u) << result->first_mismatch;
+  ExpectSameStatistics(recorded, *result);
+}
+
 TEST(SceneRunE2E, RecordThenReplayGivesIdenticalStatistics) {
   for (const char* mode : {"uniform", "view-dependent"}) {
     SCOPED_TRACE(mode);
@@ -203,16 +219,9 @@ TEST(SceneRunE2E, RecordThenReplayGivesIdenticalStatistics) {
     EXPECT_GT(recorded.trace_bytes, 0u);
     ExpectContract(recorded.run, 1 + 6 + 5);
 
-    Trace trace;
-    ASSERT_TRUE(ReadTrace(record.trace_path, &trace).ok());
-    std::remove(record.trace_path.c_str());
-    ReplayOptions replay;
-    replay.chip_config_path = Source("configs/geforce2.cfg");
     ReplayResult result;
-    const Status r = ReplayTrace(trace, replay, &result);
-    ASSERT_TRUE(r.ok()) << r.message();
-    EXPECT_EQ(result.error_mismatches, 0u) << result.first_mismatch;
-    ExpectSameStatistics(recorded.run, result);
+    ReplayAndCompare(record.trace_path, recorded.run, &result);
+    if (HasFatalFailure()) return;
   }
 }
 
@@ -232,16 +241,9 @@ TEST(SceneRunE2E, LitSceneRecordsAndReplaysIdentically) {
     ExpectContract(recorded.run, 1 + 8 + 6 + 6);
     ExpectLit(recorded.run);
 
-    Trace trace;
-    ASSERT_TRUE(ReadTrace(record.trace_path, &trace).ok());
-    std::remove(record.trace_path.c_str());
-    ReplayOptions replay;
-    replay.chip_config_path = Source("configs/geforce2.cfg");
     ReplayResult result;
-    const Status r = ReplayTrace(trace, replay, &result);
-    ASSERT_TRUE(r.ok()) << r.message();
-    EXPECT_EQ(result.error_mismatches, 0u) << result.first_mismatch;
-    ExpectSameStatistics(recorded.run, result);
+    ReplayAndCompare(record.trace_path, recorded.run, &result);
+    if (HasFatalFailure()) return;
     bool lighting_counted = false;
     for (const auto& [name, value] : result.frames[0].all_stats) {
       if (name.find("light") != std::string::npos && value > 0) {
