@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <numbers>
 
+#include "api/matrix_stack.h"
 #include "core/check.h"
 
 namespace vpsim {
@@ -26,32 +27,12 @@ double Unit(uint64_t seed, uint64_t index) {
   return double(Mix(Mix(seed) ^ index) >> 11) * 0x1.0p-53;
 }
 
-std::array<double, 16> Identity() {
-  std::array<double, 16> m{};
-  m[0] = m[5] = m[10] = m[15] = 1.0;
-  return m;
-}
-
-// c = a b, column-major.
-std::array<double, 16> Multiply(const std::array<double, 16>& a,
-                                const std::array<double, 16>& b) {
-  std::array<double, 16> c{};
-  for (int col = 0; col < 4; ++col) {
-    for (int row = 0; row < 4; ++row) {
-      double sum = 0.0;
-      for (int k = 0; k < 4; ++k) sum += a[k * 4 + row] * b[col * 4 + k];
-      c[col * 4 + row] = sum;
-    }
-  }
-  return c;
-}
-
 // Quarter turns are exact: no sin/cos rounding in CAD-like placements.
 std::array<double, 16> QuarterTurns(int axis, int turns) {
   static constexpr int kCos[4] = {1, 0, -1, 0};
   static constexpr int kSin[4] = {0, 1, 0, -1};
   const double c = kCos[turns & 3], s = kSin[turns & 3];
-  std::array<double, 16> m = Identity();
+  std::array<double, 16> m = IdentityMatrix();
   const int i = (axis + 1) % 3, j = (axis + 2) % 3;
   m[i * 4 + i] = c;
   m[j * 4 + i] = -s;
@@ -363,7 +344,7 @@ ProceduralScene GenerateTerrain(const TerrainParams& p) {
       mesh.normals[i + axis] = float(sums[i + axis] / length);
     }
   }
-  scene.instances.push_back({0, Identity()});
+  scene.instances.push_back({0, IdentityMatrix()});
   return scene;
 }
 

@@ -13,6 +13,7 @@
 #include <iterator>
 #include <numbers>
 
+#include "api/matrix_stack.h"
 #include "core/check.h"
 #include "vpsim/vp.h"
 #include "workloads/mesh_loader.h"
@@ -20,24 +21,6 @@
 
 namespace vpsim {
 namespace {
-
-Matrix4 Identity() {
-  Matrix4 m{};
-  m[0] = m[5] = m[10] = m[15] = 1.0;
-  return m;
-}
-
-Matrix4 Multiply(const Matrix4& a, const Matrix4& b) {
-  Matrix4 c{};
-  for (int col = 0; col < 4; ++col) {
-    for (int row = 0; row < 4; ++row) {
-      double sum = 0.0;
-      for (int k = 0; k < 4; ++k) sum += a[k * 4 + row] * b[col * 4 + k];
-      c[col * 4 + row] = sum;
-    }
-  }
-  return c;
-}
 
 // The scene schema's value checks, beyond the shared ones (yaml_reader.h).
 class Reader : public YamlReader {
@@ -118,7 +101,7 @@ Matrix4 ParseTransform(const Reader& r, const YAML::Node& node,
     }
     return out;
   }
-  Matrix4 scale = Identity(), rotate = Identity(), translate = Identity();
+  Matrix4 scale = IdentityMatrix(), rotate = IdentityMatrix(), translate = IdentityMatrix();
   if (const YAML::Node s = node["scale"]) {
     std::array<double, 3> v{};
     if (s.IsSequence()) {
@@ -641,7 +624,7 @@ void ParseDocument(const Reader& r, const YAML::Node& root, Scene* scene) {
       object.fit_radius = r.Number(o["fit"], key + ".fit", 0, kBig, true);
     const Matrix4 transform =
         o["transform"] ? ParseTransform(r, o["transform"], key + ".transform")
-                       : Identity();
+                       : IdentityMatrix();
     if (const YAML::Node inst = o["instances"]) {
       if (!inst.IsSequence() || inst.size() == 0) {
         r.Fail(inst, key + ".instances", "expected a list of transforms");
@@ -787,7 +770,7 @@ Status BuildSceneGeometry(const Scene& scene, SceneGeometry* geometry) {
     switch (m.kind) {
       case SceneMesh::Kind::kFile:
         g.meshes.push_back(std::move(loaded[i]));
-        own[i].push_back({0, Identity()});
+        own[i].push_back({0, IdentityMatrix()});
         continue;
       case SceneMesh::Kind::kTerrain:
         generated = GenerateTerrain(m.terrain);
@@ -805,10 +788,10 @@ Status BuildSceneGeometry(const Scene& scene, SceneGeometry* geometry) {
   bool any = false;
   for (const SceneObject& o : scene.objects) {
     if (absent[o.mesh]) continue;
-    Matrix4 fit = Identity();
+    Matrix4 fit = IdentityMatrix();
     if (o.fit_radius > 0) {
       double lo[3], hi[3];
-      Bounds(g.meshes, own[o.mesh], first[o.mesh], Identity(), lo, hi);
+      Bounds(g.meshes, own[o.mesh], first[o.mesh], IdentityMatrix(), lo, hi);
       double squared = 0;
       for (int axis = 0; axis < 3; ++axis) {
         squared += 0.25 * (hi[axis] - lo[axis]) * (hi[axis] - lo[axis]);
