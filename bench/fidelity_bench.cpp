@@ -28,6 +28,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/bench_fixtures.h"
 #include "bench/bench_view.h"
 #include "chip_model/chip.h"
 #include "chip_model/chip_config.h"
@@ -131,9 +132,7 @@ bool AddSyntheticLighting(const Recorded& r, uint64_t issues_per_vertex, Recorde
 
 void SetCounters(benchmark::State& state, const Recorded& r, uint64_t cycles) {
   state.counters["frame_cycles"] = double(cycles);
-  state.counters["ns_per_vertex"] = benchmark::Counter(
-      double(r.vertices) * double(state.iterations()),
-      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  vpsim::bench::SetNsPerVertex(state, r.vertices);
 }
 
 void BM_Approximate(benchmark::State& state, const Recorded* r) {
@@ -156,27 +155,20 @@ void BM_Cycle(benchmark::State& state, const Recorded* r) {
 
 // Collects the median time of each benchmark and prints, per recorded frame,
 // both fidelities' cycles and the speed ratio.
-class RatioReporter : public benchmark::ConsoleReporter {
+class RatioReporter : public vpsim::bench::MedianReporter {
  public:
-  explicit RatioReporter(const std::vector<Recorded>* recorded) : recorded_(recorded) {}
-  void ReportRuns(const std::vector<Run>& runs) override {
-    ConsoleReporter::ReportRuns(runs);
-    for (const Run& run : runs) {
-      if (run.run_type == Run::RT_Aggregate && run.aggregate_name != "median") continue;
-      // CPU time: on a shared host the wall clock also counts the time the
-      // benchmark was not scheduled, which is noise in a ratio.
-      seconds_[run.run_name.function_name] = run.GetAdjustedCPUTime() /
-                                             benchmark::GetTimeUnitMultiplier(run.time_unit);
-    }
-  }
+  explicit RatioReporter(const std::vector<Recorded>* recorded)
+      : recorded_(recorded) {}
   void Finalize() override {
     ConsoleReporter::Finalize();
     std::printf("\n%-44s %12s %12s %8s %13s %13s %8s %10s\n", "frame", "approx_cyc", "cycle_cyc",
                 "diff_%", "approx_cpu_us", "cycle_cpu_us", "ratio", "bottleneck");
+    // CPU time: on a shared host the wall clock also counts the time the
+    // benchmark was not scheduled, which is noise in a ratio.
     for (const Recorded& r : *recorded_) {
-      const auto a = seconds_.find("BM_Approximate/" + r.label);
-      const auto c = seconds_.find("BM_Cycle/" + r.label);
-      if (a == seconds_.end() || c == seconds_.end()) continue;
+      const auto a = cpu_seconds_.find("BM_Approximate/" + r.label);
+      const auto c = cpu_seconds_.find("BM_Cycle/" + r.label);
+      if (a == cpu_seconds_.end() || c == cpu_seconds_.end()) continue;
       const double diff = 100.0 * (double(r.approximate_cycles) - double(r.cycle_cycles)) /
                           double(r.cycle_cycles);
       std::printf("%-44s %12llu %12llu %+8.3f %13.2f %13.2f %7.0fx %10s\n", r.label.c_str(),
@@ -188,7 +180,6 @@ class RatioReporter : public benchmark::ConsoleReporter {
 
  private:
   const std::vector<Recorded>* recorded_;
-  std::map<std::string, double> seconds_;
 };
 
 }  // namespace
@@ -236,7 +227,5 @@ int main(int argc, char** argv) {
         ->Unit(benchmark::kMicrosecond);
   }
   RatioReporter reporter(&recorded);
-  benchmark::RunSpecifiedBenchmarks(&reporter);
-  benchmark::Shutdown();
-  return 0;
+  return vpsim::bench::RunBenchmarks(&reporter);
 }

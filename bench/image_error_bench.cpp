@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/bench_fixtures.h"
 #include "bench/bench_view.h"
 #include "tools/run_command.h"
 
@@ -49,30 +50,19 @@ void BM_Run(benchmark::State& state, bool image_error) {
   state.counters["frame0_e_rms"] = rms;
 }
 
-class RatioReporter : public benchmark::ConsoleReporter {
+class RatioReporter : public vpsim::bench::MedianReporter {
  public:
-  void ReportRuns(const std::vector<Run>& runs) override {
-    ConsoleReporter::ReportRuns(runs);
-    for (const Run& run : runs) {
-      if (run.run_type == Run::RT_Aggregate && run.aggregate_name != "median") continue;
-      seconds_[run.run_name.function_name] =
-          run.GetAdjustedRealTime() / benchmark::GetTimeUnitMultiplier(run.time_unit);
-    }
-  }
   void Finalize() override {
     ConsoleReporter::Finalize();
-    const auto with = seconds_.find("BM_Run/with_image_error");
-    const auto without = seconds_.find("BM_Run/without_image_error");
-    if (with == seconds_.end() || without == seconds_.end()) return;
+    const auto with = real_seconds_.find("BM_Run/with_image_error");
+    const auto without = real_seconds_.find("BM_Run/without_image_error");
+    if (with == real_seconds_.end() || without == real_seconds_.end()) return;
     std::printf("\n%d-frame lit run, wall clock: without %.1f ms, with image error %.1f ms, "
                 "ratio %.2fx, +%.1f ms per frame\n",
                 kFrames, without->second * 1e3, with->second * 1e3,
                 with->second / without->second,
                 (with->second - without->second) * 1e3 / kFrames);
   }
-
- private:
-  std::map<std::string, double> seconds_;
 };
 
 }  // namespace
@@ -87,7 +77,5 @@ int main(int argc, char** argv) {
       ->Unit(benchmark::kMillisecond)
       ->UseRealTime();
   RatioReporter reporter;
-  benchmark::RunSpecifiedBenchmarks(&reporter);
-  benchmark::Shutdown();
-  return 0;
+  return vpsim::bench::RunBenchmarks(&reporter);
 }
