@@ -83,7 +83,7 @@ void FrameOutput::Resize(size_t vertices, bool positions) {
   count_ = vertices;
 }
 
-size_t FrameOutput::Append(size_t count, int bits, bool positions,
+size_t FrameOutput::Append(size_t count, int vertex_bits, bool positions,
                            WindowBatch* window) {
   const size_t first = count_;
   Resize(first + count, positions);
@@ -92,7 +92,7 @@ size_t FrameOutput::Append(size_t count, int bits, bool positions,
     *window = {x.data() + first, y.data() + first, z.data() + first,
                w.data() + first, clipped.data() + first};
   }
-  for (size_t i = 0; i < count; ++i) this->bits[first + i] = uint8_t(bits);
+  for (size_t i = 0; i < count; ++i) bits[first + i] = uint8_t(vertex_bits);
   return first;
 }
 

@@ -78,10 +78,10 @@ struct FrameOutput {
   void Clear();
   // positions = false: grows only clipped and bits (a timing-only frame).
   void Resize(size_t vertices, bool positions = true);
-  // Appends `count` vertices sent with `bits` bits and returns the first.
+  // Appends `count` vertices sent with `vertex_bits` bits and returns the first.
   // *window points at their window coordinates and clip flags when
   // `positions`, and is all null otherwise (a timing-only frame).
-  size_t Append(size_t count, int bits, bool positions, WindowBatch* window);
+  size_t Append(size_t count, int vertex_bits, bool positions, WindowBatch* window);
   size_t vertex_count() const { return count_; }
 
  private:
