@@ -128,18 +128,18 @@ Status ParsePlotOptions(int argc, const char* const* argv, PlotOptions* options,
     } else if (flag == "--y-title" && o.what == "error-time") {
       o.y_title = value;
     } else if (flag == "--mesh" && fidelity) {
-      o.mesh = value;
+      o.levels.mesh = value;
     } else if (flag == "--chip" && fidelity) {
-      o.chip = value;
+      o.levels.chip = value;
     } else if (flag == "--model" && fidelity) {
-      o.model = value;
+      o.levels.model = value;
     } else if (flag == "--mode" && fidelity) {
       if (value != "uniform" && value != "view-dependent" &&
           value != "float32") {
         return Status::Error("vpsim plot: --mode " + value +
                              ": expected uniform, view-dependent or float32");
       }
-      o.mode = value;
+      o.levels.mode = value;
     } else if (flag == "--frames" && fidelity) {
       char* end = nullptr;
       const long v = std::strtol(value.c_str(), &end, 10);
@@ -147,9 +147,9 @@ Status ParsePlotOptions(int argc, const char* const* argv, PlotOptions* options,
         return Status::Error("vpsim plot: --frames " + value +
                              ": expected 1..100000");
       }
-      o.frames = int(v);
+      o.levels.frames = int(v);
     } else if (flag == "--tolerances" && fidelity) {
-      if (Status s = ParseList(value, &o.tolerances); !s.ok()) return s;
+      if (Status s = ParseList(value, &o.levels.tolerances); !s.ok()) return s;
     } else {
       return Status::Error("vpsim plot " + o.what + ": unknown option " + flag +
                            " (see vpsim plot --help)");
@@ -204,13 +204,7 @@ Status Plot(const PlotOptions& options, PlotResult* result) {
     return Status::Error("vpsim plot fidelity: cannot create " + options.out +
                          ": " + std::strerror(errno));
   }
-  FidelityLevelsSpec spec;
-  spec.mesh = options.mesh;
-  spec.chip = options.chip;
-  spec.mode = options.mode;
-  spec.frames = options.frames;
-  spec.tolerances = options.tolerances;
-  spec.model = options.model;
+  const FidelityLevelsSpec& spec = options.levels;
   if (Status s = MeasureFidelityLevels(spec, &result->levels); !s.ok()) {
     return Status::Error("vpsim plot fidelity: " + s.message());
   }
@@ -229,8 +223,8 @@ Status Plot(const PlotOptions& options, PlotResult* result) {
                               " was written)";
     return Status::Ok();
   }
-  const std::string setting = options.mode + ", " + options.chip + ", " +
-                              std::to_string(options.frames) + " frames";
+  const std::string setting = spec.mode + ", " + spec.chip + ", " +
+                              std::to_string(spec.frames) + " frames";
   const std::vector<viz::ErrorTimePoint> cycle_points =
       CycleErrorPoints(result->levels);
   if (!cycle_points.empty()) {

@@ -21,13 +21,9 @@ struct PlotOptions {
   std::string out;    // frames, fidelity: a folder; error-time: the PNG
   std::string title;
   std::string y_title = "error";
-  // fidelity:
-  std::string mesh;  // empty: the bundled bunny
-  std::string chip = "geforce2";
-  std::string mode = "view-dependent";
-  int frames = 12;
-  std::vector<double> tolerances = {0.25, 1, 4};
-  std::string model;  // fit.json: adds the fitted level
+  // fidelity: what to run (defaults: the bundled bunny, geforce2,
+  // view-dependent, 12 frames, 0.25, 1 and 4 px, no fitted level).
+  FidelityLevelsSpec levels;
 };
 
 struct PlotResult {

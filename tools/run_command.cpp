@@ -17,7 +17,6 @@
 #include <span>
 #include <sstream>
 
-#include "analysis/bmp_image.h"
 #include "analysis/lighting_reference.h"
 #include "analysis/reference_pipeline.h"
 #include "analysis/representation_limit.h"

@@ -11,24 +11,18 @@
 #include <sstream>
 
 #include "fit/model_file.h"
+#include "tests/fit/fit_test_util.h"
 #include "tools/run_command.h"
 
 namespace vpsim {
 namespace {
 
-std::string InitialModelFile() {
-  fit::FitResult result;
-  result.model = fit::ThroughputModel::Initial();
-  const std::string path = testing::TempDir() + "/vpsim_fidelity_levels.json";
-  EXPECT_TRUE(fit::WriteFitJson(result, fit::FitProvenance(), path).ok());
-  return path;
-}
-
 FidelityLevelsSpec SmallSpec() {
   FidelityLevelsSpec spec;
   spec.frames = 3;
   spec.tolerances = {1, 4};
-  spec.model = InitialModelFile();
+  spec.model =
+      WriteInitialModelFile(testing::TempDir() + "/vpsim_fidelity_levels.json");
   return spec;
 }
 
@@ -77,7 +71,8 @@ TEST(FidelityLevelsTest, ErrorsAreAgainstTheCycleLevelOnTheSameFrames) {
              double(f.stats.frame_cycles);
       cycles += double(f.stats.frame_cycles);
     }
-    EXPECT_DOUBLE_EQ(approximate.cycle_error_pct, sum / double(r.frames.size()));
+    EXPECT_DOUBLE_EQ(approximate.cycle_error_pct,
+                     sum / double(r.frames.size()));
     EXPECT_DOUBLE_EQ(cycle.mean_frame_cycles, cycles / double(r.frames.size()));
     EXPECT_GE(approximate.max_cycle_error_pct, approximate.cycle_error_pct);
     EXPECT_GE(fitted.max_cycle_error_pct, fitted.cycle_error_pct);

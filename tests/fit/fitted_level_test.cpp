@@ -10,6 +10,7 @@
 
 #include "chip_model/chip_config.h"
 #include "fit/model_file.h"
+#include "tests/fit/fit_test_util.h"
 #include "tools/run_command.h"
 
 namespace vpsim {
@@ -56,11 +57,8 @@ std::vector<Setting> Settings() {
 }
 
 TEST(FittedLevelTest, PredictsFromTheSameFeaturesTheChipsStatisticsGive) {
-  fit::FitResult result;
-  result.model = fit::ThroughputModel::Initial();
-  const std::string model_path =
-      testing::TempDir() + "/vpsim_fitted_level_model.json";
-  ASSERT_TRUE(fit::WriteFitJson(result, fit::FitProvenance(), model_path).ok());
+  const std::string model_path = WriteInitialModelFile(
+      testing::TempDir() + "/vpsim_fitted_level_model.json");
   for (const Setting& setting : Settings()) {
     SCOPED_TRACE(setting.name);
     RunOptions simulated = setting.options;
@@ -104,7 +102,8 @@ TEST(FittedLevelTest, PredictsFromTheSameFeaturesTheChipsStatisticsGive) {
       ASSERT_TRUE(
           fit::FeaturesFromStats(stat, config, "chip run", &features).ok());
       EXPECT_EQ(predicted.at("fitted.frame_cycles"),
-                double(std::llround(result.model.PredictCycles(features))));
+                double(std::llround(
+                    fit::ThroughputModel::Initial().PredictCycles(features))));
       EXPECT_EQ(fitted_run.frames[f].stats.frame_cycles,
                 VPuint64(predicted.at("fitted.frame_cycles")));
     }

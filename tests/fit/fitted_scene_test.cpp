@@ -7,6 +7,7 @@
 #include <map>
 
 #include "fit/model_file.h"
+#include "tests/fit/fit_test_util.h"
 #include "tools/run_command.h"
 #include "tools/trace_commands.h"
 
@@ -14,11 +15,7 @@ namespace vpsim {
 namespace {
 
 std::string ModelFile() {
-  fit::FitResult result;
-  result.model = fit::ThroughputModel::Initial();
-  const std::string path = testing::TempDir() + "/vpsim_fitted_scene.json";
-  EXPECT_TRUE(fit::WriteFitJson(result, fit::FitProvenance(), path).ok());
-  return path;
+  return WriteInitialModelFile(testing::TempDir() + "/vpsim_fitted_scene.json");
 }
 
 double Stat(const std::vector<std::pair<std::string, double>>& stats,
@@ -51,7 +48,8 @@ TEST(FittedSceneTest, ASceneRunPredictsFromTheChipsOwnStream) {
     SCOPED_TRACE(f);
     const FrameResult& fr = fitted.frames[f];
     EXPECT_EQ(fr.stats.bus_bytes, chip.frames[f].stats.bus_bytes);
-    EXPECT_EQ(double(fr.stats.bus_bytes), Stat(fr.all_stats, "fitted.bus_bytes"));
+    EXPECT_EQ(double(fr.stats.bus_bytes),
+              Stat(fr.all_stats, "fitted.bus_bytes"));
     EXPECT_EQ(double(fr.stats.frame_cycles),
               Stat(fr.all_stats, "fitted.frame_cycles"));
     EXPECT_GT(fr.stats.frame_cycles, 0u);
@@ -105,7 +103,8 @@ TEST(FittedSceneTest, BadModelOptionsAreErrorsNamingThem) {
   ReplayResult result;
   s = ReplayCommand(bad, &result);
   ASSERT_FALSE(s.ok());
-  EXPECT_EQ(s.message(), "vpsim replay: --model: " + bad.model + ": cannot open");
+  EXPECT_EQ(s.message(),
+            "vpsim replay: --model: " + bad.model + ": cannot open");
 
   RunOptions scene;
   scene.scene = kGolden + "scene_small.yaml";

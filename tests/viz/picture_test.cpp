@@ -15,7 +15,7 @@
 #include <fstream>
 #include <set>
 
-#include "fit/model_file.h"
+#include "tests/fit/fit_test_util.h"
 #include "tests/viz/viz_test_util.h"
 #include "tools/plot_command.h"
 #include "tools/run_charts.h"
@@ -223,15 +223,12 @@ TEST(Chart, ErrorTimeChartFromCsv) {
 // drawn, the CSV beside them.
 TEST(Chart, FidelityLevelsWithTheFittedLevel) {
   SKIP_WITHOUT_DISPLAY();
-  fit::FitResult fitted;
-  fitted.model = fit::ThroughputModel::Initial();
-  const std::string model = TempPath("fit.json");
-  ASSERT_TRUE(fit::WriteFitJson(fitted, fit::FitProvenance(), model).ok());
+  const std::string model = WriteInitialModelFile(TempPath("fit.json"));
   PlotOptions o;
   o.what = "fidelity";
-  o.frames = 2;
-  o.tolerances = {1, 4};
-  o.model = model;
+  o.levels.frames = 2;
+  o.levels.tolerances = {1, 4};
+  o.levels.model = model;
   o.out = TempPath("fidelity");
   PlotResult result;
   const Status s = Plot(o, &result);
